@@ -1,8 +1,8 @@
 """Side-by-side benchmark: the open-loop `paper` plant on predstop's CVODE integrator versus the
 same equations (tests/python/plant_reference.py) on SciPy's solve_ivp BDF with the analytic
 Jacobian: same tolerances (the experiment's defaults), same 1 kHz output grid, interleaved
-repetitions, medians. Two fixed-input cases cover the plant's regimes: driving away from rest
-(breakaway out of stiction, stiff electrics) and braking from cruise to rest, then holding.
+repetitions, medians. Two fixed-input regimes, five operating points each: driving away from
+rest (breakaway out of stiction, stiff electrics) and braking from cruise to rest, then holding.
 Writes bench/plant_vs_scipy.json.
 
     .venv/bin/python bench/plant_vs_scipy.py [--repeats N]
@@ -36,17 +36,27 @@ STATE_FIELDS = ("angle_rad", "speed_rad_s", "current_a", "bristle_rad", "brake_l
                 "brake_bristle", "friction_work_j", "brake_work_j")
 
 
+# Each regime is timed at five nearby operating points, not one: CVODE's step count on this plant
+# varies up to 3x between neighbouring inputs (the shaft rings on its bristles after it stops,
+# and |ω| in the friction laws is not smooth at each zero crossing), so one point is a draw, not
+# a measurement. The middle point of each regime is the original single case.
+DRIVE_VOLTAGES_V = (0.8, 0.9, 1.0, 1.1, 1.2)
+BRAKE_START_SPEEDS_RAD_S = (2.0, 2.25, 2.5, 2.75, 3.0)
+
+
 def cases():
     """(name, load torque [N·m], inputs, initial state) of each open-loop case."""
-    rest = _core.PlantState()
-    yield "drive_from_rest", 1e-3, Inputs(voltage_v=1.0, brake_command_nm=5e-3), rest
+    for volts in DRIVE_VOLTAGES_V:
+        inputs = Inputs(voltage_v=volts, brake_command_nm=5e-3)
+        yield f"drive_from_rest {volts:.1f} V", 1e-3, inputs, _core.PlantState()
     plant = _core.PlantParams()
-    cruise = _core.PlantState()
-    cruise.speed_rad_s = 2.5
-    cruise.bristle_rad = plant.coulomb_torque_nm / plant.bristle_stiffness_nm_per_rad
-    cruise.brake_bristle = 1.0
     brake = Inputs(brake_command_nm=plant.brake_torque_nm, drive_enabled=False)
-    yield "brake_to_rest", 0.0, brake, cruise
+    for speed in BRAKE_START_SPEEDS_RAD_S:
+        cruise = _core.PlantState()
+        cruise.speed_rad_s = speed
+        cruise.bristle_rad = plant.coulomb_torque_nm / plant.bristle_stiffness_nm_per_rad
+        cruise.brake_bristle = 1.0
+        yield f"brake_to_rest {speed:.2f} rad/s", 0.0, brake, cruise
 
 
 def cpu_model() -> str:

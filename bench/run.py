@@ -186,10 +186,13 @@ def render(r: dict) -> str:
     lines += ["", f"MPC (OSQP, warm-started, in the closed loop): {mpc['solves']} solves, median "
               f"{mpc['median_s'] * 1e6:.0f} µs, p99 {mpc['p99_s'] * 1e6:.0f} µs per sample.", "",
               "## Plant simulation vs SciPy solve_ivp BDF (same equations, tolerances and output grid)", "",
-              "| case | predstop [ms] | SciPy BDF [ms] | ratio | max \\|Δθ\\| [rad] |", "|---|---|---|---|---|"]
+              "| case | predstop [ms] | CVODE steps | SciPy BDF [ms] | SciPy rhs evals | ratio | max \\|Δθ\\| [rad] |",
+              "|---|---|---|---|---|---|---|"]
     for c in r["plant_vs_scipy"]:
-        lines.append(f"| {c['name']} | {c['predstop_median_s'] * 1e3:.2f} | {c['scipy_bdf_median_s'] * 1e3:.1f} | "
+        lines.append(f"| {c['name']} | {c['predstop_median_s'] * 1e3:.2f} | {c['predstop_cvode_steps']} | "
+                     f"{c['scipy_bdf_median_s'] * 1e3:.1f} | {c['scipy_bdf_rhs_evals']} | "
                      f"{c['ratio_scipy_over_predstop']:.1f} | {c['max_abs_theta_difference_rad']:.1e} |")
+    lines += ["", f"Overall (sum of SciPy medians / sum of predstop medians): {r['ratios']['scipy_over_plant']:.1f}x."]
     mc = r["monte_carlo"]
     lines += ["", f"## Monte Carlo accuracy on `{mc['scenario']}` ({mc['runs']} seeded runs per controller)", "",
               "| controller | \\|final error\\| p50 [deg] | p99 [deg] | mean final error [deg] | overshoot p50 [deg] | p99 [deg] | mean [deg] | at rest |",
