@@ -4,6 +4,7 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_core MODULE
   module.cpp
   core.cpp
+  drive.cpp
   magnet.cpp)
 target_link_libraries(_core PRIVATE predstop::predstop predstop_warnings)
 if(TARGET predstop_sim)

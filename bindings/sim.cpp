@@ -57,6 +57,7 @@ py::dict result_dict(const ps::Result& r) {
   d["theta_meas_rad"] = to_array(r.theta_meas_rad);
   d["theta_est_rad"] = to_array(r.theta_est_rad);
   d["omega_est_rad_s"] = to_array(r.omega_est_rad_s);
+  d["current_meas_a"] = to_array(r.current_meas_a);
   d["fire_time_s"] = to_array(r.fire_time_s);
   d["speed_reference_rad_s"] = to_array(r.speed_reference_rad_s);
   d["phase"] = to_array(r.phase);
@@ -340,7 +341,20 @@ void bind_experiment(py::module_& m) {
 
   py::enum_<ps::ObserverKind>(m, "ObserverKind", "which observer feeds the controller")
       .value("TRACKING", ps::ObserverKind::Tracking)
-      .value("KALMAN", ps::ObserverKind::Kalman);
+      .value("KALMAN", ps::ObserverKind::Kalman)
+      .value("CURRENT", ps::ObserverKind::Current);
+
+  py::enum_<ps::PredictorKind>(m, "PredictorKind", "how the predictive stop predicts the motion")
+      .value("CONSTANT_SPEED", ps::PredictorKind::ConstantSpeed)
+      .value("DRIVE_MODEL", ps::PredictorKind::DriveModel);
+
+  using CS = ps::CurrentSensorParams;
+  py::class_<CS>(m, "CurrentSensorParams", "the drive's motor-current measurement")
+      .def(py::init<>())
+      .def_readwrite("white_noise_rms_a", &CS::white_noise_rms_a, "white noise rms [A]")
+      .def_readwrite("offset_a", &CS::offset_a, "constant offset [A]")
+      .def_readwrite("adc_bits", &CS::adc_bits, "ADC resolution; 0 = no ADC [bit]")
+      .def_readwrite("full_scale_a", &CS::full_scale_a, "ADC range ±full scale [A]");
 
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
@@ -352,13 +366,25 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("plant", &EC::plant, "true plant")
       .def_readwrite("drive", &EC::drive)
       .def_readwrite("sensor", &EC::sensor)
+      .def_readwrite("current_sensor", &EC::current_sensor, "CurrentSensorParams")
       .def_readwrite("observer_kind", &EC::observer_kind,
-                     "ObserverKind: TRACKING uses `observer`, KALMAN uses `kalman`")
+                     "ObserverKind: TRACKING uses `observer`, KALMAN uses `kalman`, CURRENT uses "
+                     "`current_observer`")
       .def_readwrite("observer", &EC::observer,
                      "TrackingObserverParams (observer_kind = TRACKING)")
       .def_readwrite("kalman", &EC::kalman, "KalmanObserverParams (observer_kind = KALMAN)")
+      .def_readwrite("current_observer", &EC::current_observer,
+                     "CurrentObserverParams (observer_kind = CURRENT)")
       .def_readwrite("controller", &EC::controller, "which controller runs")
       .def_readwrite("predictive", &EC::predictive, "PredictiveStopParams: belief of the drive")
+      .def_readwrite("predictor", &EC::predictor,
+                     "PredictorKind: CONSTANT_SPEED (eq. 15–16) or DRIVE_MODEL (drive-aware)")
+      .def_readwrite("drive_model", &EC::drive_model,
+                     "DriveModelParams: motor belief of the drive-aware stop (its cruise speed, "
+                     "ramp, PI gains and supply are copied from `drive`, the mechanics from "
+                     "`predictive`)")
+      .def_readwrite("prediction_horizon_s", &EC::prediction_horizon_s,
+                     "drive-aware stop: look-ahead of the averaged command instant [s]")
       .def_readwrite("reactive", &EC::reactive, "ReactiveStopParams")
       .def_readwrite("ramp", &EC::ramp, "RampStopParams (controller = RAMP)")
       .def_readwrite("pid", &EC::pid, "PidParams")
@@ -393,7 +419,7 @@ void bind_experiment(py::module_& m) {
           "Run the experiment. callback(Estimate) -> Command replaces the built-in controller "
           "(config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, "
           "theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, "
-          "theta_est_rad, omega_est_rad_s, fire_time_s, speed_reference_rad_s, phase, "
+          "theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
           "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
           "brake_work_j, settled, cvode_*).")

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'DecoderFlag', 'DecoderMode', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TrackingObserver', 'TrackingObserverParams', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration']
+__all__: list[str] = ['CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TrackingObserver', 'TrackingObserverParams', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -1117,6 +1117,233 @@ class CalibrationFit:
     @property
     def status(self) -> Status:
         ...
+class DriveModelParams:
+    """
+    the controller's belief of the drive's speed loop and motor (SI units)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def back_emf(self) -> float:
+        """
+        K_e [V·s/rad]
+        """
+    @back_emf.setter
+    def back_emf(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coulomb_torque(self) -> float:
+        """
+        T_c [N·m]
+        """
+    @coulomb_torque.setter
+    def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def cruise_speed(self) -> float:
+        """
+        signed cruise speed [rad/s]
+        """
+    @cruise_speed.setter
+    def cruise_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inductance(self) -> float:
+        """
+        L [H]
+        """
+    @inductance.setter
+    def inductance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia(self) -> float:
+        """
+        J [kg·m²]
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def load_torque(self) -> float:
+        """
+        T_L along +θ [N·m]
+        """
+    @load_torque.setter
+    def load_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resistance(self) -> float:
+        """
+        R [Ω]
+        """
+    @resistance.setter
+    def resistance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period(self) -> float:
+        """
+        Ts [s]
+        """
+    @sample_period.setter
+    def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_ki(self) -> float:
+        """
+        PI integral gain [V/rad]
+        """
+    @speed_ki.setter
+    def speed_ki(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_kp(self) -> float:
+        """
+        PI proportional gain [V·s/rad]
+        """
+    @speed_kp.setter
+    def speed_kp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def start_acceleration(self) -> float:
+        """
+        ramp limit [rad/s²]
+        """
+    @start_acceleration.setter
+    def start_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def supply_voltage(self) -> float:
+        """
+        ±V_s [V]
+        """
+    @supply_voltage.setter
+    def supply_voltage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_constant(self) -> float:
+        """
+        K_t [N·m/A]
+        """
+    @torque_constant.setter
+    def torque_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous_coefficient(self) -> float:
+        """
+        B [N·m·s/rad]
+        """
+    @viscous_coefficient.setter
+    def viscous_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class CurrentObserverParams:
+    """
+    observer on (θ, ω, d) driven by the measured motor current (SI units)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def bandwidth(self) -> float:
+        """
+        triple error pole at e^(−bw·Ts) [rad/s]
+        """
+    @bandwidth.setter
+    def bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coulomb_torque(self) -> float:
+        """
+        T_c [N·m]
+        """
+    @coulomb_torque.setter
+    def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia(self) -> float:
+        """
+        J [kg·m²]
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def latency(self) -> float:
+        """
+        measurement age [s]
+        """
+    @latency.setter
+    def latency(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def load_torque(self) -> float:
+        """
+        T_L along +θ [N·m]
+        """
+    @load_torque.setter
+    def load_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_consecutive_outliers(self) -> int:
+        ...
+    @max_consecutive_outliers.setter
+    def max_consecutive_outliers(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_gate(self) -> float:
+        """
+        |innovation| gate [rad], 0 = off
+        """
+    @outlier_gate.setter
+    def outlier_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period(self) -> float:
+        """
+        Ts [s]
+        """
+    @sample_period.setter
+    def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stick_speed(self) -> float:
+        """
+        |ω̂| below which it may stick [rad/s]
+        """
+    @stick_speed.setter
+    def stick_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_constant(self) -> float:
+        """
+        K_t [N·m/A]
+        """
+    @torque_constant.setter
+    def torque_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous_coefficient(self) -> float:
+        """
+        B [N·m·s/rad]
+        """
+    @viscous_coefficient.setter
+    def viscous_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class CurrentObserver:
+    def __init__(self, params: CurrentObserverParams) -> None:
+        ...
+    def estimate(self) -> Estimate:
+        ...
+    def reset(self) -> None:
+        ...
+    def update(self, time: typing.SupportsFloat | typing.SupportsIndex, measured_angle: typing.SupportsFloat | typing.SupportsIndex, measured_current: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    @property
+    def disturbance(self) -> float:
+        """
+        d̂ [rad/s²]
+        """
+    @property
+    def faulted(self) -> bool:
+        ...
 class LoadKind:
     """
     how the load torque T_L depends on time and angle
@@ -1992,7 +2219,10 @@ class ObserverKind:
       TRACKING
     
       KALMAN
+    
+      CURRENT
     """
+    CURRENT: typing.ClassVar[ObserverKind]
     KALMAN: typing.ClassVar[ObserverKind]
     TRACKING: typing.ClassVar[ObserverKind]
     __members__: typing.ClassVar[dict[str, ObserverKind]]
@@ -2030,6 +2260,91 @@ class ObserverKind:
     @property
     def value(self) -> int:
         ...
+class PredictorKind:
+    """
+    how the predictive stop predicts the motion
+    
+    Members:
+    
+      CONSTANT_SPEED
+    
+      DRIVE_MODEL
+    """
+    CONSTANT_SPEED: typing.ClassVar[PredictorKind]
+    DRIVE_MODEL: typing.ClassVar[PredictorKind]
+    __members__: typing.ClassVar[dict[str, PredictorKind]]
+    @typing.overload
+    def __eq__(self, other: PredictorKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PredictorKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class CurrentSensorParams:
+    """
+    the drive's motor-current measurement
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def adc_bits(self) -> int:
+        """
+        ADC resolution; 0 = no ADC [bit]
+        """
+    @adc_bits.setter
+    def adc_bits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def full_scale_a(self) -> float:
+        """
+        ADC range ±full scale [A]
+        """
+    @full_scale_a.setter
+    def full_scale_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def offset_a(self) -> float:
+        """
+        constant offset [A]
+        """
+    @offset_a.setter
+    def offset_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def white_noise_rms_a(self) -> float:
+        """
+        white noise rms [A]
+        """
+    @white_noise_rms_a.setter
+    def white_noise_rms_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -2046,6 +2361,30 @@ class ExperimentConfig:
         """
     @controller.setter
     def controller(self, arg0: ControllerKind) -> None:
+        ...
+    @property
+    def current_observer(self) -> CurrentObserverParams:
+        """
+        CurrentObserverParams (observer_kind = CURRENT)
+        """
+    @current_observer.setter
+    def current_observer(self, arg0: CurrentObserverParams) -> None:
+        ...
+    @property
+    def current_sensor(self) -> CurrentSensorParams:
+        """
+        CurrentSensorParams
+        """
+    @current_sensor.setter
+    def current_sensor(self, arg0: CurrentSensorParams) -> None:
+        ...
+    @property
+    def drive_model(self) -> DriveModelParams:
+        """
+        DriveModelParams: motor belief of the drive-aware stop (its cruise speed, ramp, PI gains and supply are copied from `drive`, the mechanics from `predictive`)
+        """
+    @drive_model.setter
+    def drive_model(self, arg0: DriveModelParams) -> None:
         ...
     @property
     def kalman(self) -> KalmanObserverParams:
@@ -2066,7 +2405,7 @@ class ExperimentConfig:
     @property
     def observer_kind(self) -> ObserverKind:
         """
-        ObserverKind: TRACKING uses `observer`, KALMAN uses `kalman`
+        ObserverKind: TRACKING uses `observer`, KALMAN uses `kalman`, CURRENT uses `current_observer`
         """
     @observer_kind.setter
     def observer_kind(self, arg0: ObserverKind) -> None:
@@ -2088,12 +2427,28 @@ class ExperimentConfig:
     def plant(self, arg0: PlantParams) -> None:
         ...
     @property
+    def prediction_horizon_s(self) -> float:
+        """
+        drive-aware stop: look-ahead of the averaged command instant [s]
+        """
+    @prediction_horizon_s.setter
+    def prediction_horizon_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def predictive(self) -> PredictiveStopParams:
         """
         PredictiveStopParams: belief of the drive
         """
     @predictive.setter
     def predictive(self, arg0: PredictiveStopParams) -> None:
+        ...
+    @property
+    def predictor(self) -> PredictorKind:
+        """
+        PredictorKind: CONSTANT_SPEED (eq. 15–16) or DRIVE_MODEL (drive-aware)
+        """
+    @predictor.setter
+    def predictor(self, arg0: PredictorKind) -> None:
         ...
     @property
     def ramp(self) -> RampStopParams:
@@ -2129,7 +2484,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*).
         """
     @property
     def calibration(self) -> CalibrationFit:

@@ -84,6 +84,13 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     _configure_magnet(sensor, s)
     cfg.sensor = sensor
 
+    current = cfg.current_sensor
+    current.white_noise_rms_a = s["sensor.current_noise_rms_a"]
+    current.offset_a = s["sensor.current_offset_a"]
+    current.adc_bits = s["sensor.current_adc_bits"]
+    current.full_scale_a = s["sensor.current_full_scale_a"]
+    cfg.current_sensor = current
+
     obs = cfg.observer
     obs.bandwidth = s["observer.bandwidth_rad_s"]
     obs.latency = s["sensor.latency_s"]
@@ -101,9 +108,22 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     kal.latency = s["sensor.latency_s"]
     kal.outlier_gate = s["observer.outlier_gate_deg"] / noise
     cfg.kalman = kal
-    cfg.observer_kind = {"tracking": _core.ObserverKind.TRACKING, "kalman": _core.ObserverKind.KALMAN}[
-        s["observer.kind"]
-    ]
+    # The current observer's motor model is the controller's belief of the mechanics and the
+    # motor's nameplate torque constant; its gate is the tracking observer's, in degrees.
+    cur = cfg.current_observer
+    cur.bandwidth = s["observer.current_bandwidth_rad_s"]
+    cur.latency = s["sensor.latency_s"]
+    cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
+    cur.inertia = s["controller.model_inertia_kgm2"]
+    cur.torque_constant = s["motor.torque_constant_nm_per_a"]
+    cur.coulomb_torque = s["controller.model_coulomb_torque_nm"]
+    cur.viscous_coefficient = s["controller.model_viscous_nms_per_rad"]
+    cfg.current_observer = cur
+    cfg.observer_kind = {
+        "tracking": _core.ObserverKind.TRACKING,
+        "kalman": _core.ObserverKind.KALMAN,
+        "current": _core.ObserverKind.CURRENT,
+    }[s["observer.kind"]]
 
     pred = cfg.predictive
     pred.inertia = s["controller.model_inertia_kgm2"]
@@ -116,6 +136,17 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     pred.use_acceleration = s["controller.use_acceleration"]
     pred.fire_time_filter = s["controller.fire_time_filter_s"]
     cfg.predictive = pred
+    cfg.predictor = {"drive": _core.PredictorKind.DRIVE_MODEL,
+                     "constant_speed": _core.PredictorKind.CONSTANT_SPEED}[s["controller.predictor"]]
+    cfg.prediction_horizon_s = s["controller.prediction_horizon_s"]
+    # The drive-aware stop's motor belief: the nameplate (R, L, K_t, K_e); the drive's own
+    # settings and the mechanics are copied in by the engine.
+    model = cfg.drive_model
+    model.resistance = s["motor.resistance_ohm"]
+    model.inductance = s["motor.inductance_h"]
+    model.torque_constant = s["motor.torque_constant_nm_per_a"]
+    model.back_emf = s["motor.back_emf_v_s_per_rad"]
+    cfg.drive_model = model
 
     pid = cfg.pid
     pid.kp = s["controller.pid_kp_per_s"]

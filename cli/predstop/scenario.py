@@ -21,7 +21,8 @@ from predstop.errors import ScenarioError
 DEFAULT_SCENARIO = "paper"
 CONTROLLERS: tuple[str, ...] = ("reactive", "predictive", "pid", "mpc")
 MODES: tuple[str, ...] = ("brake", "ramp")
-OBSERVERS: tuple[str, ...] = ("tracking", "kalman")
+OBSERVERS: tuple[str, ...] = ("tracking", "kalman", "current")
+PREDICTORS: tuple[str, ...] = ("drive", "constant_speed")
 
 
 @dataclass(frozen=True)
@@ -116,6 +117,11 @@ SCHEMA: tuple[Key, ...] = (
     _k("sensor", "spike_probability", float, "1", "chance per sample of a non-periodic spike", minimum=0.0, maximum=1.0),
     _k("sensor", "spike_deg", float, "deg", "spike amplitude", **NONNEG),
     _k("sensor", "latency_s", float, "s", "age of a measurement when it reaches the controller", **NONNEG),
+    _k("sensor", "current_noise_rms_a", float, "A", "white noise of the drive's motor-current measurement", **NONNEG),
+    _k("sensor", "current_offset_a", float, "A", "offset of the motor-current measurement"),
+    _k("sensor", "current_adc_bits", int, "bit", "ADC resolution of the current measurement (0 = no ADC)",
+       minimum=0, maximum=24),
+    _k("sensor", "current_full_scale_a", float, "A", "current ADC range ±full scale", **POS),
     _k("magnet", "model", str, "", "angle source: ideal (angle + noise), harmonic field model, or a magpylib field table",
        choices=("ideal", "harmonic", "magpylib")),
     _k("magnet", "channels", int, "1", "field channels: 2 (Bx, By → atan2) or 1 (eq. 11, asin)", minimum=1, maximum=2),
@@ -139,8 +145,10 @@ SCHEMA: tuple[Key, ...] = (
     _k("magnet", "polarization_t", float, "T", "magpylib: diametric polarization", **POS),
     _k("magnet", "air_gap_mm", float, "mm", "magpylib: magnet face to sensor", **POS),
     _k("magnet", "radial_offset_mm", float, "mm", "magpylib: sensor offset from the shaft axis", **NONNEG),
-    _k("observer", "kind", str, "", "velocity observer: type-II tracking loop or Kalman filter on (θ, ω, α)",
-       choices=OBSERVERS),
+    _k("observer", "kind", str, "", "velocity observer: type-II tracking loop, Kalman filter on (θ, ω, α), or "
+       "current-input observer on (θ, ω, d) driven by the measured motor current", choices=OBSERVERS),
+    _k("observer", "current_bandwidth_rad_s", float, "rad/s",
+       "current observer: triple error pole at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
     _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
     _k("observer", "outlier_gate_deg", float, "deg",
        "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "
@@ -151,6 +159,11 @@ SCHEMA: tuple[Key, ...] = (
     _k("observer", "kalman_noise_deg_rms", float, "deg", "kalman: measurement noise σ (r = σ² in rad²)", **POS),
     _k("controller", "kind", str, "", "controller of `predstop run`", choices=CONTROLLERS),
     _k("controller", "mode", str, "", "predictive stop: open-loop brake or closed-loop ramp", choices=MODES),
+    _k("controller", "predictor", str, "",
+       "predictive stop: drive (the drive's own loop through the dead time) or constant_speed (eq. 15–16)",
+       choices=PREDICTORS),
+    _k("controller", "prediction_horizon_s", float, "s",
+       "drive predictor: look-ahead of the averaged command instant beyond the next sample", **NONNEG),
     _k("controller", "model_inertia_kgm2", float, "kg·m²", "controller's belief of J", **POS),
     _k("controller", "model_brake_torque_nm", float, "N·m", "controller's belief of T_b", **POS),
     _k("controller", "model_dead_time_s", float, "s", "controller's belief of τ_d", **NONNEG),

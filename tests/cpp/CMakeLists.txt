@@ -16,6 +16,7 @@ predstop_add_gtest(test_predictive_stop test_predictive_stop.cpp)
 predstop_add_gtest(test_reactive_stop test_reactive_stop.cpp)
 predstop_add_gtest(test_ramp_stop test_ramp_stop.cpp)
 predstop_add_gtest(test_pid test_pid.cpp)
+predstop_add_gtest(test_drive_aware_stop test_drive_aware_stop.cpp)
 predstop_add_gtest(test_no_allocation test_no_allocation.cpp)
 
 # The core must build for drives without exceptions or RTTI, warnings as errors.

@@ -23,6 +23,12 @@ int exercise() {
   if (pid.configure(PidParams<Scalar>{}) != Status::Ok) return 1;
   TrackingObserver<Scalar> observer;
   if (observer.configure(TrackingObserverParams<Scalar>{}) != Status::Ok) return 1;
+  DriveAwareStop<Scalar> drive_aware;
+  DriveAwareStopParams<Scalar> dp;
+  dp.stop = pp;
+  if (drive_aware.configure(dp) != Status::Ok) return 1;
+  CurrentObserver<Scalar> current_observer;
+  if (current_observer.configure(CurrentObserverParams<Scalar>{}) != Status::Ok) return 1;
   int brakes = 0;
   for (int k = 0; k < 1000; ++k) {
     const Scalar t = Scalar(k) * Scalar(1e-3);
@@ -32,6 +38,10 @@ int exercise() {
     brakes += reactive.step(est).kind == CommandKind::Brake;
     (void)pid.step(observer.estimate());
     (void)ramp.step(est);
+    current_observer.update(t, Scalar(2.5) * t, Scalar(0.1));
+    const DriveSignals<Scalar> drive{Scalar(2.4), Scalar(0), current_observer.estimate().speed,
+                                     Scalar(0)};
+    brakes += drive_aware.step(est, drive).kind == CommandKind::Brake;
   }
   return brakes > 0 ? 0 : 1;
 }

@@ -96,6 +96,13 @@ void run_all_steps() {
   KalmanObserverParams<Scalar> kp;
   kp.outlier_gate = Scalar(5);
   MagnetDecoder<Scalar> decoder;
+  DriveAwareStop<Scalar> drive_aware;
+  DriveAwareStopParams<Scalar> dp;
+  dp.stop = pp;
+  dp.stop.fire_time_filter = Scalar(0.06);  // the look-ahead runs every sample
+  CurrentObserver<Scalar> current_observer;
+  ASSERT_EQ(drive_aware.configure(dp), Status::Ok);
+  ASSERT_EQ(current_observer.configure(CurrentObserverParams<Scalar>{}), Status::Ok);
   ASSERT_EQ(predictive.configure(pp), Status::Ok);
   ASSERT_EQ(reactive.configure(rp), Status::Ok);
   ASSERT_EQ(pid.configure(ip), Status::Ok);
@@ -109,6 +116,10 @@ void run_all_steps() {
       const Scalar t = Scalar(k) * Scalar(1e-3);
       const Estimate<Scalar> est{t, Scalar(2.5) * t, Scalar(2.5), Scalar(0.1)};
       sink += predictive.step(est).fire_time;
+      const DriveSignals<Scalar> drive{Scalar(2.5), Scalar(0.05), Scalar(0.1), Scalar(0)};
+      sink += drive_aware.step(est, drive).fire_time;
+      current_observer.update(t, est.angle, Scalar(0.1));
+      sink += current_observer.estimate().speed;
       sink += reactive.step(est).fire_time;
       sink += pid.step(est).speed_reference;
       sink += ramp.step(est).speed_reference;

@@ -81,7 +81,7 @@ TEST(Allocation, RunAllocatesOnlyAtSetup) {
     const long short_run = allocations_of_a_run(kind, 0.2);
     const long long_run = allocations_of_a_run(kind, 0.6);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 14);  // the result's 14 buffers, nothing else
+    EXPECT_EQ(short_run, 15);  // the result's 15 buffers, nothing else
   }
 }
 
@@ -91,7 +91,7 @@ TEST(Allocation, MagnetPathAllocatesOnlyAtSetup) {
     const long short_run = allocations_of_a_run(ps::ControllerKind::Predictive, 0.2, model);
     const long long_run = allocations_of_a_run(ps::ControllerKind::Predictive, 0.6, model);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 14);
+    EXPECT_EQ(short_run, 15);
   }
 }
 
@@ -103,7 +103,7 @@ TEST(Allocation, KalmanObserverAllocatesOnlyAtSetup) {
     const long long_run =
         allocations_of_a_run(kind, 0.6, ps::SensorModel::Ideal, ps::ObserverKind::Kalman);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 14);
+    EXPECT_EQ(short_run, 15);
   }
 }
 

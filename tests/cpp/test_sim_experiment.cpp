@@ -294,8 +294,26 @@ TEST(Validation, ErrorsNameTheField) {
       {[](ps::ExperimentConfig& c) { c.simulation.max_steps = 0; }, "simulation.max_steps: "},
       {[](ps::ExperimentConfig& c) { c.simulation.settle_time_s = -1.0; },
        "simulation.settle_time_s: "},
-      {[](ps::ExperimentConfig& c) { c.observer.bandwidth = 0.0; }, "observer.bandwidth: "},
-      {[](ps::ExperimentConfig& c) { c.observer.latency = -1.0; }, "observer.latency: "},
+      {[](ps::ExperimentConfig& c) {
+         c.observer_kind = ps::ObserverKind::Tracking;
+         c.observer.bandwidth = 0.0;
+       },
+       "observer.bandwidth: "},
+      {[](ps::ExperimentConfig& c) {
+         c.observer_kind = ps::ObserverKind::Tracking;
+         c.observer.latency = -1.0;
+       },
+       "observer.latency: "},
+      {[](ps::ExperimentConfig& c) { c.current_observer.bandwidth = 0.0; },
+       "current_observer.bandwidth: "},
+      {[](ps::ExperimentConfig& c) { c.current_observer.torque_constant = -1.0; },
+       "current_observer.torque_constant: "},
+      {[](ps::ExperimentConfig& c) { c.drive_model.resistance = 0.0; },
+       "drive_model.resistance: "},
+      {[](ps::ExperimentConfig& c) { c.drive_model.back_emf = NAN; }, "drive_model.back_emf: "},
+      {[](ps::ExperimentConfig& c) { c.prediction_horizon_s = -1.0; }, "drive_model.horizon: "},
+      {[](ps::ExperimentConfig& c) { c.current_sensor.full_scale_a = 0.0; },
+       "current_sensor.full_scale_a: "},
       {[](ps::ExperimentConfig& c) { c.predictive.inertia = 0.0; }, "predictive.inertia: "},
       {[](ps::ExperimentConfig& c) { c.predictive.brake_torque = -1.0; },
        "predictive.brake_torque: "},

@@ -169,6 +169,7 @@ TEST(MagnetLoop, SpikesWithTheOutlierGateDoNotStopEarly) {
     c.sensor.spike_probability = 0.05;
     c.sensor.spike_amplitude_rad = 10.0 * kDeg;
     c.observer.outlier_gate = 2.0 * kDeg;
+    c.current_observer.outlier_gate = 2.0 * kDeg;
     const ps::Result spiky = run(c);
     int spikes = 0;
     for (std::size_t k = 0; k < spiky.t_s.size(); ++k)

@@ -199,7 +199,9 @@ def test_same_seed_identical_different_seed_different():
     ("sensor.resolution_bits", 64, "sensor.resolution_bits"),
     ("simulation.sample_period_s", 0.0, "simulation.sample_period_s"),
     ("simulation.max_steps", 0, "simulation.max_steps"),
-    ("observer.bandwidth", 1e4, "observer.bandwidth"),
+    ("current_observer.bandwidth", 1e4, "current_observer.bandwidth"),
+    ("drive_model.inductance", 0.0, "drive_model.inductance"),
+    ("current_sensor.offset_a", math.inf, "current_sensor.offset_a"),
     ("predictive.dead_time", -0.1, "predictive.dead_time"),
     ("target_rad", math.inf, "config.target_rad"),
 ])
@@ -238,6 +240,6 @@ def test_open_loop_plant_errors():
 
 def test_fire_time_filter_reaches_the_engine_and_zero_turns_it_off():
     on = build_config(load_scenario("paper"), "predictive", "brake")
-    assert on.predictive.fire_time_filter == pytest.approx(0.03)
+    assert on.predictive.fire_time_filter == pytest.approx(0.06)
     off = build_config(load_scenario("paper", ["controller.fire_time_filter_s=0"]), "predictive", "brake")
     assert off.predictive.fire_time_filter == 0.0

@@ -119,6 +119,7 @@ def test_spikes_with_the_outlier_gate_do_not_stop_early(seed):
     c.sensor.spike_probability = 0.05
     c.sensor.spike_amplitude_rad = 10.0 * DEG
     c.observer.outlier_gate = 2.0 * DEG
+    c.current_observer.outlier_gate = 2.0 * DEG
     spiky = run(c)
     assert np.sum(np.abs(spiky["theta_meas_rad"] - spiky["theta_rad"]) > 5.0 * DEG) > 10
     assert not spiky["decoder_flags"].any()  # angle-equivalent: |B| unchanged

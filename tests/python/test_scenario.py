@@ -21,7 +21,7 @@ def test_builtins_present_and_complete():
 def test_every_key_has_unit_in_name_or_is_dimensionless():
     unit_suffixes = ("_deg", "_dps", "_dps2", "_kgm2", "_nm", "_rad", "_s", "_hz", "_ohm", "_h", "_v",
                      "_per_rad", "_per_a", "_per_s", "_per_s2", "_rad_s", "_deg_rms", "_pct", "_mt", "_mt_rms",
-                     "_mm", "_t", "_rad2_s5")
+                     "_mm", "_t", "_rad2_s5", "_a")
     for key in KEYS.values():
         if key.unit in ("", "1", "bit"):
             continue
@@ -125,7 +125,7 @@ def test_observer_kind_and_kalman_keys_reach_the_engine():
     r = e.run()
     assert r["settled"] and abs(math.degrees(r["final_error_rad"])) < 0.5
     # The estimate differs from the tracking observer's on the same seed.
-    t = build_config(load_scenario("paper"), "predictive", "brake")
+    t = build_config(load_scenario("paper", ["observer.kind=tracking"]), "predictive", "brake")
     assert t.observer_kind == _core.ObserverKind.TRACKING
     assert r["omega_est_rad_s"][300] != _core.Experiment(t).run()["omega_est_rad_s"][300]
 
@@ -138,3 +138,35 @@ def test_observer_kind_rejects_unknown():
 
     with pytest.raises(ScenarioError, match="observer.kind"):
         load_scenario("paper", ["observer.kind=luenberger"])
+
+
+def test_current_observer_drive_predictor_and_current_sensor_keys_reach_the_engine():
+    import math
+
+    from predstop import _core
+    from predstop.experiments import build_config
+    from predstop.scenario import load_scenario
+
+    sc = load_scenario("paper", ["observer.current_bandwidth_rad_s=45", "sensor.current_noise_rms_a=0.01",
+                                 "sensor.current_offset_a=-0.001", "sensor.current_adc_bits=10",
+                                 "sensor.current_full_scale_a=3.0", "controller.prediction_horizon_s=0.05",
+                                 "plant.inertia_kgm2=6e-4", "controller.model_inertia_kgm2=5.5e-4"])
+    cfg = build_config(sc, "predictive", "brake")
+    assert cfg.observer_kind == _core.ObserverKind.CURRENT
+    assert cfg.predictor == _core.PredictorKind.DRIVE_MODEL
+    assert cfg.current_observer.bandwidth == 45.0
+    assert cfg.current_observer.inertia == 5.5e-4  # the controller's belief, not the plant
+    assert cfg.current_observer.torque_constant == sc["motor.torque_constant_nm_per_a"]
+    assert math.isclose(cfg.current_observer.latency, sc["sensor.latency_s"])
+    assert (cfg.current_sensor.white_noise_rms_a, cfg.current_sensor.offset_a) == (0.01, -0.001)
+    assert (cfg.current_sensor.adc_bits, cfg.current_sensor.full_scale_a) == (10, 3.0)
+    assert cfg.prediction_horizon_s == 0.05
+    assert cfg.drive_model.resistance == sc["motor.resistance_ohm"]
+    r = _core.Experiment(cfg).run()
+    assert r["settled"]
+    # The measured current carries the offset and the noise of the sensor.
+    k = int(0.3 / cfg.simulation.sample_period_s)
+    assert r["current_meas_a"][k] != r["current_a"][k]
+    assert abs(r["current_meas_a"][k] - r["current_a"][k]) < 0.05
+    c = build_config(load_scenario("paper", ["controller.predictor=constant_speed"]), "predictive", "brake")
+    assert c.predictor == _core.PredictorKind.CONSTANT_SPEED

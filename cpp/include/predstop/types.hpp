@@ -47,6 +47,16 @@ enum class Status : std::uint8_t {
   DegenerateEllipse,       //!< calibration: the (bx, by) samples do not determine an ellipse
   IncompleteTurn,          //!< calibration: the samples do not cover one full turn
   InvalidFireTimeFilter,   //!< predictive fire_time_filter must be finite and >= 0
+  InvalidResistance,       //!< drive model resistance must be finite and > 0
+  InvalidInductance,       //!< drive model inductance must be finite and > 0
+  InvalidTorqueConstant,   //!< torque_constant must be finite and > 0
+  InvalidBackEmf,          //!< drive model back_emf must be finite and > 0
+  InvalidSupplyVoltage,    //!< drive model supply_voltage must be finite and > 0
+  InvalidSpeedGains,       //!< drive model speed_kp / speed_ki must be finite and >= 0
+  InvalidCruiseSpeed,      //!< drive model cruise_speed must be finite and non-zero
+  InvalidStartAcceleration,  //!< drive model start_acceleration must be finite and > 0
+  InvalidHorizon,          //!< drive-aware stop horizon must be finite and >= 0
+  NonFiniteDriveSignal,    //!< NaN or Inf in the drive's signals: the controller brakes
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -105,6 +115,18 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::IncompleteTurn:
       return "samples: must cover at least one full turn, evenly enough for 8 harmonics";
     case Status::InvalidFireTimeFilter: return "fire_time_filter: must be finite and >= 0 [s]";
+    case Status::InvalidResistance: return "resistance: must be finite and > 0 [ohm]";
+    case Status::InvalidInductance: return "inductance: must be finite and > 0 [H]";
+    case Status::InvalidTorqueConstant: return "torque_constant: must be finite and > 0 [N*m/A]";
+    case Status::InvalidBackEmf: return "back_emf: must be finite and > 0 [V*s/rad]";
+    case Status::InvalidSupplyVoltage: return "supply_voltage: must be finite and > 0 [V]";
+    case Status::InvalidSpeedGains: return "speed_kp/speed_ki: must be finite and >= 0";
+    case Status::InvalidCruiseSpeed: return "cruise_speed: must be finite and non-zero [rad/s]";
+    case Status::InvalidStartAcceleration:
+      return "start_acceleration: must be finite and > 0 [rad/s^2]";
+    case Status::InvalidHorizon: return "horizon: must be finite and >= 0 [s]";
+    case Status::NonFiniteDriveSignal:
+      return "drive signal (reference, integral, current or disturbance) is NaN or Inf: braking";
   }
   return "unknown status";
 }
@@ -137,6 +159,15 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidFieldBand: return "field_low";
     case Status::InvalidSingleChannelRange: return "single_channel_range";
     case Status::InvalidFireTimeFilter: return "fire_time_filter";
+    case Status::InvalidResistance: return "resistance";
+    case Status::InvalidInductance: return "inductance";
+    case Status::InvalidTorqueConstant: return "torque_constant";
+    case Status::InvalidBackEmf: return "back_emf";
+    case Status::InvalidSupplyVoltage: return "supply_voltage";
+    case Status::InvalidSpeedGains: return "speed_kp";
+    case Status::InvalidCruiseSpeed: return "cruise_speed";
+    case Status::InvalidStartAcceleration: return "start_acceleration";
+    case Status::InvalidHorizon: return "horizon";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

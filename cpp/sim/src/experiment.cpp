@@ -24,6 +24,15 @@ const char* observer_name(ObserverKind kind) noexcept {
   switch (kind) {
     case ObserverKind::Tracking: return "tracking";
     case ObserverKind::Kalman: return "kalman";
+    case ObserverKind::Current: return "current";
+  }
+  return "unknown";
+}
+
+const char* predictor_name(PredictorKind kind) noexcept {
+  switch (kind) {
+    case PredictorKind::ConstantSpeed: return "constant_speed";
+    case PredictorKind::DriveModel: return "drive";
   }
   return "unknown";
 }
@@ -57,8 +66,15 @@ ExperimentConfig prepared(const ExperimentConfig& c) {
   ExperimentConfig out = c;
   const double ts = c.simulation.sample_period_s;
   out.observer.sample_period = ts;
+  out.current_observer.sample_period = ts;
   out.predictive.target = c.target_rad;
   out.predictive.sample_period = ts;
+  // The drive knows its own settings: the drive-aware stop's loop model takes them from it.
+  out.drive_model.cruise_speed = c.drive.cruise_speed_rad_s;
+  out.drive_model.start_acceleration = c.drive.start_acceleration_rad_s2;
+  out.drive_model.speed_kp = c.drive.speed_kp_v_s_per_rad;
+  out.drive_model.speed_ki = c.drive.speed_ki_v_per_rad;
+  out.drive_model.supply_voltage = c.drive.supply_voltage_v;
   out.reactive.target = c.target_rad;
   out.ramp.target = c.target_rad;
   out.ramp.sample_period = ts;
@@ -87,6 +103,7 @@ void validate(const ExperimentConfig& config) {
   validate(config.plant, "plant");
   validate(config.drive, "drive");
   validate(config.sensor, "sensor");
+  validate(config.current_sensor, "current_sensor");
   validate_simulation(config.simulation);
   const ExperimentConfig c = prepared(config);
   switch (c.observer_kind) {
@@ -97,6 +114,10 @@ void validate(const ExperimentConfig& config) {
     case ObserverKind::Kalman:
       if (const Status s = predstop::validate(c.kalman); s != Status::Ok) fail_core("kalman", s);
       break;
+    case ObserverKind::Current:
+      if (const Status s = predstop::validate(c.current_observer); s != Status::Ok)
+        fail_core("current_observer", s);
+      break;
     default:
       throw ConfigError("observer_kind: unknown observer kind");
   }
@@ -104,6 +125,15 @@ void validate(const ExperimentConfig& config) {
     case ControllerKind::Predictive:
       if (const Status s = predstop::validate(c.predictive); s != Status::Ok)
         fail_core("predictive", s);
+      if (c.predictor == PredictorKind::DriveModel) {
+        DriveAwareStopParams<double> d;
+        d.stop = c.predictive;
+        d.drive = c.drive_model;
+        d.horizon = c.prediction_horizon_s;
+        if (const Status s = predstop::validate(d); s != Status::Ok) fail_core("drive_model", s);
+      } else if (c.predictor != PredictorKind::ConstantSpeed) {
+        throw ConfigError("predictor: unknown predictor kind");
+      }
       break;
     case ControllerKind::Reactive:
       if (const Status s = predstop::validate(c.reactive); s != Status::Ok)
@@ -126,6 +156,7 @@ Experiment::Experiment(const ExperimentConfig& config)
     : config_(validated(config)),
       plant_(config_.plant, integrator_options(config_.simulation)),
       sensor_(config_.sensor, config_.simulation.sample_period_s, config_.simulation.seed),
+      current_sensor_(config_.current_sensor, config_.simulation.seed),
       drive_(config_.drive, config_.plant, config_.simulation.sample_period_s) {
   if (config_.sensor.model == SensorModel::Ideal) return;
   const double ts = config_.simulation.sample_period_s;
@@ -152,10 +183,29 @@ Result Experiment::run(const ControllerCallback& controller) {
   return run_loop(&controller);
 }
 
+DriveAwareStopParams<double> Experiment::drive_aware_params() const noexcept {
+  DriveAwareStopParams<double> d;
+  d.stop = config_.predictive;
+  d.drive = config_.drive_model;
+  d.horizon = config_.prediction_horizon_s;
+  return d;
+}
+
 Command<double> Experiment::step_controller(const ControllerCallback* callback,
-                                            const Estimate<double>& est) {
+                                            const Estimate<double>& est,
+                                            double measured_current) {
   switch (config_.controller) {
-    case ControllerKind::Predictive: return predictive_.step(est);
+    case ControllerKind::Predictive: {
+      if (config_.predictor == PredictorKind::ConstantSpeed) return predictive_.step(est);
+      DriveSignals<double> drive;
+      drive.speed_reference = drive_.reference();
+      drive.integral = drive_.integral();
+      drive.current = measured_current;
+      // The current observer's d̂ is the acceleration its motor model misses; others know none.
+      drive.disturbance =
+          config_.observer_kind == ObserverKind::Current ? current_observer_.disturbance() : 0.0;
+      return drive_aware_.step(est, drive);
+    }
     case ControllerKind::Reactive: return reactive_.step(est);
     case ControllerKind::Pid: return pid_.step(est);
     case ControllerKind::Ramp: return ramp_.step(est);
@@ -180,28 +230,42 @@ void Experiment::configure_observer() noexcept {
   // Both validated at construction; only the selected one is updated.
   observer_.configure(config_.observer);
   kalman_.configure(config_.kalman);
+  current_observer_.configure(config_.current_observer);
 }
 
-void Experiment::update_observer(double t, double angle) noexcept {
-  if (config_.observer_kind == ObserverKind::Kalman)
-    kalman_.update(t, angle);
-  else
-    observer_.update(t, angle);
+void Experiment::update_observer(double t, double angle, double current) noexcept {
+  switch (config_.observer_kind) {
+    case ObserverKind::Kalman: kalman_.update(t, angle); break;
+    case ObserverKind::Current: current_observer_.update(t, angle, current); break;
+    case ObserverKind::Tracking:
+    default: observer_.update(t, angle); break;
+  }
 }
 
 Estimate<double> Experiment::observer_estimate() const noexcept {
-  return config_.observer_kind == ObserverKind::Kalman ? kalman_.estimate()
-                                                       : observer_.estimate();
+  switch (config_.observer_kind) {
+    case ObserverKind::Kalman: return kalman_.estimate();
+    case ObserverKind::Current: return current_observer_.estimate();
+    case ObserverKind::Tracking:
+    default: return observer_.estimate();
+  }
 }
 
 bool Experiment::observer_faulted() const noexcept {
-  return config_.observer_kind == ObserverKind::Kalman ? kalman_.faulted() : observer_.faulted();
+  switch (config_.observer_kind) {
+    case ObserverKind::Kalman: return kalman_.faulted();
+    case ObserverKind::Current: return current_observer_.faulted();
+    case ObserverKind::Tracking:
+    default: return observer_.faulted();
+  }
 }
 
 StopPhase Experiment::phase_of(const Command<double>& command, bool stop_latched,
                                double t) const noexcept {
   switch (config_.controller) {
-    case ControllerKind::Predictive: return predictive_.phase();
+    case ControllerKind::Predictive:
+      return config_.predictor == PredictorKind::DriveModel ? drive_aware_.phase()
+                                                            : predictive_.phase();
     case ControllerKind::Reactive: return reactive_.phase();
     case ControllerKind::Pid: return pid_.faulted() ? StopPhase::Fault : StopPhase::Driving;
     case ControllerKind::Ramp: return ramp_.phase();
@@ -222,7 +286,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   Result r;
   for (std::vector<double>* v :
        {&r.t_s, &r.theta_rad, &r.omega_rad_s, &r.current_a, &r.brake_torque_nm, &r.voltage_v,
-        &r.theta_meas_rad, &r.theta_est_rad, &r.omega_est_rad_s, &r.fire_time_s,
+        &r.theta_meas_rad, &r.theta_est_rad, &r.omega_est_rad_s, &r.current_meas_a, &r.fire_time_s,
         &r.speed_reference_rad_s})
     v->reserve(samples);
   r.phase.reserve(samples);
@@ -231,6 +295,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
 
   plant_.reset(PlantState{}, 0.0);
   sensor_.reset(sim.seed);
+  current_sensor_.reset(sim.seed);
   if (magnet_) {
     magnet_->reset(sim.seed);
     decoder_.configure(decoder_params_);  // validated at construction; resets the unwrapping
@@ -238,6 +303,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   drive_.reset();
   configure_observer();
   predictive_.configure(config_.predictive);
+  drive_aware_.configure(drive_aware_params());
   reactive_.configure(config_.reactive);
   ramp_.configure(config_.ramp);
   pid_.configure(config_.pid);
@@ -274,8 +340,9 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     const double omega = plant_.y(kSpeed);
 
     const Measurement meas = measure(t, theta, omega);
+    const double current = current_sensor_.measure(plant_.y(kCurrent));
     // A flagged sample latches the observer's fault.
-    update_observer(t, meas.flags == 0 ? meas.angle : kNaN);
+    update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current);
     const Estimate<double> est = observer_estimate();
     const bool fault = observer_faulted();
     // The stop controllers decide from the sign of ω̂; at rest that sign is noise, so they are
@@ -284,7 +351,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
       armed = true;
     Estimate<double> seen = est;  // what the controller sees: nothing finite after a fault
     if (fault) seen.angle = seen.speed = seen.acceleration = kNaN;
-    const Command<double> cmd = armed ? step_controller(callback, seen) : Command<double>{};
+    const Command<double> cmd = armed ? step_controller(callback, seen, current) : Command<double>{};
     const bool is_stop = cmd.kind == CommandKind::Brake || cmd.kind == CommandKind::Hold;
     if (ramp_mode && cmd.kind == CommandKind::SpeedReference && std::isnan(r.ramp_start_time_s))
       r.ramp_start_time_s = t;
@@ -313,6 +380,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     r.theta_meas_rad.push_back(meas.angle);
     r.theta_est_rad.push_back(est.angle);
     r.omega_est_rad_s.push_back(est.speed);
+    r.current_meas_a.push_back(current);
     r.fire_time_s.push_back(is_stop ? cmd.fire_time : kNaN);
     r.speed_reference_rad_s.push_back(reference);
     r.phase.push_back(static_cast<std::uint8_t>(phase_of(cmd, stop_latched, t)));

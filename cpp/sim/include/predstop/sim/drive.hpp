@@ -57,6 +57,10 @@ class SpeedDrive {
   DriveOutput update(const Command<double>& command, double speed_estimate) noexcept;
 
   const DriveParams& params() const noexcept { return params_; }
+  //! The ramped speed reference of the last update (what the drive-aware stop is told) [rad/s].
+  double reference() const noexcept { return ramp_; }
+  //! The PI integrator of the speed loop [V].
+  double integral() const noexcept { return integral_; }
 
  private:
   double speed_loop(double reference, double speed_estimate, double feed_forward_v) noexcept;

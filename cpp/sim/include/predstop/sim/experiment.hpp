@@ -51,6 +51,9 @@
 #include <vector>
 
 #include "predstop/calibration.hpp"
+#include "predstop/current_observer.hpp"
+#include "predstop/drive_aware_stop.hpp"
+#include "predstop/drive_model.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/observer.hpp"
@@ -58,6 +61,7 @@
 #include "predstop/predictive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
 #include "predstop/reactive_stop.hpp"
+#include "predstop/sim/current_sensor.hpp"
 #include "predstop/sim/drive.hpp"
 #include "predstop/sim/integrator.hpp"
 #include "predstop/sim/magnet_sensor.hpp"
@@ -82,7 +86,17 @@ const char* controller_name(ControllerKind kind) noexcept;
 enum class ObserverKind : std::uint8_t {
   Tracking = 0,  //!< TrackingObserver: type-II PLL with acceleration feed-forward (observer.hpp)
   Kalman,        //!< KalmanObserver: (θ, ω, α), white-jerk process noise (kalman_observer.hpp)
+  Current,       //!< CurrentObserver: (θ, ω, d) driven by the measured current (current_observer.hpp)
 };
+
+//! How the predictive stop predicts the motion until the brake acts.
+enum class PredictorKind : std::uint8_t {
+  ConstantSpeed = 0,  //!< PredictiveStop: the paper's eq. 15–16 (θ, ω and optionally ε)
+  DriveModel,         //!< DriveAwareStop: the drive's own loop through the dead time
+};
+
+//! Name of a predictor kind ("constant_speed", "drive").
+const char* predictor_name(PredictorKind kind) noexcept;
 
 //! Name of an observer kind ("tracking", "kalman").
 const char* observer_name(ObserverKind kind) noexcept;
@@ -125,7 +139,36 @@ inline KalmanObserverParams<double> paper_kalman() {
 //! 1.01° → 0.36°) and the ramp's speed tracking (2.4 % → 1.2 %), but is worse on the predictive
 //! p99 on heavy (0.45° → 0.52°), noisy (0.51° → 0.63°), magnet (0.19° → 0.22°) and on the ramp's
 //! final error (p50 0.02° → 0.12°).
-inline constexpr ObserverKind paper_observer_kind = ObserverKind::Tracking;
+inline constexpr ObserverKind paper_observer_kind = ObserverKind::Current;
+//! The predictor on `paper`: the drive-aware stop.
+inline constexpr PredictorKind paper_predictor = PredictorKind::DriveModel;
+
+//! The current-input observer on `paper`: the true motor constants and friction, bandwidth
+//! paper::current_observer_bandwidth_rad_s, latency compensation matched to the sensor.
+inline CurrentObserverParams<double> paper_current_observer() {
+  CurrentObserverParams<double> o;
+  o.bandwidth = paper::current_observer_bandwidth_rad_s;
+  o.sample_period = paper::sample_period_s;
+  o.latency = paper::sensor_latency_s;
+  o.inertia = paper::inertia_kgm2;
+  o.torque_constant = paper::torque_constant_nm_per_a;
+  o.coulomb_torque = paper::coulomb_torque_nm;
+  o.viscous_coefficient = paper::viscous_nm_s_per_rad;
+  o.load_torque = paper::load_torque_nm;
+  return o;
+}
+
+//! The drive-aware stop's belief of the motor on `paper` (nameplate R, L, K_t, K_e). The
+//! drive's own settings (cruise speed, ramp, PI gains, supply, Ts) and the mechanics are copied
+//! in by the experiment from DriveParams and the predictive parameters.
+inline DriveModelParams<double> paper_drive_model() {
+  DriveModelParams<double> d;
+  d.resistance = paper::resistance_ohm;
+  d.inductance = paper::inductance_h;
+  d.torque_constant = paper::torque_constant_nm_per_a;
+  d.back_emf = paper::back_emf_v_s_per_rad;
+  return d;
+}
 
 //! The predictive controller's belief on `paper`: the true inertia, brake torque, dead time, lag,
 //! Coulomb and viscous friction, and the averaged command instant
@@ -176,11 +219,19 @@ struct ExperimentConfig {
   PlantParams plant{};                   //!< the true plant
   DriveParams drive{};
   SensorParams sensor{};
+  CurrentSensorParams current_sensor{};  //!< the drive's motor-current measurement
   ObserverKind observer_kind{paper_observer_kind};  //!< which observer feeds the controller
   TrackingObserverParams<double> observer{paper_observer()};  //!< for observer_kind = Tracking
   KalmanObserverParams<double> kalman{paper_kalman()};         //!< for observer_kind = Kalman
+  //! for observer_kind = Current (its sample period is the simulation's)
+  CurrentObserverParams<double> current_observer{paper_current_observer()};
   ControllerKind controller{ControllerKind::Predictive};
   PredictiveStopParams<double> predictive{paper_predictive()};  //!< for controller = Predictive
+  PredictorKind predictor{paper_predictor};  //!< constant-speed (eq. 15–16) or drive-aware
+  //! predictor = DriveModel: the motor belief; cruise speed, ramp, PI gains, supply come from
+  //! `drive`, the mechanics and Ts from `predictive`
+  DriveModelParams<double> drive_model{paper_drive_model()};
+  double prediction_horizon_s{paper::prediction_horizon_s};  //!< DriveAwareStopParams::horizon
   ReactiveStopParams<double> reactive{paper_reactive()};        //!< for controller = Reactive
   RampStopParams<double> ramp{paper_ramp()};                    //!< for controller = Ramp
   PidParams<double> pid{};                                      //!< for controller = Pid
@@ -202,6 +253,7 @@ struct Result {
   std::vector<double> theta_meas_rad;         //!< sensor output (magnet: decoded, unwrapped)
   std::vector<double> theta_est_rad;          //!< observer θ̂ (extrapolated over the latency)
   std::vector<double> omega_est_rad_s;        //!< observer ω̂
+  std::vector<double> current_meas_a;         //!< measured motor current (current sensor)
   std::vector<double> fire_time_s;            //!< command's fire time (Brake/Hold), else NaN
   std::vector<double> speed_reference_rad_s;  //!< speed-loop reference, NaN when not in use
   std::vector<std::uint8_t> phase;            //!< StopPhase code
@@ -257,17 +309,21 @@ class Experiment {
 
   Result run_loop(const ControllerCallback* callback);
   Measurement measure(double t, double theta, double omega) noexcept;
-  Command<double> step_controller(const ControllerCallback* callback, const Estimate<double>& est);
+  //! The drive-aware stop's parameters composed from the configuration.
+  DriveAwareStopParams<double> drive_aware_params() const noexcept;
+  Command<double> step_controller(const ControllerCallback* callback, const Estimate<double>& est,
+                                  double measured_current);
   StopPhase phase_of(const Command<double>& command, bool stop_latched, double t) const noexcept;
   // The selected observer (no allocation, no virtual call).
   void configure_observer() noexcept;
-  void update_observer(double t, double angle) noexcept;
+  void update_observer(double t, double angle, double current) noexcept;
   Estimate<double> observer_estimate() const noexcept;
   bool observer_faulted() const noexcept;
 
   ExperimentConfig config_;
   PlantIntegrator plant_;
   AngleSensor sensor_;
+  CurrentSensor current_sensor_;
   std::optional<MagnetSensor> magnet_{};  // the magnet path, when the sensor model is not Ideal
   CalibrationFit<double> calibration_{};
   MagnetDecoderParams<double> decoder_params_{};
@@ -275,7 +331,9 @@ class Experiment {
   SpeedDrive drive_;
   TrackingObserver<double> observer_{};
   KalmanObserver<double> kalman_{};
+  CurrentObserver<double> current_observer_{};
   PredictiveStop<double> predictive_{};
+  DriveAwareStop<double> drive_aware_{};
   ReactiveStop<double> reactive_{};
   RampStop<double> ramp_{};
   Pid<double> pid_{};

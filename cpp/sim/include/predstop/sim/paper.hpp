@@ -85,6 +85,19 @@ inline constexpr double sensor_spike_amplitude_rad = 1.0 * kDegree;
 //! Resolution [bit]: 4096 counts/rev, 0.088° LSB (DESIGN §5).
 inline constexpr int sensor_resolution_bits = 12;
 
+// --- motor-current measurement (shunt + amplifier + ADC of the drive) --------------------------
+//! White noise [A]: 5 mA rms, a 12-bit shunt front end with a little switching ripple (0.2 % of
+//! the 2.5 A range); through K_t/J it is 0.2 rad/s² of acceleration noise.
+inline constexpr double current_noise_rms_a = 5e-3;
+//! Offset [A]: 0.5 mA left after the drive's zero-current calibration at power-up (bridge off,
+//! 1000 samples average the 5 mA noise to 0.16 mA; the rest is amplifier drift). The
+//! drive-aware stop reads an offset as an acceleration: ≈ +0.01° per mA at 400 °/s.
+inline constexpr double current_offset_a = 5e-4;
+//! ADC resolution [bit]: 12 bits, the usual MCU ADC.
+inline constexpr int current_adc_bits = 12;
+//! ADC range ±[A]: 2.5 A, 3.4× the start-ramp current (0.73 A); LSB 1.2 mA.
+inline constexpr double current_full_scale_a = 2.5;
+
 // --- magnet path: diametric magnet, two-channel Hall/MR front end (DESIGN §3, eq. 11) ----------
 //! B0 [T]: in-plane field of a 6 mm × 2.5 mm, 1.2 T diametric NdFeB disc 2 mm above its face
 //! (magpylib, cli/predstop/magnet_field.py: 82 mT).
@@ -125,12 +138,22 @@ inline constexpr double kalman_measurement_noise_rad2 =
 inline constexpr double kalman_initial_speed_std_rad_s = 0.1;
 //! Kalman observer: prior σ of α at lock [rad/s²], the same reasoning (the start ramp is 25).
 inline constexpr double kalman_initial_acceleration_std_rad_s2 = 1.0;
+//! Current-input observer bandwidth [rad/s]: the acceleration comes from the measured current,
+//! so the loop only has to remove the model's residual; a lower bandwidth than the tracking
+//! observer's passes less angle noise into ω̂ (bw·Ts = 0.03). Over 300 envelope runs
+//! (30–400 °/s, 5–720°) the drive-aware p99 was 0.16° at 60 rad/s, 0.11° at 30 and 20.
+inline constexpr double current_observer_bandwidth_rad_s = 30.0;
+//! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
+inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
 //! prediction scatters by ≈ (θ̂ error + 0.08 s·ω̂ error)/ω ≈ 0.8 ms (0.1° of travel); averaging
 //! over 30 ms halves that. It needs the ε̂ term of eq. 8: at the command the speed loop is still
 //! settling (ω̇ ≈ −0.45 rad/s², the PI zero at 5 rad/s), so with ε = 0 the prediction drifts and
 //! the average lags (mean error −0.05°); longer averages lag even with ε̂ (−0.08° at 50 ms).
-inline constexpr double predictive_fire_time_filter_s = 0.03;
+//! With the drive-aware predictor (the default) the predicted instant is stationary, so a longer
+//! average no longer lags: 60 ms gives the envelope p99 0.11° against 0.20° at 30 ms and 0.48°
+//! without averaging (300 runs, 30–400 °/s, 5–720°). The constant-speed predictor preferred 30 ms.
+inline constexpr double predictive_fire_time_filter_s = 0.06;
 //! |ω̂| the stop controllers call "at rest" [rad/s]: > 3× the ω̂ noise.
 inline constexpr double controller_rest_speed_rad_s = 0.05;
 //! Ramp mode (Fig. 2–3): deceleration a_r of the reference ramp [rad/s²]. Two limits: (1) the

@@ -1,0 +1,65 @@
+// Bindings of the drive-aware parts of the core: the drive model's parameters, the current-input
+// observer and the drive-aware stop's parameters (double precision). No logic of their own.
+#include <pybind11/pybind11.h>
+
+#include "errors.hpp"
+#include "predstop/current_observer.hpp"
+#include "predstop/drive_aware_stop.hpp"
+#include "predstop/drive_model.hpp"
+
+namespace py = pybind11;
+
+namespace predstop::bindings {
+
+void bind_drive(py::module_& m) {
+  using DM = DriveModelParams<double>;
+  py::class_<DM>(m, "DriveModelParams",
+                 "the controller's belief of the drive's speed loop and motor (SI units)")
+      .def(py::init<>())
+      .def_readwrite("inertia", &DM::inertia, "J [kg·m²]")
+      .def_readwrite("viscous_coefficient", &DM::viscous_coefficient, "B [N·m·s/rad]")
+      .def_readwrite("coulomb_torque", &DM::coulomb_torque, "T_c [N·m]")
+      .def_readwrite("load_torque", &DM::load_torque, "T_L along +θ [N·m]")
+      .def_readwrite("resistance", &DM::resistance, "R [Ω]")
+      .def_readwrite("inductance", &DM::inductance, "L [H]")
+      .def_readwrite("torque_constant", &DM::torque_constant, "K_t [N·m/A]")
+      .def_readwrite("back_emf", &DM::back_emf, "K_e [V·s/rad]")
+      .def_readwrite("supply_voltage", &DM::supply_voltage, "±V_s [V]")
+      .def_readwrite("speed_kp", &DM::speed_kp, "PI proportional gain [V·s/rad]")
+      .def_readwrite("speed_ki", &DM::speed_ki, "PI integral gain [V/rad]")
+      .def_readwrite("cruise_speed", &DM::cruise_speed, "signed cruise speed [rad/s]")
+      .def_readwrite("start_acceleration", &DM::start_acceleration, "ramp limit [rad/s²]")
+      .def_readwrite("sample_period", &DM::sample_period, "Ts [s]");
+
+  using CP = CurrentObserverParams<double>;
+  using CO = CurrentObserver<double>;
+  py::class_<CP>(m, "CurrentObserverParams",
+                 "observer on (θ, ω, d) driven by the measured motor current (SI units)")
+      .def(py::init<>())
+      .def_readwrite("bandwidth", &CP::bandwidth, "triple error pole at e^(−bw·Ts) [rad/s]")
+      .def_readwrite("sample_period", &CP::sample_period, "Ts [s]")
+      .def_readwrite("latency", &CP::latency, "measurement age [s]")
+      .def_readwrite("inertia", &CP::inertia, "J [kg·m²]")
+      .def_readwrite("torque_constant", &CP::torque_constant, "K_t [N·m/A]")
+      .def_readwrite("coulomb_torque", &CP::coulomb_torque, "T_c [N·m]")
+      .def_readwrite("viscous_coefficient", &CP::viscous_coefficient, "B [N·m·s/rad]")
+      .def_readwrite("load_torque", &CP::load_torque, "T_L along +θ [N·m]")
+      .def_readwrite("stick_speed", &CP::stick_speed, "|ω̂| below which it may stick [rad/s]")
+      .def_readwrite("outlier_gate", &CP::outlier_gate, "|innovation| gate [rad], 0 = off")
+      .def_readwrite("max_consecutive_outliers", &CP::max_consecutive_outliers);
+  py::class_<CO>(m, "CurrentObserver")
+      .def(py::init([](const CP& p) {
+             CO o;
+             raise_if_error(o.configure(p), "CurrentObserverParams");
+             return o;
+           }),
+           py::arg("params"))
+      .def("reset", &CO::reset)
+      .def("update", &CO::update, py::arg("time"), py::arg("measured_angle"),
+           py::arg("measured_current"))
+      .def("estimate", &CO::estimate)
+      .def_property_readonly("disturbance", &CO::disturbance, "d̂ [rad/s²]")
+      .def_property_readonly("faulted", &CO::faulted);
+}
+
+}  // namespace predstop::bindings

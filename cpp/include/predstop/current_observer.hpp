@@ -1,0 +1,168 @@
+#pragma once
+//! \file current_observer.hpp
+//! Observer that uses the drive's input: the acceleration comes from the measured motor current
+//! through the motor model, α_u = (K_t i − B ω̂ − T_c sgn ω̂ − T_L)/J (eq. 1), plus a slow
+//! disturbance state d that absorbs what the model misses (load, friction and inertia errors,
+//! current offset). A speed-loop transient therefore no longer biases ω̂, as it does in a
+//! tracking loop that must infer the acceleration from its own innovations.
+//! State x = (θ, ω, d), per sample (current averaged over the interval, ī = ½(i_k−1 + i_k)):
+//!   predict θ ← θ + ω Ts + ½(α_u + d) Ts², ω ← ω + (α_u + d) Ts
+//!   correct e = θ_m − θ: θ += k1 e, ω += k2 e, d += k3 e
+//! with the gains that place the three error poles at z = e^{−bw·Ts} exactly (deadbeat-free
+//! α-β-γ form): k1 = 1 − p³, k2 = 3(1 − p)²(1 + p)/(2Ts), k3 = (1 − p)³/Ts². While the shaft
+//! sticks (|ω̂| below stick_speed and the motor torque within the Coulomb band) α_u = 0.
+//! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp).
+
+#include <cmath>
+
+#include "predstop/detail/validate.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+template <class Scalar>
+struct CurrentObserverParams {
+  Scalar bandwidth{Scalar(60)};        //!< bw [rad/s]: the triple error pole at e^{−bw·Ts}
+  Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
+  Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
+  Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
+  Scalar torque_constant{Scalar(0.02)};  //!< K_t [N·m/A]
+  Scalar coulomb_torque{0};            //!< T_c [N·m]
+  Scalar viscous_coefficient{0};       //!< B [N·m·s/rad]
+  Scalar load_torque{0};               //!< T_L along +θ [N·m]
+  Scalar stick_speed{Scalar(0.02)};    //!< |ω̂| below which the shaft may be stuck [rad/s]
+  Scalar outlier_gate{0};              //!< |innovation| above which a sample is skipped [rad]; 0 = off
+  int max_consecutive_outliers{3};     //!< after this many skipped samples, re-lock on the data
+};
+
+template <class Scalar>
+inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
+  if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
+  if (!detail::finite_positive(p.bandwidth) || p.bandwidth * p.sample_period > Scalar(0.5))
+    return Status::InvalidBandwidth;
+  if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
+  if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
+  if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
+  if (!detail::finite_non_negative(p.coulomb_torque) ||
+      !detail::finite_non_negative(p.viscous_coefficient) ||
+      !detail::finite_non_negative(p.stick_speed))
+    return Status::InvalidFriction;
+  if (!is_finite(p.load_torque)) return Status::InvalidLoadTorque;
+  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
+    return Status::InvalidOutlierGate;
+  return Status::Ok;
+}
+
+template <class Scalar>
+class CurrentObserver {
+ public:
+  Status configure(const CurrentObserverParams<Scalar>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    if (configured_) {
+      const Scalar ts = params_.sample_period;
+      const Scalar p = std::exp(-params_.bandwidth * ts);
+      const Scalar q = Scalar(1) - p;
+      k1_ = Scalar(1) - p * p * p;
+      k2_ = Scalar(3) * q * q * (Scalar(1) + p) / (Scalar(2) * ts);
+      k3_ = q * q * q / (ts * ts);
+    }
+    reset();
+    return s;
+  }
+
+  //! Forget the state; the next update() initializes on its measurement at rest.
+  void reset() noexcept {
+    initialized_ = false;
+    angle_ = speed_ = disturbance_ = Scalar(0);
+    current_ = Scalar(0);
+    outliers_ = 0;
+    faulted_ = false;
+  }
+
+  //! One sample: the (unwrapped) angle measured `latency` before `time` and the motor current
+  //! measured at `time` [A]. Non-finite input latches a fault (Status::Fault, last estimate kept).
+  Status update(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+    if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle) ||
+        !is_finite(measured_current)) {
+      faulted_ = true;
+      return Status::Fault;
+    }
+    if (!initialized_) {
+      time_ = time;
+      angle_ = measured_angle;
+      current_ = measured_current;
+      initialized_ = true;
+      return Status::Ok;
+    }
+    if (!(time > time_)) return Status::NonIncreasingTime;
+    time_ = time;
+    const Scalar ts = params_.sample_period;
+    const Scalar a = input_acceleration(Scalar(0.5) * (current_ + measured_current), speed_) +
+                     disturbance_;
+    current_ = measured_current;
+    angle_ += (speed_ + Scalar(0.5) * a * ts) * ts;
+    speed_ += a * ts;
+    const Scalar innovation = measured_angle - angle_;
+    const bool outside = params_.outlier_gate > Scalar(0) &&
+                         std::abs(innovation) > params_.outlier_gate;
+    if (outside && outliers_ < params_.max_consecutive_outliers) {
+      ++outliers_;
+      return Status::OutlierRejected;
+    }
+    outliers_ = 0;
+    if (outside) {
+      angle_ = measured_angle;  // re-lock: the jump persisted, it is real
+      return Status::Ok;
+    }
+    angle_ += k1_ * innovation;
+    speed_ += k2_ * innovation;
+    disturbance_ += k3_ * innovation;
+    return Status::Ok;
+  }
+
+  //! Estimate extrapolated over the latency to the sample instant; ε = α_u(i_k) + d̂.
+  Estimate<Scalar> estimate() const noexcept {
+    const Scalar L = params_.latency;
+    const Scalar a = acceleration();
+    Estimate<Scalar> e;
+    e.time = time_;
+    e.angle = angle_ + speed_ * L + Scalar(0.5) * a * L * L;
+    e.speed = speed_ + a * L;
+    e.acceleration = a;
+    return e;
+  }
+
+  //! ε̂ at the last sample: the current's acceleration plus the disturbance [rad/s²].
+  Scalar acceleration() const noexcept {
+    return input_acceleration(current_, speed_) + disturbance_;
+  }
+  //! d̂, the acceleration the motor model does not explain [rad/s²].
+  Scalar disturbance() const noexcept { return disturbance_; }
+  bool faulted() const noexcept { return faulted_; }
+  bool initialized() const noexcept { return initialized_; }
+  const CurrentObserverParams<Scalar>& params() const noexcept { return params_; }
+
+ private:
+  //! α_u = (K_t i − B ω − T_c sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
+  Scalar input_acceleration(Scalar current, Scalar speed) const noexcept {
+    const CurrentObserverParams<Scalar>& p = params_;
+    const Scalar drive = p.torque_constant * current - p.load_torque;
+    if (std::abs(speed) < p.stick_speed && std::abs(drive) <= p.coulomb_torque) return Scalar(0);
+    const Scalar friction_sign = speed != Scalar(0) ? sign(speed) : sign(drive);
+    return (drive - p.viscous_coefficient * speed - p.coulomb_torque * friction_sign) / p.inertia;
+  }
+
+  CurrentObserverParams<Scalar> params_{};
+  Scalar k1_{0}, k2_{0}, k3_{0};
+  Scalar time_{0};
+  Scalar angle_{0};
+  Scalar speed_{0};
+  Scalar disturbance_{0};
+  Scalar current_{0};  // current of the last sample [A]
+  int outliers_{0};
+  bool initialized_{false};
+  bool faulted_{false};
+  bool configured_{false};
+};
+
+}  // namespace predstop

@@ -1,0 +1,270 @@
+#pragma once
+//! \file drive_aware_stop.hpp
+//! Drive-aware predictive stop (eq. 12–16 with the drive's own loop in the prediction). The
+//! paper's stop (predictive_stop.hpp) assumes the speed stays what it is until the brake acts;
+//! a real drive keeps ramping, overshooting and settling through the dead time. This stop
+//! predicts the drive's closed loop (drive_model.hpp: ramp reference, PI with saturation, motor
+//! electrics and mechanics) from what the drive knows — its reference, its integrator, the
+//! measured current — up to the actuation instant t_a, and fires where
+//!   θ(t_a) + reach_b(ω(t_a)) = θ_ref,   t_fire = t_a − τ_d   (eq. 13/16 generalized),
+//! with reach_b the brake lag + Coulomb/viscous braking distance of the stop's model and ω(t_a)
+//! including the motor current's decay after the bridge is switched off. The instant is found
+//! inside the sample (regula falsi on the model's sub-sampled trajectory), so the accuracy does not
+//! depend on Ts; a move too short to stop on the target brakes at once and reports the overshoot.
+//! Cost per sample: τ_d/Ts + 2 model samples and two rest-angle evaluations, plus the look-ahead
+//! of the averaged command instant (bounded by `horizon`) when fire_time_filter > 0.
+
+#include <cmath>
+#include <limits>
+
+#include "predstop/detail/fire_time_average.hpp"
+#include "predstop/detail/stop_lifecycle.hpp"
+#include "predstop/detail/validate.hpp"
+#include "predstop/drive_model.hpp"
+#include "predstop/predictive_stop.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+//! What the drive knows at a sample besides the shaft estimate.
+template <class Scalar>
+struct DriveSignals {
+  Scalar speed_reference{0};  //!< ramped speed reference of the drive's last update [rad/s]
+  Scalar integral{0};         //!< PI integrator of the speed loop [V]
+  Scalar current{0};          //!< measured motor current at this sample [A]
+  Scalar disturbance{0};      //!< unexplained acceleration, e.g. the observer's d̂ [rad/s²]
+};
+
+template <class Scalar>
+struct DriveAwareStopParams {
+  //! Braking belief and command rule: target, J, T_b, T_c, B, T_L, τ_d, τ_b, Ts, rest speed,
+  //! fire_time_filter (use_acceleration is not used: the drive model supplies ε).
+  PredictiveStopParams<Scalar> stop{};
+  //! The drive's loop: motor, supply, PI gains, cruise speed and ramp. Its inertia, friction, load
+  //! and sample period are taken from `stop` (one belief of the mechanics).
+  DriveModelParams<Scalar> drive{};
+  //! Look-ahead beyond the next sample for the averaged command instant [s]; past it the
+  //! instant is extrapolated at the predicted speed.
+  Scalar horizon{Scalar(0.1)};
+};
+
+//! The drive model with the mechanics of the stop's belief.
+template <class Scalar>
+inline DriveModelParams<Scalar> drive_model_of(const DriveAwareStopParams<Scalar>& p) noexcept {
+  DriveModelParams<Scalar> d = p.drive;
+  d.inertia = p.stop.inertia;
+  d.viscous_coefficient = p.stop.viscous_coefficient;
+  d.coulomb_torque = p.stop.coulomb_torque;
+  d.load_torque = p.stop.load_torque;
+  d.sample_period = p.stop.sample_period;
+  return d;
+}
+
+template <class Scalar>
+inline Status validate(const DriveAwareStopParams<Scalar>& p) noexcept {
+  if (const Status s = validate(p.stop); s != Status::Ok) return s;
+  if (const Status s = validate(drive_model_of(p)); s != Status::Ok) return s;
+  if (!detail::finite_non_negative(p.horizon)) return Status::InvalidHorizon;
+  return Status::Ok;
+}
+
+template <class Scalar>
+class DriveAwareStop {
+ public:
+  //! Validate and adopt parameters, discretize the drive model; resets. Not real-time.
+  Status configure(const DriveAwareStopParams<Scalar>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    if (configured_) {
+      model_.configure(drive_model_of(params_));
+      PredictiveStopParams<Scalar> brake = params_.stop;  // the part after the actuation
+      brake.dead_time = Scalar(0);
+      brake.fire_time_filter = Scalar(0);
+      brake.use_acceleration = false;
+      brake_.configure(brake);
+      const Scalar ts = params_.stop.sample_period;
+      whole_samples_ = static_cast<int>(std::floor(params_.stop.dead_time / ts));
+      dead_time_phase_ = params_.stop.dead_time - static_cast<Scalar>(whole_samples_) * ts;
+      if (dead_time_phase_ >= ts) {
+        dead_time_phase_ -= ts;
+        ++whole_samples_;
+      }
+      if (dead_time_phase_ < Scalar(0)) dead_time_phase_ = Scalar(0);
+      horizon_samples_ = static_cast<int>(std::ceil(params_.horizon / ts));
+    }
+    reset();
+    return s;
+  }
+
+  //! Back to Driving with the same parameters (e.g. for the next move).
+  void reset() noexcept {
+    life_.reset();
+    average_.reset();
+  }
+
+  //! Change the target of a move that has not been stopped yet. Non-finite → fault.
+  void set_target(Scalar target) noexcept {
+    if (!is_finite(target)) {
+      life_.enter_fault(Status::InvalidTarget);
+      return;
+    }
+    params_.stop.target = target;
+    brake_.set_target(target);
+    life_.direction = Scalar(0);
+    average_.reset();
+  }
+
+  //! Rest angle when the bridge is switched off and the brake commanded at state `a` [rad]: the
+  //! motor current decays with L/R (an impulse K_t·i·L/R), then brake lag and braking distance.
+  Scalar rest_angle(const DriveState<Scalar>& a) const noexcept {
+    const DriveModelParams<Scalar>& d = model_.params();
+    const Scalar kick = d.torque_constant * a.current * d.inductance / (d.resistance * d.inertia);
+    return a.angle + brake_.reach(a.speed + kick, Scalar(0));
+  }
+
+  //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free.
+  Command<Scalar> step(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive) noexcept {
+    Command<Scalar> out;
+    if (life_.pre_step(est, configured_, params_.stop.rest_speed, out)) return out;
+    if (!is_finite(drive.speed_reference) || !is_finite(drive.integral) ||
+        !is_finite(drive.current) || !is_finite(drive.disturbance))
+      return life_.enter_fault(Status::NonFiniteDriveSignal);
+    out.kind = CommandKind::Drive;
+    const Scalar target = params_.stop.target;
+    const Scalar move = life_.move_direction(target, est.angle);
+    const Scalar dir = sign(est.speed);
+    if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
+    const Scalar t = est.time;
+    const Scalar ts = params_.stop.sample_period;
+
+    // The drive's loop through the dead time: whole samples, then the two sample intervals
+    // that hold the actuation instants of firing now (t + τ_d) and at the next sample.
+    DriveState<Scalar> s{est.angle, est.speed, drive.current, drive.speed_reference,
+                         drive.integral, drive.disturbance};
+    for (int j = 0; j < whole_samples_; ++j) model_.propagate_sample(s, model_.drive_update(s));
+    DriveState<Scalar> first = s;
+    const Scalar v_first = model_.drive_update(first);
+    DriveState<Scalar> second = first;
+    model_.propagate_sample(second, v_first);
+    const Scalar v_second = model_.drive_update(second);
+
+    // Signed miss of the rest angle past the target when firing at t + delta, delta ∈ [0, Ts].
+    auto miss = [&](Scalar delta) noexcept {
+      const Scalar offset = dead_time_phase_ + delta;
+      const DriveState<Scalar> a = offset < ts
+                                       ? model_.state_after(first, v_first, offset)
+                                       : model_.state_after(second, v_second, offset - ts);
+      return dir * (rest_angle(a) - target);
+    };
+
+    const Scalar late = miss(Scalar(0));
+    const Scalar stop_now = target + dir * late;
+    const bool smoothing = params_.stop.fire_time_filter > Scalar(0);
+    if (late >= Scalar(0)) {
+      if (!smoothing) return life_.schedule(t, t, stop_now, late);  // too close: brake now
+      // The command instant was passed about late/|ω| ago: average that instant.
+      const Scalar w = std::abs(model_.state_after(first, v_first, dead_time_phase_).speed);
+      const Scalar passed = w > Scalar(0) ? late / w : Scalar(0);
+      return decide(t, t - passed, stop_now, late);
+    }
+    const Scalar at_next = miss(ts);
+    if (at_next >= Scalar(0))
+      return decide(t, t + root_in_sample(miss, late, at_next, ts), stop_now, late);
+    // Only the averaged instant needs it far ahead; otherwise extrapolate from the window.
+    Scalar fire = t;
+    const bool within = look_ahead(second, v_second, at_next, t, ts, dir, target,
+                                   smoothing ? horizon_samples_ : 0, fire);
+    if (!within) {
+      // An extrapolation past the horizon (at the speed the model reaches there) is no
+      // prediction worth averaging: a move still accelerating would bias the average late.
+      average_.reset();
+      Command<Scalar> ahead;
+      ahead.fire_time = fire;
+      ahead.predicted_stop_angle = target;
+      return ahead;
+    }
+    return decide(t, fire, stop_now, late);
+  }
+
+  StopPhase phase() const noexcept { return life_.phase; }
+  Status fault_reason() const noexcept { return life_.fault_reason; }
+  const DriveAwareStopParams<Scalar>& params() const noexcept { return params_; }
+  const DriveModel<Scalar>& model() const noexcept { return model_; }
+
+ private:
+  static constexpr int kMaxRootIterations = 16;
+
+  Command<Scalar> decide(Scalar t, Scalar fire, Scalar stop_now, Scalar late) noexcept {
+    const Scalar ts = params_.stop.sample_period;
+    const Scalar tf = params_.stop.fire_time_filter;
+    const Scalar when = tf > Scalar(0) ? average_.update(fire, ts, tf) : fire;
+    return detail::decide_fire(life_, t, when, ts, params_.stop.target, stop_now, late);
+  }
+
+  //! Illinois regula falsi for miss(δ) = 0 on [0, Ts], miss(0) = g0 < 0 <= g1 = miss(Ts).
+  template <class Miss>
+  static Scalar root_in_sample(const Miss& miss, Scalar g0, Scalar g1, Scalar ts) noexcept {
+    Scalar lo = Scalar(0), hi = ts, glo = g0, ghi = g1;
+    int side = 0;
+    const Scalar tolerance = Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ts;
+    for (int iter = 0; iter < kMaxRootIterations && hi - lo > tolerance; ++iter) {
+      const Scalar span = ghi - glo;
+      Scalar mid = span > Scalar(0) ? lo - glo * (hi - lo) / span : Scalar(0.5) * (lo + hi);
+      if (!(mid > lo && mid < hi)) mid = Scalar(0.5) * (lo + hi);
+      const Scalar g = miss(mid);
+      if (g < Scalar(0)) {
+        lo = mid;
+        glo = g;
+        if (side == -1) ghi *= Scalar(0.5);
+        side = -1;
+      } else {
+        hi = mid;
+        ghi = g;
+        if (side == 1) glo *= Scalar(0.5);
+        side = 1;
+      }
+    }
+    return hi;  // the earliest instant known not to be early
+  }
+
+  //! The command instant beyond the next sample (into `fire`): the model runs on sample by
+  //! sample (actuation at whole samples) until the rest angle reaches the target or `samples`
+  //! end; linear in between (true), extrapolated at the predicted speed past them (false).
+  bool look_ahead(DriveState<Scalar> s, Scalar v, Scalar miss_next, Scalar t, Scalar ts,
+                  Scalar dir, Scalar target, int samples, Scalar& fire) const noexcept {
+    const Scalar td = params_.stop.dead_time;
+    Scalar t_prev = t + ts + td;  // actuation instant of firing at the next sample
+    Scalar g_prev = miss_next;
+    Scalar t_a = t + static_cast<Scalar>(whole_samples_ + 1) * ts;
+    for (int k = 0; k < samples; ++k) {
+      model_.propagate_sample(s, v);
+      t_a += ts;
+      const Scalar g = dir * (rest_angle(s) - target);
+      if (g >= Scalar(0)) {
+        const Scalar span = g - g_prev;
+        const Scalar frac = span > Scalar(0) ? -g_prev / span : Scalar(1);
+        fire = t_prev + frac * (t_a - t_prev) - td;
+        return true;
+      }
+      if (dir * s.speed <= Scalar(0)) break;  // the model stops before the target
+      t_prev = t_a;
+      g_prev = g;
+      v = model_.drive_update(s);
+    }
+    const Scalar w = std::abs(s.speed);
+    const Scalar ahead = w > Scalar(0) ? -g_prev / w : Scalar(0);
+    fire = t_prev + ahead - td;
+    return false;
+  }
+
+  DriveAwareStopParams<Scalar> params_{};
+  DriveModel<Scalar> model_{};
+  PredictiveStop<Scalar> brake_{};  // zero dead time: reach() is the part after the actuation
+  detail::StopLifecycle<Scalar> life_{};
+  detail::FireTimeAverage<Scalar> average_{};
+  int whole_samples_{0};           // ⌊τ_d/Ts⌋
+  Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
+  int horizon_samples_{0};
+  bool configured_{false};
+};
+
+}  // namespace predstop

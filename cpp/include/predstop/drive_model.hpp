@@ -1,0 +1,196 @@
+#pragma once
+//! \file drive_model.hpp
+//! The controller's model of the drive's own speed loop (DESIGN §6): the start ramp of the speed
+//! reference, the PI speed loop with back-EMF feed-forward, saturation at the supply and
+//! conditional-integration anti-windup, the motor electrics L di/dt = V − R i − K_e ω and the
+//! mechanics J ω̇ = K_t i − B ω − T_c sgn ω − T_L (eq. 1–2) with a constant disturbance
+//! acceleration d. Between two samples the voltage is held, so the plant part is linear: its
+//! zero-order-hold transition over Ts and over Ts/kSubsteps is precomputed at configure, and one
+//! sample of prediction costs a few dozen flops. This is the drive's *belief*; the simulator's
+//! sim::SpeedDrive is the true drive and runs the same algorithm.
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "predstop/detail/matrix_exponential.hpp"
+#include "predstop/detail/validate.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+template <class Scalar>
+struct DriveModelParams {
+  Scalar inertia{Scalar(5e-4)};              //!< J [kg·m²]
+  Scalar viscous_coefficient{Scalar(1e-5)};  //!< B [N·m·s/rad]
+  Scalar coulomb_torque{Scalar(2e-3)};       //!< T_c while moving [N·m]
+  Scalar load_torque{0};                     //!< T_L, along +θ opposing motion [N·m]
+  Scalar resistance{Scalar(2)};              //!< R [Ω]
+  Scalar inductance{Scalar(5e-4)};           //!< L [H]
+  Scalar torque_constant{Scalar(0.02)};      //!< K_t [N·m/A]
+  Scalar back_emf{Scalar(0.02)};             //!< K_e [V·s/rad]
+  Scalar supply_voltage{Scalar(12)};         //!< the bridge saturates at ±V_s [V]
+  Scalar speed_kp{Scalar(1)};                //!< PI proportional gain [V·s/rad]
+  Scalar speed_ki{Scalar(5)};                //!< PI integral gain [V/rad]
+  Scalar cruise_speed{Scalar(2.4)};          //!< signed cruise speed the ramp heads for [rad/s]
+  Scalar start_acceleration{Scalar(25)};     //!< ramp limit of the speed reference [rad/s²]
+  Scalar sample_period{Scalar(1e-3)};        //!< Ts of the drive's loop [s]
+};
+
+//! Validate a drive model; the Status names the first bad field.
+template <class Scalar>
+inline Status validate(const DriveModelParams<Scalar>& p) noexcept {
+  if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
+  if (!detail::finite_non_negative(p.coulomb_torque) ||
+      !detail::finite_non_negative(p.viscous_coefficient))
+    return Status::InvalidFriction;
+  if (!is_finite(p.load_torque)) return Status::InvalidLoadTorque;
+  if (!detail::finite_positive(p.resistance)) return Status::InvalidResistance;
+  if (!detail::finite_positive(p.inductance)) return Status::InvalidInductance;
+  if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
+  if (!detail::finite_positive(p.back_emf)) return Status::InvalidBackEmf;
+  if (!detail::finite_positive(p.supply_voltage)) return Status::InvalidSupplyVoltage;
+  if (!detail::finite_non_negative(p.speed_kp) || !detail::finite_non_negative(p.speed_ki))
+    return Status::InvalidSpeedGains;
+  if (!is_finite(p.cruise_speed) || p.cruise_speed == Scalar(0)) return Status::InvalidCruiseSpeed;
+  if (!detail::finite_positive(p.start_acceleration)) return Status::InvalidStartAcceleration;
+  if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
+  return Status::Ok;
+}
+
+//! What the drive knows at a sample instant, before its update of that sample.
+template <class Scalar>
+struct DriveState {
+  Scalar angle{0};        //!< θ [rad]
+  Scalar speed{0};        //!< ω [rad/s]
+  Scalar current{0};      //!< i [A]
+  Scalar reference{0};    //!< ramped speed reference of the last update [rad/s]
+  Scalar integral{0};     //!< PI integrator [V]
+  Scalar disturbance{0};  //!< constant unexplained acceleration d [rad/s²]
+};
+
+template <class Scalar>
+class DriveModel {
+ public:
+  //! Sub-steps per sample of the finer transition (to place an instant inside a sample).
+  static constexpr int kSubsteps = 8;
+
+  //! Validate, adopt and discretize (zero-order hold over Ts and Ts/kSubsteps). Not real-time.
+  Status configure(const DriveModelParams<Scalar>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    if (s != Status::Ok) return s;
+    discretize(params_.sample_period, phi_, gamma_);
+    discretize(params_.sample_period / Scalar(kSubsteps), phi_sub_, gamma_sub_);
+    return s;
+  }
+
+  //! The drive's update at a sample instant (sim::SpeedDrive::update in Drive mode): ramp the
+  //! reference, run the PI on e = ω_ref − ω; returns the voltage held until the next sample.
+  Scalar drive_update(DriveState<Scalar>& s) const noexcept {
+    const DriveModelParams<Scalar>& p = params_;
+    const Scalar step = p.start_acceleration * p.sample_period;
+    const Scalar gap = p.cruise_speed - s.reference;
+    s.reference += gap > step ? step : (gap < -step ? -step : gap);
+    const Scalar error = s.reference - s.speed;
+    const Scalar unsaturated = p.back_emf * s.reference + p.speed_kp * error + s.integral;
+    const Scalar vs = p.supply_voltage;
+    const bool pushing_out =
+        (unsaturated > vs && error > Scalar(0)) || (unsaturated < -vs && error < Scalar(0));
+    if (!pushing_out) s.integral = saturate(s.integral + p.speed_ki * error * p.sample_period);
+    return saturate(unsaturated);
+  }
+
+  //! The plant over one whole sample with the voltage v held [V].
+  void propagate_sample(DriveState<Scalar>& s, Scalar v) const noexcept {
+    propagate(s, v, phi_, gamma_);
+  }
+  //! The plant over Ts/kSubsteps with the voltage v held [V].
+  void propagate_substep(DriveState<Scalar>& s, Scalar v) const noexcept {
+    propagate(s, v, phi_sub_, gamma_sub_);
+  }
+
+  //! The state `offset` (in [0, Ts]) after `s` with v held: whole sub-steps, then cubic Hermite
+  //! interpolation of θ (from θ, ω) and ω (from ω, ω̇) inside the last sub-step.
+  DriveState<Scalar> state_after(DriveState<Scalar> s, Scalar v, Scalar offset) const noexcept {
+    const Scalar h = params_.sample_period / Scalar(kSubsteps);
+    Scalar rest = offset;
+    int guard = 0;
+    while (rest >= h && guard++ < kSubsteps) {
+      propagate_substep(s, v);
+      rest -= h;
+    }
+    if (rest <= Scalar(0)) return s;
+    DriveState<Scalar> next = s;
+    propagate_substep(next, v);
+    const Scalar u = rest / h;
+    const Scalar h00 = (Scalar(1) + Scalar(2) * u) * (Scalar(1) - u) * (Scalar(1) - u);
+    const Scalar h10 = u * (Scalar(1) - u) * (Scalar(1) - u);
+    const Scalar h01 = u * u * (Scalar(3) - Scalar(2) * u);
+    const Scalar h11 = u * u * (u - Scalar(1));
+    DriveState<Scalar> out = s;
+    out.angle = h00 * s.angle + h10 * h * s.speed + h01 * next.angle + h11 * h * next.speed;
+    out.speed = h00 * s.speed + h10 * h * acceleration(s) + h01 * next.speed +
+                h11 * h * acceleration(next);
+    out.current = s.current + u * (next.current - s.current);
+    return out;
+  }
+
+  //! ω̇ of the model at a state [rad/s²] (eq. 1 with the motor torque K_t i).
+  Scalar acceleration(const DriveState<Scalar>& s) const noexcept {
+    const DriveModelParams<Scalar>& p = params_;
+    return (p.torque_constant * s.current - p.viscous_coefficient * s.speed -
+            p.coulomb_torque * sign(s.speed) - p.load_torque) /
+               p.inertia +
+           s.disturbance;
+  }
+
+  const DriveModelParams<Scalar>& params() const noexcept { return params_; }
+  bool configured() const noexcept { return configured_; }
+
+ private:
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Matrix32 = Eigen::Matrix<Scalar, 3, 2>;
+
+  Scalar saturate(Scalar v) const noexcept {
+    const Scalar vs = params_.supply_voltage;
+    return v > vs ? vs : (v < -vs ? -vs : v);
+  }
+
+  //! x = (θ, ω, i), u = (V, a_ext): ẋ = A x + B u with a_ext = d − (T_c sgn ω + T_L)/J, held.
+  void discretize(Scalar h, Matrix3& phi, Matrix32& gamma) const noexcept {
+    const DriveModelParams<Scalar>& p = params_;
+    Eigen::Matrix<Scalar, 5, 5> m = Eigen::Matrix<Scalar, 5, 5>::Zero();
+    m(0, 1) = Scalar(1);
+    m(1, 1) = -p.viscous_coefficient / p.inertia;
+    m(1, 2) = p.torque_constant / p.inertia;
+    m(2, 1) = -p.back_emf / p.inductance;
+    m(2, 2) = -p.resistance / p.inductance;
+    m(1, 4) = Scalar(1);
+    m(2, 3) = Scalar(1) / p.inductance;
+    const Eigen::Matrix<Scalar, 5, 5> e = detail::matrix_exponential<Scalar, 5>(m * h);
+    phi = e.template block<3, 3>(0, 0);
+    gamma = e.template block<3, 2>(0, 3);
+  }
+
+  void propagate(DriveState<Scalar>& s, Scalar v, const Matrix3& phi,
+                 const Matrix32& gamma) const noexcept {
+    const DriveModelParams<Scalar>& p = params_;
+    const Scalar external =
+        s.disturbance - (p.coulomb_torque * sign(s.speed) + p.load_torque) / p.inertia;
+    const Eigen::Matrix<Scalar, 3, 1> x(s.angle, s.speed, s.current);
+    const Eigen::Matrix<Scalar, 2, 1> u(v, external);
+    const Eigen::Matrix<Scalar, 3, 1> next = phi * x + gamma * u;
+    s.angle = next(0);
+    s.speed = next(1);
+    s.current = next(2);
+  }
+
+  DriveModelParams<Scalar> params_{};
+  Matrix3 phi_{Matrix3::Identity()};
+  Matrix32 gamma_{Matrix32::Zero()};
+  Matrix3 phi_sub_{Matrix3::Identity()};
+  Matrix32 gamma_sub_{Matrix32::Zero()};
+  bool configured_{false};
+};
+
+}  // namespace predstop

@@ -1,0 +1,244 @@
+// The drive model, the current-input observer and the drive-aware stop (core only).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "predstop/current_observer.hpp"
+#include "predstop/drive_aware_stop.hpp"
+#include "predstop/drive_model.hpp"
+
+namespace {
+
+using namespace predstop;
+
+template <class Scalar>
+DriveModelParams<Scalar> paper_drive() {
+  DriveModelParams<Scalar> d;  // defaults are the paper drive
+  d.cruise_speed = Scalar(5);
+  return d;
+}
+
+// Euler with a tiny step on the continuous model, for the zero-order-hold transition.
+template <class Scalar>
+DriveState<Scalar> euler(const DriveModelParams<Scalar>& p, DriveState<Scalar> s, double v,
+                         double duration) {
+  const int n = 200000;
+  const double h = duration / n;
+  double th = s.angle, w = s.speed, i = s.current;
+  for (int k = 0; k < n; ++k) {
+    const double sg = w > 0 ? 1.0 : (w < 0 ? -1.0 : 0.0);
+    const double dw = (p.torque_constant * i - p.viscous_coefficient * w - p.coulomb_torque * sg -
+                       p.load_torque) / p.inertia + s.disturbance;
+    const double di = (v - p.resistance * i - p.back_emf * w) / p.inductance;
+    th += w * h;
+    w += dw * h;
+    i += di * h;
+  }
+  s.angle = static_cast<Scalar>(th);
+  s.speed = static_cast<Scalar>(w);
+  s.current = static_cast<Scalar>(i);
+  return s;
+}
+
+TEST(DriveModel, SampleTransitionMatchesTheContinuousModel) {
+  DriveModel<double> m;
+  const DriveModelParams<double> p = paper_drive<double>();
+  ASSERT_EQ(m.configure(p), Status::Ok);
+  DriveState<double> s{0.3, 2.0, 0.4, 2.0, 0.1, 0.5};
+  const DriveState<double> ref = euler(p, s, 1.2, p.sample_period);
+  m.propagate_sample(s, 1.2);
+  EXPECT_NEAR(s.angle, ref.angle, 1e-8);
+  EXPECT_NEAR(s.speed, ref.speed, 1e-6);
+  EXPECT_NEAR(s.current, ref.current, 1e-5);
+}
+
+TEST(DriveModel, SubstepsAndInterpolationAgreeWithTheSampleTransition) {
+  DriveModel<double> m;
+  ASSERT_EQ(m.configure(paper_drive<double>()), Status::Ok);
+  const DriveState<double> s{0.0, 1.0, 0.7, 1.0, 0.2, 0.0};
+  DriveState<double> whole = s;
+  m.propagate_sample(whole, 1.5);
+  const DriveState<double> end = m.state_after(s, 1.5, 1e-3);
+  EXPECT_NEAR(end.angle, whole.angle, 1e-12);
+  EXPECT_NEAR(end.speed, whole.speed, 1e-10);
+  // An instant between sub-steps: cubic Hermite of θ from (θ, ω) is exact to ~h⁴.
+  const DriveModelParams<double> p = paper_drive<double>();
+  const DriveState<double> mid = m.state_after(s, 1.5, 0.37e-3);
+  const DriveState<double> ref = euler(p, s, 1.5, 0.37e-3);
+  EXPECT_NEAR(mid.angle, ref.angle, 1e-9);
+  EXPECT_NEAR(mid.speed, ref.speed, 2e-5);
+}
+
+TEST(DriveModel, DriveUpdateRampsAndSaturates) {
+  DriveModel<double> m;
+  DriveModelParams<double> p = paper_drive<double>();
+  p.supply_voltage = 1.0;
+  ASSERT_EQ(m.configure(p), Status::Ok);
+  DriveState<double> s{};
+  const double v = m.drive_update(s);
+  EXPECT_DOUBLE_EQ(s.reference, p.start_acceleration * p.sample_period);  // one ramp step
+  EXPECT_LE(v, 1.0);
+  s.reference = 5.0;
+  s.integral = 0.5;
+  const double saturated = m.drive_update(s);  // error 5 rad/s * kp = 5 V > supply
+  EXPECT_DOUBLE_EQ(saturated, 1.0);
+  EXPECT_DOUBLE_EQ(s.integral, 0.5);  // no windup while pushing into saturation
+}
+
+TEST(DriveModel, ConfigureNamesTheBadField) {
+  DriveModel<double> m;
+  auto with = [](auto mutate) {
+    DriveModelParams<double> p;
+    mutate(p);
+    return p;
+  };
+  EXPECT_EQ(m.configure(with([](auto& p) { p.resistance = 0; })), Status::InvalidResistance);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.inductance = NAN; })), Status::InvalidInductance);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.torque_constant = -1; })),
+            Status::InvalidTorqueConstant);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.back_emf = 0; })), Status::InvalidBackEmf);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.supply_voltage = INFINITY; })),
+            Status::InvalidSupplyVoltage);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.speed_ki = -1; })), Status::InvalidSpeedGains);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.cruise_speed = 0; })), Status::InvalidCruiseSpeed);
+  EXPECT_EQ(m.configure(with([](auto& p) { p.start_acceleration = 0; })),
+            Status::InvalidStartAcceleration);
+  EXPECT_STREQ(status_field(Status::InvalidResistance), "resistance");
+  DriveAwareStop<double> stop;
+  DriveAwareStopParams<double> dp;
+  dp.drive.inductance = 0;
+  EXPECT_EQ(stop.configure(dp), Status::InvalidInductance);
+  dp = DriveAwareStopParams<double>{};
+  dp.horizon = -1;
+  EXPECT_EQ(stop.configure(dp), Status::InvalidHorizon);
+}
+
+// A closed loop in which the truth *is* the drive model: the stop must land on the target to
+// the model's own precision, at any sample period, also when the move is too short for cruise.
+template <class Scalar>
+double closed_loop_miss(double target, double cruise, double ts, double filter) {
+  DriveAwareStopParams<Scalar> p;
+  p.stop.target = Scalar(target);
+  p.stop.sample_period = Scalar(ts);
+  p.stop.coulomb_torque = Scalar(2e-3);
+  p.stop.viscous_coefficient = Scalar(1e-5);
+  p.stop.brake_lag = Scalar(5e-3);
+  p.stop.fire_time_filter = Scalar(filter);
+  p.drive.cruise_speed = Scalar(cruise);
+  DriveAwareStop<Scalar> stop;
+  EXPECT_EQ(stop.configure(p), Status::Ok);
+  DriveModel<Scalar> truth;
+  EXPECT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+  DriveState<Scalar> s{};
+  for (int k = 0; k < 200000; ++k) {
+    const Scalar t = Scalar(k) * Scalar(ts);
+    const Estimate<Scalar> est{t, s.angle, s.speed, truth.acceleration(s)};
+    const Command<Scalar> c = stop.step(est, {s.reference, s.integral, s.current, Scalar(0)});
+    const Scalar v = truth.drive_update(s);
+    if (c.kind == CommandKind::Brake) {
+      // The drive runs on through the dead time from the fire instant, then the brake model.
+      const Scalar fire = c.fire_time;
+      const Scalar actuation = fire + p.stop.dead_time;
+      Scalar now = t;
+      Scalar volts = v;
+      while (now + Scalar(ts) <= actuation) {
+        truth.propagate_sample(s, volts);
+        now += Scalar(ts);
+        volts = truth.drive_update(s);
+      }
+      const DriveState<Scalar> a = truth.state_after(s, volts, actuation - now);
+      return static_cast<double>(stop.rest_angle(a)) - target;
+    }
+    truth.propagate_sample(s, v);
+  }
+  return NAN;
+}
+
+TEST(DriveAwareStop, LandsOnTheTargetAtCruiseDuringTheRampAndOnShortMoves) {
+  for (double ts : {1e-3, 4e-3, 2.5e-4}) {
+    for (double target : {0.1, 0.5, 2.0, 8.0}) {
+      for (double cruise : {1.0, 4.0, 7.0}) {
+        const double miss = closed_loop_miss<double>(target, cruise, ts, 0.0);
+        EXPECT_LT(std::abs(miss), 1e-7) << ts << " " << target << " " << cruise;
+      }
+    }
+  }
+}
+
+TEST(DriveAwareStop, FloatAgreesWithDouble) {
+  for (double target : {0.1, 2.0}) {
+    const double d = closed_loop_miss<double>(target, 5.0, 1e-3, 0.06);
+    const double f = closed_loop_miss<float>(target, 5.0, 1e-3, 0.06);
+    EXPECT_LT(std::abs(d), 2e-4);  // the average of a stationary instant barely lags
+    EXPECT_NEAR(f, d, 2e-4);
+  }
+}
+
+TEST(DriveAwareStop, TooCloseBrakesAtOnceAndReportsTheOvershoot) {
+  DriveAwareStopParams<double> p;
+  p.stop.target = 0.05;
+  DriveAwareStop<double> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  const Command<double> c = stop.step({0.0, 0.04, 2.4, 0.0}, {2.4, 0.0, 0.1, 0.0});
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_DOUBLE_EQ(c.fire_time, 0.0);
+  EXPECT_GT(c.predicted_overshoot, 0.02);
+  EXPECT_NEAR(c.predicted_stop_angle, 0.05 + c.predicted_overshoot, 1e-12);
+}
+
+TEST(DriveAwareStop, NonFiniteDriveSignalLatchesAFaultAndBrakes) {
+  DriveAwareStop<double> stop;
+  ASSERT_EQ(stop.configure(DriveAwareStopParams<double>{}), Status::Ok);
+  const Command<double> c = stop.step({0.0, 0.0, 1.0, 0.0}, {1.0, 0.0, NAN, 0.0});
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(stop.phase(), StopPhase::Fault);
+  EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
+}
+
+// The observer driven by the current tracks a known trajectory without the lag of a loop that
+// must infer the acceleration, and its disturbance state finds an unmodeled load.
+TEST(CurrentObserver, TracksAnAcceleratingShaftAndFindsTheLoad) {
+  CurrentObserverParams<double> p;
+  p.coulomb_torque = 2e-3;
+  p.load_torque = 0.0;  // the true load below is unknown to the model
+  CurrentObserver<double> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  const double load = 3e-3, J = p.inertia, kt = p.torque_constant;
+  double th = 0, w = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 1e-3;
+    const double i = t < 1.5 ? 0.5 : 0.2;  // accelerate, then cruise-ish
+    o.update(t, th, i);
+    const double a = (kt * i - 2e-3 - load) / J;
+    th += w * 1e-3 + 0.5 * a * 1e-6;
+    w += a * 1e-3;
+    if (k == 1400) {
+      EXPECT_NEAR(o.estimate().speed, w - a * 1e-3, 2e-3);
+      EXPECT_NEAR(o.disturbance(), -load / J, 0.05);
+    }
+  }
+  EXPECT_FALSE(o.faulted());
+  EXPECT_EQ(o.update(4.0, NAN, 0.1), Status::Fault);
+  EXPECT_TRUE(o.faulted());
+}
+
+TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
+  // The error of a constant-speed track decays as p³ = e^{−3·bw·Ts} per sample at worst; after
+  // 10/bw it is below 1e-6 of the initial speed error.
+  CurrentObserverParams<double> p;
+  p.bandwidth = 50.0;
+  p.coulomb_torque = 0.0;
+  CurrentObserver<double> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  const double w = 3.0;
+  for (int k = 0; k <= 400; ++k) o.update(k * 1e-3, w * k * 1e-3, 0.0);
+  EXPECT_NEAR(o.estimate().speed, w, 1e-4);
+  EXPECT_EQ(o.configure([] {
+              CurrentObserverParams<double> q;
+              q.bandwidth = 600.0;  // bw·Ts > 0.5
+              return q;
+            }()),
+            Status::InvalidBandwidth);
+}
+
+}  // namespace
