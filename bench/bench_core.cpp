@@ -41,6 +41,38 @@ void BM_PredictiveStep(benchmark::State& state) {
   }
 }
 
+// The drive-aware stop while driving (far from the target): τ_d/Ts + 2 model samples, two rest
+// angles, and with range(0) != 0 the averaged instant's look-ahead over its horizon (0.1 s).
+template <class Scalar>
+void BM_DriveAwareStep(benchmark::State& state) {
+  DriveAwareStopParams<Scalar> p;
+  p.stop.target = Scalar(1e6);
+  p.stop.coulomb_torque = Scalar(0.002);
+  p.stop.viscous_coefficient = Scalar(1e-5);
+  p.stop.brake_lag = Scalar(0.005);
+  p.stop.fire_time_filter = state.range(0) != 0 ? Scalar(0.06) : Scalar(0);
+  DriveAwareStop<Scalar> ctrl;
+  if (ctrl.configure(p) != Status::Ok) state.SkipWithError("configure");
+  const DriveSignals<Scalar> drive{Scalar(2.5), Scalar(0.05), Scalar(0.1), Scalar(0)};
+  long k = 0;
+  for (auto _ : state) {
+    restart_if_wrapped(ctrl, k);
+    benchmark::DoNotOptimize(ctrl.step(sample<Scalar>(k++), drive));
+  }
+}
+
+template <class Scalar>
+void BM_CurrentObserverUpdate(benchmark::State& state) {
+  CurrentObserver<Scalar> o;
+  if (o.configure(CurrentObserverParams<Scalar>{}) != Status::Ok) state.SkipWithError("configure");
+  long k = 0;
+  for (auto _ : state) {
+    const Estimate<Scalar> e = sample<Scalar>(k++);
+    benchmark::DoNotOptimize(o.update(e.time, e.angle, Scalar(0.1)));
+    benchmark::DoNotOptimize(o.estimate());
+  }
+}
+
 template <class Scalar>
 void BM_ReactiveStep(benchmark::State& state) {
   ReactiveStopParams<Scalar> p;
@@ -131,6 +163,10 @@ void BM_MagnetDecode(benchmark::State& state) {
 
 BENCHMARK_TEMPLATE(BM_PredictiveStep, double)->Arg(0)->Arg(1);
 BENCHMARK_TEMPLATE(BM_PredictiveStep, float)->Arg(0)->Arg(1);
+BENCHMARK_TEMPLATE(BM_DriveAwareStep, double)->Arg(0)->Arg(1);
+BENCHMARK_TEMPLATE(BM_DriveAwareStep, float)->Arg(0)->Arg(1);
+BENCHMARK_TEMPLATE(BM_CurrentObserverUpdate, double);
+BENCHMARK_TEMPLATE(BM_CurrentObserverUpdate, float);
 BENCHMARK_TEMPLATE(BM_ReactiveStep, double);
 BENCHMARK_TEMPLATE(BM_ReactiveStep, float);
 BENCHMARK_TEMPLATE(BM_RampStep, double);

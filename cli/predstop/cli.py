@@ -163,6 +163,50 @@ def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs
 
 
 @main.command()
+@scenario_options
+@click.option("--speeds", default="30:400:6", show_default=True, metavar="LO:HI:N",
+              help="Cruise speeds [deg/s]: N values from LO to HI (negative: reverse).")
+@click.option("--targets", default="5:720:6", show_default=True, metavar="LO:HI:N",
+              help="Move distances (targets) [deg]: N values from LO to HI.")
+@click.option("--seeds", type=click.IntRange(min=1, max=1000), default=5, show_default=True,
+              help="Seeded runs per cell (seeds simulation.seed, +1, …).")
+@click.option("--controllers", default="predictive", show_default=True, help="Comma-separated controllers.")
+@click.option("--mode", type=click.Choice(MODES), default=None, help="Predictive stop mode.")
+@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel worker processes.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write one row per cell and controller.")
+@click.option("--png", "png_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write heat maps of p99 |final error| and p99 overshoot.")
+@click.option("--json", "as_json", is_flag=True, help="Print the cells and the worst cells as JSON.")
+def envelope(scenario_name: str, overrides: tuple[str, ...], seed: int | None, speeds: str, targets: str,
+             seeds: int, controllers: str, mode: str | None, jobs: int, csv_path: Path | None,
+             png_path: Path | None, as_json: bool) -> None:
+    """Speed × distance map of p99 |final error| and overshoot per controller: where the stop is exact."""
+    from predstop import envelope as env
+    from predstop.output import write_rows_csv
+
+    names = _controllers(controllers)
+    scenario = _load(scenario_name, overrides, seed)
+    speed_axis = env.parse_axis(speeds, "--speeds")
+    target_axis = env.parse_axis(targets, "--targets")
+    with click.progressbar(length=len(speed_axis) * len(target_axis), label="envelope", file=sys.stderr,
+                           show_pos=True) as bar:
+        rows = env.run_envelope(scenario, speed_axis, target_axis, seeds=seeds, controllers=names, mode=mode,
+                                jobs=jobs, progress=bar.update)
+    if csv_path is not None:
+        write_rows_csv(csv_path, rows)
+    if png_path is not None:
+        from predstop import plots
+
+        plots.plot_envelope(rows, png_path)
+    if as_json:
+        click.echo(json.dumps({"scenario": scenario.name, "seeds": seeds, "cells": rows,
+                               "worst": [env.worst(rows, c) for c in names]}, indent=2, sort_keys=True))
+    else:
+        click.echo(env.format_envelope(rows, names), nl=False)
+
+
+@main.command()
 @click.argument("inputs", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("--out", "out_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="PNG file to write [default: INPUT with .png].")

@@ -124,3 +124,47 @@ def plot_files(inputs: Sequence[Path], out: Path | None = None) -> list[Path]:
     for path in sweeps:
         written.append(plot_sweep(path, out or path.with_suffix(".png")))
     return written
+
+
+def plot_envelope(rows: Sequence[dict], out: Path) -> Path:
+    """Heat maps of an envelope (predstop.envelope): per controller, p99 |final error| and p99
+    overshoot over speed × target, on a logarithmic colour scale; cells not at rest are grey."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    if not controllers:
+        raise PredstopError("envelope: no rows to plot")
+    fig, axes = plt.subplots(len(controllers), 2, figsize=(11, 4 * len(controllers)), squeeze=False,
+                             constrained_layout=True)
+    for row_axes, controller in zip(axes, controllers):
+        own = [r for r in rows if r["controller"] == controller]
+        speeds = sorted({r["speed_dps"] for r in own}, key=abs)
+        targets = sorted({r["target_deg"] for r in own})
+        table = {(r["speed_dps"], r["target_deg"]): r for r in own}
+        for ax, key, title in zip(row_axes, ("abs_final_error_deg_p99", "overshoot_deg_p99"),
+                                  ("p99 |final error| [deg]", "p99 overshoot [deg]")):
+            grid = np.full((len(speeds), len(targets)), np.nan)
+            for i, v in enumerate(speeds):
+                for j, t in enumerate(targets):
+                    r = table[(v, t)]
+                    if r[key] is not None and not r["not_stopped"]:
+                        grid[i, j] = max(r[key], 1e-3)
+            cmap = matplotlib.colormaps["viridis"].with_extremes(bad="0.8")
+            image = ax.imshow(grid, origin="lower", aspect="auto", cmap=cmap, norm=LogNorm(vmin=1e-3, vmax=10.0))
+            for i in range(len(speeds)):
+                for j in range(len(targets)):
+                    text = "-" if np.isnan(grid[i, j]) else f"{grid[i, j]:.2g}"
+                    ax.text(j, i, text, ha="center", va="center", fontsize=7, color="white")
+            ax.set_xticks(range(len(targets)), [f"{t:g}" for t in targets], rotation=45)
+            ax.set_yticks(range(len(speeds)), [f"{v:g}" for v in speeds])
+            ax.set_xlabel("target [deg]")
+            ax.set_ylabel("cruise speed [deg/s]")
+            ax.set_title(f"{controller}: {title}")
+            fig.colorbar(image, ax=ax)
+    _save(fig, out)
+    plt.close(fig)
+    return out
