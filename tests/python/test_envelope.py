@@ -37,7 +37,8 @@ def test_cli_writes_csv_png_and_json(tmp_path):
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert len(data["cells"]) == 4 and data["worst"][0]["controller"] == "predictive"
-    rows = list(csv.DictReader(out_csv.open()))
+    with out_csv.open(encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
     assert [r["speed_dps"] for r in rows] == ["60", "60", "120", "120"]
     assert out_png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
