@@ -71,6 +71,9 @@ py::dict result_dict(const ps::Result& r) {
   d["friction_work_j"] = r.friction_work_j;
   d["brake_work_j"] = r.brake_work_j;
   d["settled"] = r.settled;
+  d["fault_time_s"] = r.fault_time_s;
+  d["fault_decoder_flags"] = r.fault_decoder_flags;
+  d["fault_status"] = r.fault_status;
   put_stats(d, r.cvode);
   return d;
 }
@@ -396,7 +399,7 @@ void bind_experiment(py::module_& m) {
           "theta_est_rad, omega_est_rad_s, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
           "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
-          "brake_work_j, settled, cvode_*).")
+          "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status).")
       .def_property_readonly("config", &ps::Experiment::config,
                              "the configuration as used (target and Ts copied in)")
       .def_property_readonly("calibration", &ps::Experiment::calibration,

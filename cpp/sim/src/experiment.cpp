@@ -315,7 +315,12 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     r.omega_est_rad_s.push_back(est.speed);
     r.fire_time_s.push_back(is_stop ? cmd.fire_time : kNaN);
     r.speed_reference_rad_s.push_back(reference);
-    r.phase.push_back(static_cast<std::uint8_t>(phase_of(cmd, stop_latched, t)));
+    const StopPhase phase = phase_of(cmd, stop_latched, t);
+    if (std::isnan(r.fault_time_s) && (fault || phase == StopPhase::Fault)) {
+      r.fault_time_s = t;
+      r.fault_decoder_flags = meas.flags;
+    }
+    r.phase.push_back(static_cast<std::uint8_t>(phase));
     r.command_kind.push_back(static_cast<std::uint8_t>(cmd.kind));
     r.decoder_flags.push_back(meas.flags);
 
@@ -338,6 +343,14 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   if (!std::isnan(rest_since)) {
     r.stop_time_s = rest_since;
     r.final_error_rad = plant_.y(kAngle) - target;
+  }
+  switch (config_.controller) {
+    case ControllerKind::Predictive: r.fault_status = predictive_.fault_reason(); break;
+    case ControllerKind::Reactive: r.fault_status = reactive_.fault_reason(); break;
+    case ControllerKind::Ramp: r.fault_status = ramp_.fault_reason(); break;
+    case ControllerKind::Pid: r.fault_status = pid_.faulted() ? Status::Fault : Status::Ok; break;
+    case ControllerKind::Callback:
+    default: break;
   }
   r.friction_work_j = plant_.y(kFrictionWork);
   r.brake_work_j = plant_.y(kBrakeWork);

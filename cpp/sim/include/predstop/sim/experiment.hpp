@@ -220,6 +220,13 @@ struct Result {
   double brake_work_j{0.0};     //!< ∫T_brake ω dt over the run
   bool settled{false};          //!< the run ended early, at rest for settle_time_s
   IntegratorStats cvode{};      //!< CVODE statistics
+  //! First sample at which the observer or the controller was faulted [s], NaN without a fault
+  double fault_time_s{kNaN};
+  //! Decoder flags (DecoderFlag bits) of that sample; 0 when the decoder saw nothing wrong
+  std::uint32_t fault_decoder_flags{0};
+  //! The controller's latched fault reason (e.g. NonFiniteMeasurement; Fault when the controller
+  //! keeps no reason), Ok when the controller did not fault
+  Status fault_status{Status::Ok};
 };
 
 //! A controller written outside the core (e.g. in Python): one call per sample.
