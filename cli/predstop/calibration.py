@@ -78,6 +78,18 @@ class Calibration:
         angle, _flags = _core.MagnetDecoder(params).decode_many(x, y)
         return angle
 
+    def decode_with_flags(self, bx: npt.ArrayLike, by: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(angle [rad], flags) of the field samples: the decoder's DecoderFlag bits per sample
+        (0 = good) and the angle of each good sample, NaN for a flagged one (the real-time
+        decoder would repeat its last good angle there). Non-finite samples are allowed: they are
+        flagged NON_FINITE."""
+        x, y = _vectors(finite=False, bx=bx, by=by)
+        params = _core.MagnetDecoderParams()
+        params.calibration = self._to_core()
+        angle, flags = _core.MagnetDecoder(params).decode_many(x, y)
+        angle = np.where(flags == 0, angle, np.nan)
+        return angle, np.asarray(flags)
+
     def to_json(self) -> str:
         """The calibration as a JSON object (round trip with ``from_json``)."""
         return json.dumps(dataclasses.asdict(self), indent=2)
@@ -126,8 +138,9 @@ def calibrate(
     return Calibration._from_core(fit.calibration)
 
 
-def _vectors(**arrays: npt.ArrayLike | None) -> list[np.ndarray | None]:
-    """The named arguments as finite 1-D float arrays of the first one's length (None passes)."""
+def _vectors(finite: bool = True, **arrays: npt.ArrayLike | None) -> list[np.ndarray | None]:
+    """The named arguments as 1-D float arrays of the first one's length (None passes), finite
+    unless finite=False."""
     out: list[np.ndarray | None] = []
     length = None
     first = next(iter(arrays))
@@ -145,7 +158,7 @@ def _vectors(**arrays: npt.ArrayLike | None) -> list[np.ndarray | None]:
             length = a.size
         elif a.size != length:
             raise ParameterError(f"{name}: length {a.size} differs from {first} ({length})")
-        if not np.all(np.isfinite(a)):
+        if finite and not np.all(np.isfinite(a)):
             raise ParameterError(f"{name}: must be finite (NaN or Inf found)")
         out.append(np.ascontiguousarray(a))
     return out

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 from pathlib import Path
@@ -13,8 +14,10 @@ import click
 from predstop import __version__
 from predstop.errors import PredstopError, SimulationError
 from predstop.scenario import CONTROLLERS, DEFAULT_SCENARIO, MODES
+from predstop.sweep import MAX_JOBS, MAX_RUNS
 
 EXIT_USAGE = 2
+EXIT_NOT_STOPPED = 3  # run/compare: a run's status is not `stopped` (still moving, or faulted)
 
 
 class OneLineErrors(click.Group):
@@ -73,7 +76,20 @@ def _controllers(text: str) -> list[str]:
 @click.group(cls=OneLineErrors, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="predstop", help="Show the version and exit.")
 def main() -> None:
-    """Predictive angular stopping of small drives: experiments, comparisons and sweeps."""
+    """Predictive angular stopping of small drives: experiments, comparisons and sweeps.
+
+    \b
+    Exit codes: 0 success; 1 a claim of `reproduce` failed (or aborted);
+    2 usage or input error (one line naming the key, value or file);
+    3 `run`/`compare`: a run did not end in a clean stop (its status is
+      not_stopped, fault:<reason> or brake_fault; the results are printed).
+    """
+
+
+def _exit_unless_stopped(results: Any) -> None:
+    """Exit with EXIT_NOT_STOPPED when any run's status is not `stopped`."""
+    if any(r.status != "stopped" for r in results):
+        sys.exit(EXIT_NOT_STOPPED)
 
 
 @main.command()
@@ -87,7 +103,8 @@ def main() -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
 def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, controller: str | None,
         mode: str | None, csv_path: Path | None, as_json: bool) -> None:
-    """Run one closed-loop simulation and print its stop metrics."""
+    """Run one closed-loop simulation and print its stop metrics and status (stopped,
+    not_stopped, fault:<reason>, brake_fault). Exit code 3 when the status is not stopped."""
     from predstop import experiments
     from predstop.output import write_columns_csv
 
@@ -99,6 +116,7 @@ def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, contro
         click.echo(json.dumps(result.summary(), indent=2, sort_keys=True))
     else:
         click.echo(experiments.format_table([result]))
+    _exit_unless_stopped([result])
 
 
 @main.command()
@@ -112,7 +130,8 @@ def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, contro
 @click.option("--json", "as_json", is_flag=True, help="Print the comparison as JSON.")
 def compare(scenario_name: str, overrides: tuple[str, ...], seed: int | None, controllers: str,
             mode: str | None, out_dir: Path | None, as_json: bool) -> None:
-    """Run each controller on the same scenario and seed; print a table of metrics."""
+    """Run each controller on the same scenario and seed; print a table of metrics and each run's
+    status. Exit code 3 when a run's status is not stopped."""
     from predstop import experiments
 
     names = _controllers(controllers)
@@ -124,12 +143,13 @@ def compare(scenario_name: str, overrides: tuple[str, ...], seed: int | None, co
         click.echo(json.dumps(experiments.comparison_json(scenario, results), indent=2, sort_keys=True))
     else:
         click.echo(experiments.format_table(results))
+    _exit_unless_stopped(results)
 
 
 @main.command()
 @scenario_options
-@click.option("--runs", type=click.IntRange(min=1), required=True, help="Number of Monte Carlo runs.")
-@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True,
+@click.option("--runs", type=click.IntRange(min=1, max=MAX_RUNS), required=True, help="Number of Monte Carlo runs.")
+@click.option("--jobs", type=click.IntRange(min=1, max=MAX_JOBS), default=1, show_default=True,
               help="Parallel worker processes.")
 @click.option("--vary", multiple=True, metavar="SECTION.KEY=LO:HI",
               help="Draw this key uniformly in [LO, HI] per run (repeatable).")
@@ -142,19 +162,19 @@ def compare(scenario_name: str, overrides: tuple[str, ...], seed: int | None, co
 def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs: int, jobs: int,
           vary: tuple[str, ...], controllers: str, mode: str | None, csv_path: Path | None,
           as_json: bool) -> None:
-    """Monte Carlo over seeds and varied keys; p50/p95/p99 of |final error| and overshoot."""
+    """Monte Carlo over seeds and varied keys; p50/p95/p99 of |final error| and overshoot over the
+    runs that stopped, and a count of each status. Rows stream to --csv as they finish."""
     from predstop import sweep as sweep_api
-    from predstop.output import write_rows_csv
+    from predstop.output import rows_csv_writer
 
     names = _controllers(controllers)
     scenario = _load(scenario_name, overrides, seed)
     ranges = sweep_api.parse_vary(vary)
-    with click.progressbar(length=runs * len(names), label="sweep", file=sys.stderr,
-                           show_pos=True) as bar:
-        result = sweep_api.run_sweep(scenario, runs=runs, jobs=jobs, vary=ranges, controllers=names,
-                                     mode=mode, progress=bar.update)
-    if csv_path is not None:
-        write_rows_csv(csv_path, result.rows)
+    batches = sweep_api.iter_sweep(scenario, runs, jobs, ranges, names, mode)  # checks the cases
+    writer = rows_csv_writer(csv_path) if csv_path is not None else contextlib.nullcontext(None)
+    with writer as write, click.progressbar(length=runs * len(names), label="sweep", file=sys.stderr,
+                                            show_pos=True) as bar:
+        result = sweep_api.collect(batches, names, progress=bar.update, on_rows=write, keep_rows=False)
     if as_json:
         click.echo(json.dumps({"scenario": scenario.name, "runs": runs, "summary": result.summary},
                               indent=2, sort_keys=True))
@@ -177,9 +197,10 @@ def plot(inputs: tuple[Path, ...], out_path: Path | None) -> None:
 
 @main.command()
 @scenario_options
-@click.option("--runs", type=click.IntRange(min=1), default=20, show_default=True,
+@click.option("--runs", type=click.IntRange(min=1, max=MAX_RUNS), default=20, show_default=True,
               help="Seeded runs per claim.")
-@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel worker processes.")
+@click.option("--jobs", type=click.IntRange(min=1, max=MAX_JOBS), default=1, show_default=True,
+              help="Parallel worker processes.")
 @click.option("--json", "as_json", is_flag=True, help="Print the claims as JSON.")
 def reproduce(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs: int, jobs: int,
               as_json: bool) -> None:

@@ -17,7 +17,7 @@ from predstop import _core
 from predstop.metrics import StopMetrics, compute_metrics
 from predstop.mpc import MpcController, MpcParams
 from predstop.output import write_columns_csv, write_rows_csv
-from predstop.scenario import CONTROLLERS, MODES, Scenario
+from predstop.scenario import AUTO, CONTROLLERS, MODES, Scenario
 
 RAD = math.pi / 180.0
 
@@ -126,7 +126,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cfg.pid = pid
 
     sim = cfg.simulation
-    sim.duration_s = s["simulation.duration_s"]
+    sim.duration_s = run_duration_s(s)
     sim.sample_period_s = 1.0 / s["simulation.sample_rate_hz"]
     sim.rtol = s["simulation.rtol"]
     sim.atol = s["simulation.atol"]
@@ -151,6 +151,79 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
             "mpc": _core.ControllerKind.CALLBACK,
         }[controller]
     return cfg
+
+
+AUTO_MARGIN = 1.5  # simulation.duration_s = "auto": this many times the predicted move + stop
+AUTO_EXTRA_S = 0.5  # … plus settle_s plus this [s]
+AUTO_MAX_S = 600.0  # … bounded to this simulated time [s]
+AUTO_MAX_SAMPLES = 1_000_000  # … and to this many samples (the run's buffers: ~0.1 GB)
+
+
+def auto_duration_s(s: Scenario) -> float:
+    """The run length of simulation.duration_s = "auto" [s]: long enough for every feasible move to
+    finish. The move: the start ramp to the cruise speed (capped at the motor's top speed on the
+    supply, against friction and load), the cruise to the target; the stop: the longest of the
+    brake stop (τ_d + τ_b + ω/decel with decel = (T_b + T_c − |T_L|)/J), the ramp mode (ω/a_r plus
+    five time constants of its final approach) and the PID (five 1/kp). Times AUTO_MARGIN, plus
+    settle_s and AUTO_EXTRA_S, at most AUTO_MAX_S and AUTO_MAX_SAMPLES samples. The engine ends a
+    run once at rest for settle_s, so the margin costs nothing for a run that stops."""
+    distance = abs(s["motion.target_deg"]) * RAD
+    speed = abs(s["motion.speed_dps"]) * RAD
+    accel = s["motion.acceleration_dps2"] * RAD
+    load = abs(s["load.torque_nm"]) + abs(s["load.step_torque_nm"]) + s["load.spring_nm_per_rad"] * distance
+    kt, ke, r = s["motor.torque_constant_nm_per_a"], s["motor.back_emf_v_s_per_rad"], s["motor.resistance_ohm"]
+    # Top speed on the supply: K_t (V − K_e ω)/R = T_c + B ω + |T_L|.
+    top = (kt * s["motor.supply_v"] / r - s["plant.coulomb_torque_nm"] - load) / (kt * ke / r + s["plant.viscous_nms_per_rad"])
+    if top > 0.0:
+        speed = min(speed, top)
+    ramp_distance = speed * speed / (2.0 * accel)
+    if distance <= ramp_distance:
+        move = math.sqrt(2.0 * distance / accel)
+    else:
+        move = speed / accel + (distance - ramp_distance) / speed
+    inertia = s["plant.inertia_kgm2"]
+    decel = (s["brake.torque_nm"] + s["plant.coulomb_torque_nm"] - load) / inertia
+    brake_stop = s["brake.dead_time_s"] + s["brake.lag_s"] + (speed / decel if decel > 0.0 else AUTO_MAX_S)
+    ramp_decel = s["controller.ramp_deceleration_dps2"] * RAD
+    ramp_stop = speed / ramp_decel + 5.0 * math.sqrt(s["controller.ramp_final_band_deg"] * RAD / (2.0 * ramp_decel))
+    pid_stop = 5.0 / s["controller.pid_kp_per_s"] if s["controller.pid_kp_per_s"] > 0.0 else 0.0
+    duration = AUTO_MARGIN * (move + max(brake_stop, ramp_stop, pid_stop)) + s["simulation.settle_s"] + AUTO_EXTRA_S
+    bound = min(AUTO_MAX_S, AUTO_MAX_SAMPLES / s["simulation.sample_rate_hz"])
+    return min(duration, bound)
+
+
+def run_duration_s(s: Scenario) -> float:
+    """simulation.duration_s, or auto_duration_s when it is "auto" [s]."""
+    value = s["simulation.duration_s"]
+    return auto_duration_s(s) if value == AUTO else float(value)
+
+
+# Engine fields (as the engine's ParameterError names them) → the scenario key that sets them.
+ENGINE_KEYS = {
+    "observer.bandwidth": "observer.bandwidth_rad_s",
+    "observer.acceleration_filter_time": "observer.acceleration_filter_s",
+    "observer.outlier_gate": "observer.outlier_gate_deg",
+    "observer.latency": "sensor.latency_s",
+    "kalman.process_noise": "observer.kalman_jerk_psd_rad2_s5",
+    "kalman.measurement_noise": "observer.kalman_noise_deg_rms",
+    "kalman.outlier_gate": "observer.outlier_gate_deg",
+    "kalman.latency": "sensor.latency_s",
+    "predictive.fire_time_filter": "controller.fire_time_filter_s",
+    "pid.output_limit": "motion.speed_dps",
+    "ramp.deceleration": "controller.ramp_deceleration_dps2",
+    "ramp.final_band": "controller.ramp_final_band_deg",
+    "simulation.sample_period_s": "simulation.sample_rate_hz",
+}
+
+
+def _scenario_error(exc: Exception) -> Exception:
+    """A ParameterError of the engine with its field renamed to the scenario key that sets it."""
+    text = str(exc)
+    field, sep, rest = text.partition(": ")
+    if sep and field in ENGINE_KEYS:
+        note = " (sample_period = 1 / simulation.sample_rate_hz)" if "sample_period" in rest else ""
+        return _core.ParameterError(f"{ENGINE_KEYS[field]}: {rest}{note}")
+    return exc
 
 
 @functools.lru_cache(maxsize=8)
@@ -221,11 +294,15 @@ class RunResult:
     arrays: Mapping[str, np.ndarray]
     metrics: StopMetrics
     extras: Mapping[str, Any] = field(default_factory=dict)
+    status: str = "stopped"  # run status: stopped, not_stopped, fault:<reason>, brake_fault (run_status)
+    fault_time_s: float = math.nan  # first faulted sample [s], NaN without a fault
 
     def summary(self) -> dict[str, Any]:
         """Flat metrics dict (JSON-ready)."""
         out: dict[str, Any] = {"controller": self.controller, "mode": self.mode}
         out.update(self.metrics.as_dict())
+        out["status"] = self.status
+        out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
         out.update(self.extras)
         return out
 
@@ -258,7 +335,11 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
     mode = mode or scenario["controller.mode"]
     cfg = build_config(scenario, controller, mode)
     mpc = build_mpc(scenario) if controller == "mpc" else None
-    raw = _core.Experiment(cfg).run(mpc)
+    try:
+        experiment = _core.Experiment(cfg)
+    except _core.ParameterError as exc:
+        raise _scenario_error(exc) from None
+    raw = experiment.run(mpc)
     arrays = {k: np.asarray(v) for k, v in raw.items() if isinstance(v, np.ndarray)}
     ramp_start = float(raw["ramp_start_time_s"])
     command_time = ramp_start if math.isfinite(ramp_start) else float(raw["brake_fire_time_s"])
@@ -269,7 +350,7 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
     metrics = compute_metrics(
         arrays["t_s"], arrays["theta_rad"], arrays["omega_rad_s"], cfg.target_rad, float(raw["overshoot_rad"]),
         command_time_s=command_time, speed_reference_rad_s=arrays["speed_reference_rad_s"],
-        ramp_mask=ramp_mask,
+        ramp_mask=ramp_mask, rest_window_s=scenario["simulation.settle_s"],
     )
     extras: dict[str, Any] = {"cvode_steps": int(raw["cvode_steps"])}
     if mpc is not None:
@@ -278,8 +359,34 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
         extras["mpc_solve_time_median_s"] = float(np.median(times)) if times.size else math.nan
         extras["mpc_solve_time_p99_s"] = float(np.percentile(times, 99)) if times.size else math.nan
         extras["mpc_failures"] = mpc.failures
+    fault_time = float(raw["fault_time_s"])
+    status = run_status(metrics.at_rest, fault_time, int(raw["fault_decoder_flags"]), raw["fault_status"])
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
-                     cfg.target_rad, arrays, metrics, extras)
+                     cfg.target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time)
+
+
+STOPPED, NOT_STOPPED, BRAKE_FAULT = "stopped", "not_stopped", "brake_fault"
+
+
+def fault_reason(decoder_flags: int, controller_status: "_core.Status") -> str:
+    """Why a run faulted: the decoder's flags at the faulted sample (field_low, field_high,
+    non_finite, out_of_range, not_configured; joined by "+"), else the controller's latched
+    reason (e.g. non_finite_measurement), else "fault"."""
+    names = [name.lower() for name, flag in _core.DecoderFlag.__members__.items() if decoder_flags & int(flag)]
+    if names:
+        return "+".join(names)
+    if controller_status not in (_core.Status.OK, _core.Status.FAULT):
+        return controller_status.name.lower()
+    return "fault"
+
+
+def run_status(at_rest: bool, fault_time_s: float, decoder_flags: int, controller_status: "_core.Status") -> str:
+    """`fault:<reason>` (or `brake_fault`) after a fault, whether or not the shaft then rested;
+    otherwise `stopped` when at rest at the end, `not_stopped` when still moving."""
+    if math.isfinite(fault_time_s) or controller_status != _core.Status.OK:
+        reason = fault_reason(decoder_flags, controller_status)
+        return BRAKE_FAULT if reason == BRAKE_FAULT else f"fault:{reason}"
+    return STOPPED if at_rest else NOT_STOPPED
 
 
 def compare(scenario: Scenario, controllers: Sequence[str], mode: str | None = None) -> list[RunResult]:
@@ -299,6 +406,8 @@ def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[st
         row = {k: summary[k] for k in RESULT_KEYS}
         row["mode"] = r.mode
         row["at_rest"] = summary["at_rest"]
+        row["status"] = summary["status"]
+        row["fault_time_s"] = summary["fault_time_s"]
         rows.append(row)
     return {"scenario": scenario.name, "seed": scenario["simulation.seed"], "results": rows}
 
@@ -318,17 +427,19 @@ def write_comparison(out_dir: Path, results: Sequence[RunResult]) -> list[Path]:
 
 
 def _cell(value: Any, fmt: str) -> str:
-    """`value` formatted with `fmt` (e.g. "9.3f"); a missing value is a right-aligned dash."""
+    """`value` formatted with `fmt` (e.g. "9.3f"); a missing value is a right-aligned dash. A
+    value wider than its column keeps one space before it, so columns never run together."""
+    width = int(fmt.split(".")[0]) if fmt[0].isdigit() else 0
     if value is None or (isinstance(value, float) and math.isnan(value)):
-        width = int(fmt.split(".")[0]) if fmt[0].isdigit() else 0
         return "-".rjust(width)
-    return format(value, fmt)
+    text = format(value, fmt)
+    return text if text.startswith(" ") else " " + text
 
 
 def format_table(results: Sequence[RunResult]) -> str:
     """Plain-text metrics table, one row per run."""
     head = (f"{'controller':<12}{'mode':<6}{'overshoot':>11}{'final err':>11}{'settle':>9}"
-            f"{'command':>9}{'stop':>9}{'track':>8}")
+            f"{'command':>9}{'stop':>9}{'track':>8}  status")
     units = f"{'':<18}{'[deg]':>11}{'[deg]':>11}{'[s]':>9}{'[s]':>9}{'[s]':>9}{'[%]':>8}"
     lines = [head, units]
     for r in results:
@@ -336,6 +447,7 @@ def format_table(results: Sequence[RunResult]) -> str:
         lines.append(
             f"{r.controller:<12}{r.mode:<6}{_cell(m.overshoot_deg, '11.3f')}{_cell(m.final_error_deg, '11.3f')}"
             f"{_cell(m.settle_time_s, '9.3f')}{_cell(m.command_time_s, '9.4f')}{_cell(m.stop_time_s, '9.3f')}"
-            f"{_cell(m.speed_tracking_error_pct, '8.2f')}"
+            f"{_cell(m.speed_tracking_error_pct, '8.2f')}  {r.status}"
+            + (f" at {r.fault_time_s:.4f} s" if math.isfinite(r.fault_time_s) else "")
         )
     return "\n".join(lines)

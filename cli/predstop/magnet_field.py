@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from predstop.errors import ParameterError
+from predstop.errors import ParameterError, require
 
 _MM = 1e-3  # [m/mm]
 
@@ -38,12 +38,7 @@ def cylinder_field_table(
         raise ParameterError(f"radial_offset_mm: must be finite, got {radial_offset_mm!r}")
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 3:
         raise ParameterError(f"samples: must be an integer >= 3, got {samples!r}")
-    try:
-        import magpylib
-    except ImportError:
-        raise ImportError(
-            "predstop.magnet_field needs magpylib: pip install magpylib"
-        ) from None
+    magpylib = require("magpylib", "magnet", "magnet.model = \"magpylib\"")
 
     angle = np.arange(samples) * (2.0 * np.pi / samples)
     magnet = magpylib.magnet.Cylinder(

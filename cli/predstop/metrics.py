@@ -1,7 +1,9 @@
 """Stop metrics of one trajectory. Definitions (also in the README):
 
 - overshoot: largest excursion past the target in the direction of motion, >= 0 [deg];
-- final error: signed final angle − target once at rest [deg];
+- final error: signed final angle − target once at rest [deg]; NaN when the shaft is not at rest at
+  the end (|ω| below rest_speed_dps over the last rest_window_s of the run), since the angle of a
+  moving shaft is no final result;
 - settle time: from the start until the angle enters and stays within ±settle_band_deg of the
   target with |ω| below rest_speed_dps [s];
 - command time: instant the stop (brake or ramp) command was issued [s];
@@ -57,6 +59,7 @@ def compute_metrics(
     ramp_mask: np.ndarray | None = None,
     settle_band_deg: float = SETTLE_BAND_DEG,
     rest_speed_dps: float = REST_SPEED_DPS,
+    rest_window_s: float = 0.0,
 ) -> StopMetrics:
     """Metrics of a trajectory sampled at `time_s` (true plant angle and speed). The overshoot is
     the engine's (Result.overshoot_rad, same definition as above), not computed a second time."""
@@ -67,8 +70,10 @@ def compute_metrics(
         raise ValueError("time_s, angle_rad, speed_rad_s: must be non-empty arrays of equal length")
     rest_speed = math.radians(rest_speed_dps)
     resting = np.abs(omega) < rest_speed
-    at_rest = bool(resting[-1])
-    final_error = math.degrees(theta[-1] - target_rad)
+    # At rest: |ω| below the rest speed at every sample of the last rest_window_s (at least the last).
+    window = t >= t[-1] - max(rest_window_s, 0.0)
+    at_rest = bool(np.all(resting[window]))
+    final_error = math.degrees(theta[-1] - target_rad) if at_rest else math.nan
 
     on_target = (np.abs(theta - target_rad) <= math.radians(settle_band_deg)) & resting
     i_settle = _stays_from(on_target)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from predstop import _core
-from predstop.errors import PredstopError
+from predstop.errors import require
 
 
 # OSQP outcomes whose first input is used: converged, converged to the loose tolerance, or the
@@ -64,11 +64,8 @@ class MpcController:
     failures: int = 0
 
     def __post_init__(self) -> None:
-        try:
-            import osqp
-            from scipy import sparse
-        except ImportError as exc:  # pragma: no cover - both are install requirements of the mpc extra
-            raise PredstopError(f"the MPC baseline needs osqp and scipy: {exc}") from None
+        osqp = require("osqp", "mpc", "the MPC baseline (controller mpc)")
+        sparse = require("scipy.sparse", "mpc", "the MPC baseline (controller mpc)")
         p = self.params
         n, h, J = p.horizon, p.step_s, p.inertia_kgm2
         b = p.viscous_nms_per_rad / J

@@ -3,38 +3,34 @@ line and the command instant (Figs. 1–3), and histograms of a sweep. matplotli
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from predstop.errors import PredstopError
+from predstop.errors import PredstopError, require
+from predstop.output import atomic_path
 from predstop.tables import numeric_column, read_text_columns
 
 TRAJECTORY_COLUMNS = ("time_s", "angle_deg", "speed_dps", "target_deg")
 SWEEP_COLUMNS = ("controller", "final_error_deg", "overshoot_deg")
 
 
+def _pyplot():
+    """matplotlib.pyplot on the Agg backend (MissingExtraError naming the `plot` extra)."""
+    matplotlib = require("matplotlib", "plot", "predstop plot")
+    matplotlib.use("Agg")
+    return require("matplotlib.pyplot", "plot", "predstop plot")
+
+
 def _save(fig, out: Path) -> None:
-    folder = out.parent if str(out.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".png", dir=folder)
-    os.close(fd)
-    try:
+    with atomic_path(out, suffix=".png") as tmp:
         fig.savefig(tmp, dpi=120, format="png")
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def plot_trajectories(paths: Sequence[Path], out: Path) -> Path:
     """Speed (with reference), angle (with target and command instant) and the final approach."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot()
 
     fig, (ax_w, ax_th, ax_zoom) = plt.subplots(3, 1, figsize=(8, 9), constrained_layout=True)
     target = None
@@ -81,10 +77,7 @@ def plot_trajectories(paths: Sequence[Path], out: Path) -> Path:
 
 def plot_sweep(path: Path, out: Path) -> Path:
     """Histograms of final error and overshoot per controller."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot()
 
     cols = read_text_columns(path)
     controllers = list(dict.fromkeys(cols["controller"]))
@@ -93,8 +86,10 @@ def plot_sweep(path: Path, out: Path) -> Path:
     names = np.array(cols["controller"])
     for name in controllers:
         mask = names == name
-        ax_e.hist(err[mask], bins=40, alpha=0.6, label=name)
-        ax_o.hist(over[mask], bins=40, alpha=0.6, label=name)
+        # A run that did not stop has no final error (an empty cell): left out of its histogram.
+        stopped = mask & np.isfinite(err)
+        ax_e.hist(err[stopped], bins=40, alpha=0.6, label=f"{name} ({int(stopped.sum())} of {int(mask.sum())} at rest)")
+        ax_o.hist(over[mask & np.isfinite(over)], bins=40, alpha=0.6, label=name)
     ax_e.set_xlabel("final error [deg]")
     ax_o.set_xlabel("overshoot [deg]")
     for ax in (ax_e, ax_o):

@@ -8,6 +8,8 @@ C4  speed tracks the reference ramp within 3–5 %       (ramp mode, mean tracki
 
 from __future__ import annotations
 
+import math
+from array import array
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -31,18 +33,30 @@ class Claim:
         return asdict(self)
 
 
-def _column(rows: Sequence[dict[str, Any]], controller: str, mode: str, key: str) -> np.ndarray:
-    return np.array([r[key] for r in rows if r["controller"] == controller and r["mode"] == mode], dtype=float)
+def _columns(scenario: Scenario, runs: int, jobs: int, controllers: Sequence[str], mode: str,
+             keys: Sequence[str]) -> dict[tuple[str, str], np.ndarray]:
+    """(controller, key) → that metric over the runs (None, e.g. the final error of a run that did
+    not stop, → NaN), streamed: no rows are kept."""
+    cols = {(c, k): array("d") for c in controllers for k in keys}
+
+    def keep(rows: Sequence[dict[str, Any]]) -> None:
+        for r in rows:
+            for k in keys:
+                cols[(r["controller"], k)].append(math.nan if r[k] is None else float(r[k]))
+
+    run_sweep(scenario, runs=runs, jobs=jobs, controllers=controllers, mode=mode, on_rows=keep, keep_rows=False)
+    return {key: np.frombuffer(values, dtype=float) for key, values in cols.items()}
 
 
 def reproduce(scenario: Scenario, runs: int = 20, jobs: int = 1) -> list[Claim]:
-    """Measure C1–C4 on `scenario` over `runs` seeded runs."""
-    brake = run_sweep(scenario, runs=runs, jobs=jobs, controllers=("reactive", "predictive"), mode="brake").rows
-    ramp = run_sweep(scenario, runs=runs, jobs=jobs, controllers=("predictive",), mode="ramp").rows
-    reactive_over = _column(brake, "reactive", "-", "overshoot_deg")
-    predictive_over = _column(brake, "predictive", "brake", "overshoot_deg")
-    predictive_err = _column(brake, "predictive", "brake", "final_error_deg")
-    tracking = _column(ramp, "predictive", "ramp", "speed_tracking_error_pct")
+    """Measure C1–C4 on `scenario` over `runs` seeded runs. A run that did not stop has no final
+    error (NaN), so C3 fails unless every predictive run stopped."""
+    brake = _columns(scenario, runs, jobs, ("reactive", "predictive"), "brake", ("overshoot_deg", "final_error_deg"))
+    ramp = _columns(scenario, runs, jobs, ("predictive",), "ramp", ("speed_tracking_error_pct",))
+    reactive_over = brake[("reactive", "overshoot_deg")]
+    predictive_over = brake[("predictive", "overshoot_deg")]
+    predictive_err = brake[("predictive", "final_error_deg")]
+    tracking = ramp[("predictive", "speed_tracking_error_pct")]
     c1 = float(np.median(reactive_over))
     c2 = 100.0 * (1.0 - float(np.mean(predictive_over)) / float(np.mean(reactive_over)))
     c3 = float(np.max(np.abs(predictive_err)))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import reprlib
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -22,6 +23,17 @@ DEFAULT_SCENARIO = "paper"
 CONTROLLERS: tuple[str, ...] = ("reactive", "predictive", "pid", "mpc")
 MODES: tuple[str, ...] = ("brake", "ramp")
 OBSERVERS: tuple[str, ...] = ("tracking", "kalman")
+AUTO = "auto"  # a key declared with auto=True takes this string: predstop derives the value
+INT_LIMIT = 2**63 - 1  # integer keys without their own maximum stay within a signed 64-bit int
+MAX_SCENARIO_BYTES = 1 << 20  # a scenario file is a page of TOML; refuse anything over 1 MiB
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxstring, _REPR.maxother = 3, 6, 60, 60
+
+
+def _show(value: Any) -> str:
+    """A short repr for error messages: deep or huge values are abbreviated."""
+    return _REPR.repr(value)
 
 
 @dataclass(frozen=True)
@@ -37,6 +49,7 @@ class Key:
     maximum: float | None = None
     exclusive_minimum: bool = False
     choices: tuple[str, ...] | None = None
+    auto: bool = False  # also accepts the string "auto" (AUTO): derived where it is used
 
     @property
     def path(self) -> str:
@@ -44,33 +57,37 @@ class Key:
 
     def check(self, value: Any) -> Any:
         """Return the value converted to this key's type, or raise ScenarioError naming it."""
+        if self.auto and value == AUTO:
+            return AUTO
         if self.kind is bool:
             if not isinstance(value, bool):
-                raise ScenarioError(self.path, f"expected true or false, got {value!r}")
+                raise ScenarioError(self.path, f"expected true or false, got {_show(value)}")
             return value
         if self.kind is str:
             if not isinstance(value, str):
-                raise ScenarioError(self.path, f"expected a string, got {value!r}")
+                raise ScenarioError(self.path, f"expected a string, got {_show(value)}")
             if self.choices is not None and value not in self.choices:
-                raise ScenarioError(self.path, f"must be one of {', '.join(self.choices)} (got {value!r})")
+                raise ScenarioError(self.path, f"must be one of {', '.join(self.choices)} (got {_show(value)})")
             return value
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ScenarioError(self.path, f"expected a number [{self.unit}], got {value!r}")
+            raise ScenarioError(self.path, f"expected a number [{self.unit}], got {_show(value)}")
         if self.kind is int:
             if isinstance(value, float) and not value.is_integer():
-                raise ScenarioError(self.path, f"expected an integer, got {value!r}")
+                raise ScenarioError(self.path, f"expected an integer, got {_show(value)}")
             value = int(value)
+            if self.maximum is None and abs(value) > INT_LIMIT:
+                raise ScenarioError(self.path, f"must be an integer of magnitude <= {INT_LIMIT} (got {_show(value)})")
         else:
             value = float(value)
             if not math.isfinite(value):
-                raise ScenarioError(self.path, f"must be finite (got {value!r})")
+                raise ScenarioError(self.path, f"must be finite (got {_show(value)})")
         if self.minimum is not None:
             if self.exclusive_minimum and not value > self.minimum:
-                raise ScenarioError(self.path, f"must be > {self.minimum:g} [{self.unit}] (got {value!r})")
+                raise ScenarioError(self.path, f"must be > {self.minimum:g} [{self.unit}] (got {_show(value)})")
             if not self.exclusive_minimum and not value >= self.minimum:
-                raise ScenarioError(self.path, f"must be >= {self.minimum:g} [{self.unit}] (got {value!r})")
+                raise ScenarioError(self.path, f"must be >= {self.minimum:g} [{self.unit}] (got {_show(value)})")
         if self.maximum is not None and not value <= self.maximum:
-            raise ScenarioError(self.path, f"must be <= {self.maximum:g} [{self.unit}] (got {value!r})")
+            raise ScenarioError(self.path, f"must be <= {self.maximum:g} [{self.unit}] (got {_show(value)})")
         return value
 
 
@@ -170,7 +187,9 @@ SCHEMA: tuple[Key, ...] = (
     _k("controller", "mpc_step_s", float, "s", "MPC model step h", **POS),
     _k("controller", "mpc_torque_limit_nm", float, "N·m", "MPC bound on the motor torque |u|", **POS),
     _k("simulation", "sample_rate_hz", float, "Hz", "control and sensor sample rate 1/Ts", **POS),
-    _k("simulation", "duration_s", float, "s", "maximum simulated time", **POS),
+    _k("simulation", "duration_s", float, "s",
+       "maximum simulated time; \"auto\": derived from the move so that every feasible stop finishes",
+       auto=True, **POS),
     _k("simulation", "settle_s", float, "s", "end the run once at rest this long after the stop", **POS),
     _k("simulation", "rtol", float, "1", "CVODE relative tolerance", **POS),
     _k("simulation", "atol", float, "1", "CVODE absolute tolerance", **POS),
@@ -239,14 +258,20 @@ def _read_toml(source: str) -> tuple[str, dict[str, Any]]:
         if not path.is_file():
             raise ScenarioError(source, f"no such scenario file or built-in (built-ins: {', '.join(builtin_names())})")
         try:
+            if path.stat().st_size > MAX_SCENARIO_BYTES:
+                raise ScenarioError(source, f"larger than {MAX_SCENARIO_BYTES} bytes: not a scenario file")
             text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ScenarioError(source, f"cannot read: {exc}") from None
+        except UnicodeDecodeError as exc:
+            raise ScenarioError(source, f"not UTF-8 text (byte {exc.start}): not a TOML scenario") from None
+        except OSError as exc:
+            raise ScenarioError(source, f"cannot read: {exc.strerror or exc}") from None
         name = path.stem
     try:
         return name, tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, f"malformed TOML: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(source, "malformed TOML: arrays or tables nested too deeply") from None
 
 
 def _flatten(raw: Mapping[str, Any], origin: str) -> dict[str, Any]:
@@ -293,6 +318,8 @@ def parse_override(text: str) -> tuple[str, Any]:
         value = tomllib.loads(f"v = {raw_value}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw_value
+    except RecursionError:
+        raise ScenarioError(path, "value nested too deeply") from None
     return path, value
 
 
@@ -326,4 +353,24 @@ def validate(name: str, flat: Mapping[str, Any]) -> Scenario:
         raise ScenarioError("magnet.calibration", "fit needs two channels (magnet.channels = 2)")
     if values["load.spring_nm_per_rad"] > 0.0 and values["load.step_by"] != "none":
         raise ScenarioError("load.step_by", "a load is either a spring or a step, not both")
+    _check_load_holdable(values)
     return Scenario(name=name, values=values)
+
+
+def _check_load_holdable(values: Mapping[str, Any]) -> None:
+    """The largest load torque on the way to the target must be less than what the brake and the
+    Coulomb friction together oppose (|T_L| < T_b + T_c); a larger load runs away from the brake."""
+    hold = values["brake.torque_nm"] + values["plant.coulomb_torque_nm"]
+    base = values["load.torque_nm"]
+    loads = [("load.torque_nm", abs(base))]
+    if values["load.step_by"] != "none":
+        loads.append(("load.step_torque_nm", abs(base + values["load.step_torque_nm"])))
+    k = values["load.spring_nm_per_rad"]
+    if k > 0.0:
+        zero = math.radians(values["load.spring_zero_deg"])
+        for angle in (0.0, math.radians(values["motion.target_deg"])):
+            loads.append(("load.spring_nm_per_rad", abs(base + k * (angle - zero))))
+    key, torque = max(loads, key=lambda item: item[1])
+    if not torque < hold:
+        raise ScenarioError(key, f"load torque {torque:g} N·m on the way to the target is more than the brake can hold "
+                                 f"(brake.torque_nm + plant.coulomb_torque_nm = {hold:g} N·m)")

@@ -24,9 +24,14 @@ def read_text_columns(path: Path) -> dict[str, list[str]]:
             if not reader.fieldnames:
                 raise InputError(f"{path}: empty CSV (no header row)")
             columns: dict[str, list[str]] = {name: [] for name in reader.fieldnames}
+            width = len(reader.fieldnames)
             for row in reader:
+                # A ragged row (more or fewer cells than the header) is an error, not a silent shift.
+                if None in row or any(row[name] is None for name in reader.fieldnames):
+                    cells = width + len(row.get(None) or []) if None in row else sum(row[n] is not None for n in reader.fieldnames)
+                    raise InputError(f"{path}: line {reader.line_num} has {cells} cells, the header has {width}")
                 for name in reader.fieldnames:
-                    columns[name].append(row[name] if row[name] is not None else "")
+                    columns[name].append(row[name])
     except FileNotFoundError:
         raise InputError(f"{path}: no such file") from None
     except (UnicodeDecodeError, csv.Error) as exc:

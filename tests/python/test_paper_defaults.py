@@ -24,6 +24,8 @@ def test_paper_toml_equals_cpp_defaults(section):
     default = getattr(_core.ExperimentConfig(), section)
     compared = 0
     for name, value in _fields(default):
+        if section == "simulation" and name == "duration_s":
+            continue  # "auto" in the TOML (derived from the move; test_run_status checks it), 2 s in C++
         other = getattr(from_toml, name)
         assert other == pytest.approx(value, rel=1e-12, abs=1e-15), f"{section}.{name}: toml {other} vs C++ {value}"
         compared += 1
