@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,11 @@ class OneLineErrors(click.Group):
 
     def main(self, *args: Any, **kwargs: Any) -> Any:  # noqa: D102
         kwargs["standalone_mode"] = False
+        # SIGTERM ends a command like Ctrl-C: output files are not left half-written, workers stop.
+        try:
+            previous = signal.signal(signal.SIGTERM, _interrupt)
+        except ValueError:  # not the main thread: leave the signals alone
+            previous = None
         try:
             rv = super().main(*args, **kwargs)
         except click.exceptions.Abort:
@@ -39,7 +45,14 @@ class OneLineErrors(click.Group):
         except SimulationError as exc:  # e.g. tolerances or a step limit the integrator cannot meet
             click.echo(f"predstop: simulation failed: {exc}", err=True)
             sys.exit(EXIT_USAGE)
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
         sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def scenario_options(func: Any) -> Any:

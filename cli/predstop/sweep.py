@@ -13,13 +13,14 @@ from array import array
 from collections import Counter, deque
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from predstop import _core
-from predstop.errors import ScenarioError, SweepCaseError
+from predstop.errors import PredstopError, ScenarioError, SweepCaseError
 from predstop.scenario import KEYS, Scenario, validate
 
 PERCENTILES = (50, 95, 99)
@@ -173,7 +174,10 @@ def _stream(scenario: Scenario, runs: int, jobs: int, vary: dict[str, tuple[floa
             if len(pending) >= IN_FLIGHT_PER_JOB * jobs:
                 break
         while pending:
-            rows = pending.popleft().result()
+            try:
+                rows = pending.popleft().result()
+            except BrokenProcessPool:
+                raise PredstopError("sweep: a worker process ended abruptly (killed, or out of memory)") from None
             start = next(starts, None)
             if start is not None:
                 pending.append(pool.submit(_run_chunk, task(start)))

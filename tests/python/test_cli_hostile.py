@@ -347,3 +347,27 @@ def test_json_of_a_moving_result_has_no_nan(runner):
                                   "--set", "sensor.spike_deg=10", "--json"])
     assert "NaN" not in result.stdout
     json.loads(result.stdout)
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_sigterm_leaves_no_partial_output(tmp_path, jobs):
+    exe = Path(sys.executable).with_name("predstop")
+    out = tmp_path / "s.csv"
+    proc = subprocess.Popen([str(exe), "sweep", "--runs", "100000", "--jobs", jobs, "--controllers", "predictive",
+                             "--csv", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline and not any(p.stat().st_size for p in tmp_path.glob(".s.csv.*")):
+            time.sleep(0.2)
+        assert list(tmp_path.glob(".s.csv.*")), "the sweep never started writing"
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    text = err.decode()
+    assert proc.returncode == 1, text
+    assert "Traceback" not in text and "predstop: aborted" in text
+    assert not out.exists() and not list(tmp_path.glob(".s.csv.*"))
