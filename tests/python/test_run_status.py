@@ -228,3 +228,11 @@ def test_load_the_brake_cannot_hold_is_rejected(runner, overrides, key):
 def test_load_the_brake_can_hold_still_runs():
     result = experiments.run(load_scenario("paper", ["load.torque_nm=0.005"]), "predictive")
     assert result.status == "stopped"
+
+
+def test_exit_codes_are_documented_in_help(runner):
+    text = " ".join(runner.invoke(main, ["--help"]).output.split())
+    assert "3 `run`/`compare`: a run did not end in a clean stop" in text
+    for command in ("run", "compare"):
+        text = " ".join(runner.invoke(main, [command, "--help"]).output.split())
+        assert "Exit code 3 when" in text
