@@ -54,7 +54,11 @@ void bind_enums(py::module_& m) {
       .value("NON_FINITE_SAMPLE", Status::NonFiniteSample)
       .value("DEGENERATE_ELLIPSE", Status::DegenerateEllipse)
       .value("INCOMPLETE_TURN", Status::IncompleteTurn)
-      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter);
+      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter)
+      .value("INVALID_FORGETTING", Status::InvalidForgetting)
+      .value("INVALID_COVARIANCE_BOUND", Status::InvalidCovarianceBound)
+      .value("INVALID_PLAUSIBILITY_BAND", Status::InvalidPlausibilityBand)
+      .value("INVALID_TORQUE_CONSTANT", Status::InvalidTorqueConstant);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

@@ -17,6 +17,8 @@ predstop_add_gtest(test_reactive_stop test_reactive_stop.cpp)
 predstop_add_gtest(test_ramp_stop test_ramp_stop.cpp)
 predstop_add_gtest(test_pid test_pid.cpp)
 predstop_add_gtest(test_no_allocation test_no_allocation.cpp)
+predstop_add_gtest(test_identification test_identification.cpp)
+predstop_add_gtest(test_adaptation test_adaptation.cpp)
 
 # The core must build for drives without exceptions or RTTI, warnings as errors.
 add_executable(core_strict_compile core_strict_compile.cpp)

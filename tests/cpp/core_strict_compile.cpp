@@ -33,6 +33,25 @@ int exercise() {
     (void)pid.step(observer.estimate());
     (void)ramp.step(est);
   }
+  // Identification and adaptation, as a drive would run them during and between moves.
+  DriveIdentifier<Scalar> drive_id;
+  if (drive_id.configure(DriveIdentifierParams<Scalar>{}) != Status::Ok) return 1;
+  BrakingLearner<Scalar, 64> learner;
+  if (learner.configure(BrakingLearnerParams<Scalar>{}) != Status::Ok) return 1;
+  TerminalCorrection<Scalar> correction;
+  if (correction.configure(TerminalCorrectionParams<Scalar>{}) != Status::Ok) return 1;
+  (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4));
+  for (int k = 0; k < 60; ++k) {
+    const Scalar t = Scalar(k) * Scalar(1e-3);
+    DriveSample<Scalar> ds;
+    ds.estimate = Estimate<Scalar>{t, Scalar(2.4) * t, Scalar(2.4), Scalar(1)};
+    ds.current = Scalar(0.2);
+    (void)drive_id.update(ds);
+    (void)learner.add_sample(t, Scalar(2.4) * t - Scalar(20) * t * t);
+  }
+  (void)learner.finish_stop(Scalar(0.07));
+  (void)correction.update(Scalar(1.5), Scalar(1.49));
+  if (!(learner.model().deceleration > Scalar(0)) || !(drive_id.inertia() > Scalar(0))) return 1;
   return brakes > 0 ? 0 : 1;
 }
 

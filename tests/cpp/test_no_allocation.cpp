@@ -96,6 +96,12 @@ void run_all_steps() {
   KalmanObserverParams<Scalar> kp;
   kp.outlier_gate = Scalar(5);
   MagnetDecoder<Scalar> decoder;
+  DriveIdentifier<Scalar> drive_id;
+  ASSERT_EQ(drive_id.configure(DriveIdentifierParams<Scalar>{}), Status::Ok);
+  BrakingLearner<Scalar, 128> learner;
+  ASSERT_EQ(learner.configure(BrakingLearnerParams<Scalar>{}), Status::Ok);
+  TerminalCorrection<Scalar> correction;
+  ASSERT_EQ(correction.configure(TerminalCorrectionParams<Scalar>{}), Status::Ok);
   ASSERT_EQ(predictive.configure(pp), Status::Ok);
   ASSERT_EQ(reactive.configure(rp), Status::Ok);
   ASSERT_EQ(pid.configure(ip), Status::Ok);
@@ -119,6 +125,23 @@ void run_all_steps() {
       sink += decoder.decode(std::cos(est.angle), std::sin(est.angle)).angle;
       sink += solve_event_time(est.angle, est.speed, est.acceleration, Scalar(3)).tau;
       sink += braking_distance_coulomb_viscous(est.speed, Scalar(44), Scalar(0.2));
+      DriveSample<Scalar> ds;
+      ds.estimate = est;
+      ds.current = Scalar(0.2) + Scalar(k % 7) * Scalar(0.01);
+      ds.flags = static_cast<std::uint8_t>(k % 50 == 0);
+      (void)drive_id.update(ds);
+      sink += drive_id.inertia();
+      // Between moves: a 100-sample braking phase, then the fit (every 1000 calls).
+      const int phase = k % 1000;
+      const Scalar u = Scalar(phase) * Scalar(1e-3);
+      if (phase == 0) (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4));
+      if (phase < 100) (void)learner.add_sample(u, Scalar(2.4) * u - Scalar(15) * u * u);
+      if (phase == 100) {
+        (void)learner.finish_stop(Scalar(0.1));
+        sink += learner.model().deceleration;
+        (void)correction.update(Scalar(1.5), Scalar(1.49));
+        sink += correction.offset();
+      }
     }
   });
   EXPECT_EQ(n, 0);

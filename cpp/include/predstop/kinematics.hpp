@@ -97,4 +97,80 @@ inline Scalar travel_during_brake_lag(Scalar speed, Scalar a_brake, Scalar a_tot
   return extra > Scalar(0) ? extra : Scalar(0);
 }
 
+//! Travel and speed of a lagged brake transient: the brake starts to act at u = 0 from speed
+//! magnitude ω0 > 0 with the deceleration a(u) = a_c + a_b(1 − e^{−u/τ_b}), a_c = a_total − a_b
+//! acting at once (friction, load) and the brake's part a_b lagging (the model of
+//! travel_during_brake_lag, integrated exactly); the shaft holds once at rest.
+template <class Scalar>
+struct BrakeTransientPoint {
+  Scalar travel{0};  //!< distance travelled since u = 0, >= 0 [rad]
+  Scalar speed{0};   //!< speed magnitude, >= 0 (0 once at rest) [rad/s]
+};
+
+//! Speed magnitude of the lagged brake transient at u >= 0 before rest:
+//! ω(u) = ω0 − a_total·u + a_b τ_b (1 − e^{−u/τ_b}) [rad/s] (may be < 0 past the rest instant).
+template <class Scalar>
+inline Scalar brake_transient_speed(Scalar speed, Scalar a_brake, Scalar a_total, Scalar lag,
+                                    Scalar u) noexcept {
+  const Scalar w = std::abs(speed);
+  if (lag <= Scalar(0)) return w - a_total * u;
+  return w - a_total * u - a_brake * lag * std::expm1(-u / lag);
+}
+
+//! Rest instant u_s of the lagged brake transient, ω(u_s) = 0 [s]: safeguarded Newton between 0
+//! and the bound (ω0 + a_b τ_b)/a_total used by travel_during_brake_lag (where ω <= 0).
+template <class Scalar>
+inline Scalar brake_transient_stop_time(Scalar speed, Scalar a_brake, Scalar a_total,
+                                        Scalar lag) noexcept {
+  const Scalar w = std::abs(speed);
+  if (lag <= Scalar(0) || a_brake <= Scalar(0)) return w / a_total;
+  Scalar lo = Scalar(0);
+  Scalar hi = (w + a_brake * lag) / a_total;
+  Scalar u = hi;
+  for (int iter = 0; iter < 60; ++iter) {
+    const Scalar f = brake_transient_speed(w, a_brake, a_total, lag, u);
+    if (f > Scalar(0)) lo = u; else hi = u;
+    const Scalar slope = -a_total + a_brake * std::exp(-u / lag);  // dω/du < 0 for u > 0
+    Scalar next = slope < Scalar(0) ? u - f / slope : Scalar(0.5) * (lo + hi);
+    if (!(next > lo && next < hi)) next = Scalar(0.5) * (lo + hi);
+    if (std::abs(next - u) <= Scalar(4) * std::numeric_limits<Scalar>::epsilon() * (Scalar(1) + u) ||
+        hi - lo <= std::numeric_limits<Scalar>::epsilon() * hi)
+      return next;
+    u = next;
+  }
+  return u;
+}
+
+//! Point of the lagged brake transient at u [s] after the brake starts to act, given its rest
+//! instant u_s (brake_transient_stop_time): travel = ω0 v − ½ a_total v² + a_b τ_b (v − τ_b(1 −
+//! e^{−v/τ_b})) with v = min(u, u_s), held after rest. Its rest travel is
+//! braking_distance_constant(ω0, a_total) + travel_during_brake_lag(ω0, a_b, a_total, τ_b) once
+//! the stop lasts several τ_b.
+template <class Scalar>
+inline BrakeTransientPoint<Scalar> brake_transient(Scalar speed, Scalar a_brake, Scalar a_total,
+                                                   Scalar lag, Scalar u,
+                                                   Scalar stop_time) noexcept {
+  BrakeTransientPoint<Scalar> out;
+  const Scalar w = std::abs(speed);
+  if (u <= Scalar(0) || w <= Scalar(0)) {
+    out.speed = u <= Scalar(0) ? w : Scalar(0);
+    return out;
+  }
+  const Scalar v = u < stop_time ? u : stop_time;
+  Scalar travel = w * v - Scalar(0.5) * a_total * v * v;
+  if (lag > Scalar(0)) travel += a_brake * lag * (v + lag * std::expm1(-v / lag));
+  out.travel = travel > Scalar(0) ? travel : Scalar(0);
+  out.speed = u < stop_time ? brake_transient_speed(w, a_brake, a_total, lag, u) : Scalar(0);
+  if (out.speed < Scalar(0)) out.speed = Scalar(0);
+  return out;
+}
+
+//! Point of the lagged brake transient at u [s] (the rest instant computed here).
+template <class Scalar>
+inline BrakeTransientPoint<Scalar> brake_transient(Scalar speed, Scalar a_brake, Scalar a_total,
+                                                   Scalar lag, Scalar u) noexcept {
+  return brake_transient(speed, a_brake, a_total, lag, u,
+                         brake_transient_stop_time(speed, a_brake, a_total, lag));
+}
+
 }  // namespace predstop

@@ -13,3 +13,5 @@
 #include "predstop/kalman_observer.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/calibration.hpp"
+#include "predstop/identification.hpp"
+#include "predstop/adaptation.hpp"

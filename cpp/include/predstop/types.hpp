@@ -47,6 +47,10 @@ enum class Status : std::uint8_t {
   DegenerateEllipse,       //!< calibration: the (bx, by) samples do not determine an ellipse
   IncompleteTurn,          //!< calibration: the samples do not cover one full turn
   InvalidFireTimeFilter,   //!< predictive fire_time_filter must be finite and >= 0
+  InvalidForgetting,       //!< estimator forgetting factor must be in (0, 1]
+  InvalidCovarianceBound,  //!< estimator prior std / covariance bound: finite and > 0
+  InvalidPlausibilityBand, //!< estimator band: finite with min < max, prior inside
+  InvalidTorqueConstant,   //!< drive identification torque_constant must be finite and > 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -105,6 +109,12 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::IncompleteTurn:
       return "samples: must cover at least one full turn, evenly enough for 8 harmonics";
     case Status::InvalidFireTimeFilter: return "fire_time_filter: must be finite and >= 0 [s]";
+    case Status::InvalidForgetting: return "forgetting: must be in (0, 1]";
+    case Status::InvalidCovarianceBound:
+      return "prior_std/max_covariance_trace: must be finite and > 0";
+    case Status::InvalidPlausibilityBand:
+      return "band: bounds finite with min < max and the prior inside";
+    case Status::InvalidTorqueConstant: return "torque_constant: must be finite and > 0 [N*m/A]";
   }
   return "unknown status";
 }
@@ -137,6 +147,10 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidFieldBand: return "field_low";
     case Status::InvalidSingleChannelRange: return "single_channel_range";
     case Status::InvalidFireTimeFilter: return "fire_time_filter";
+    case Status::InvalidForgetting: return "forgetting";
+    case Status::InvalidCovarianceBound: return "prior_std";
+    case Status::InvalidPlausibilityBand: return "band";
+    case Status::InvalidTorqueConstant: return "torque_constant";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

@@ -1,0 +1,567 @@
+#pragma once
+//! \file adaptation.hpp
+//! Learning across stops: between moves, the braking phase of the last stop (command instant
+//! known, angle samples until rest) updates the belief of the braking deceleration
+//! a = (T_b + T_c ± T_L)/J, the dead time τ_d and the brake lag τ_b (eq. 12–16 generalized) by a
+//! robust maximum-a-posteriori Gauss–Newton fit of the lagged-brake transient of kinematics.hpp,
+//! so each stop counts by what it can tell (a slow stop says little about τ_d). The estimate
+//! drifts as a random walk between stops (brake fade, load change), never leaves its plausibility
+//! band, and can be reset, frozen and inspected. TerminalCorrection is the simple baseline: a
+//! per-stop aim offset learned from the final error. Never used during a stop; allocation-free.
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "predstop/detail/validate.hpp"
+#include "predstop/kinematics.hpp"
+#include "predstop/predictive_stop.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+//! What a braking phase identifies (the controller's braking model).
+template <class Scalar>
+struct BrakingModel {
+  Scalar deceleration{Scalar(44)};  //!< a = (T_b + T_c ± T_L)/J once the brake has risen [rad/s²]
+  Scalar dead_time{Scalar(0.02)};   //!< τ_d, command to brake action [s] (eq. 16)
+  Scalar brake_lag{Scalar(0.005)};  //!< τ_b, first-order brake torque lag [s]
+};
+
+//! The braking model a predictive stop's parameters describe for motion in direction dir
+//! (viscous friction left out: B·ω is < 0.2 % of a on `paper`).
+template <class Scalar>
+inline BrakingModel<Scalar> braking_model_of(const PredictiveStopParams<Scalar>& p,
+                                             Scalar dir) noexcept {
+  BrakingModel<Scalar> m;
+  const Scalar d = dir < Scalar(0) ? Scalar(-1) : Scalar(1);
+  m.deceleration = (p.brake_torque + p.coulomb_torque + d * p.load_torque) / p.inertia;
+  m.dead_time = p.dead_time;
+  m.brake_lag = p.brake_lag;
+  return m;
+}
+
+//! Share of the deceleration that lags with the brake, a_b/a = T_b/(T_b + T_c ± T_L) [1].
+template <class Scalar>
+inline Scalar brake_share_of(const PredictiveStopParams<Scalar>& p, Scalar dir) noexcept {
+  const Scalar d = dir < Scalar(0) ? Scalar(-1) : Scalar(1);
+  const Scalar total = p.brake_torque + p.coulomb_torque + d * p.load_torque;
+  const Scalar share = total > Scalar(0) ? p.brake_torque / total : Scalar(1);
+  return share < Scalar(0) ? Scalar(0) : (share > Scalar(1) ? Scalar(1) : share);
+}
+
+//! A predictive stop's parameters carrying a learned braking model: J, T_c, B and T_L stay (the
+//! controller's beliefs), T_b = J·a − T_c ∓ T_L so that braking_model_of() returns `m`, and τ_d, τ_b
+//! are replaced. T_b is kept above what validate() needs to hold the load.
+template <class Scalar>
+inline PredictiveStopParams<Scalar> with_braking_model(PredictiveStopParams<Scalar> p,
+                                                       const BrakingModel<Scalar>& m,
+                                                       Scalar dir) noexcept {
+  const Scalar d = dir < Scalar(0) ? Scalar(-1) : Scalar(1);
+  Scalar tb = p.inertia * m.deceleration - p.coulomb_torque - d * p.load_torque;
+  const Scalar floor = Scalar(1.01) * std::abs(p.load_torque) - p.coulomb_torque;
+  const Scalar tiny = Scalar(1e-3) * p.inertia * m.deceleration;
+  if (tb < floor) tb = floor;
+  if (tb < tiny) tb = tiny;
+  p.brake_torque = tb;
+  p.dead_time = m.dead_time;
+  p.brake_lag = m.brake_lag;
+  return p;
+}
+
+//! Settings of the braking learner. Units: a [rad/s²], τ [s], angles [rad], speeds [rad/s].
+template <class Scalar>
+struct BrakingLearnerParams {
+  BrakingModel<Scalar> prior{};  //!< belief before the first stop (e.g. braking_model_of(model))
+  //! σ of the prior; also the ceiling of the uncertainty (drift cannot widen it further).
+  BrakingModel<Scalar> prior_std{Scalar(15), Scalar(0.008), Scalar(0.004)};
+  BrakingModel<Scalar> lower{Scalar(5), Scalar(0), Scalar(0)};  //!< plausibility band min
+  BrakingModel<Scalar> upper{Scalar(400), Scalar(0.1), Scalar(0.05)};  //!< plausibility band max
+  //! Random-walk σ added before each stop (0: a constant plant; e.g. 2 % of a per stop: fade).
+  BrakingModel<Scalar> drift_std{Scalar(0.5), Scalar(2e-4), Scalar(2e-4)};
+  Scalar brake_share{Scalar(0.9)};         //!< a_b/a, the part that lags (brake_share_of) [1]
+  Scalar angle_noise_std{Scalar(1e-3)};    //!< σ of one angle sample [rad]
+  Scalar angle_prior_std{Scalar(0.02)};    //!< σ of the angle given at the command [rad]
+  Scalar speed_prior_std{Scalar(0.3)};     //!< σ of the speed given at the command [rad/s]
+  Scalar rest_angle_std{Scalar(5e-4)};     //!< σ of the final rest angle given (0: not used) [rad]
+  Scalar robust_threshold{Scalar(3)};      //!< Huber threshold in σ: spikes are down-weighted [1]
+  int iterations{12};                      //!< Gauss–Newton iterations per stop
+  int min_samples{8};                      //!< fewer braking samples: the stop is not used
+};
+
+//! Validate learner settings; the Status names the first bad field.
+template <class Scalar>
+inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
+  const auto in_band = [](Scalar v, Scalar lo, Scalar hi) {
+    return is_finite(v) && is_finite(lo) && is_finite(hi) && lo < hi && v >= lo && v <= hi;
+  };
+  if (!in_band(p.prior.deceleration, p.lower.deceleration, p.upper.deceleration) ||
+      !(p.lower.deceleration > Scalar(0)) ||
+      !in_band(p.prior.dead_time, p.lower.dead_time, p.upper.dead_time) ||
+      p.lower.dead_time < Scalar(0) ||
+      !in_band(p.prior.brake_lag, p.lower.brake_lag, p.upper.brake_lag) ||
+      p.lower.brake_lag < Scalar(0))
+    return Status::InvalidPlausibilityBand;
+  if (!detail::finite_positive(p.prior_std.deceleration) ||
+      !detail::finite_positive(p.prior_std.dead_time) ||
+      !detail::finite_positive(p.prior_std.brake_lag) ||
+      !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std))
+    return Status::InvalidCovarianceBound;
+  if (!detail::finite_non_negative(p.drift_std.deceleration) ||
+      !detail::finite_non_negative(p.drift_std.dead_time) ||
+      !detail::finite_non_negative(p.drift_std.brake_lag))
+    return Status::InvalidProcessNoise;
+  if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
+    return Status::InvalidPlausibilityBand;
+  if (!detail::finite_positive(p.angle_noise_std) || !detail::finite_non_negative(p.rest_angle_std) ||
+      !detail::finite_positive(p.robust_threshold))
+    return Status::InvalidMeasurementNoise;
+  if (p.iterations < 1 || p.iterations > 100 || p.min_samples < 6)
+    return Status::TooFewSamples;
+  return Status::Ok;
+}
+
+//! What the last stop told the learner (inspection).
+template <class Scalar>
+struct BrakingFit {
+  Status status{Status::NotConfigured};  //!< Ok: the stop updated the belief
+  int samples{0};                 //!< braking samples used
+  int dropped{0};                 //!< samples dropped (buffer full, before the command)
+  int faults{0};                  //!< faulted or non-finite samples ignored
+  int iterations{0};              //!< Gauss–Newton iterations run
+  Scalar residual_rms{0};         //!< rms of the angle residuals after the fit [rad]
+  Scalar noise_ratio{1};          //!< √(χ²/dof): > 1 widens this stop's uncertainty [1]
+  BrakingModel<Scalar> fitted{};  //!< the posterior mean after this stop (before band clamp)
+  BrakingModel<Scalar> alone_std{};  //!< σ this stop alone would give (no prior): what it tells
+  Scalar command_angle{0};        //!< fitted angle at the command [rad]
+  Scalar command_speed{0};        //!< fitted speed at the command (signed) [rad/s]
+  Scalar predicted_rest{0};       //!< rest angle of the fitted model [rad]
+};
+
+//! Learns the braking model from whole stops. Capacity = braking samples kept per stop.
+template <class Scalar, int Capacity = 512>
+class BrakingLearner {
+ public:
+  static constexpr int kModel = 3;   // a, τ_d, τ_b
+  static constexpr int kParams = 5;  // + angle and speed at the command (nuisance)
+  using ModelMatrix = Eigen::Matrix<Scalar, kModel, kModel>;
+  using ModelVector = Eigen::Matrix<Scalar, kModel, 1>;
+
+  //! Validate and adopt settings; starts from the prior. Not real-time.
+  Status configure(const BrakingLearnerParams<Scalar>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    reset();
+    return s;
+  }
+
+  //! Back to the prior (e.g. a brake was replaced); settings stay.
+  void reset() noexcept {
+    mean_ << params_.prior.deceleration, params_.prior.dead_time, params_.prior.brake_lag;
+    cov_.setZero();
+    cov_.diagonal() << sq(params_.prior_std.deceleration), sq(params_.prior_std.dead_time),
+        sq(params_.prior_std.brake_lag);
+    stops_ = 0;
+    recording_ = false;
+    count_ = 0;
+    fit_ = BrakingFit<Scalar>{};
+  }
+
+  //! Freeze: finish_stop() still fits and reports, but the belief stays unchanged.
+  void set_frozen(bool frozen) noexcept { frozen_ = frozen; }
+  bool frozen() const noexcept { return frozen_; }
+
+  //! The lagging share a_b/a to assume from the next stop on (e.g. after the model changed).
+  Status set_brake_share(Scalar share) noexcept {
+    if (!(share >= Scalar(0) && share <= Scalar(1))) return Status::InvalidPlausibilityBand;
+    params_.brake_share = share;
+    return Status::Ok;
+  }
+
+  //! Start recording a stop: the instant the brake command was issued [s] and the estimated
+  //! angle [rad] and (signed) speed [rad/s] at that instant; the sign of the speed is the
+  //! direction of the move. Non-finite input → NonFiniteSample and nothing is recorded.
+  Status begin_stop(Scalar command_time, Scalar angle, Scalar speed) noexcept {
+    recording_ = false;
+    count_ = 0;
+    fit_ = BrakingFit<Scalar>{};
+    if (!configured_) return fit_.status = Status::NotConfigured;
+    if (!is_finite(command_time) || !is_finite(angle) || !is_finite(speed) || speed == Scalar(0))
+      return fit_.status = Status::NonFiniteSample;
+    command_time_ = command_time;
+    command_angle_ = angle;
+    command_speed_ = speed;
+    recording_ = true;
+    return Status::Ok;
+  }
+
+  //! One angle sample of the braking phase (from the command until rest). Prefer the measured
+  //! angle: an observer's θ̂ lags while the deceleration changes and biases τ_d. A sample with
+  //! flags != 0 or a non-finite value is not recorded (Fault / NonFiniteSample).
+  Status add_sample(Scalar time, Scalar angle, std::uint8_t flags = 0) noexcept {
+    if (!recording_) return Status::NotConfigured;
+    if (flags != 0 || !is_finite(time) || !is_finite(angle)) {
+      ++fit_.faults;
+      return flags != 0 ? Status::Fault : Status::NonFiniteSample;
+    }
+    if (time < command_time_ || count_ >= Capacity) {
+      ++fit_.dropped;
+      return Status::Ok;
+    }
+    times_[static_cast<std::size_t>(count_)] = time - command_time_;
+    angles_[static_cast<std::size_t>(count_)] = angle - command_angle_;
+    ++count_;
+    return Status::Ok;
+  }
+
+  //! End of the stop: fit its braking phase and (unless frozen) update the belief. rest_angle is
+  //! the final rest angle [rad] (NaN: not used). Returns the fit's status (TooFewSamples when the
+  //! stop cannot tell anything: the belief stays). Not real-time (≈ iterations·6·samples model
+  //! evaluations), allocation-free.
+  Status finish_stop(Scalar rest_angle) noexcept {
+    if (!recording_) return Status::NotConfigured;
+    recording_ = false;
+    fit_.samples = count_;
+    if (count_ < params_.min_samples) return fit_.status = Status::TooFewSamples;
+    const bool use_rest = is_finite(rest_angle) && params_.rest_angle_std > Scalar(0);
+    rest_ = use_rest ? rest_angle - command_angle_ : Scalar(0);
+    return fit(use_rest);
+  }
+
+  //! Current belief (inside the plausibility band).
+  BrakingModel<Scalar> model() const noexcept {
+    return BrakingModel<Scalar>{mean_(0), mean_(1), mean_(2)};
+  }
+  //! Standard deviation of each estimate (√ of the covariance diagonal).
+  BrakingModel<Scalar> std_dev() const noexcept {
+    return BrakingModel<Scalar>{std::sqrt(cov_(0, 0)), std::sqrt(cov_(1, 1)),
+                                std::sqrt(cov_(2, 2))};
+  }
+  //! Covariance of (a [rad/s²], τ_d [s], τ_b [s]).
+  const ModelMatrix& covariance() const noexcept { return cov_; }
+  //! Stops that updated the belief.
+  int stops() const noexcept { return stops_; }
+  const BrakingFit<Scalar>& last_fit() const noexcept { return fit_; }
+  const BrakingLearnerParams<Scalar>& params() const noexcept { return params_; }
+
+  //! The controller's parameters with the learned braking model (see with_braking_model()).
+  PredictiveStopParams<Scalar> apply(const PredictiveStopParams<Scalar>& p,
+                                     Scalar dir) const noexcept {
+    return with_braking_model(p, model(), dir);
+  }
+
+  //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad].
+  static Scalar travel(Scalar s, Scalar a, Scalar td, Scalar tb, Scalar w0, Scalar share,
+                       Scalar stop_time) noexcept {
+    if (s <= td) return w0 * s;  // the drive holds its speed until the brake acts (eq. 16)
+    return w0 * td + brake_transient(w0, share * a, a, tb, s - td, stop_time).travel;
+  }
+
+ private:
+  using Vector = Eigen::Matrix<Scalar, kParams, 1>;
+  using Matrix = Eigen::Matrix<Scalar, kParams, kParams>;
+  static constexpr Scalar sq(Scalar x) noexcept { return x * x; }
+
+  struct Point {
+    Scalar a, td, tb, w0;  // model (w0 = speed magnitude at the command)
+    Scalar theta0;         // angle offset at the command (relative to the given angle)
+  };
+
+  Point point_of(const Vector& x) const noexcept { return Point{x(0), x(1), x(2), x(4), x(3)}; }
+
+  //! Clamp a parameter vector into the plausibility band (a model the fit may evaluate).
+  void clamp(Vector& x) const noexcept {
+    const auto c = [](Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); };
+    x(0) = c(x(0), params_.lower.deceleration, params_.upper.deceleration);
+    x(1) = c(x(1), params_.lower.dead_time, params_.upper.dead_time);
+    x(2) = c(x(2), params_.lower.brake_lag, params_.upper.brake_lag);
+    if (x(4) < Scalar(1e-6)) x(4) = Scalar(1e-6);
+  }
+
+  //! Travel of the model at every sample, plus the rest travel: residuals into r.
+  template <class Out>
+  void residuals(const Point& q, bool use_rest, Out& r) const noexcept {
+    const Scalar share = params_.brake_share;
+    const Scalar us = brake_transient_stop_time(q.w0, share * q.a, q.a, q.tb);
+    const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
+    const Scalar inv = Scalar(1) / params_.angle_noise_std;
+    for (int k = 0; k < count_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Scalar model = q.theta0 + dir * travel(times_[i], q.a, q.td, q.tb, q.w0, share, us);
+      r[i] = (angles_[i] - model) * inv;
+    }
+    if (use_rest) {
+      const Scalar rest =
+          q.theta0 + dir * travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us);
+      r[static_cast<std::size_t>(count_)] = (rest_ - rest) / params_.rest_angle_std;
+    }
+  }
+
+  //! Robust (Huber) weight of a normalized residual.
+  Scalar huber(Scalar r) const noexcept {
+    const Scalar c = params_.robust_threshold;
+    const Scalar m = std::abs(r);
+    return m <= c ? Scalar(1) : c / m;
+  }
+
+  Status fit(bool use_rest) noexcept {
+    // Predict: the plant may have drifted since the last stop (random walk), bounded by the prior.
+    ModelMatrix prior_cov = cov_;
+    if (!frozen_) {
+      prior_cov(0, 0) += sq(params_.drift_std.deceleration);
+      prior_cov(1, 1) += sq(params_.drift_std.dead_time);
+      prior_cov(2, 2) += sq(params_.drift_std.brake_lag);
+      bound(prior_cov);
+    }
+    Matrix p0 = Matrix::Zero();
+    p0.template topLeftCorner<kModel, kModel>() = prior_cov;
+    p0(3, 3) = sq(params_.angle_prior_std);
+    p0(4, 4) = sq(params_.speed_prior_std);
+    Vector m0;
+    m0 << mean_(0), mean_(1), mean_(2), Scalar(0), std::abs(command_speed_);
+    // Whitening x = m0 + L z with L Lᵀ = P₀: the prior term is |z|² and the steps well scaled.
+    const Eigen::LLT<Matrix> llt(p0);
+    if (llt.info() != Eigen::Success) return fit_.status = Status::InvalidCovarianceBound;
+    const Matrix l = llt.matrixL();
+    const int n = count_ + (use_rest ? 1 : 0);
+    Vector z = Vector::Zero();
+    Vector x = m0;
+    Scalar cost = objective(z, x, use_rest, n);
+    Matrix h = Matrix::Identity();
+    int iter = 0;
+    for (; iter < params_.iterations; ++iter) {
+      // Jacobian of the residuals in z by central differences (the model has a kink at τ_d).
+      Vector g = z;  // gradient of ½(|W r|² + |z|²)
+      h.setIdentity();
+      eval(x, use_rest, r0_);
+      for (int j = 0; j < kParams; ++j) {
+        const Scalar step = Scalar(1e-3);
+        Vector xp = x + l.col(j) * step;
+        Vector xm = x - l.col(j) * step;
+        clamp(xp);
+        clamp(xm);
+        eval(xp, use_rest, rp_);
+        eval(xm, use_rest, rm_);
+        for (int k = 0; k < n; ++k) {
+          const auto i = static_cast<std::size_t>(k);
+          jac_[i][static_cast<std::size_t>(j)] = (rp_[i] - rm_[i]) / (Scalar(2) * step);
+        }
+      }
+      for (int k = 0; k < n; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        const Scalar w = huber(r0_[i]);
+        for (int a = 0; a < kParams; ++a) {
+          const Scalar ja = jac_[i][static_cast<std::size_t>(a)];
+          g(a) += w * ja * r0_[i];
+          for (int b = 0; b <= a; ++b) h(a, b) += w * ja * jac_[i][static_cast<std::size_t>(b)];
+        }
+      }
+      for (int a = 0; a < kParams; ++a)
+        for (int b = a + 1; b < kParams; ++b) h(a, b) = h(b, a);
+      const Vector delta = -h.ldlt().solve(g);
+      if (!delta.allFinite()) break;
+      // Backtracking: accept the first step length that lowers the robust cost.
+      Scalar length = Scalar(1);
+      bool improved = false;
+      for (int half = 0; half < 8; ++half, length *= Scalar(0.5)) {
+        const Vector zc = z + length * delta;
+        Vector xc = m0 + l * zc;
+        clamp(xc);
+        const Scalar c = objective(zc, xc, use_rest, n);
+        if (c < cost) {
+          z = zc;
+          x = xc;
+          improved = (cost - c) > Scalar(1e-6) * (Scalar(1) + cost);
+          cost = c;
+          break;
+        }
+      }
+      if (!improved) break;
+    }
+    // Final information at the solution, and the goodness of fit: χ²/dof > 1 widens the stop.
+    eval(x, use_rest, r0_);
+    Scalar chi2 = 0;
+    Scalar angle_ss = 0;
+    for (int k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      chi2 += huber(r0_[i]) * r0_[i] * r0_[i];
+      if (k < count_) angle_ss += r0_[i] * r0_[i];
+    }
+    const int dof = n > kParams ? n - kParams : 1;
+    Scalar ratio = std::sqrt(chi2 / Scalar(dof));
+    if (!(ratio > Scalar(1))) ratio = Scalar(1);
+    Matrix info = Matrix::Zero();  // data information in z (without the prior's identity)
+    for (int j = 0; j < kParams; ++j) {
+      Vector xp = x + l.col(j) * Scalar(1e-3);
+      Vector xm = x - l.col(j) * Scalar(1e-3);
+      clamp(xp);
+      clamp(xm);
+      eval(xp, use_rest, rp_);
+      eval(xm, use_rest, rm_);
+      for (int k = 0; k < n; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        jac_[i][static_cast<std::size_t>(j)] = (rp_[i] - rm_[i]) / Scalar(2e-3);
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Scalar w = huber(r0_[i]);
+      for (int a = 0; a < kParams; ++a)
+        for (int b = 0; b < kParams; ++b)
+          info(a, b) += w * jac_[i][static_cast<std::size_t>(a)] * jac_[i][static_cast<std::size_t>(b)];
+    }
+    info /= ratio * ratio;
+    const Matrix post_z = (info + Matrix::Identity()).inverse();
+    Matrix post = l * post_z * l.transpose();
+    post = Scalar(0.5) * (post + post.transpose()).eval();
+    // What this stop alone tells: the data information with only the nuisance priors.
+    {
+      const Matrix info_x = l.transpose().inverse() * info * l.inverse();
+      Matrix alone = info_x;
+      alone(3, 3) += Scalar(1) / p0(3, 3);
+      alone(4, 4) += Scalar(1) / p0(4, 4);
+      for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
+      const Matrix alone_cov = alone.inverse();
+      fit_.alone_std = BrakingModel<Scalar>{std::sqrt(std::abs(alone_cov(0, 0))),
+                                            std::sqrt(std::abs(alone_cov(1, 1))),
+                                            std::sqrt(std::abs(alone_cov(2, 2)))};
+    }
+    fit_.iterations = iter;
+    fit_.residual_rms =
+        params_.angle_noise_std * std::sqrt(angle_ss / Scalar(count_ > 0 ? count_ : 1));
+    fit_.noise_ratio = ratio;
+    fit_.fitted = BrakingModel<Scalar>{x(0), x(1), x(2)};
+    fit_.command_angle = command_angle_ + x(3);
+    const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
+    fit_.command_speed = dir * x(4);
+    {
+      const Scalar share = params_.brake_share;
+      const Scalar us = brake_transient_stop_time(x(4), share * x(0), x(0), x(2));
+      fit_.predicted_rest = fit_.command_angle +
+                            dir * travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us);
+    }
+    if (!x.allFinite() || !post.allFinite()) return fit_.status = Status::NonFiniteSample;
+    if (!frozen_) {
+      mean_ = x.template head<kModel>();
+      cov_ = post.template topLeftCorner<kModel, kModel>();
+      bound(cov_);
+      ++stops_;
+    }
+    return fit_.status = Status::Ok;
+  }
+
+  //! Keep the covariance symmetric, positive and never wider than the prior.
+  void bound(ModelMatrix& c) const noexcept {
+    const Scalar ceiling[kModel] = {sq(params_.prior_std.deceleration),
+                                    sq(params_.prior_std.dead_time),
+                                    sq(params_.prior_std.brake_lag)};
+    for (int i = 0; i < kModel; ++i) {
+      if (!(c(i, i) > Scalar(0))) c(i, i) = std::numeric_limits<Scalar>::min();
+      if (c(i, i) > ceiling[i]) {
+        const Scalar s = std::sqrt(ceiling[i] / c(i, i));
+        c.row(i) *= s;
+        c.col(i) *= s;
+      }
+    }
+  }
+
+  template <class Buffer>
+  void eval(const Vector& x, bool use_rest, Buffer& r) const noexcept {
+    residuals(point_of(x), use_rest, r);
+  }
+
+  Scalar objective(const Vector& z, const Vector& x, bool use_rest, int n) noexcept {
+    eval(x, use_rest, r0_);
+    Scalar c = z.squaredNorm();
+    const Scalar t = params_.robust_threshold;
+    for (int k = 0; k < n; ++k) {
+      const Scalar m = std::abs(r0_[static_cast<std::size_t>(k)]);
+      c += m <= t ? m * m : Scalar(2) * t * m - t * t;  // Huber loss (×2)
+    }
+    return c;
+  }
+
+  BrakingLearnerParams<Scalar> params_{};
+  ModelVector mean_{ModelVector::Zero()};
+  ModelMatrix cov_{ModelMatrix::Identity()};
+  std::array<Scalar, Capacity> times_{};
+  std::array<Scalar, Capacity> angles_{};
+  std::array<Scalar, Capacity + 1> r0_{};
+  std::array<Scalar, Capacity + 1> rp_{};
+  std::array<Scalar, Capacity + 1> rm_{};
+  std::array<std::array<Scalar, kParams>, Capacity + 1> jac_{};
+  BrakingFit<Scalar> fit_{};
+  Scalar command_time_{0};
+  Scalar command_angle_{0};
+  Scalar command_speed_{0};
+  Scalar rest_{0};
+  int count_{0};
+  int stops_{0};
+  bool recording_{false};
+  bool configured_{false};
+  bool frozen_{false};
+};
+
+//! Settings of the terminal-error correction (the baseline to beat).
+template <class Scalar>
+struct TerminalCorrectionParams {
+  Scalar gain{Scalar(0.5)};           //!< share of each final error removed at the next stop [1]
+  Scalar max_offset{Scalar(0.035)};   //!< plausibility band of the aim offset, ± [rad] (2°)
+};
+
+//! Validate terminal-correction settings.
+template <class Scalar>
+inline Status validate(const TerminalCorrectionParams<Scalar>& p) noexcept {
+  if (!(p.gain > Scalar(0) && p.gain <= Scalar(1))) return Status::InvalidGains;
+  if (!detail::finite_positive(p.max_offset)) return Status::InvalidPlausibilityBand;
+  return Status::Ok;
+}
+
+//! Per-stop aim-offset learning: after a stop that ended at θ_rest for the target θ_ref, the
+//! offset o ← o − g·(θ_rest − θ_ref) (bounded to ±max_offset); the next move aims at θ_ref + o.
+//! Corrects any constant bias but does not know why, so it re-learns at every change of speed.
+template <class Scalar>
+class TerminalCorrection {
+ public:
+  Status configure(const TerminalCorrectionParams<Scalar>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    reset();
+    return s;
+  }
+  void reset() noexcept {
+    offset_ = Scalar(0);
+    last_error_ = Scalar(0);
+    stops_ = 0;
+  }
+  void set_frozen(bool frozen) noexcept { frozen_ = frozen; }
+  bool frozen() const noexcept { return frozen_; }
+
+  //! One finished stop: rest angle and its target [rad]. Non-finite input changes nothing.
+  Status update(Scalar rest_angle, Scalar target) noexcept {
+    if (!configured_) return Status::NotConfigured;
+    if (!is_finite(rest_angle) || !is_finite(target)) return Status::NonFiniteSample;
+    last_error_ = rest_angle - target;
+    if (frozen_) return Status::Ok;
+    Scalar o = offset_ - params_.gain * last_error_;
+    const Scalar m = params_.max_offset;
+    offset_ = o > m ? m : (o < -m ? -m : o);
+    ++stops_;
+    return Status::Ok;
+  }
+
+  Scalar offset() const noexcept { return offset_; }           //!< aim offset o [rad]
+  Scalar aimed_target(Scalar target) const noexcept { return target + offset_; }  //!< [rad]
+  Scalar last_error() const noexcept { return last_error_; }   //!< θ_rest − θ_ref [rad]
+  int stops() const noexcept { return stops_; }
+
+ private:
+  TerminalCorrectionParams<Scalar> params_{};
+  Scalar offset_{0};
+  Scalar last_error_{0};
+  int stops_{0};
+  bool configured_{false};
+  bool frozen_{false};
+};
+
+}  // namespace predstop

@@ -1,0 +1,318 @@
+#pragma once
+//! \file identification.hpp
+//! In-move identification of a drive (plant eq. 1 with the drive's measured current): a recursive
+//! least-squares estimator with exponential forgetting, bounded covariance, an outlier gate and a
+//! plausibility box, and a wrapper that estimates the inertia J and the resisting torque
+//! T_resist (load + friction) from K_t·i − T_resist = J·α during a move. Fixed-size Eigen,
+//! noexcept, allocation-free; a faulted or non-finite sample never changes an estimate.
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "predstop/detail/validate.hpp"
+#include "predstop/predictive_stop.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+//! Settings of a recursive least-squares estimator of N parameters x in y = φᵀx + noise.
+template <class Scalar, int N>
+struct RlsParams {
+  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  Vector prior{Vector::Zero()};      //!< initial estimate x₀ [units of x]
+  Vector prior_std{Vector::Ones()};  //!< initial standard deviation of x₀ (P₀ = diag(σ²)) [units of x]
+  Vector lower{Vector::Constant(-std::numeric_limits<Scalar>::max())};  //!< plausibility band min
+  Vector upper{Vector::Constant(std::numeric_limits<Scalar>::max())};   //!< plausibility band max
+  Scalar forgetting{1};              //!< λ in (0, 1]: weight λᵏ on a sample k updates old (1 = none)
+  Scalar noise_std{1};               //!< standard deviation of the noise on y [units of y]
+  //! Bound on trace(P) [units of x², summed]; forgetting without excitation cannot wind P up past
+  //! it (P is scaled back). <= 0 or non-finite is invalid; use a large value for "no bound".
+  Scalar max_covariance_trace{Scalar(1e12)};
+  //! Samples whose innovation exceeds gate·√(φᵀPφ + σ²) are skipped (0 = off) [1].
+  Scalar outlier_gate{0};
+  //! After this many consecutive rejections the next sample is accepted: a gate cannot lock the
+  //! estimator out of a real change (as the observers' outlier gate) [samples, >= 1].
+  int max_consecutive_outliers{5};
+};
+
+//! Validate RLS settings; the Status names the first bad field.
+template <class Scalar, int N>
+inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
+  if (!(p.forgetting > Scalar(0) && p.forgetting <= Scalar(1))) return Status::InvalidForgetting;
+  if (!detail::finite_positive(p.noise_std)) return Status::InvalidMeasurementNoise;
+  if (!detail::finite_positive(p.max_covariance_trace)) return Status::InvalidCovarianceBound;
+  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
+    return Status::InvalidOutlierGate;
+  Scalar trace = 0;
+  for (int i = 0; i < N; ++i) {
+    if (!detail::finite_positive(p.prior_std(i))) return Status::InvalidCovarianceBound;
+    if (!is_finite(p.lower(i)) || !is_finite(p.upper(i)) || !(p.lower(i) < p.upper(i)) ||
+        !is_finite(p.prior(i)) || p.prior(i) < p.lower(i) || p.prior(i) > p.upper(i))
+      return Status::InvalidPlausibilityBand;
+    trace += p.prior_std(i) * p.prior_std(i);
+  }
+  if (trace > p.max_covariance_trace) return Status::InvalidCovarianceBound;
+  return Status::Ok;
+}
+
+//! Recursive least squares with exponential forgetting (min Σ λ^{n−k}(y_k − φ_kᵀx)²/σ² plus the
+//! prior weighted λⁿ), a bounded covariance and parameter projection onto the plausibility band.
+template <class Scalar, int N>
+class RecursiveLeastSquares {
+ public:
+  using Vector = Eigen::Matrix<Scalar, N, 1>;
+  using Matrix = Eigen::Matrix<Scalar, N, N>;
+
+  //! Validate and adopt settings; starts from the prior. Not real-time.
+  Status configure(const RlsParams<Scalar, N>& params) noexcept {
+    const Status s = detail::adopt_params(params, params_, configured_);
+    reset();
+    return s;
+  }
+
+  //! Back to the prior (x₀, P₀ = diag(σ₀²)); the settings stay.
+  void reset() noexcept {
+    x_ = params_.prior;
+    p_ = params_.prior_std.cwiseAbs2().asDiagonal();
+    updates_ = 0;
+    rejected_ = 0;
+    last_innovation_ = Scalar(0);
+  }
+
+  //! Freeze: update() leaves the estimate unchanged while frozen (Status::Ok is still returned).
+  void set_frozen(bool frozen) noexcept { frozen_ = frozen; }
+  bool frozen() const noexcept { return frozen_; }
+
+  //! One sample y = φᵀx (weight w scales 1/σ²). Non-finite φ, y or w → NonFiniteSample, and an
+  //! innovation past the gate → OutlierRejected: in both cases nothing changes. noexcept,
+  //! allocation-free.
+  Status update(const Vector& phi, Scalar y, Scalar weight = Scalar(1)) noexcept {
+    if (!configured_) return Status::NotConfigured;
+    if (!phi.allFinite() || !is_finite(y) || !is_finite(weight) || weight < Scalar(0))
+      return Status::NonFiniteSample;
+    if (frozen_ || weight == Scalar(0)) return Status::Ok;
+    const Scalar r = params_.noise_std * params_.noise_std / weight;  // sample variance
+    const Vector pphi = p_ * phi;
+    const Scalar s = phi.dot(pphi);  // φᵀPφ: variance of the prediction
+    const Scalar e = y - phi.dot(x_);
+    if (!is_finite(s) || !is_finite(e)) return Status::NonFiniteSample;
+    const Scalar gate = params_.outlier_gate;
+    if (gate > Scalar(0) && e * e > gate * gate * (s + r) &&
+        rejected_ < params_.max_consecutive_outliers) {
+      last_innovation_ = e;
+      ++rejected_;
+      return Status::OutlierRejected;
+    }
+    const Scalar lambda = params_.forgetting;
+    const Vector k = pphi / (lambda * r + s);
+    Vector x = x_ + k * e;
+    Matrix p = (p_ - k * pphi.transpose()) / lambda;
+    p = Scalar(0.5) * (p + p.transpose()).eval();  // keep P symmetric in finite precision
+    for (int i = 0; i < N; ++i)
+      if (!(p(i, i) > Scalar(0))) p(i, i) = std::numeric_limits<Scalar>::min();
+    const Scalar trace = p.trace();
+    if (!x.allFinite() || !p.allFinite() || !is_finite(trace)) return Status::NonFiniteSample;
+    if (trace > params_.max_covariance_trace) p *= params_.max_covariance_trace / trace;
+    // Parameter projection: an estimate can never leave its plausibility band.
+    x_ = x.cwiseMax(params_.lower).cwiseMin(params_.upper);
+    p_ = p;
+    last_innovation_ = e;
+    rejected_ = 0;
+    ++updates_;
+    return Status::Ok;
+  }
+
+  const Vector& estimate() const noexcept { return x_; }
+  //! P: the covariance of the estimate for the noise_std given [units of x²].
+  const Matrix& covariance() const noexcept { return p_; }
+  //! √P_ii: standard deviation of parameter i [units of x_i].
+  Scalar std_dev(int i) const noexcept { return std::sqrt(p_(i, i)); }
+  //! Innovation y − φᵀx of the last sample seen (accepted or rejected) [units of y].
+  Scalar last_innovation() const noexcept { return last_innovation_; }
+  std::uint32_t updates() const noexcept { return updates_; }
+  bool configured() const noexcept { return configured_; }
+  const RlsParams<Scalar, N>& params() const noexcept { return params_; }
+
+ private:
+  RlsParams<Scalar, N> params_{};
+  Vector x_{Vector::Zero()};
+  Matrix p_{Matrix::Identity()};
+  Scalar last_innovation_{0};
+  std::uint32_t updates_{0};
+  int rejected_{0};
+  bool configured_{false};
+  bool frozen_{false};
+};
+
+//! What a drive has at one sample: the observer's estimate and the measured motor current.
+template <class Scalar>
+struct DriveSample {
+  Estimate<Scalar> estimate;  //!< θ̂ [rad], ω̂ [rad/s], α̂ [rad/s²] at estimate.time [s]
+  Scalar current{0};          //!< measured motor current i [A]
+  std::uint8_t flags{0};      //!< != 0: a sensor/decoder/current fault; the sample is ignored
+};
+
+//! Settings of the in-move drive identification (eq. 1: K_t·i − T_resist = J·α while driving).
+template <class Scalar>
+struct DriveIdentifierParams {
+  Scalar torque_constant{Scalar(0.02)};     //!< K_t, known [N·m/A]
+  Scalar inertia_prior{Scalar(5e-4)};       //!< J₀ [kg·m²]
+  Scalar inertia_prior_std{Scalar(2.5e-4)}; //!< σ of J₀ [kg·m²]
+  Scalar inertia_min{Scalar(2.5e-4)};       //!< plausibility band of J [kg·m²]
+  Scalar inertia_max{Scalar(1e-3)};
+  Scalar resisting_prior{Scalar(2e-3)};     //!< T_resist₀ opposing the motion [N·m]
+  Scalar resisting_prior_std{Scalar(5e-3)}; //!< σ of T_resist₀ [N·m]
+  Scalar resisting_min{Scalar(-0.01)};      //!< plausibility band of T_resist [N·m]
+  Scalar resisting_max{Scalar(0.02)};
+  Scalar current_noise_std{Scalar(0.01)};   //!< noise on the (filtered) current [A]
+  Scalar forgetting{Scalar(0.999)};         //!< λ per sample (0.999 at 1 kHz: ~1 s memory)
+  //! Low-pass time constant applied to K_t·i before the regression [s]: set it to the observer's
+  //! acceleration filter time so both sides of eq. 1 see the same delay (0 = unfiltered). Like
+  //! the observer's α̂, the filter starts at 0 (a move starts at rest) and holds through faults.
+  Scalar current_filter_time{0};
+  Scalar sample_period{Scalar(1e-3)};       //!< Ts [s]
+  Scalar min_speed{Scalar(0.05)};           //!< |ω̂| below this (stiction, presliding) is skipped [rad/s]
+  Scalar outlier_gate{Scalar(5)};           //!< innovation gate in σ (0 = off) [1]
+  //! A raw current that jumps from the last accepted one by more than this is a spike: skipped
+  //! before the filter (which would spread it), at most 3 in a row (0 = off) [A].
+  Scalar current_spike_gate{0};
+};
+
+//! Validate drive-identification settings; the Status names the first bad field.
+template <class Scalar>
+inline Status validate(const DriveIdentifierParams<Scalar>& p) noexcept {
+  if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
+  if (!detail::finite_positive(p.inertia_prior) || !detail::finite_positive(p.inertia_min) ||
+      !is_finite(p.inertia_max) || !(p.inertia_min < p.inertia_max) ||
+      p.inertia_prior < p.inertia_min || p.inertia_prior > p.inertia_max)
+    return Status::InvalidPlausibilityBand;
+  if (!is_finite(p.resisting_prior) || !is_finite(p.resisting_min) ||
+      !is_finite(p.resisting_max) || !(p.resisting_min < p.resisting_max) ||
+      p.resisting_prior < p.resisting_min || p.resisting_prior > p.resisting_max)
+    return Status::InvalidPlausibilityBand;
+  if (!detail::finite_positive(p.inertia_prior_std) ||
+      !detail::finite_positive(p.resisting_prior_std))
+    return Status::InvalidCovarianceBound;
+  if (!detail::finite_positive(p.current_noise_std)) return Status::InvalidMeasurementNoise;
+  if (!(p.forgetting > Scalar(0) && p.forgetting <= Scalar(1))) return Status::InvalidForgetting;
+  if (!detail::finite_non_negative(p.current_filter_time)) return Status::InvalidFilterTime;
+  if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
+  if (!detail::finite_non_negative(p.min_speed)) return Status::InvalidRestSpeed;
+  if (!detail::finite_non_negative(p.outlier_gate) ||
+      !detail::finite_non_negative(p.current_spike_gate))
+    return Status::InvalidOutlierGate;
+  return Status::Ok;
+}
+
+//! In-move identification of J and T_resist: RLS on y = K_t·ī, φ = [α̂, sgn̄ ω̂] (eq. 1 with
+//! T_m = K_t·i, T_resist = T_L + T_f opposing the motion), ī and sgn̄ ω̂ through the same low-pass
+//! as the observer's α̂. The start ramp (α ≠ 0) identifies J, the cruise (α ≈ 0) T_resist.
+template <class Scalar>
+class DriveIdentifier {
+ public:
+  using Rls = RecursiveLeastSquares<Scalar, 2>;
+
+  //! Validate and adopt settings; starts from the priors. Not real-time.
+  Status configure(const DriveIdentifierParams<Scalar>& params) noexcept {
+    Status s = detail::adopt_params(params, params_, configured_);
+    if (s != Status::Ok) return s;
+    RlsParams<Scalar, 2> rp;
+    rp.prior << params.inertia_prior, params.resisting_prior;
+    rp.prior_std << params.inertia_prior_std, params.resisting_prior_std;
+    rp.lower << params.inertia_min, params.resisting_min;
+    rp.upper << params.inertia_max, params.resisting_max;
+    rp.forgetting = params.forgetting;
+    rp.noise_std = params.torque_constant * params.current_noise_std;
+    const Scalar w = params.inertia_max - params.inertia_min;
+    const Scalar r = params.resisting_max - params.resisting_min;
+    rp.max_covariance_trace = w * w + r * r;  // never wider than the band itself
+    const Scalar prior_trace = rp.prior_std.squaredNorm();
+    if (prior_trace > rp.max_covariance_trace) rp.max_covariance_trace = prior_trace;
+    rp.outlier_gate = params.outlier_gate;
+    s = rls_.configure(rp);
+    configured_ = (s == Status::Ok);
+    reset();
+    return s;
+  }
+
+  //! Back to the priors (e.g. a new load); settings stay.
+  void reset() noexcept {
+    rls_.reset();
+    filtered_torque_ = Scalar(0);
+    filtered_sign_ = Scalar(0);
+    last_current_ = Scalar(0);
+    spikes_ = 0;
+    last_speed_ = Scalar(0);
+  }
+
+  //! Freeze/unfreeze the estimates (update() still filters the current but changes nothing).
+  void set_frozen(bool frozen) noexcept { rls_.set_frozen(frozen); }
+  bool frozen() const noexcept { return rls_.frozen(); }
+
+  //! One sample while the drive drives (not while braking). Faulted or non-finite samples and
+  //! samples near rest change nothing. noexcept, allocation-free.
+  Status update(const DriveSample<Scalar>& s) noexcept {
+    if (!configured_) return Status::NotConfigured;
+    const Estimate<Scalar>& e = s.estimate;
+    if (s.flags != 0 || !is_finite(e.speed) || !is_finite(e.acceleration) ||
+        !is_finite(s.current) || !is_finite(e.time))
+      return s.flags != 0 ? Status::Fault : Status::NonFiniteSample;
+    const Scalar gate = params_.current_spike_gate;
+    if (gate > Scalar(0) && std::abs(s.current - last_current_) > gate && spikes_ < 3) {
+      ++spikes_;
+      return Status::OutlierRejected;
+    }
+    spikes_ = 0;
+    last_current_ = s.current;
+    const Scalar torque = params_.torque_constant * s.current;
+    const Scalar ts = params_.sample_period;
+    const Scalar tf = params_.current_filter_time;
+    // Both sides of eq. 1 through the same filter: LPF(K_t·i) = J·α̂ + T_resist·LPF(sign ω̂).
+    filtered_torque_ = (tf * filtered_torque_ + ts * torque) / (tf + ts);
+    filtered_sign_ = (tf * filtered_sign_ + ts * sign(e.speed)) / (tf + ts);
+    if (std::abs(e.speed) < params_.min_speed) return Status::Ok;
+    typename Rls::Vector phi;
+    phi << e.acceleration, filtered_sign_;
+    const Status st = rls_.update(phi, filtered_torque_);
+    if (st == Status::Ok) last_speed_ = std::abs(e.speed);
+    return st;
+  }
+
+  Scalar inertia() const noexcept { return rls_.estimate()(0); }            //!< Ĵ [kg·m²]
+  Scalar resisting_torque() const noexcept { return rls_.estimate()(1); }   //!< T̂_resist [N·m]
+  Scalar inertia_std() const noexcept { return rls_.std_dev(0); }           //!< σ(Ĵ) [kg·m²]
+  Scalar resisting_torque_std() const noexcept { return rls_.std_dev(1); }  //!< σ(T̂) [N·m]
+  //! |ω̂| of the last accepted sample (the speed T̂_resist was seen at) [rad/s].
+  Scalar last_speed() const noexcept { return last_speed_; }
+  const Rls& estimator() const noexcept { return rls_; }
+  const DriveIdentifierParams<Scalar>& params() const noexcept { return params_; }
+
+  //! The controller's model with the identified J and T_resist: inertia ← Ĵ, and the part of
+  //! T̂_resist its friction belief (T_c + B·|ω|) does not explain becomes load_torque along the
+  //! direction `dir` of the move. Brake torque, dead time and lag stay (adaptation.hpp learns them).
+  PredictiveStopParams<Scalar> apply(PredictiveStopParams<Scalar> model,
+                                     Scalar dir) const noexcept {
+    model.inertia = inertia();
+    const Scalar friction = model.coulomb_torque + model.viscous_coefficient * last_speed_;
+    Scalar load = resisting_torque() - friction;
+    const Scalar hold = Scalar(0.95) * (model.brake_torque + model.coulomb_torque);
+    if (load > hold) load = hold;   // validate(): the brake must hold the load
+    if (load < -hold) load = -hold;
+    model.load_torque = (dir < Scalar(0) ? -load : load);
+    return model;
+  }
+
+ private:
+  DriveIdentifierParams<Scalar> params_{};
+  Rls rls_{};
+  Scalar filtered_torque_{0};
+  Scalar filtered_sign_{0};
+  Scalar last_current_{0};
+  Scalar last_speed_{0};
+  int spikes_{0};
+  bool configured_{false};
+};
+
+}  // namespace predstop

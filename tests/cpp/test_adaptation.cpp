@@ -1,0 +1,354 @@
+// Learning across stops: the lagged-brake transient against the kinematics it extends, and the
+// braking learner on synthetic stops integrated independently (RK4 of ω̇ = −a(u), dead time,
+// sensor noise and quantization) with a known deceleration, dead time and lag.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "predstop/adaptation.hpp"
+
+namespace {
+
+using predstop::BrakingLearner;
+using predstop::BrakingLearnerParams;
+using predstop::BrakingModel;
+using predstop::Status;
+
+TEST(BrakeTransient, RestTravelIsTheKinematicsDistancePlusLagTravel) {
+  for (double w : {0.5, 2.4, 5.0}) {
+    const double a = 40.0, ab = 36.0, lag = 0.005;
+    const double rest = predstop::brake_transient(w, ab, a, lag, 10.0).travel;
+    const double kin = predstop::braking_distance_constant(w, a) +
+                       predstop::travel_during_brake_lag(w, ab, a, lag);
+    const double us = predstop::brake_transient_stop_time(w, ab, a, lag);
+    // travel_during_brake_lag is exact up to a_b τ_b² e^{−u_s/τ_b} (its own error bound).
+    EXPECT_NEAR(rest, kin, 2.0 * ab * lag * lag * std::exp(-us / lag) + 1e-12) << w;
+    EXPECT_NEAR(predstop::brake_transient_speed(w, ab, a, lag, us), 0.0, 1e-12);
+    // d travel / du is the speed.
+    const double u = 0.3 * us, h = 1e-6;
+    const double slope = (predstop::brake_transient(w, ab, a, lag, u + h).travel -
+                          predstop::brake_transient(w, ab, a, lag, u - h).travel) / (2 * h);
+    EXPECT_NEAR(slope, predstop::brake_transient(w, ab, a, lag, u).speed, 1e-6);
+  }
+  // No lag: the constant-deceleration distance exactly (eq. 5).
+  EXPECT_NEAR(predstop::brake_transient(2.0, 30.0, 40.0, 0.0, 1.0).travel,
+              predstop::braking_distance_constant(2.0, 40.0), 1e-15);
+}
+
+// One braking phase from an independent integration: command at t_c (between samples), the drive
+// holds ω0 for τ_d, then ω̇ = −(a_c + a_b(1 − e^{−u/τ_b})) until rest.
+struct Plant {
+  double a = 26.15;     // rad/s² total once the brake has risen
+  double share = 0.88;  // a_b / a
+  double dead_time = 0.027;
+  double lag = 0.008;
+  double noise = 8.7e-4;  // rad (0.05°)
+  double lsb = 2 * M_PI / 4096;
+  double spike_probability = 0;
+  double fault_probability = 0;
+};
+
+struct Stop {
+  std::vector<double> t, theta;
+  std::vector<std::uint8_t> flags;
+  double command_time = 0, command_angle = 0, speed = 0, rest = 0;
+};
+
+Stop simulate(const Plant& p, double speed, unsigned seed, double angle0 = 1.0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Stop s;
+  s.command_time = 0.5 + 0.37e-3;  // between two 1 ms samples
+  s.command_angle = angle0;
+  s.speed = speed;
+  const double dir = speed < 0 ? -1 : 1;
+  double w = std::abs(speed), x = 0.0;
+  const double h = 1e-5;
+  double t = s.command_time;
+  auto decel = [&](double tt) {
+    const double uu = tt - s.command_time - p.dead_time;
+    if (uu < 0) return 0.0;
+    return p.a * (1 - p.share) + p.a * p.share * (1 - std::exp(-uu / p.lag));
+  };
+  double next_sample = std::ceil(s.command_time * 1000.0) / 1000.0;
+  int rest_samples = 0;
+  while (rest_samples < 30) {
+    while (t + h <= next_sample + 1e-15) {
+      if (w > 0) {
+        // RK4 on (x, w) with ω clamped at rest (the brake holds).
+        const double k1w = -decel(t), k1x = w;
+        const double k2w = -decel(t + h / 2), k2x = w + h / 2 * k1w;
+        const double k3w = -decel(t + h / 2), k3x = w + h / 2 * k2w;
+        const double k4w = -decel(t + h), k4x = w + h * k3w;
+        const double wn = w + h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+        if (wn <= 0) {  // NOLINT
+          const double frac = w / (w - wn);  // stop inside the step: linear to rest
+          x += frac * h * w / 2;
+          w = 0;
+        } else {
+          x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+          w = wn;
+        }
+      }
+      t += h;
+    }
+    double meas = angle0 + dir * x + p.noise * g(rng);
+    meas = std::round(meas / p.lsb) * p.lsb;
+    if (u01(rng) < p.spike_probability) meas += (u01(rng) < 0.5 ? -1 : 1) * 0.0175;  // 1° spike
+    std::uint8_t flag = 0;
+    if (u01(rng) < p.fault_probability) {
+      flag = 1;
+      meas = 1e6;
+    }
+    s.t.push_back(next_sample);
+    s.theta.push_back(meas);
+    s.flags.push_back(flag);
+    if (w == 0) ++rest_samples;
+    next_sample += 1e-3;
+  }
+  s.rest = angle0 + dir * x + 0.1 * p.noise * g(rng);  // average of many rest samples
+  return s;
+}
+
+template <class Scalar, int Cap>
+Status feed(BrakingLearner<Scalar, Cap>& l, const Stop& s) {
+  EXPECT_EQ(l.begin_stop(Scalar(s.command_time), Scalar(s.command_angle), Scalar(s.speed)),
+            Status::Ok);
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    l.add_sample(Scalar(s.t[k]), Scalar(s.theta[k]), s.flags[k]);
+  return l.finish_stop(Scalar(s.rest));
+}
+
+template <class Scalar>
+BrakingLearnerParams<Scalar> nominal_params(double share) {
+  BrakingLearnerParams<Scalar> p;  // the nominal belief: 44 rad/s², 20 ms, 5 ms
+  p.brake_share = Scalar(share);
+  p.drift_std = BrakingModel<Scalar>{Scalar(0), Scalar(0), Scalar(0)};
+  return p;
+}
+
+template <class Scalar>
+void recovers_a_known_brake() {
+  Plant plant;
+  BrakingLearner<Scalar, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<Scalar>(plant.share)), Status::Ok);
+  // One fast stop already pins the deceleration and the rest angle (prior: a 68 % too high, τ_d
+  // 7 ms short, τ_b 3 ms short); τ_d and τ_b trade off within one transient (σ ≈ 2.5 ms each).
+  const Stop first = simulate(plant, 4.0, 1);
+  ASSERT_EQ(feed(learner, first), Status::Ok);
+  BrakingModel<Scalar> m = learner.model();
+  EXPECT_NEAR(double(m.deceleration), plant.a, 0.03 * plant.a);
+  EXPECT_NEAR(double(m.dead_time), plant.dead_time, 6.0e-3);
+  EXPECT_NEAR(double(m.brake_lag), plant.lag, 6.0e-3);
+  EXPECT_NEAR(double(learner.last_fit().predicted_rest), first.rest, 1e-3);
+  EXPECT_LT(double(learner.last_fit().alone_std.dead_time), 4e-3);
+  // More stops, mixed speeds: tighter, and the uncertainty says so.
+  for (unsigned k = 0; k < 5; ++k)
+    ASSERT_EQ(feed(learner, simulate(plant, 1.5 + 0.7 * k, 10 + k)), Status::Ok);
+  m = learner.model();
+  const BrakingModel<Scalar> sd = learner.std_dev();
+  EXPECT_NEAR(double(m.deceleration), plant.a, 0.02 * plant.a);
+  EXPECT_NEAR(double(m.dead_time), plant.dead_time, 2.0e-3);
+  EXPECT_NEAR(double(m.brake_lag), plant.lag, 2.0e-3);
+  EXPECT_LT(double(sd.deceleration), 0.02 * plant.a);
+  EXPECT_LT(double(sd.dead_time), 1.5e-3);
+  EXPECT_LT(std::abs(double(m.dead_time) - plant.dead_time), 3 * double(sd.dead_time));
+  EXPECT_LT(std::abs(double(m.brake_lag) - plant.lag), 3 * double(sd.brake_lag));
+  EXPECT_EQ(learner.stops(), 6);
+  EXPECT_LT(double(learner.last_fit().residual_rms), 2e-3);
+}
+
+TEST(BrakingLearner, RecoversAKnownBrakeDouble) { recovers_a_known_brake<double>(); }
+TEST(BrakingLearner, RecoversAKnownBrakeFloat) { recovers_a_known_brake<float>(); }
+
+TEST(BrakingLearner, ReverseMotionIsTheSameBrake) {
+  Plant plant;
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+  ASSERT_EQ(feed(learner, simulate(plant, -3.0, 2, -0.5)), Status::Ok);
+  EXPECT_NEAR(learner.model().deceleration, plant.a, 0.03 * plant.a);
+  EXPECT_NEAR(learner.model().dead_time, plant.dead_time, 6e-3);
+  EXPECT_LT(learner.last_fit().command_speed, 0.0);
+  EXPECT_NEAR(learner.last_fit().predicted_rest, simulate(plant, -3.0, 2, -0.5).rest, 1e-3);
+}
+
+TEST(BrakingLearner, SlowStopsSayLittleAboutTheDeadTime) {
+  Plant plant;
+  BrakingLearner<double, 512> slow, fast;
+  ASSERT_EQ(slow.configure(nominal_params<double>(plant.share)), Status::Ok);
+  ASSERT_EQ(fast.configure(nominal_params<double>(plant.share)), Status::Ok);
+  ASSERT_EQ(feed(slow, simulate(plant, 0.5, 3)), Status::Ok);
+  ASSERT_EQ(feed(fast, simulate(plant, 5.0, 3)), Status::Ok);
+  EXPECT_GT(slow.last_fit().alone_std.dead_time, 2.0 * fast.last_fit().alone_std.dead_time);
+  EXPECT_GT(slow.last_fit().alone_std.deceleration / plant.a,
+            2.0 * fast.last_fit().alone_std.deceleration / plant.a);
+  EXPECT_GT(slow.std_dev().dead_time, fast.std_dev().dead_time);
+}
+
+TEST(BrakingLearner, SpikesAndFaultsDoNotPushItOff) {
+  Plant plant;
+  plant.spike_probability = 0.03;
+  plant.fault_probability = 0.05;
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+  for (unsigned k = 0; k < 3; ++k) ASSERT_EQ(feed(learner, simulate(plant, 2.5 + k, 20 + k)), Status::Ok);
+  EXPECT_GT(learner.last_fit().faults, 0);
+  EXPECT_NEAR(learner.model().deceleration, plant.a, 0.03 * plant.a);
+  EXPECT_NEAR(learner.model().dead_time, plant.dead_time, 3e-3);
+  EXPECT_NEAR(learner.model().brake_lag, plant.lag, 3e-3);
+}
+
+TEST(BrakingLearner, AFaultedStopNeverUpdatesTheBelief) {
+  Plant plant;
+  plant.fault_probability = 1.0;  // every sample flagged
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+  const auto before = learner.model();
+  const auto cov = learner.covariance();
+  EXPECT_EQ(feed(learner, simulate(plant, 2.5, 4)), Status::TooFewSamples);
+  EXPECT_EQ(learner.model().deceleration, before.deceleration);
+  EXPECT_EQ(learner.model().dead_time, before.dead_time);
+  EXPECT_EQ(learner.covariance(), cov);
+  EXPECT_EQ(learner.stops(), 0);
+  // Non-finite samples are not recorded either.
+  ASSERT_EQ(learner.begin_stop(0.0, 0.0, 2.0), Status::Ok);
+  EXPECT_EQ(learner.add_sample(0.001, std::numeric_limits<double>::quiet_NaN()),
+            Status::NonFiniteSample);
+  EXPECT_EQ(learner.add_sample(std::numeric_limits<double>::infinity(), 0.0), Status::NonFiniteSample);
+  EXPECT_EQ(learner.add_sample(0.002, 0.0, 4), Status::Fault);
+  EXPECT_EQ(learner.finish_stop(0.0), Status::TooFewSamples);
+  EXPECT_EQ(learner.last_fit().faults, 3);
+  EXPECT_EQ(learner.begin_stop(0.0, std::numeric_limits<double>::quiet_NaN(), 2.0),
+            Status::NonFiniteSample);
+  EXPECT_EQ(learner.add_sample(0.001, 0.0), Status::NotConfigured);
+}
+
+TEST(BrakingLearner, NoisyStopsStayBoundedInsideTheBand) {
+  Plant plant;
+  plant.noise = 0.02;  // 1.1° rms: far more than the learner was told
+  BrakingLearner<float, 512> learner;
+  auto p = nominal_params<float>(plant.share);
+  p.drift_std = BrakingModel<float>{2.0f, 1e-3f, 1e-3f};
+  ASSERT_EQ(learner.configure(p), Status::Ok);
+  for (unsigned k = 0; k < 10; ++k) {
+    feed(learner, simulate(plant, 0.3 + 0.5 * k, 30 + k));
+    const auto m = learner.model();
+    const auto sd = learner.std_dev();
+    EXPECT_GE(m.deceleration, p.lower.deceleration);
+    EXPECT_LE(m.deceleration, p.upper.deceleration);
+    EXPECT_GE(m.dead_time, p.lower.dead_time);
+    EXPECT_LE(m.dead_time, p.upper.dead_time);
+    EXPECT_GE(m.brake_lag, p.lower.brake_lag);
+    EXPECT_LE(m.brake_lag, p.upper.brake_lag);
+    EXPECT_LE(sd.deceleration, p.prior_std.deceleration * 1.0001f);
+    EXPECT_LE(sd.dead_time, p.prior_std.dead_time * 1.0001f);
+    EXPECT_TRUE(std::isfinite(sd.brake_lag));
+  }
+  EXPECT_GT(learner.last_fit().noise_ratio, 5.0f);  // the fit notices the noise
+  EXPECT_NEAR(learner.model().deceleration, plant.a, 0.2 * plant.a);
+}
+
+TEST(BrakingLearner, APlantOutsideTheBandStopsAtItsEdge) {
+  Plant plant;
+  plant.a = 150.0;
+  BrakingLearner<double, 512> learner;
+  auto p = nominal_params<double>(plant.share);
+  p.upper.deceleration = 80.0;
+  ASSERT_EQ(learner.configure(p), Status::Ok);
+  for (unsigned k = 0; k < 3; ++k) feed(learner, simulate(plant, 3.0, 40 + k));
+  EXPECT_LE(learner.model().deceleration, 80.0);
+  EXPECT_NEAR(learner.model().deceleration, 80.0, 1e-9);
+}
+
+TEST(BrakingLearner, TracksBrakeFade) {
+  Plant plant;
+  plant.a = 44.0;
+  plant.share = 0.91;
+  plant.dead_time = 0.02;
+  plant.lag = 0.005;
+  BrakingLearner<double, 512> learner;
+  auto p = nominal_params<double>(plant.share);
+  p.drift_std = BrakingModel<double>{0.02 * 44.0, 2e-4, 2e-4};
+  ASSERT_EQ(learner.configure(p), Status::Ok);
+  for (unsigned k = 0; k < 20; ++k) {
+    plant.a *= 0.98;  // −2 % per stop
+    ASSERT_EQ(feed(learner, simulate(plant, 2.4, 50 + k)), Status::Ok);
+    if (k >= 3) {
+      EXPECT_NEAR(learner.model().deceleration, plant.a, 0.03 * plant.a) << k;
+    }
+  }
+}
+
+TEST(BrakingLearner, FreezeResetAndValidation) {
+  Plant plant;
+  BrakingLearner<double, 512> learner;
+  const auto p = nominal_params<double>(plant.share);
+  ASSERT_EQ(learner.configure(p), Status::Ok);
+  learner.set_frozen(true);
+  EXPECT_EQ(feed(learner, simulate(plant, 3.0, 5)), Status::Ok);
+  EXPECT_EQ(learner.model().deceleration, p.prior.deceleration);  // inspected, not adopted
+  EXPECT_NEAR(learner.last_fit().fitted.deceleration, plant.a, 0.05 * plant.a);
+  EXPECT_EQ(learner.stops(), 0);
+  learner.set_frozen(false);
+  EXPECT_EQ(feed(learner, simulate(plant, 3.0, 5)), Status::Ok);
+  EXPECT_NE(learner.model().deceleration, p.prior.deceleration);
+  learner.reset();
+  EXPECT_EQ(learner.model().deceleration, p.prior.deceleration);
+  EXPECT_EQ(learner.std_dev().dead_time, p.prior_std.dead_time);
+  auto bad = p;
+  bad.prior.dead_time = 0.5;  // outside [0, 0.1]
+  EXPECT_EQ(learner.configure(bad), Status::InvalidPlausibilityBand);
+  bad = p;
+  bad.prior_std.brake_lag = 0;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidCovarianceBound);
+  bad = p;
+  bad.drift_std.deceleration = -1;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidProcessNoise);
+  EXPECT_EQ(learner.set_brake_share(1.5), Status::InvalidPlausibilityBand);
+}
+
+TEST(BrakingLearner, ParamsRoundTripThroughThePredictiveStopModel) {
+  predstop::PredictiveStopParams<double> p;
+  p.coulomb_torque = 2e-3;
+  p.load_torque = -1e-3;
+  const BrakingModel<double> m{30.0, 0.027, 0.008};
+  for (double dir : {1.0, -1.0}) {
+    const auto q = predstop::with_braking_model(p, m, dir);
+    const auto back = predstop::braking_model_of(q, dir);
+    EXPECT_NEAR(back.deceleration, 30.0, 1e-12);
+    EXPECT_EQ(back.dead_time, 0.027);
+    EXPECT_EQ(back.brake_lag, 0.008);
+    EXPECT_EQ(q.inertia, p.inertia);
+    EXPECT_EQ(predstop::validate(q), Status::Ok);
+    EXPECT_NEAR(predstop::brake_share_of(q, dir), q.brake_torque / (30.0 * q.inertia), 1e-12);
+  }
+}
+
+TEST(TerminalCorrection, RemovesAConstantBiasAndStaysBounded) {
+  predstop::TerminalCorrection<double> c;
+  ASSERT_EQ(c.configure(predstop::TerminalCorrectionParams<double>{}), Status::Ok);
+  const double bias = 0.01, target = 1.5;  // every stop ends 0.57° long
+  double error = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double rest = c.aimed_target(target) + bias;
+    ASSERT_EQ(c.update(rest, target), Status::Ok);
+    error = rest - target;
+  }
+  EXPECT_LT(std::abs(error), 1e-5);
+  EXPECT_NEAR(c.offset(), -bias, 1e-5);
+  const double before = c.offset();
+  EXPECT_EQ(c.update(std::numeric_limits<double>::quiet_NaN(), target), Status::NonFiniteSample);
+  EXPECT_EQ(c.offset(), before);
+  for (int k = 0; k < 50; ++k) c.update(target + 1.0, target);  // absurd errors
+  EXPECT_GE(c.offset(), -0.035);
+  c.reset();
+  EXPECT_EQ(c.offset(), 0.0);
+  predstop::TerminalCorrectionParams<double> bad;
+  bad.gain = 0;
+  EXPECT_EQ(c.configure(bad), Status::InvalidGains);
+}
+
+}  // namespace

@@ -1,0 +1,388 @@
+// In-move identification: RLS against the batch least-squares solution, forgetting, bounded
+// covariance, plausibility band, outlier gate and faults; the drive identifier on a synthetic
+// start ramp + cruise (eq. 1 with the measured current).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "predstop/identification.hpp"
+
+namespace {
+
+using predstop::DriveIdentifier;
+using predstop::DriveIdentifierParams;
+using predstop::DriveSample;
+using predstop::RecursiveLeastSquares;
+using predstop::RlsParams;
+using predstop::Status;
+
+struct Data {
+  std::vector<Eigen::Vector3d> phi;
+  std::vector<double> y;
+};
+
+Data make_data(int n, unsigned seed, double noise) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Vector3d truth(1.5, -0.7, 0.25);
+  Data d;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector3d p(g(rng), g(rng), 1.0);
+    d.phi.push_back(p);
+    d.y.push_back(p.dot(truth) + noise * g(rng));
+  }
+  return d;
+}
+
+// min λⁿ (x − x₀)ᵀP₀⁻¹(x − x₀) + Σ λ^{n−k}(y_k − φ_kᵀx)²/σ²: the normal equations, solved at once.
+Eigen::Vector3d batch_solution(const Data& d, const RlsParams<double, 3>& p) {
+  const int n = static_cast<int>(d.y.size());
+  const double s2 = p.noise_std * p.noise_std;
+  Eigen::Matrix3d a = std::pow(p.forgetting, n) * p.prior_std.cwiseAbs2().cwiseInverse().asDiagonal().toDenseMatrix();
+  Eigen::Vector3d b = a * p.prior;
+  for (int k = 0; k < n; ++k) {
+    const double w = std::pow(p.forgetting, n - 1 - k) / s2;
+    a += w * d.phi[static_cast<std::size_t>(k)] * d.phi[static_cast<std::size_t>(k)].transpose();
+    b += w * d.phi[static_cast<std::size_t>(k)] * d.y[static_cast<std::size_t>(k)];
+  }
+  return a.ldlt().solve(b);
+}
+
+RlsParams<double, 3> wide_params(double forgetting) {
+  RlsParams<double, 3> p;
+  p.prior = Eigen::Vector3d(0.2, 0.1, -0.3);
+  p.prior_std = Eigen::Vector3d(3.0, 2.0, 1.0);
+  p.forgetting = forgetting;
+  p.noise_std = 0.1;
+  p.max_covariance_trace = 1e9;
+  return p;
+}
+
+TEST(Rls, MatchesBatchLeastSquaresWithoutForgetting) {
+  const Data d = make_data(400, 1, 0.1);
+  RecursiveLeastSquares<double, 3> rls;
+  const auto p = wide_params(1.0);
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  for (std::size_t k = 0; k < d.y.size(); ++k) ASSERT_EQ(rls.update(d.phi[k], d.y[k]), Status::Ok);
+  const Eigen::Vector3d batch = batch_solution(d, p);
+  EXPECT_LT((rls.estimate() - batch).norm(), 1e-10);
+  EXPECT_NEAR(rls.estimate()(0), 1.5, 0.02);
+  EXPECT_EQ(rls.updates(), 400u);
+}
+
+TEST(Rls, MatchesExponentiallyWeightedBatchSolution) {
+  for (double lambda : {0.99, 0.95}) {
+    const Data d = make_data(300, 7, 0.05);
+    RecursiveLeastSquares<double, 3> rls;
+    const auto p = wide_params(lambda);
+    ASSERT_EQ(rls.configure(p), Status::Ok);
+    for (std::size_t k = 0; k < d.y.size(); ++k) rls.update(d.phi[k], d.y[k]);
+    EXPECT_LT((rls.estimate() - batch_solution(d, p)).norm(), 1e-9) << "lambda " << lambda;
+  }
+}
+
+TEST(Rls, CovarianceIsTheBatchInverseInformation) {
+  const Data d = make_data(50, 3, 0.1);
+  RecursiveLeastSquares<double, 3> rls;
+  const auto p = wide_params(1.0);
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  Eigen::Matrix3d info = p.prior_std.cwiseAbs2().cwiseInverse().asDiagonal();
+  for (std::size_t k = 0; k < d.y.size(); ++k) {
+    rls.update(d.phi[k], d.y[k]);
+    info += d.phi[k] * d.phi[k].transpose() / (p.noise_std * p.noise_std);
+  }
+  EXPECT_LT((rls.covariance() - info.inverse()).norm(), 1e-12);
+  EXPECT_NEAR(rls.std_dev(0), std::sqrt(info.inverse()(0, 0)), 1e-12);
+}
+
+TEST(Rls, FloatBuildMatchesDoubleBatchSolution) {
+  const Data d = make_data(400, 5, 0.1);
+  RecursiveLeastSquares<float, 3> rls;
+  RlsParams<float, 3> p;
+  const auto pd = wide_params(0.995);
+  p.prior = pd.prior.cast<float>();
+  p.prior_std = pd.prior_std.cast<float>();
+  p.forgetting = 0.995f;
+  p.noise_std = 0.1f;
+  p.max_covariance_trace = 1e9f;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  for (std::size_t k = 0; k < d.y.size(); ++k)
+    ASSERT_EQ(rls.update(d.phi[k].cast<float>(), static_cast<float>(d.y[k])), Status::Ok);
+  const Eigen::Vector3d batch = batch_solution(d, pd);
+  EXPECT_LT((rls.estimate().cast<double>() - batch).norm(), 1e-4);
+}
+
+TEST(Rls, NonFiniteSampleNeverChangesTheEstimate) {
+  const Data d = make_data(100, 2, 0.1);
+  RecursiveLeastSquares<double, 3> rls;
+  ASSERT_EQ(rls.configure(wide_params(0.99)), Status::Ok);
+  for (std::size_t k = 0; k < 50; ++k) rls.update(d.phi[k], d.y[k]);
+  const Eigen::Vector3d x = rls.estimate();
+  const Eigen::Matrix3d pm = rls.covariance();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(rls.update(Eigen::Vector3d(nan, 0, 1), 1.0), Status::NonFiniteSample);
+  EXPECT_EQ(rls.update(Eigen::Vector3d(1, 0, 1), inf), Status::NonFiniteSample);
+  EXPECT_EQ(rls.update(Eigen::Vector3d(1, 0, 1), 1.0, nan), Status::NonFiniteSample);
+  EXPECT_EQ(rls.update(Eigen::Vector3d(1e300, 1e300, 1), 1e300), Status::NonFiniteSample);
+  EXPECT_EQ(rls.estimate(), x);
+  EXPECT_EQ(rls.covariance(), pm);
+  EXPECT_EQ(rls.updates(), 50u);
+}
+
+TEST(Rls, OutlierGateRejectsSpikesAndKeepsTheEstimate) {
+  auto p = wide_params(1.0);
+  p.outlier_gate = 5.0;
+  const Data d = make_data(300, 4, 0.1);
+  RecursiveLeastSquares<double, 3> gated;
+  ASSERT_EQ(gated.configure(p), Status::Ok);
+  std::mt19937 rng(11);
+  int rejected = 0;
+  for (std::size_t k = 0; k < d.y.size(); ++k) {
+    const bool spike = k > 50 && k % 17 == 0;  // isolated: the gate never reaches its limit
+    const Status s = gated.update(d.phi[k], d.y[k] + (spike ? 25.0 : 0.0));
+    if (spike) {
+      EXPECT_EQ(s, Status::OutlierRejected) << k;
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 10);
+  EXPECT_NEAR(gated.estimate()(0), 1.5, 0.03);
+  EXPECT_NEAR(gated.estimate()(1), -0.7, 0.03);
+}
+
+TEST(Rls, CovarianceStaysBoundedWithoutExcitation) {
+  auto p = wide_params(0.9);
+  p.max_covariance_trace = 20.0;
+  RecursiveLeastSquares<double, 3> rls;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  // Only the first parameter is excited: forgetting would wind up the other directions as 0.9⁻ᵏ.
+  for (int k = 0; k < 5000; ++k) {
+    ASSERT_EQ(rls.update(Eigen::Vector3d(1, 0, 0), 1.5), Status::Ok);
+    ASSERT_LE(rls.covariance().trace(), 20.0 * (1 + 1e-12));
+    ASSERT_TRUE(rls.covariance().allFinite());
+  }
+  EXPECT_NEAR(rls.estimate()(0), 1.5, 1e-6);
+}
+
+TEST(Rls, EstimateNeverLeavesThePlausibilityBand) {
+  auto p = wide_params(0.99);
+  p.lower = Eigen::Vector3d(-1, -1, -1);
+  p.upper = Eigen::Vector3d(1, 1, 1);
+  p.prior.setZero();
+  RecursiveLeastSquares<double, 3> rls;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d phi(g(rng), g(rng), 1.0);
+    rls.update(phi, phi.dot(Eigen::Vector3d(50, -50, 3)) + 10 * g(rng));  // a plant far outside
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_GE(rls.estimate()(i), -1.0);
+      ASSERT_LE(rls.estimate()(i), 1.0);
+    }
+  }
+  EXPECT_GT(rls.estimate()(0), 0.5);  // pulled towards the plant, held by the band
+  EXPECT_LT(rls.estimate()(1), -0.5);
+}
+
+TEST(Rls, FreezeAndResetAndValidation) {
+  RecursiveLeastSquares<double, 3> rls;
+  EXPECT_EQ(rls.update(Eigen::Vector3d(1, 0, 0), 1.0), Status::NotConfigured);
+  auto p = wide_params(1.0);
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  rls.set_frozen(true);
+  EXPECT_EQ(rls.update(Eigen::Vector3d(1, 0, 0), 10.0), Status::Ok);
+  EXPECT_EQ(rls.estimate(), p.prior);
+  rls.set_frozen(false);
+  rls.update(Eigen::Vector3d(1, 0, 0), 10.0);
+  EXPECT_NE(rls.estimate(), p.prior);
+  rls.reset();
+  EXPECT_EQ(rls.estimate(), p.prior);
+  auto bad = p;
+  bad.forgetting = 0.0;
+  EXPECT_EQ(rls.configure(bad), Status::InvalidForgetting);
+  bad = p;
+  bad.forgetting = 1.01;
+  EXPECT_EQ(rls.configure(bad), Status::InvalidForgetting);
+  bad = p;
+  bad.prior_std(1) = -1;
+  EXPECT_EQ(rls.configure(bad), Status::InvalidCovarianceBound);
+  bad = p;
+  bad.max_covariance_trace = 1.0;  // below the prior's own trace
+  EXPECT_EQ(rls.configure(bad), Status::InvalidCovarianceBound);
+  bad = p;
+  bad.lower(0) = 5.0;  // prior outside the band
+  EXPECT_EQ(rls.configure(bad), Status::InvalidPlausibilityBand);
+  bad = p;
+  bad.noise_std = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(rls.configure(bad), Status::InvalidMeasurementNoise);
+  bad = p;
+  bad.max_consecutive_outliers = 0;
+  EXPECT_EQ(rls.configure(bad), Status::InvalidOutlierGate);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidForgetting), "forgetting");
+}
+
+// A synthetic move: start ramp at α = 25 rad/s² for 0.1 s, then cruise at 2.5 rad/s; the drive's
+// current follows eq. 1, the observer's α̂ is α through a first-order filter tf (as in observer.hpp)
+// and the identifier filters K_t·i the same way.
+template <class Scalar>
+struct SyntheticMove {
+  double inertia = 6.5e-4;   // kg·m² (model believes 5e-4)
+  double resisting = 3.0e-3; // N·m
+  double kt = 0.02;          // N·m/A
+  double tf = 0.02;          // s
+  double ts = 1e-3;          // s
+  double current_noise = 0.005;  // A
+  double spike_probability = 0.0;
+  double fault_probability = 0.0;
+
+  DriveIdentifierParams<Scalar> params() const {
+    DriveIdentifierParams<Scalar> p;
+    p.torque_constant = Scalar(kt);
+    p.current_filter_time = Scalar(tf);
+    p.sample_period = Scalar(ts);
+    p.current_noise_std = Scalar(current_noise);
+    return p;
+  }
+
+  // Runs n samples; returns the number of updates that changed nothing because of a fault.
+  int run(DriveIdentifier<Scalar>& id, int n, unsigned seed) const {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double alpha_hat = 0.0, w = 0.0, theta = 0.0;
+    int faults = 0;
+    for (int k = 0; k < n; ++k) {
+      const double t = k * ts;
+      const double alpha = t < 0.1 ? 25.0 : 0.0;
+      alpha_hat = (tf * alpha_hat + ts * alpha) / (tf + ts);
+      w += alpha * ts;
+      theta += w * ts;
+      double i = (inertia * alpha + resisting) / kt + current_noise * g(rng);
+      if (u(rng) < spike_probability) i += 3.0;  // a current-sense spike
+      DriveSample<Scalar> s;
+      s.estimate = predstop::Estimate<Scalar>{Scalar(t), Scalar(theta), Scalar(w), Scalar(alpha_hat)};
+      s.current = Scalar(i);
+      if (u(rng) < fault_probability) {
+        s.flags = 1;
+        s.current = Scalar(1e3);  // garbage that must never reach the estimate
+        const auto before = id.estimator().estimate();
+        EXPECT_EQ(id.update(s), Status::Fault);
+        EXPECT_EQ(id.estimator().estimate(), before);
+        ++faults;
+        continue;
+      }
+      id.update(s);
+    }
+    return faults;
+  }
+};
+
+template <class Scalar>
+void recovers_inertia_and_resisting_torque() {
+  SyntheticMove<Scalar> move;
+  DriveIdentifier<Scalar> id;
+  ASSERT_EQ(id.configure(move.params()), Status::Ok);
+  move.run(id, 400, 1);
+  EXPECT_NEAR(double(id.inertia()), move.inertia, 0.03 * move.inertia);
+  EXPECT_NEAR(double(id.resisting_torque()), move.resisting, 0.03 * move.resisting);
+  EXPECT_GT(double(id.inertia_std()), 0.0);
+  EXPECT_LT(double(id.inertia_std()), 0.05 * move.inertia);
+  EXPECT_LT(double(id.resisting_torque_std()), 0.05 * move.resisting);
+}
+
+TEST(DriveIdentifier, RecoversInertiaAndResistingTorqueDouble) {
+  recovers_inertia_and_resisting_torque<double>();
+}
+TEST(DriveIdentifier, RecoversInertiaAndResistingTorqueFloat) {
+  recovers_inertia_and_resisting_torque<float>();
+}
+
+TEST(DriveIdentifier, SpikesAndFaultsNeverPushItOff) {
+  SyntheticMove<double> move;
+  move.spike_probability = 0.02;
+  move.fault_probability = 0.05;
+  DriveIdentifier<double> id;
+  auto p = move.params();
+  p.current_spike_gate = 1.5;  // A: above the 0.96 A step at the start, below the 3 A spikes
+  ASSERT_EQ(id.configure(p), Status::Ok);
+  const int faults = move.run(id, 400, 3);
+  EXPECT_GT(faults, 5);
+  EXPECT_NEAR(id.inertia(), move.inertia, 0.05 * move.inertia);
+  EXPECT_NEAR(id.resisting_torque(), move.resisting, 0.05 * move.resisting);
+}
+
+TEST(DriveIdentifier, HeavyNoiseStaysInsideTheBand) {
+  SyntheticMove<float> move;
+  move.current_noise = 2.0;  // 40 × the cruise current
+  DriveIdentifier<float> id;
+  auto p = move.params();
+  p.current_noise_std = 0.01f;  // and the identifier is told the wrong noise
+  p.outlier_gate = 0;
+  ASSERT_EQ(id.configure(p), Status::Ok);
+  for (unsigned seed = 1; seed < 6; ++seed) {
+    move.run(id, 400, seed);
+    EXPECT_GE(id.inertia(), p.inertia_min);
+    EXPECT_LE(id.inertia(), p.inertia_max);
+    EXPECT_GE(id.resisting_torque(), p.resisting_min);
+    EXPECT_LE(id.resisting_torque(), p.resisting_max);
+    EXPECT_TRUE(std::isfinite(id.inertia_std()));
+  }
+}
+
+TEST(DriveIdentifier, NonFiniteSamplesAndRestChangeNothing) {
+  DriveIdentifier<double> id;
+  ASSERT_EQ(id.configure(DriveIdentifierParams<double>{}), Status::Ok);
+  const double j0 = id.inertia(), r0 = id.resisting_torque();
+  DriveSample<double> s;
+  s.estimate = predstop::Estimate<double>{0.0, 0.0, 2.0, std::numeric_limits<double>::quiet_NaN()};
+  s.current = 0.5;
+  EXPECT_EQ(id.update(s), Status::NonFiniteSample);
+  s.estimate.acceleration = 10.0;
+  s.estimate.speed = 0.0;  // at rest: stiction, not eq. 1
+  EXPECT_EQ(id.update(s), Status::Ok);
+  EXPECT_EQ(id.inertia(), j0);
+  EXPECT_EQ(id.resisting_torque(), r0);
+  EXPECT_EQ(id.estimator().updates(), 0u);
+}
+
+TEST(DriveIdentifier, AppliesToThePredictiveStopModel) {
+  SyntheticMove<double> move;
+  move.resisting = 4.0e-3;
+  DriveIdentifier<double> id;
+  ASSERT_EQ(id.configure(move.params()), Status::Ok);
+  move.run(id, 400, 5);
+  predstop::PredictiveStopParams<double> model;
+  model.coulomb_torque = 2e-3;
+  model.viscous_coefficient = 1e-5;
+  const auto adapted = id.apply(model, 1.0);
+  EXPECT_EQ(adapted.inertia, id.inertia());
+  EXPECT_NEAR(adapted.coulomb_torque + adapted.load_torque + 1e-5 * id.last_speed(),
+              id.resisting_torque(), 1e-12);
+  EXPECT_EQ(predstop::validate(adapted), Status::Ok);
+  const auto reverse = id.apply(model, -1.0);
+  EXPECT_EQ(reverse.load_torque, -adapted.load_torque);
+}
+
+TEST(DriveIdentifier, ValidationNamesTheField) {
+  DriveIdentifier<double> id;
+  DriveIdentifierParams<double> p;
+  p.torque_constant = 0;
+  EXPECT_EQ(id.configure(p), Status::InvalidTorqueConstant);
+  p = {};
+  p.inertia_min = 1e-3;
+  p.inertia_max = 5e-4;
+  EXPECT_EQ(id.configure(p), Status::InvalidPlausibilityBand);
+  p = {};
+  p.forgetting = 2;
+  EXPECT_EQ(id.configure(p), Status::InvalidForgetting);
+  DriveSample<double> s;
+  s.estimate.speed = 1;
+  EXPECT_EQ(id.update(s), Status::NotConfigured);
+}
+
+}  // namespace
