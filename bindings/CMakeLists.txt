@@ -4,7 +4,8 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_core MODULE
   module.cpp
   core.cpp
-  magnet.cpp)
+  magnet.cpp
+  identification.cpp)
 target_link_libraries(_core PRIVATE predstop::predstop predstop_warnings)
 if(TARGET predstop_sim)
   target_sources(_core PRIVATE sim.cpp)

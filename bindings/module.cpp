@@ -8,6 +8,7 @@ namespace py = pybind11;
 namespace predstop::bindings {
 void bind_core(py::module_& m);
 void bind_magnet(py::module_& m);
+void bind_identification(py::module_& m);
 #ifdef PREDSTOP_BINDINGS_HAVE_SIM
 void bind_sim(py::module_& m);
 #endif
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_core, m) {
                                                               PyExc_RuntimeError);
   predstop::bindings::bind_core(m);
   predstop::bindings::bind_magnet(m);
+  predstop::bindings::bind_identification(m);
 #ifdef PREDSTOP_BINDINGS_HAVE_SIM
   predstop::bindings::bind_sim(m);
 #endif

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'DecoderFlag', 'DecoderMode', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TrackingObserver', 'TrackingObserverParams', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration']
+__all__: list[str] = ['BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -88,6 +88,14 @@ class Status:
       INCOMPLETE_TURN
     
       INVALID_FIRE_TIME_FILTER
+    
+      INVALID_FORGETTING
+    
+      INVALID_COVARIANCE_BOUND
+    
+      INVALID_PLAUSIBILITY_BAND
+    
+      INVALID_TORQUE_CONSTANT
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     DEGENERATE_ELLIPSE: typing.ClassVar[Status]
@@ -99,11 +107,13 @@ class Status:
     INVALID_BRAKE_LAG: typing.ClassVar[Status]
     INVALID_BRAKE_TORQUE: typing.ClassVar[Status]
     INVALID_CALIBRATION: typing.ClassVar[Status]
+    INVALID_COVARIANCE_BOUND: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
     INVALID_FIELD_BAND: typing.ClassVar[Status]
     INVALID_FILTER_TIME: typing.ClassVar[Status]
     INVALID_FIRE_TIME_FILTER: typing.ClassVar[Status]
+    INVALID_FORGETTING: typing.ClassVar[Status]
     INVALID_FRICTION: typing.ClassVar[Status]
     INVALID_GAINS: typing.ClassVar[Status]
     INVALID_INERTIA: typing.ClassVar[Status]
@@ -113,11 +123,13 @@ class Status:
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
     INVALID_OUTLIER_GATE: typing.ClassVar[Status]
     INVALID_OUTPUT_LIMIT: typing.ClassVar[Status]
+    INVALID_PLAUSIBILITY_BAND: typing.ClassVar[Status]
     INVALID_PROCESS_NOISE: typing.ClassVar[Status]
     INVALID_REST_SPEED: typing.ClassVar[Status]
     INVALID_SAMPLE_PERIOD: typing.ClassVar[Status]
     INVALID_SINGLE_CHANNEL_RANGE: typing.ClassVar[Status]
     INVALID_TARGET: typing.ClassVar[Status]
+    INVALID_TORQUE_CONSTANT: typing.ClassVar[Status]
     NON_FINITE_MEASUREMENT: typing.ClassVar[Status]
     NON_FINITE_SAMPLE: typing.ClassVar[Status]
     NON_INCREASING_TIME: typing.ClassVar[Status]
@@ -1116,6 +1128,457 @@ class CalibrationFit:
         """
     @property
     def status(self) -> Status:
+        ...
+class BrakingModel:
+    """
+    braking deceleration, dead time and brake lag (SI units)
+    """
+    def __init__(self, deceleration: typing.SupportsFloat | typing.SupportsIndex = 44.0, dead_time: typing.SupportsFloat | typing.SupportsIndex = 0.02, brake_lag: typing.SupportsFloat | typing.SupportsIndex = 0.005) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def brake_lag(self) -> float:
+        """
+        τ_b [s]
+        """
+    @brake_lag.setter
+    def brake_lag(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_time(self) -> float:
+        """
+        τ_d [s]
+        """
+    @dead_time.setter
+    def dead_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def deceleration(self) -> float:
+        """
+        a = (T_b + T_c ± T_L)/J [rad/s²]
+        """
+    @deceleration.setter
+    def deceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class BrakingLearnerParams:
+    """
+    settings of the braking learner (SI units)
+    """
+    prior: BrakingModel
+    def __init__(self) -> None:
+        ...
+    @property
+    def angle_noise_std(self) -> float:
+        """
+        [rad]
+        """
+    @angle_noise_std.setter
+    def angle_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def angle_prior_std(self) -> float:
+        """
+        [rad]
+        """
+    @angle_prior_std.setter
+    def angle_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_share(self) -> float:
+        """
+        a_b/a [1]
+        """
+    @brake_share.setter
+    def brake_share(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drift_std(self) -> BrakingModel:
+        """
+        random-walk σ added before each stop
+        """
+    @drift_std.setter
+    def drift_std(self, arg0: BrakingModel) -> None:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @iterations.setter
+    def iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lower(self) -> BrakingModel:
+        """
+        plausibility band min
+        """
+    @lower.setter
+    def lower(self, arg0: BrakingModel) -> None:
+        ...
+    @property
+    def min_samples(self) -> int:
+        ...
+    @min_samples.setter
+    def min_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def prior_std(self) -> BrakingModel:
+        """
+        σ of the prior; the uncertainty ceiling
+        """
+    @prior_std.setter
+    def prior_std(self, arg0: BrakingModel) -> None:
+        ...
+    @property
+    def rest_angle_std(self) -> float:
+        """
+        [rad] (0: rest angle unused)
+        """
+    @rest_angle_std.setter
+    def rest_angle_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_threshold(self) -> float:
+        """
+        Huber threshold [σ]
+        """
+    @robust_threshold.setter
+    def robust_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_prior_std(self) -> float:
+        """
+        [rad/s]
+        """
+    @speed_prior_std.setter
+    def speed_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def upper(self) -> BrakingModel:
+        """
+        plausibility band max
+        """
+    @upper.setter
+    def upper(self, arg0: BrakingModel) -> None:
+        ...
+class BrakingFit:
+    """
+    what the last stop told the learner
+    """
+    @property
+    def alone_std(self) -> BrakingModel:
+        """
+        σ from this stop alone
+        """
+    @property
+    def command_angle(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def command_speed(self) -> float:
+        """
+        [rad/s]
+        """
+    @property
+    def dropped(self) -> int:
+        ...
+    @property
+    def faults(self) -> int:
+        ...
+    @property
+    def fitted(self) -> BrakingModel:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def noise_ratio(self) -> float:
+        """
+        √(χ²/dof) [1]
+        """
+    @property
+    def predicted_rest(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def residual_rms(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def status(self) -> Status:
+        ...
+class BrakingLearner:
+    """
+    learns deceleration, dead time and brake lag from whole stops (4096 samples)
+    """
+    def __init__(self, params: BrakingLearnerParams) -> None:
+        ...
+    def add_sample(self, time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, flags: typing.SupportsInt | typing.SupportsIndex = 0) -> Status:
+        ...
+    def add_samples(self, time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
+        """
+        add_sample over arrays → samples accepted
+        """
+    def apply(self, params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
+        ...
+    def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        covariance of (a [rad/s²], τ_d [s], τ_b [s])
+        """
+    def finish_stop(self, rest_angle: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    def last_fit(self) -> BrakingFit:
+        ...
+    def model(self) -> BrakingModel:
+        ...
+    def reset(self) -> None:
+        ...
+    def set_brake_share(self, share: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    def set_frozen(self, frozen: bool) -> None:
+        ...
+    def set_measurement_noise(self, angle_noise_std: typing.SupportsFloat | typing.SupportsIndex, rest_angle_std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    def std_dev(self) -> BrakingModel:
+        ...
+    @property
+    def frozen(self) -> bool:
+        ...
+    @property
+    def stops(self) -> int:
+        ...
+class TerminalCorrectionParams:
+    def __init__(self) -> None:
+        ...
+    @property
+    def gain(self) -> float:
+        """
+        [1]
+        """
+    @gain.setter
+    def gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_offset(self) -> float:
+        """
+        [rad]
+        """
+    @max_offset.setter
+    def max_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TerminalCorrection:
+    """
+    per-stop aim offset learned from the final error
+    """
+    def __init__(self, params: TerminalCorrectionParams) -> None:
+        ...
+    def aimed_target(self, target: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        ...
+    def reset(self) -> None:
+        ...
+    def set_frozen(self, frozen: bool) -> None:
+        ...
+    def update(self, rest_angle: typing.SupportsFloat | typing.SupportsIndex, target: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        ...
+    @property
+    def last_error(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def offset(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def stops(self) -> int:
+        ...
+class DriveIdentifierParams:
+    """
+    in-move identification of J and T_resist
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def current_filter_time(self) -> float:
+        """
+        [s]
+        """
+    @current_filter_time.setter
+    def current_filter_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def current_noise_std(self) -> float:
+        """
+        [A]
+        """
+    @current_noise_std.setter
+    def current_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def current_spike_gate(self) -> float:
+        """
+        [A]
+        """
+    @current_spike_gate.setter
+    def current_spike_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def forgetting(self) -> float:
+        """
+        λ per sample
+        """
+    @forgetting.setter
+    def forgetting(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia_max(self) -> float:
+        """
+        [kg·m²]
+        """
+    @inertia_max.setter
+    def inertia_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia_min(self) -> float:
+        """
+        [kg·m²]
+        """
+    @inertia_min.setter
+    def inertia_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia_prior(self) -> float:
+        """
+        [kg·m²]
+        """
+    @inertia_prior.setter
+    def inertia_prior(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia_prior_std(self) -> float:
+        """
+        [kg·m²]
+        """
+    @inertia_prior_std.setter
+    def inertia_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_speed(self) -> float:
+        """
+        [rad/s]
+        """
+    @min_speed.setter
+    def min_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_gate(self) -> float:
+        """
+        [σ]
+        """
+    @outlier_gate.setter
+    def outlier_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resisting_max(self) -> float:
+        """
+        [N·m]
+        """
+    @resisting_max.setter
+    def resisting_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resisting_min(self) -> float:
+        """
+        [N·m]
+        """
+    @resisting_min.setter
+    def resisting_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resisting_prior(self) -> float:
+        """
+        [N·m]
+        """
+    @resisting_prior.setter
+    def resisting_prior(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resisting_prior_std(self) -> float:
+        """
+        [N·m]
+        """
+    @resisting_prior_std.setter
+    def resisting_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period(self) -> float:
+        """
+        [s]
+        """
+    @sample_period.setter
+    def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_constant(self) -> float:
+        """
+        K_t [N·m/A]
+        """
+    @torque_constant.setter
+    def torque_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class DriveIdentifier:
+    """
+    RLS on K_t·i − T_resist = J·α (eq. 1)
+    """
+    def __init__(self, params: DriveIdentifierParams) -> None:
+        ...
+    def apply(self, params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
+        ...
+    def reset(self) -> None:
+        ...
+    def set_frozen(self, frozen: bool) -> None:
+        ...
+    def update(self, estimate: Estimate, current: typing.SupportsFloat | typing.SupportsIndex, flags: typing.SupportsInt | typing.SupportsIndex = 0) -> Status:
+        ...
+    def update_many(self, time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], acceleration: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], current: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> int:
+        """
+        update over arrays of samples → samples accepted
+        """
+    @property
+    def inertia(self) -> float:
+        """
+        Ĵ [kg·m²]
+        """
+    @property
+    def inertia_std(self) -> float:
+        """
+        [kg·m²]
+        """
+    @property
+    def last_speed(self) -> float:
+        """
+        [rad/s]
+        """
+    @property
+    def resisting_torque(self) -> float:
+        """
+        T̂_resist [N·m]
+        """
+    @property
+    def resisting_torque_std(self) -> float:
+        """
+        [N·m]
+        """
+    @property
+    def updates(self) -> int:
         ...
 class LoadKind:
     """
@@ -2141,6 +2604,18 @@ class Experiment:
         """
         the configuration as used (target and Ts copied in)
         """
+def brake_share_of(params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    a_b/a = T_b/(T_b + T_c ± T_L) [1]
+    """
+def brake_transient_stop_time(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_brake: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_total: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lag: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    rest instant of the lagged brake transient [s]
+    """
+def brake_transient_travel(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_brake: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_total: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lag: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    travel u [s] after the lagged brake starts to act [rad]
+    """
 def braking_distance_constant(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], deceleration: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     ω²/(2|ε|) [rad] (eq. 5, 12)
@@ -2148,6 +2623,10 @@ def braking_distance_constant(speed: typing.Annotated[numpy.typing.ArrayLike, nu
 def braking_distance_coulomb_viscous(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     exact distance to rest for ω̇ = −(a + bω) [rad]
+    """
+def braking_model_of(params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> BrakingModel:
+    """
+    the braking model a PredictiveStopParams describes for motion along `direction`
     """
 def calibrate(bx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], by: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> CalibrationFit:
     """
@@ -2179,6 +2658,10 @@ def travel_during_delay(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.fl
     """
 def validate_calibration(calibration: MagnetCalibration) -> Status:
     ...
+def with_braking_model(params: PredictiveStopParams, model: BrakingModel, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
+    """
+    params with T_b, τ_d, τ_b set from a braking model
+    """
 MAX_HARMONIC: int = 8
 PLANT_STATE_NAMES: tuple = ('theta_rad', 'omega_rad_s', 'current_a', 'bristle_rad', 'brake_level_nm', 'brake_bristle', 'friction_work_j', 'brake_work_j')
 __version__: str = '0.1.0'

@@ -247,3 +247,24 @@ def decode(calibration_path: Path, input_path: Path, csv_path: Path) -> None:
 
     samples = decode_csv(calibration_path, input_path, csv_path)
     click.echo(f"wrote {csv_path} ({samples} samples)")
+
+
+@main.command()
+@click.option("--input", "input_paths", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              multiple=True, help="Log CSV of one or more stops: time_s, angle_meas_deg (or angle_deg), command, "
+              "optionally command_time_s and current_a (repeatable).")
+@click.option("--output", "output_path", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="Scenario TOML to write: extends BASE with the identified controller.model_* keys.")
+@click.option("--scenario", "base", default=DEFAULT_SCENARIO, show_default=True, metavar="NAME|FILE",
+              help="Base scenario: the prior belief, K_t and what the fragment extends.")
+@click.option("--json", "as_json", is_flag=True, help="Print the identification as JSON.")
+def identify(input_paths: tuple[Path, ...], output_path: Path, base: str, as_json: bool) -> None:
+    """Fit the braking model (deceleration, dead time, brake lag; with current: J, T_c + T_L, B) from logs."""
+    from predstop.identify import identify_to_file
+
+    result = identify_to_file(list(input_paths), output_path, base)
+    if as_json:
+        click.echo(json.dumps(result.summary(), indent=2, sort_keys=True))
+    else:
+        click.echo(result.format_table())
+        click.echo(f"wrote {output_path}")

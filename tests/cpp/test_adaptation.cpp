@@ -164,6 +164,28 @@ void recovers_a_known_brake() {
 TEST(BrakingLearner, RecoversAKnownBrakeDouble) { recovers_a_known_brake<double>(); }
 TEST(BrakingLearner, RecoversAKnownBrakeFloat) { recovers_a_known_brake<float>(); }
 
+TEST(BrakingLearner, ExactTransientGivesBackItsParameters) {
+  // Noiseless samples of the model itself, far from the prior: the fit must converge onto them.
+  BrakingLearnerParams<double> p;
+  p.angle_noise_std = 1e-7;
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(p), Status::Ok);
+  const double a = 30.0, td = 0.025, tb = 0.007, w0 = 3.0;
+  const double us = predstop::brake_transient_stop_time(w0, p.brake_share * a, a, tb);
+  ASSERT_EQ(learner.begin_stop(0.0, 0.2, w0), Status::Ok);
+  double rest = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * 1e-3;
+    rest = 0.2 + BrakingLearner<double, 512>::travel(t, a, td, tb, w0, p.brake_share, us);
+    ASSERT_EQ(learner.add_sample(t, rest), Status::Ok);
+  }
+  ASSERT_EQ(learner.finish_stop(rest), Status::Ok);
+  EXPECT_NEAR(learner.model().deceleration, a, 1e-4 * a);
+  EXPECT_NEAR(learner.model().dead_time, td, 1e-6);
+  EXPECT_NEAR(learner.model().brake_lag, tb, 1e-6);
+  EXPECT_LT(learner.last_fit().residual_rms, 1e-8);
+}
+
 TEST(BrakingLearner, ReverseMotionIsTheSameBrake) {
   Plant plant;
   BrakingLearner<double, 512> learner;

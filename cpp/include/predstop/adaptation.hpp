@@ -3,7 +3,7 @@
 //! Learning across stops: between moves, the braking phase of the last stop (command instant
 //! known, angle samples until rest) updates the belief of the braking deceleration
 //! a = (T_b + T_c ± T_L)/J, the dead time τ_d and the brake lag τ_b (eq. 12–16 generalized) by a
-//! robust maximum-a-posteriori Gauss–Newton fit of the lagged-brake transient of kinematics.hpp,
+//! robust maximum-a-posteriori Levenberg–Marquardt fit of the lagged-brake transient of kinematics.hpp,
 //! so each stop counts by what it can tell (a slow stop says little about τ_d). The estimate
 //! drifts as a random walk between stops (brake fade, load change), never leaves its plausibility
 //! band, and can be reset, frozen and inspected. TerminalCorrection is the simple baseline: a
@@ -87,7 +87,7 @@ struct BrakingLearnerParams {
   Scalar speed_prior_std{Scalar(0.3)};     //!< σ of the speed given at the command [rad/s]
   Scalar rest_angle_std{Scalar(5e-4)};     //!< σ of the final rest angle given (0: not used) [rad]
   Scalar robust_threshold{Scalar(3)};      //!< Huber threshold in σ: spikes are down-weighted [1]
-  int iterations{12};                      //!< Gauss–Newton iterations per stop
+  int iterations{30};                      //!< Levenberg–Marquardt iterations per stop
   int min_samples{8};                      //!< fewer braking samples: the stop is not used
 };
 
@@ -130,7 +130,7 @@ struct BrakingFit {
   int samples{0};                 //!< braking samples used
   int dropped{0};                 //!< samples dropped (buffer full, before the command)
   int faults{0};                  //!< faulted or non-finite samples ignored
-  int iterations{0};              //!< Gauss–Newton iterations run
+  int iterations{0};              //!< Levenberg–Marquardt iterations run
   Scalar residual_rms{0};         //!< rms of the angle residuals after the fit [rad]
   Scalar noise_ratio{1};          //!< √(χ²/dof): > 1 widens this stop's uncertainty [1]
   BrakingModel<Scalar> fitted{};  //!< the posterior mean after this stop (before band clamp)
@@ -176,6 +176,16 @@ class BrakingLearner {
   Status set_brake_share(Scalar share) noexcept {
     if (!(share >= Scalar(0) && share <= Scalar(1))) return Status::InvalidPlausibilityBand;
     params_.brake_share = share;
+    return Status::Ok;
+  }
+
+  //! The noise of the next stops' samples: σ of one angle sample and of the rest angle [rad]
+  //! (rest 0: not used), e.g. when the sensor or the number of rest samples changes.
+  Status set_measurement_noise(Scalar angle_noise_std, Scalar rest_angle_std) noexcept {
+    if (!detail::finite_positive(angle_noise_std) || !detail::finite_non_negative(rest_angle_std))
+      return Status::InvalidMeasurementNoise;
+    params_.angle_noise_std = angle_noise_std;
+    params_.rest_angle_std = rest_angle_std;
     return Status::Ok;
   }
 
@@ -329,6 +339,7 @@ class BrakingLearner {
     Vector x = m0;
     Scalar cost = objective(z, x, use_rest, n);
     Matrix h = Matrix::Identity();
+    Scalar lm_damping = Scalar(1e-3);
     int iter = 0;
     for (; iter < params_.iterations; ++iter) {
       // Jacobian of the residuals in z by central differences (the model has a kink at τ_d).
@@ -359,25 +370,30 @@ class BrakingLearner {
       }
       for (int a = 0; a < kParams; ++a)
         for (int b = a + 1; b < kParams; ++b) h(a, b) = h(b, a);
-      const Vector delta = -h.ldlt().solve(g);
-      if (!delta.allFinite()) break;
-      // Backtracking: accept the first step length that lowers the robust cost.
-      Scalar length = Scalar(1);
+      // Levenberg–Marquardt: damp towards gradient descent until the robust cost drops.
       bool improved = false;
-      for (int half = 0; half < 8; ++half, length *= Scalar(0.5)) {
-        const Vector zc = z + length * delta;
-        Vector xc = m0 + l * zc;
-        clamp(xc);
+      bool moved = false;
+      for (int attempt = 0; attempt < 12; ++attempt) {
+        Matrix damped = h;
+        damped.diagonal() *= Scalar(1) + lm_damping;
+        const Vector delta = -damped.ldlt().solve(g);
+        if (!delta.allFinite()) break;
+        Vector xc = m0 + l * (z + delta);
+        clamp(xc);  // a step past the band ends on its edge; z follows the clamped model
+        const Vector zc = l.template triangularView<Eigen::Lower>().solve(xc - m0);
         const Scalar c = objective(zc, xc, use_rest, n);
         if (c < cost) {
+          improved = (cost - c) > Scalar(1e-7) * (Scalar(1) + cost);
           z = zc;
           x = xc;
-          improved = (cost - c) > Scalar(1e-6) * (Scalar(1) + cost);
           cost = c;
+          moved = true;
+          lm_damping = lm_damping * Scalar(0.25) > Scalar(1e-6) ? lm_damping * Scalar(0.25) : Scalar(1e-6);
           break;
         }
+        lm_damping *= Scalar(8);
       }
-      if (!improved) break;
+      if (!moved || !improved) break;
     }
     // Final information at the solution, and the goodness of fit: χ²/dof > 1 widens the stop.
     eval(x, use_rest, r0_);

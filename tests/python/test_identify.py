@@ -1,0 +1,200 @@
+"""`predstop identify`: three stops recorded through the CLI with a plant the tool has not seen
+(controller model nominal) give back its deceleration, dead time and brake lag, and a run with the
+written fragment stops on target; the bindings of the core learner; bad input → one line, exit 2."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from predstop import _core
+from predstop.cli import main
+from predstop.identify import identify, read_stops
+from predstop.scenario import load_scenario
+
+# The unseen plant: J +30 %, brake torque −25 %, dead time +35 %, a slower brake, a load.
+PLANT = {
+    "plant.inertia_kgm2": 6.5e-4,
+    "brake.torque_nm": 0.015,
+    "brake.dead_time_s": 0.027,
+    "brake.lag_s": 0.008,
+    "load.torque_nm": 0.001,
+}
+SETS = [arg for key, value in PLANT.items() for arg in ("--set", f"{key}={value}")]
+SPEEDS_DPS = (90.0, 160.0, 240.0)
+# True braking deceleration once the brake has risen: (T_b + T_c + T_L)/J (viscous left out).
+TRUE_DECEL = (0.015 + 2e-3 + 0.001) / 6.5e-4
+
+
+def invoke(runner, args):
+    return runner.invoke(main, args, catch_exceptions=False)
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("logs")
+    runner = CliRunner()
+    paths = []
+    for k, speed in enumerate(SPEEDS_DPS):
+        path = folder / f"stop{k + 1}.csv"
+        result = invoke(runner, ["run", *SETS, "--set", f"motion.speed_dps={speed}", "--seed", str(k + 1),
+                                 "--csv", str(path)])
+        assert result.exit_code == 0, result.output
+        paths.append(path)
+    return paths
+
+
+def angle_only_copy(src, dst):
+    """The log a drive without a current sensor would record: time, measured angle, command."""
+    with src.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    with dst.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time_s", "angle_meas_deg", "command", "command_time_s"])
+        for r in rows:
+            w.writerow([r["time_s"], r["angle_meas_deg"], r["command"], r["command_time_s"]])
+
+
+def test_identify_recovers_an_unseen_brake_from_the_measured_angle_alone(logs, tmp_path):
+    angle_only = []
+    for k, path in enumerate(logs):
+        dst = tmp_path / f"angle{k}.csv"
+        angle_only_copy(path, dst)
+        angle_only.append(dst)
+    out = tmp_path / "model.toml"
+    result = invoke(CliRunner(), ["identify", *[a for p in angle_only for a in ("--input", str(p))],
+                                  "--output", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    decel = data["deceleration_rad_s2"]
+    assert abs(decel["value"] / TRUE_DECEL - 1.0) < 0.05
+    assert abs(data["dead_time_s"]["value"] - 0.027) < 2e-3
+    assert abs(data["brake_lag_s"]["value"] - 0.008) < 2e-3
+    low, high = decel["ci95"]
+    assert low < decel["value"] < high
+    assert len(data["stops"]) == 3
+    assert all(s["residual_rms_deg"] < 0.1 for s in data["stops"])
+    assert "controller.model_inertia_kgm2" not in data["model_keys"]  # no current: J stays
+    text = out.read_text()
+    assert 'extends = "paper"' in text
+    scenario = load_scenario(str(out))
+    assert scenario["controller.model_dead_time_s"] == pytest.approx(data["dead_time_s"]["value"])
+
+
+def test_identify_with_current_and_the_fragment_stops_on_target(logs, tmp_path):
+    out = tmp_path / "model.toml"
+    result = invoke(CliRunner(), ["identify", *[a for p in logs for a in ("--input", str(p))],
+                                  "--output", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert abs(data["deceleration_rad_s2"]["value"] / TRUE_DECEL - 1.0) < 0.05
+    assert abs(data["dead_time_s"]["value"] - 0.027) < 2e-3
+    assert abs(data["brake_lag_s"]["value"] - 0.008) < 2e-3
+    assert abs(data["inertia_kgm2"]["value"] / 6.5e-4 - 1.0) < 0.1
+    assert abs(data["resisting_torque_nm"]["value"] - 0.003) < 1e-3  # T_c + T_L
+    runner = CliRunner()
+    errors = {}
+    true_model = ["--set", "controller.model_inertia_kgm2=6.5e-4", "--set", "controller.model_brake_torque_nm=0.015",
+                  "--set", "controller.model_dead_time_s=0.027", "--set", "controller.model_brake_lag_s=0.008",
+                  "--set", "controller.model_coulomb_torque_nm=0.003"]
+    for speed, seed in ((60.0, 11), (90.0, 12), (137.50987083139756, 11)):
+        common = [*SETS, "--set", f"motion.speed_dps={speed}", "--seed", str(seed), "--json"]
+        run = invoke(runner, ["run", "--scenario", str(out), *common])
+        assert run.exit_code == 0, run.output
+        error = json.loads(run.output)["final_error_deg"]
+        errors[speed] = error
+        nominal = json.loads(invoke(runner, ["run", *common]).output)["final_error_deg"]
+        assert abs(nominal) > 0.8  # the mismatch is real: the nominal model stops ~1–3.4° long
+        known = json.loads(invoke(runner, ["run", *true_model, *common]).output)["final_error_deg"]
+        assert abs(error - known) < 0.05  # as good as knowing the plant
+    assert max(abs(e) for e in errors.values()) <= 0.2, errors
+
+
+def test_the_table_output_and_the_base_option(logs, tmp_path):
+    out = tmp_path / "m.toml"
+    result = invoke(CliRunner(), ["identify", "--input", str(logs[1]), "--output", str(out),
+                                  "--scenario", "paper-fast"])
+    assert result.exit_code == 0, result.output
+    assert "dead time" in result.output and "95 % interval" in result.output
+    assert 'extends = "paper-fast"' in out.read_text()
+
+
+def test_read_stops_uses_the_exact_command_instant(logs):
+    stops = read_stops(logs[0])
+    assert len(stops) == 1
+    stop = stops[0]
+    with logs[0].open(newline="") as f:
+        row = next(csv.DictReader(f))
+    assert stop.command_time_s == pytest.approx(float(row["command_time_s"]))
+    assert stop.command_speed_rad_s == pytest.approx(math.radians(SPEEDS_DPS[0]), rel=0.02)
+    assert stop.noise_rad < math.radians(0.1)
+    assert math.isfinite(stop.rest_angle_rad)
+
+
+def test_the_bound_learner_is_the_core_one():
+    p = _core.BrakingLearnerParams()
+    p.angle_noise_std = 1e-6  # rad: the data are exact, the prior must not matter
+    p.iterations = 30
+    learner = _core.BrakingLearner(p)
+    # A noiseless transient from the core's own model: the fit returns its parameters.
+    a, td, tb, w0 = 30.0, 0.025, 0.007, 3.0
+    share = p.brake_share
+    t = np.arange(0.0, 0.3, 1e-3)
+    u = np.clip(t - td, 0.0, None)
+    travel = np.where(t <= td, w0 * t, w0 * td + _core.brake_transient_travel(w0, share * a, a, tb, u))
+    assert learner.begin_stop(0.0, 0.0, w0) == _core.Status.OK
+    assert learner.add_samples(t, travel) == len(t)
+    assert learner.finish_stop(float(travel[-1])) == _core.Status.OK
+    m = learner.model()
+    assert m.deceleration == pytest.approx(a, rel=1e-3)
+    assert m.dead_time == pytest.approx(td, abs=2e-5)
+    assert m.brake_lag == pytest.approx(tb, abs=5e-5)
+    assert learner.covariance().shape == (3, 3)
+    assert learner.stops == 1
+    learner.reset()
+    assert learner.model().deceleration == p.prior.deceleration
+    bad = _core.BrakingLearnerParams()
+    bad.prior = _core.BrakingModel(-1.0, 0.02, 0.005)
+    with pytest.raises(_core.ParameterError, match="band"):
+        _core.BrakingLearner(bad)
+
+
+@pytest.mark.parametrize(
+    ("content", "named"),
+    [
+        ("time_s,angle_meas_deg\n0,0\n0.001,0.1\n", "command"),
+        ("time_s,speed_dps,command\n0,0,0\n", "angle_meas_deg"),
+        ("time_s,angle_meas_deg,command\n" + "".join(f"{k * 1e-3},{k * 0.1},0\n" for k in range(100)),
+         "never turns to a brake"),
+        ("time_s,angle_meas_deg,command\n0,0,0\n0.001,abc,1\n", "row 3"),
+        ("", "empty CSV"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, content, named):
+    src = tmp_path / "bad.csv"
+    src.write_text(content)
+    out = tmp_path / "model.toml"
+    result = CliRunner().invoke(main, ["identify", "--input", str(src), "--output", str(out)])
+    assert result.exit_code == 2, result.output
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1, result.output
+    assert named in lines[0]
+    assert not out.exists()
+
+
+def test_missing_input_file_and_bad_base(tmp_path, logs):
+    out = tmp_path / "model.toml"
+    result = CliRunner().invoke(main, ["identify", "--input", str(tmp_path / "nope.csv"), "--output", str(out)])
+    assert result.exit_code == 2 and "no such file" in result.output
+    result = CliRunner().invoke(main, ["identify", "--input", str(logs[0]), "--output", str(out),
+                                       "--scenario", "no-such-base"])
+    assert result.exit_code == 2 and "no-such-base" in result.output
+    assert not out.exists()
+
+
+def test_identify_api_without_inputs_raises_a_typed_error():
+    with pytest.raises(ValueError, match="no input"):
+        identify([])
