@@ -198,3 +198,27 @@ def test_missing_input_file_and_bad_base(tmp_path, logs):
 def test_identify_api_without_inputs_raises_a_typed_error():
     with pytest.raises(ValueError, match="no input"):
         identify([])
+
+
+def test_in_move_identification_through_the_observer(logs):
+    """The core's DriveIdentifier during a recorded move, fed as a drive would feed it: the
+    tracking observer's ω̂, α̂ from the measured angle and the current through the observer's
+    acceleration filter (0.1 s on `paper`), stopped at the command."""
+    for path in logs[:2]:
+        with path.open(newline="") as f:
+            rows = list(csv.DictReader(f))
+        t = np.array([float(r["time_s"]) for r in rows])
+        theta = np.radians([float(r["angle_meas_deg"]) for r in rows])
+        current = np.array([float(r["current_a"]) for r in rows])
+        k = int(np.argmax(np.array([float(r["command"]) for r in rows]) != 0))
+        op = _core.TrackingObserverParams()
+        op.bandwidth, op.sample_period, op.latency, op.acceleration_filter_time = 100.0, 1e-3, 1e-4, 0.1
+        _, speed, accel = _core.TrackingObserver(op).update_many(t[:k], theta[:k])
+        p = _core.DriveIdentifierParams()
+        p.torque_constant, p.current_filter_time, p.sample_period = 0.02, 0.1, 1e-3
+        p.min_speed = 0.2
+        ident = _core.DriveIdentifier(p)
+        assert ident.update_many(t[:k], speed, accel, current[:k]) > 200
+        assert ident.inertia == pytest.approx(6.5e-4, rel=0.08)
+        assert ident.resisting_torque == pytest.approx(0.003, rel=0.15)
+        assert p.inertia_min <= ident.inertia <= p.inertia_max
