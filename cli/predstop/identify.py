@@ -216,6 +216,9 @@ def read_stops(path: Path) -> list[StopLog]:
         if len(stay):
             end = k + int(stay[0])
         t_edge = float(time[k])
+        if k > 0 and int(command[k - 1]) != int(_core.CommandKind.DRIVE):
+            raise InputError(f"{path}: stop at t = {t_edge:.4f} s follows command {int(command[k - 1])}, not DRIVE "
+                             f"({int(_core.CommandKind.DRIVE)}): only open-loop brake stops can be fitted")
         tc = t_edge
         if command_time is not None and math.isfinite(command_time[k]) and \
                 t_edge - 1.5 * ts <= command_time[k] <= t_edge + 1.5 * ts:
@@ -457,8 +460,8 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
 def identify_to_file(inputs: Sequence[Path | str], output: Path, base: str = DEFAULT_SCENARIO) -> Identification:
     """identify() and write the scenario file atomically; the file is checked to load."""
     result = identify(inputs, base)
-    text = result.to_toml()
+    # The fragment must load as a scenario: check its keys on the base before anything is written.
+    load_scenario(base, [f"controller.{k}={v!r}" for k, v in result.model_keys.items()])
     with atomic_writer(output) as out:
-        out.write(text)
-    load_scenario(str(output))  # the written fragment must be a valid scenario
+        out.write(result.to_toml())
     return result

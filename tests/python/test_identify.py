@@ -171,6 +171,8 @@ def test_the_bound_learner_is_the_core_one():
          "never turns to a brake"),
         ("time_s,angle_meas_deg,command\n0,0,0\n0.001,abc,1\n", "row 3"),
         ("", "empty CSV"),
+        ("time_s,angle_meas_deg,command\n" + "".join(f"{k * 1e-3},{k * 0.1},{2 if k < 80 else 4}\n"
+                                                      for k in range(100)), "only open-loop brake stops"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, content, named):
