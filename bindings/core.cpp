@@ -54,7 +54,20 @@ void bind_enums(py::module_& m) {
       .value("NON_FINITE_SAMPLE", Status::NonFiniteSample)
       .value("DEGENERATE_ELLIPSE", Status::DegenerateEllipse)
       .value("INCOMPLETE_TURN", Status::IncompleteTurn)
-      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter);
+      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter)
+      .value("INVALID_FORGETTING", Status::InvalidForgetting)
+      .value("INVALID_COVARIANCE_BOUND", Status::InvalidCovarianceBound)
+      .value("INVALID_PLAUSIBILITY_BAND", Status::InvalidPlausibilityBand)
+      .value("INVALID_TORQUE_CONSTANT", Status::InvalidTorqueConstant)
+      .value("INVALID_RESISTANCE", Status::InvalidResistance)
+      .value("INVALID_INDUCTANCE", Status::InvalidInductance)
+      .value("INVALID_BACK_EMF", Status::InvalidBackEmf)
+      .value("INVALID_SUPPLY_VOLTAGE", Status::InvalidSupplyVoltage)
+      .value("INVALID_SPEED_GAINS", Status::InvalidSpeedGains)
+      .value("INVALID_CRUISE_SPEED", Status::InvalidCruiseSpeed)
+      .value("INVALID_START_ACCELERATION", Status::InvalidStartAcceleration)
+      .value("INVALID_HORIZON", Status::InvalidHorizon)
+      .value("NON_FINITE_DRIVE_SIGNAL", Status::NonFiniteDriveSignal);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

@@ -16,3 +16,5 @@
 #include "predstop/current_observer.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/calibration.hpp"
+#include "predstop/identification.hpp"
+#include "predstop/adaptation.hpp"
