@@ -48,6 +48,41 @@ inline Scalar x_minus_log1p(Scalar x) noexcept {
   }
   return x - std::log1p(x);
 }
+//! (x − ln(1 + x)) / x² (x > −1), stable as x → 0: for |x| < 0.05 the series
+//! Σ_{n>=2} (−x)^(n−2)/n by Horner with a fixed number of terms (6 in float, 13 in double: the
+//! first omitted term is below a quarter ulp of the sum), so no division and no loop exit test.
+template <class Scalar>
+inline Scalar x_minus_log1p_over_x2(Scalar x) noexcept {
+  if (std::abs(x) < Scalar(0.05)) {
+    const Scalar y = -x;
+    auto c = [](int n) constexpr { return Scalar(1) / Scalar(n); };
+    Scalar sum = c(7);
+    if constexpr (sizeof(Scalar) > 4) {
+      sum = c(14);
+      for (const int n : {13, 12, 11, 10, 9, 8, 7}) sum = c(n) + y * sum;
+    }
+    sum = c(2) + y * (c(3) + y * (c(4) + y * (c(5) + y * (c(6) + y * sum))));
+    return sum;
+  }
+  return (x - std::log1p(x)) / (x * x);
+}
+//! (ln(1 + z) − z + z²/2) / z³ (z > −1), stable as z → 0: for |z| < 0.05 the series
+//! Σ_{n>=3} (−1)^(n+1) z^(n−3)/n by Horner with a fixed number of terms, as above.
+template <class Scalar>
+inline Scalar log1p_cubic_remainder(Scalar z) noexcept {
+  if (std::abs(z) < Scalar(0.05)) {
+    const Scalar y = -z;
+    auto c = [](int n) constexpr { return Scalar(1) / Scalar(n); };
+    Scalar sum = c(8);
+    if constexpr (sizeof(Scalar) > 4) {
+      sum = c(15);
+      for (const int n : {14, 13, 12, 11, 10, 9, 8}) sum = c(n) + y * sum;
+    }
+    sum = c(3) + y * (c(4) + y * (c(5) + y * (c(6) + y * (c(7) + y * sum))));
+    return sum;
+  }
+  return (std::log1p(z) - z + Scalar(0.5) * z * z) / (z * z * z);
+}
 //! ln(1 + x) / x, stable as x → 0.
 template <class Scalar>
 inline Scalar log1p_over_x(Scalar x) noexcept {

@@ -63,6 +63,7 @@ class PredictiveStop {
   //! Validate and adopt parameters; resets the state machine. Not real-time.
   Status configure(const PredictiveStopParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
+    if (configured_) precompute();
     reset();
     return s;
   }
@@ -98,47 +99,58 @@ class PredictiveStop {
     const Scalar acc = acceleration_of(est);
     out.kind = CommandKind::Drive;
     const Scalar move = life_.move_direction(params_.target, est.angle);
-    const Scalar dir = sign(w);
+    const Scalar dir = w > Scalar(0) ? Scalar(1) : (w < Scalar(0) ? Scalar(-1) : Scalar(0));
     // Not approaching (at rest, or moving away while starting): nothing to predict yet.
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
     const Scalar t = est.time;
 
     // Rest angle if braking now; at or past the target → too close to stop: brake now.
-    const Scalar stop_now = est.angle + reach(w, acc);
+    const ReachTerms now = reach_terms(w, acc);
+    const Scalar stop_now = est.angle + now.travel;
     const Scalar late = dir * (stop_now - params_.target);
     const bool smoothing = params_.fire_time_filter > Scalar(0);
     if (late >= Scalar(0)) {
-      if (!smoothing) return life_.schedule(t, t, stop_now, late);
+      // Every return hands back `out` itself, so it is built in place (no copy of a Command).
+      if (!smoothing) {
+        out = life_.schedule(t, t, stop_now, late);
+        return out;
+      }
       // The command angle was passed late/|ω| ago (exact at constant ω): average that instant.
-      return decide(t, smoothed_fire_time(t - late / std::abs(w)), stop_now, late);
+      decide(out, t, smoothed_fire_time(t - late / std::abs(w)), stop_now, late);
+      return out;
     }
 
     // Command angle θ_c = θ_ref − reach(ω) (eq. 13 generalized), reached at the event time of
-    // eq. 8–10. Exact when ε = 0 (eq. 15); otherwise ω at the command depends on τ, so Newton
-    // refines g(τ) = θ(τ) + reach(ω(τ)) − θ_ref = 0 from that first estimate.
-    const EventTime<Scalar> first =
-        solve_event_time(est.angle, w, acc, params_.target - reach(w, acc));
-    if (first.status == Status::AlreadyPassed) return life_.schedule(t, t, stop_now, late);
-    if (first.status != Status::Ok) return out;  // keep driving: the target is not approached
-    Scalar tau = first.tau;
-    if (acc != Scalar(0)) {
-      for (int iter = 0; iter < kMaxNewtonIterations; ++iter) {
-        const Scalar w_cmd = w + acc * tau;
-        if (w_cmd * dir <= Scalar(0)) return out;  // the approach stops before the command
-        const Scalar g = est.angle + w * tau + Scalar(0.5) * acc * tau * tau +
-                         reach(w_cmd, acc) - params_.target;
-        const Scalar slope = w_cmd + acc * reach_slope(w_cmd, acc);
-        if (slope * dir <= Scalar(0)) break;  // not monotone here: keep the last estimate
-        Scalar next = tau - g / slope;
-        if (next < Scalar(0)) next = Scalar(0);
-        const Scalar change = std::abs(next - tau);
-        tau = next;
-        if (change <= kNewtonTolerance * (Scalar(1) + tau)) break;
+    // eq. 8–10. Exact when ε = 0 (eq. 15); otherwise ω at the command depends on τ, and
+    // g(τ) = θ(τ) + reach(ω(τ)) − θ_ref = 0 is solved from its quadratic model (exact without
+    // viscous friction), refined by Newton when it is not exact.
+    const Scalar remaining = -late;  // distance left before the command angle [rad], > 0
+    if (!is_finite(remaining)) return out;
+    const Scalar speed = dir * w;    // |ω| [rad/s]
+    const Scalar along = dir * acc;  // ε along the motion [rad/s²]
+    // eq. 8–10 for θ_c: with ε opposing the motion, θ_c is never reached when ω² < 2|ε|·remaining.
+    if (along < Scalar(0) && speed * speed + Scalar(2) * along * remaining < Scalar(0)) return out;
+    Scalar tau = remaining / speed;  // eq. 15 (ε = 0)
+    bool exact = acc == Scalar(0);
+    if (!exact && !initial_guess(speed, along, remaining, now, tau, exact)) {
+      const EventTime<Scalar> first =
+          solve_event_time(est.angle, w, acc, params_.target - now.travel);
+      if (first.status == Status::AlreadyPassed) {
+        out = life_.schedule(t, t, stop_now, late);
+        return out;
       }
+      if (first.status != Status::Ok) return out;  // keep driving: the target is not approached
+      tau = first.tau;
+    }
+    if (exact) {
+      if ((w + acc * tau) * dir <= Scalar(0)) return out;  // the approach stops before the command
+    } else if (!newton(est.angle, w, acc, dir, tau)) {
+      return out;  // the approach stops before the command
     }
 
     // eq. 16: t_cmd = t_c − τ_d (the delay is inside reach())
-    return decide(t, smoothing ? smoothed_fire_time(t + tau) : t + tau, stop_now, late);
+    decide(out, t, smoothing ? smoothed_fire_time(t + tau) : t + tau, stop_now, late);
+    return out;
   }
 
   StopPhase phase() const noexcept { return life_.phase; }
@@ -153,45 +165,166 @@ class PredictiveStop {
 
   //! Signed travel from issuing the command at speed w until rest: dead time (ε kept),
   //! brake lag, then the Coulomb + viscous braking distance (eq. 5/12 as B → 0).
-  Scalar reach(Scalar w, Scalar acc) const noexcept {
-    const Scalar dir = sign(w);
-    if (dir == Scalar(0)) return Scalar(0);
-    const Scalar td = params_.dead_time;
-    Scalar travel = travel_during_delay(w, acc, td);
-    Scalar w_brake = w + acc * td;  // speed when the brake starts to act
-    if (w_brake * dir <= Scalar(0)) {
-      // The shaft would stop (and turn) inside the dead time: travel to the turning point.
-      const Scalar t0 = -w / acc;
-      return travel_during_delay(w, acc, t0);
-    }
-    const Scalar a = brake_deceleration(dir);
-    const Scalar b = params_.viscous_coefficient / params_.inertia;
-    const Scalar a_brake = params_.brake_torque / params_.inertia;
-    travel += dir * travel_during_brake_lag(w_brake, a_brake, a, params_.brake_lag);
-    travel += dir * braking_distance_coulomb_viscous(w_brake, a, b);
-    return travel;
-  }
+  Scalar reach(Scalar w, Scalar acc) const noexcept { return reach_terms(w, acc).travel; }
 
   //! d reach / dω at fixed ε: τ_d + τ_b·a_b/a + |ω_b|/(a + b|ω_b|) (the last term is dΔθ/dω0 of
   //! the Coulomb + viscous distance); −ω/ε when the shaft turns inside the dead time.
-  Scalar reach_slope(Scalar w, Scalar acc) const noexcept {
-    const Scalar dir = sign(w);
-    const Scalar td = params_.dead_time;
-    const Scalar w_brake = w + acc * td;
-    if (w_brake * dir <= Scalar(0)) return -w / acc;
-    const Scalar a = brake_deceleration(dir);
-    const Scalar b = params_.viscous_coefficient / params_.inertia;
-    const Scalar wb = std::abs(w_brake);
-    const Scalar a_brake = params_.brake_torque / params_.inertia;
-    const Scalar lag = travel_during_brake_lag(wb, a_brake, a, params_.brake_lag) > Scalar(0)
-                           ? params_.brake_lag * a_brake / a
-                           : Scalar(0);
-    return td + lag + wb / (a + b * wb);
-  }
+  Scalar reach_slope(Scalar w, Scalar acc) const noexcept { return reach_terms(w, acc).slope; }
 
  private:
-  static constexpr int kMaxNewtonIterations = 30;
+  //! Newton refines the quadratic model's root, whose error is of order b·(ε·τ)³/a²: one
+  //! iteration reaches float rounding there; the bound only matters for the fallback start.
+  static constexpr int kMaxNewtonIterations = 8;
   static constexpr Scalar kNewtonTolerance = Scalar(8) * std::numeric_limits<Scalar>::epsilon();
+
+  //! Constants of reach() for one direction of motion, fixed at configure() so that the hot path
+  //! divides only where the speed enters a denominator.
+  struct BrakeSide {
+    Scalar inv_decel{1};       // 1/a, a = (T_b + T_c ± T_L)/J [s²/rad]
+    Scalar half_inv_decel{0};  // 1/(2a) [s²/rad] (eq. 5)
+    Scalar viscous_ratio{0};   // b/a [s/rad]: x = b·|ω_b|/a
+    Scalar lag_slope{0};       // τ_b·a_b/a [s]
+    Scalar lag_offset{0};      // a_b²τ_b²/(2a) − a_b·τ_b² [rad]
+  };
+
+  //! reach(ω, ε) with its first two derivatives in ω at fixed ε (the curvature is that of the
+  //! braking distance: the delay and lag terms are linear in ω).
+  struct ReachTerms {
+    Scalar travel{0};     // signed reach [rad]
+    Scalar slope{0};      // d reach/dω [s]
+    Scalar curvature{0};  // d² |reach|/dω² [s²/rad]
+    Scalar z_rate{0};     // b/(a + b·u) [s/rad]: z = z_rate·Δω (viscous friction only)
+    Scalar remainder_scale{0};  // a·b/(a + b·u)³ [s³/rad²] (viscous friction only)
+    const BrakeSide* side{nullptr};  // constants of the direction of motion
+    bool lag_active{false};
+    bool turns{false};    // the shaft stops inside the dead time
+  };
+
+  void precompute() noexcept {
+    const Scalar td = params_.dead_time;
+    half_dead_time_sq_ = Scalar(0.5) * td * td;
+    viscous_rate_ = params_.viscous_coefficient / params_.inertia;
+    const Scalar a_brake = params_.brake_torque / params_.inertia;
+    const Scalar lag = params_.brake_lag;
+    for (int k = 0; k < 2; ++k) {
+      const Scalar a = brake_deceleration(k == 0 ? Scalar(-1) : Scalar(1));
+      const Scalar share = a_brake / a;
+      BrakeSide& side = sides_[k];
+      side.inv_decel = Scalar(1) / a;
+      side.half_inv_decel = Scalar(1) / (Scalar(2) * a);
+      side.viscous_ratio = viscous_rate_ / a;
+      side.lag_slope = lag * share;
+      side.lag_offset = Scalar(0.5) * a_brake * share * lag * lag - a_brake * lag * lag;
+    }
+    fire_weight_ = params_.sample_period / (params_.fire_time_filter + params_.sample_period);
+  }
+
+  __attribute__((always_inline)) ReachTerms reach_terms(Scalar w, Scalar acc) const noexcept {
+    ReachTerms r;
+    if (!(w > Scalar(0)) && !(w < Scalar(0))) return r;  // at rest (or NaN): no travel
+    const bool positive = w > Scalar(0);
+    const Scalar dir = positive ? Scalar(1) : Scalar(-1);
+    const Scalar td = params_.dead_time;
+    const Scalar w_brake = w + acc * td;  // speed when the brake starts to act
+    if (w_brake * dir <= Scalar(0)) {
+      // The shaft would stop (and turn) inside the dead time: travel to the turning point.
+      const Scalar t0 = -w / acc;
+      r.travel = travel_during_delay(w, acc, t0);
+      r.slope = t0;
+      r.turns = true;
+      return r;
+    }
+    const BrakeSide& side = sides_[positive ? 1 : 0];
+    r.side = &side;
+    const Scalar u = dir * w_brake;  // |ω_b|
+    Scalar lag = u * side.lag_slope + side.lag_offset;  // eq. of travel_during_brake_lag
+    r.lag_active = lag > Scalar(0);
+    if (!r.lag_active) lag = Scalar(0);
+    Scalar distance;  // Coulomb + viscous braking distance from u (eq. 5/12 as b → 0)
+    if (viscous_rate_ <= Scalar(0)) {
+      distance = u * u * side.half_inv_decel;
+      r.slope = u * side.inv_decel;
+      r.curvature = side.inv_decel;
+    } else {
+      const Scalar x = u * side.viscous_ratio;
+      distance = u * u * side.inv_decel * detail::x_minus_log1p_over_x2(x);
+      const Scalar q = Scalar(1) / (Scalar(1) + x);
+      r.slope = u * side.inv_decel * q;      // u/(a + b·u)
+      r.curvature = side.inv_decel * q * q;  // a/(a + b·u)²
+      r.z_rate = side.viscous_ratio * q;
+      r.remainder_scale = r.z_rate * r.curvature;
+    }
+    r.slope += td + (r.lag_active ? side.lag_slope : Scalar(0));
+    r.travel = w * td + acc * half_dead_time_sq_ + dir * (lag + distance);
+    return r;
+  }
+
+  //! Root of g(τ) = θ(τ) + reach(ω(τ)) − θ_ref in the frame of the motion (speed > 0,
+  //! remaining > 0), with reach expanded around the present speed: with Δ = ε·τ,
+  //! g = quad·τ² + lin·τ − remaining + R(Δ), where R is the braking distance's Taylor remainder
+  //! beyond second order, −(a/b²)·(ln(1 + z) − z + z²/2), z = b·Δ/(a + b·u) (0 without viscous
+  //! friction: then the root is closed-form, eq. 8–10 with the reach of eq. 12). Newton on g in
+  //! this form needs no reach() evaluation. exact: the lag and dead-time branches at the
+  //! command are those of the present speed, so this g is the step's g.
+  __attribute__((always_inline)) bool initial_guess(Scalar speed, Scalar along, Scalar remaining,
+                                                    const ReachTerms& now, Scalar& tau,
+                                                    bool& exact) const noexcept {
+    if (now.turns) return false;
+    const Scalar quad = Scalar(0.5) * along * (Scalar(1) + along * now.curvature);
+    const Scalar lin = speed + along * now.slope;
+    if (!(lin > Scalar(0))) return false;
+    const Scalar disc = lin * lin + Scalar(4) * quad * remaining;
+    if (!(disc >= Scalar(0))) return false;
+    const Scalar root_slope = std::sqrt(disc);  // dg/dτ at the root of the quadratic [rad/s]
+    tau = Scalar(2) * remaining / (lin + root_slope);
+    if (!is_finite(tau)) return false;
+    // R ≈ −(a·b/(a + b·u)³)·Δ³/3: Newton only when that moves the root by more than a rounding.
+    const Scalar d0 = along * tau;
+    if (std::abs(now.remainder_scale * d0 * d0 * d0) >
+        Scalar(3) * std::numeric_limits<Scalar>::epsilon() * (Scalar(1) + tau) * root_slope) {
+      for (int iter = 0; iter < kMaxNewtonIterations; ++iter) {
+        const Scalar d = along * tau;  // |ω| at the command − |ω| now [rad/s]
+        const Scalar z = now.z_rate * d;
+        if (!(z > Scalar(-1))) return false;
+        const Scalar g = (quad * tau + lin) * tau - remaining -
+                         now.remainder_scale * d * d * d * detail::log1p_cubic_remainder(z);
+        const Scalar slope =
+            Scalar(2) * quad * tau + lin - along * now.remainder_scale * d * d / (Scalar(1) + z);
+        if (!(slope > Scalar(0))) return false;
+        Scalar next = tau - g / slope;
+        if (next < Scalar(0)) next = Scalar(0);
+        const Scalar change = std::abs(next - tau);
+        tau = next;
+        if (change <= kNewtonTolerance * (Scalar(1) + tau)) break;
+      }
+    }
+    const Scalar u_cmd = speed + along * (tau + params_.dead_time);  // |ω_b| at the command
+    exact = u_cmd > Scalar(0) &&
+            (u_cmd * now.side->lag_slope + now.side->lag_offset > Scalar(0)) == now.lag_active;
+    return true;
+  }
+
+  //! Newton on g(τ) with reach() itself, for the branches the quadratic model does not cover
+  //! (lag or dead-time branch changing before the command). Out of line: rarely taken.
+  //! false: the approach stops before the command.
+  __attribute__((noinline)) bool newton(Scalar angle, Scalar w, Scalar acc, Scalar dir,
+                                        Scalar& tau) const noexcept {
+    for (int iter = 0; iter < kMaxNewtonIterations; ++iter) {
+      const Scalar w_cmd = w + acc * tau;
+      if (w_cmd * dir <= Scalar(0)) return false;
+      const ReachTerms cmd = reach_terms(w_cmd, acc);
+      const Scalar g =
+          angle + w * tau + Scalar(0.5) * acc * tau * tau + cmd.travel - params_.target;
+      const Scalar slope = w_cmd + acc * cmd.slope;
+      if (slope * dir <= Scalar(0)) break;  // not monotone here: keep the last estimate
+      Scalar next = tau - g / slope;
+      if (next < Scalar(0)) next = Scalar(0);
+      const Scalar change = std::abs(next - tau);
+      tau = next;
+      if (change <= kNewtonTolerance * (Scalar(1) + tau)) break;
+    }
+    return true;
+  }
 
   Scalar acceleration_of(const Estimate<Scalar>& est) const noexcept {
     return params_.use_acceleration ? est.acceleration : Scalar(0);
@@ -204,25 +337,31 @@ class PredictiveStop {
       average_fire_ = predicted;
       averaging_ = true;
     } else {
-      const Scalar ts = params_.sample_period;
-      average_fire_ += ts / (params_.fire_time_filter + ts) * (predicted - average_fire_);
+      average_fire_ += fire_weight_ * (predicted - average_fire_);
     }
     return average_fire_;
   }
 
   //! Brake now once the (averaged) command instant has passed, reporting the rest angle of
   //! braking now; schedule it when due before the next sample; else keep driving.
-  Command<Scalar> decide(Scalar t, Scalar fire, Scalar stop_now, Scalar late) noexcept {
-    if (fire < t) return life_.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
-    if (fire < t + params_.sample_period) return life_.schedule(t, fire, params_.target, 0);
-    Command<Scalar> out;
-    out.fire_time = fire;
-    out.predicted_stop_angle = params_.target;
-    return out;  // the command instant lies beyond the next sample: keep driving
+  void decide(Command<Scalar>& out, Scalar t, Scalar fire, Scalar stop_now,
+              Scalar late) noexcept {
+    if (fire < t) {
+      out = life_.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
+    } else if (fire < t + params_.sample_period) {
+      out = life_.schedule(t, fire, params_.target, 0);
+    } else {  // the command instant lies beyond the next sample: keep driving
+      out.fire_time = fire;
+      out.predicted_stop_angle = params_.target;
+    }
   }
 
   PredictiveStopParams<Scalar> params_{};
   detail::StopLifecycle<Scalar> life_{};
+  BrakeSide sides_[2]{};           // reach() constants for motion along −θ [0] and +θ [1]
+  Scalar half_dead_time_sq_{0};    // ½τ_d² [s²]
+  Scalar viscous_rate_{0};         // b = B/J [1/s]
+  Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
   Scalar average_fire_{0};  // t̄, the averaged command instant [s]
   bool averaging_{false};   // t̄ holds a prediction of the current move
   bool configured_{false};
