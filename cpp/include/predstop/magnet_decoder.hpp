@@ -84,10 +84,16 @@ struct EllipseCorrection {
 //! Angle error of the table at θ_e given as the unit vector (c, s) = (cos θ_e, sin θ_e).
 template <class Scalar>
 inline Scalar harmonic_error(const MagnetCalibration<Scalar>& cal, Scalar c, Scalar s) noexcept {
-  const auto basis = harmonic_basis<Scalar, kMaxHarmonic>(c, s);
+  // The recurrence of harmonic_basis() summed on the fly: no basis arrays to fill (hot path).
   Scalar e = cal.angle_offset;
-  for (std::size_t k = 0; k < kMaxHarmonic; ++k)
-    e += cal.harmonic_cos[k] * basis.cos_k[k] + cal.harmonic_sin[k] * basis.sin_k[k];
+  Scalar ck = c;
+  Scalar sk = s;
+  for (std::size_t k = 0; k < kMaxHarmonic; ++k) {
+    e += cal.harmonic_cos[k] * ck + cal.harmonic_sin[k] * sk;
+    const Scalar next_c = ck * c - sk * s;  // cos((k+1)θ)
+    sk = sk * c + ck * s;                   // sin((k+1)θ)
+    ck = next_c;
+  }
   return e;
 }
 
@@ -197,8 +203,9 @@ class MagnetDecoder {
     if (!is_finite(m)) r.flags |= flag_bit(DecoderFlag::NonFinite);  // overflow of x² + y²
     if (r.flags != 0) return r;
     // θ = atan2(By', Bx') minus the harmonic error table evaluated at the electrical angle.
+    const Scalar inv_m = Scalar(1) / m;
     const Scalar wrapped =
-        std::atan2(y, x) - detail::harmonic_error(params_.calibration, x / m, y / m);
+        std::atan2(y, x) - detail::harmonic_error(params_.calibration, x * inv_m, y * inv_m);
     r.angle = unwrap(wrapped);
     return r;
   }
@@ -234,7 +241,12 @@ class MagnetDecoder {
   //! [−π, π); then a turn is counted whenever the angle jumps by more than π.
   Scalar unwrap(Scalar raw) noexcept {
     const Scalar two_pi = detail::two_pi<Scalar>();
-    const Scalar wrapped = raw - two_pi * std::floor((raw + detail::pi<Scalar>()) / two_pi);
+    // atan2 lies in [−π, π] and the table's correction is small: one ±2π usually suffices.
+    Scalar wrapped = raw;
+    if (raw >= detail::pi<Scalar>()) wrapped = raw - two_pi;
+    else if (raw < -detail::pi<Scalar>()) wrapped = raw + two_pi;
+    if (!(wrapped >= -detail::pi<Scalar>() && wrapped < detail::pi<Scalar>()))
+      wrapped = raw - two_pi * std::floor((raw + detail::pi<Scalar>()) / two_pi);
     if (initialized_) {
       const Scalar d = wrapped - previous_;
       if (d > detail::pi<Scalar>()) --turns_;

@@ -50,6 +50,14 @@ class TrackingObserver {
  public:
   Status configure(const TrackingObserverParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
+    if (configured_) {  // per-sample gains, fixed here so that update() does not divide
+      const Scalar ts = params_.sample_period;
+      const Scalar bw = params_.bandwidth;
+      angle_gain_ = Scalar(2) * bw * ts;  // kp·Ts
+      speed_gain_ = bw * bw * ts;         // ki·Ts
+      filter_keep_ = params_.acceleration_filter_time / (params_.acceleration_filter_time + ts);
+      filter_gain_ = Scalar(1) / (params_.acceleration_filter_time + ts);
+    }
     reset();
     return s;
   }
@@ -78,7 +86,6 @@ class TrackingObserver {
       return Status::Ok;
     }
     const Scalar ts = params_.sample_period;
-    const Scalar bw = params_.bandwidth;
     const Scalar previous_speed = speed_;
     angle_ += (speed_ + Scalar(0.5) * acceleration_ * ts) * ts;  // predict with feed-forward
     speed_ += acceleration_ * ts;
@@ -94,12 +101,11 @@ class TrackingObserver {
       angle_ = measured_angle;  // re-lock: the jump persisted, it is real
     } else {
       outliers_ = 0;
-      angle_ += Scalar(2) * bw * ts * innovation;  // kp = 2·bw
-      speed_ += bw * bw * ts * innovation;         // ki = bw²
+      angle_ += angle_gain_ * innovation;  // kp = 2·bw
+      speed_ += speed_gain_ * innovation;  // ki = bw²
     }
-    const Scalar tf = params_.acceleration_filter_time;
-    const Scalar raw_acceleration = (speed_ - previous_speed) / ts;
-    acceleration_ = (tf * acceleration_ + ts * raw_acceleration) / (tf + ts);
+    // α̂ ← (tf·α̂ + Ts·Δω̂/Ts)/(tf + Ts): first-order low-pass of dω̂/dt.
+    acceleration_ = filter_keep_ * acceleration_ + filter_gain_ * (speed_ - previous_speed);
     return status;
   }
 
@@ -121,6 +127,10 @@ class TrackingObserver {
 
  private:
   TrackingObserverParams<Scalar> params_{};
+  Scalar angle_gain_{0};   // kp·Ts = 2·bw·Ts [1]
+  Scalar speed_gain_{0};   // ki·Ts = bw²·Ts [1/s]
+  Scalar filter_keep_{0};  // tf/(tf + Ts) [1]
+  Scalar filter_gain_{0};  // 1/(tf + Ts) [1/s]
   Scalar time_{0};
   Scalar angle_{0};
   Scalar speed_{0};
