@@ -58,8 +58,8 @@ inline Scalar x_minus_log1p_over_x2(Scalar x) noexcept {
     auto c = [](int n) constexpr { return Scalar(1) / Scalar(n); };
     Scalar sum = c(7);
     if constexpr (sizeof(Scalar) > 4) {
-      sum = c(14);
-      for (const int n : {13, 12, 11, 10, 9, 8, 7}) sum = c(n) + y * sum;
+      sum = c(7) + y * (c(8) + y * (c(9) + y * (c(10) + y * (c(11) + y * (c(12) + y * (c(13) +
+            y * c(14)))))));
     }
     sum = c(2) + y * (c(3) + y * (c(4) + y * (c(5) + y * (c(6) + y * sum))));
     return sum;
@@ -75,8 +75,8 @@ inline Scalar log1p_cubic_remainder(Scalar z) noexcept {
     auto c = [](int n) constexpr { return Scalar(1) / Scalar(n); };
     Scalar sum = c(8);
     if constexpr (sizeof(Scalar) > 4) {
-      sum = c(15);
-      for (const int n : {14, 13, 12, 11, 10, 9, 8}) sum = c(n) + y * sum;
+      sum = c(8) + y * (c(9) + y * (c(10) + y * (c(11) + y * (c(12) + y * (c(13) + y * (c(14) +
+            y * c(15)))))));
     }
     sum = c(3) + y * (c(4) + y * (c(5) + y * (c(6) + y * (c(7) + y * sum))));
     return sum;
