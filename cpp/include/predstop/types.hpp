@@ -6,6 +6,14 @@
 #include <cmath>
 #include <cstdint>
 
+// The core detects NaN and Inf inputs (a lost sensor, a broken estimate) and latches a fault
+// that brakes. -ffast-math and -ffinite-math-only let the compiler assume there are none and
+// delete those checks (a NaN measurement then no longer brakes): refuse to build under them.
+// -fno-math-errno alone is fine (and recommended: std::sqrt becomes one instruction).
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "predstop: built with -ffast-math or -ffinite-math-only, which remove the NaN/Inf checks of the safety contract; use -fno-math-errno instead"
+#endif
+
 namespace predstop {
 
 //! Result of a configure() or step() call. Parameter errors name the offending field.
