@@ -1,0 +1,519 @@
+"""Run the Cortex-M4F images under QEMU, compare them with the x86 float build, check the bounds.
+
+Called by bench/embedded/run after the cross build. Standard library only (CI runs it with the
+system python3). Steps:
+  1. run predstop_fw_bench.elf under `qemu-system-arm -M mps2-an386 -icount shift=7`; SysTick
+     counts the 25 MHz processor clock while every instruction advances virtual time by 128 ns,
+     so a region of n instructions spans 3.2·n ± 1 ticks and n = round(ticks / 3.2) exactly; the
+     counter-read overhead (the empty region) is subtracted. A 200-NOP block checks the ratio.
+  2. build the same driver for the host (c++ -O2, float) and compare every output line.
+  3. walk the call graph of the image from the core calls: no soft-double helper (__aeabi_d*,
+     __aeabi_f2d …) and no double libm function may be reachable; the same walk from a function
+     that does use double math (double_control.cpp) must find them (the check can fail).
+  4. sizes of the minimal image (decoder + observer + predictive stop), per class through the
+     call graph, and its painted-stack high-water mark; the drive-loop example's run.
+Writes results.json (and with --markdown, the embedded section of bench/RESULTS.md); exits 1
+when a check fails, listing each failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import statistics
+import struct
+import subprocess
+import sys
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+ICOUNT_SHIFT = 7
+QEMU = ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none",
+        "-semihosting-config", "enable=on,target=native",
+        "-icount", f"shift={ICOUNT_SHIFT},align=off,sleep=off"]
+
+CALLS = {0: "decoder.decode", 1: "tracking_observer.update", 2: "kalman_observer.update",
+         3: "predictive_stop.step", 4: "pid.step"}
+CATEGORIES = {
+    "decoder.decode": {0: "good", 1: "flagged"},
+    "tracking_observer.update": {0: "update", 1: "fault"},
+    "kalman_observer.update": {0: "update", 1: "fault"},
+    "predictive_stop.step": {2: "drive", 3: "drive_newton", 4: "fire", 5: "braking", 6: "fault"},
+    "pid.step": {0: "step", 1: "fault"},
+}
+
+# Targets of the issue (instructions per call at -O2; bytes).
+BOUNDS = [
+    ("predictive_stop.step", "drive", 300, "driving, eq. 15 (ε = 0: the paper's predictor)"),
+    ("predictive_stop.step", "fire", 400, "the firing sample"),
+    ("tracking_observer.update", None, 60, "tracking observer update"),
+    ("decoder.decode", None, 350, "decoder decode"),
+]
+# Recorded, with the reason the issue's 300 is not met (README "On a microcontroller").
+NEWTON_BOUND = 1500  # ≤ 1,500 per sample: the issue's bound for the non-paper predictors
+TEXT_TARGET = 8192
+STACK_TARGET = 256
+
+# Host/target agreement. Both builds run the same IEEE-754 single-precision code on the same
+# float inputs; they differ only where the target contracts a·b + c into one VFMA (one rounding
+# instead of two) and where newlib's atan2f/log1pf differ from glibc's in the last ulp. Those
+# differences are a few ulp of the quantity and the loop is stable (they do not grow), so each
+# value must agree to within 64 ulp of its own magnitude or an absolute floor, whichever is
+# larger. The floors: angle 1e-6 rad (1/1500 of the 12-bit LSB), speed 1e-4 rad/s (1/500 of the
+# rest speed), acceleration 1e-2 rad/s² (ε̂ is Δω̂/Ts: 1/2500 of the start ramp), times 1e-6 s.
+# A predicted fire time t + τ, τ = remaining/ω̂, inherits ω̂'s relative difference times the
+# horizon τ (up to 1.5 s early in the approach, while the average still holds far-ahead
+# predictions): it may also differ by 1e-4·τ (3x the largest ratio seen; at the firing sample
+# τ < Ts, so this adds < 0.1 µs there).
+# Discrete outputs (flags, statuses, command kinds, phases) must be identical.
+ULP_FACTOR = 64
+ABS_FLOOR = {"angle": 1e-6, "speed": 1e-4, "acceleration": 1e-2, "time": 1e-6, "fire_time": 1e-6,
+             "speed_ref": 1e-4}
+HORIZON_FACTOR = 1e-4  # fire time: + 1e-4 × (fire_time − t), the prediction horizon
+FLOAT_FIELDS = {  # tag: (names of the fields after "case k", kind of each: float/int)
+    "D": (("angle", "f"), ("flags", "i")),
+    "T": (("status", "i"), ("angle", "f"), ("speed", "f"), ("acceleration", "f")),
+    "A": (("status", "i"), ("angle", "f"), ("speed", "f"), ("acceleration", "f")),
+    "S": (("kind", "i"), ("status", "i"), ("phase", "i"), ("time", "f"), ("fire_time", "f"),
+          ("angle", "f"), ("angle", "f")),
+    "P": (("kind", "i"), ("speed_ref", "f")),
+}
+
+SOFT_DOUBLE = re.compile(r"^(__aeabi_(d\w*|f2d|i2d|ui2d|l2d|ul2d)|__(add|sub|mul|div|neg)df3|"
+                         r"__(extendsfdf2|truncdfsf2|fix\w*df\w*|float\w*df|eqdf2|nedf2|ltdf2|"
+                         r"ledf2|gtdf2|gedf2|unorddf2))$")
+DOUBLE_LIBM = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
+               "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "pow", "sqrt", "cbrt",
+               "hypot", "floor", "ceil", "round", "trunc", "fmod", "remainder", "ldexp", "frexp",
+               "modf", "fabs", "__ieee754_sqrt", "__ieee754_atan2", "__ieee754_log",
+               "__ieee754_exp", "__ieee754_pow", "__ieee754_asin", "__ieee754_acos",
+               "__kernel_sin", "__kernel_cos", "__kernel_tan"}
+
+HOT_ROOTS_BENCH = ["call_decode", "call_track", "call_kalman", "call_stop", "call_pid"]
+CLASS_ROOTS_MINIMAL = {
+    "MagnetDecoder<float>": ["configure_decoder", "sample_decode"],
+    "TrackingObserver<float>": ["configure_observer", "sample_observe"],
+    "PredictiveStop<float>": ["configure_stop", "sample_stop"],
+}
+
+
+def f32(hex_bits: str) -> float:
+    return struct.unpack("<f", struct.pack("<I", int(hex_bits, 16)))[0]
+
+
+def ulp(x: float) -> float:
+    """Spacing of float32 values at |x| (the smallest normal spacing at 0)."""
+    x = abs(x)
+    if x == 0 or x != x or x == float("inf"):
+        return 2.0 ** -149
+    bits = struct.unpack("<I", struct.pack("<f", x))[0]
+    nxt = struct.unpack("<f", struct.pack("<I", bits + 1))[0]
+    return nxt - struct.unpack("<f", struct.pack("<I", bits))[0]
+
+
+def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
+    return subprocess.run(cmd, check=False, text=True, capture_output=True, **kw)
+
+
+def qemu(elf: Path, timeout: float = 120) -> tuple[int, str]:
+    """Run an image; semihosting output arrives on QEMU's stderr."""
+    proc = subprocess.run(QEMU + ["-kernel", str(elf)], stdin=subprocess.DEVNULL,
+                          capture_output=True, text=True, timeout=timeout, check=False)
+    return proc.returncode, proc.stderr + proc.stdout
+
+
+def build_host_driver(out_dir: Path) -> Path:
+    exe = out_dir / "driver_host"
+    cxx = os.environ.get("CXX", "c++")
+    cmd = [cxx, "-std=c++17", "-O2", "-DNDEBUG", "-Wall", "-Wextra", "-Werror",
+           f"-I{HERE}", f"-I{ROOT / 'cpp/include'}", "-isystem", "/usr/include/eigen3",
+           str(HERE / "driver.cpp"), "-o", str(exe)]
+    proc = run(cmd)
+    if proc.returncode != 0:
+        raise SystemExit(f"host build of the driver failed:\n{' '.join(cmd)}\n{proc.stderr}")
+    return exe
+
+
+def parse_outputs(text: str) -> dict[tuple, list[str]]:
+    out = {}
+    for line in text.splitlines():
+        f = line.split()
+        if f and f[0] in FLOAT_FIELDS:
+            out[(f[0], int(f[1]), int(f[2]))] = f[3:]
+    return out
+
+
+def compare(host: dict, target: dict) -> tuple[dict, list[str]]:
+    failures: list[str] = []
+    worst: dict[str, dict] = {}
+    if set(host) != set(target):
+        failures.append(f"host and target print different lines: {len(set(host) ^ set(target))} differ")
+    mismatched_discrete = 0
+    for key in sorted(set(host) & set(target)):
+        spec = FLOAT_FIELDS[key[0]]
+        for (name, kind), h, t in zip(spec, host[key], target[key]):
+            if kind == "i":
+                if h != t:
+                    mismatched_discrete += 1
+                    if mismatched_discrete <= 5:
+                        failures.append(f"{key}: {name} host {h} != target {t}")
+                continue
+            hv, tv = f32(h), f32(t)
+            if hv != hv or tv != tv:  # NaN on one side only is a mismatch
+                if (hv != hv) != (tv != tv):
+                    failures.append(f"{key}: {name} NaN on one side (host {hv}, target {tv})")
+                continue
+            diff = abs(hv - tv)
+            tol = max(ULP_FACTOR * ulp(max(abs(hv), abs(tv))), ABS_FLOOR[name])
+            if name == "fire_time":
+                now = f32(host[key][3])
+                tol = max(tol, HORIZON_FACTOR * abs(hv - now))
+            w = worst.setdefault(f"{key[0]}.{name}",
+                                 {"max_abs_difference": 0.0, "max_ulp": 0.0, "at": None})
+            ulps = diff / ulp(max(abs(hv), abs(tv)))
+            if diff > w["max_abs_difference"]:
+                w["max_abs_difference"] = diff
+                w["at"] = f"{key[0]} case {key[1]} sample {key[2]}"
+            if diff > 0:
+                w["max_ulp"] = max(w["max_ulp"], ulps)
+            if diff > tol:
+                failures.append(f"{key}: {name} host {hv!r} target {tv!r} (|Δ| {diff:.3g} > {tol:.3g})")
+    identical = sum(1 for k in set(host) & set(target) if host[k] == target[k])
+    return {"lines_compared": len(set(host) & set(target)), "lines_bit_identical": identical,
+            "discrete_mismatches": mismatched_discrete, "max_difference": worst,
+            "tolerance": {"ulp_factor": ULP_FACTOR, "absolute_floor": ABS_FLOOR,
+                          "fire_time_horizon_factor": HORIZON_FACTOR}}, failures
+
+
+def instruction_counts(text: str) -> tuple[dict, dict, list[str]]:
+    failures = []
+    calib = {}
+    rows = []
+    high_water = None
+    for line in text.splitlines():
+        f = line.split()
+        if not f:
+            continue
+        if f[0] == "K":
+            calib[int(f[1])] = int(f[2])
+        elif f[0] == "N":
+            rows.append((int(f[1]), int(f[2]), int(f[3]), int(f[4])))
+        elif f[0] == "H":
+            high_water = int(f[1])
+    ratio = Fraction(2 ** ICOUNT_SHIFT * 25_000_000, 10 ** 9)  # ticks per instruction
+    measured = Fraction(calib[200] - calib[0], 200)
+    if abs(measured - ratio) > Fraction(1, 100):
+        failures.append(f"counter calibration: {float(measured):.4f} ticks/instruction, expected {float(ratio)}")
+    overhead = round(Fraction(calib[0]) / ratio)
+    if round(Fraction(calib[200]) / ratio) - overhead != 200:
+        failures.append("counter calibration: the 200-NOP block does not count 200 instructions")
+    calls: dict[str, dict] = {}
+    for call, cat, ticks, stack in rows:
+        name = CALLS[call]
+        n = round(Fraction(ticks) / ratio) - overhead
+        entry = calls.setdefault(name, {"_all": [], "_stack": 0, "by_input": {}})
+        entry["_all"].append(n)
+        entry["_stack"] = max(entry["_stack"], stack)
+        by = entry["by_input"].setdefault(CATEGORIES[name][cat], {"_all": [], "_stack": 0})
+        by["_all"].append(n)
+        by["_stack"] = max(by["_stack"], stack)
+
+    def summarize(d: dict) -> dict:
+        values = d.pop("_all")
+        stack = d.pop("_stack")
+        d.update({"instructions_worst": max(values), "instructions_typical": int(statistics.median(values)),
+                  "instructions_best": min(values), "calls": len(values), "stack_bytes_worst": stack})
+        return d
+
+    for entry in calls.values():
+        for by in entry["by_input"].values():
+            summarize(by)
+        summarize(entry)
+        entry["by_input"] = dict(sorted(entry["by_input"].items()))
+    counting = {"method": "QEMU -icount shift=7 (128 ns per instruction) + SysTick on the 25 MHz "
+                          "processor clock: n = round(ticks / 3.2) − counter-read overhead",
+                "ticks_per_instruction": float(ratio), "nop200_ticks": calib[200],
+                "overhead_instructions": overhead,
+                "includes": "the call from the driver (bl, arguments, return)"}
+    return {"calls": calls, "counting": counting, "bench_stack_high_water": high_water}, {}, failures
+
+
+def disassembly(elf: Path) -> tuple[dict[str, set[str]], dict[str, int]]:
+    """Call graph (direct bl/b/b.w targets and address literals) and function sizes of an image."""
+    dis = run(["arm-none-eabi-objdump", "-d", "--no-show-raw-insn", str(elf)]).stdout
+    graph: dict[str, set[str]] = {}
+    current = None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <(.+)>:$", line)
+        if m:
+            current = m.group(1)
+            graph.setdefault(current, set())
+            continue
+        if current is None:
+            continue
+        m = re.search(r"\s(bl|blx|b|b\.w|b\.n|beq\.w|bne\.w|b\w\w\.w)\s+[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>", line)
+        if m and m.group(2) != current:
+            graph[current].add(m.group(2))
+    # Function pointers (e.g. in literal pools) also make a function reachable.
+    syms = run(["arm-none-eabi-nm", "-S", "--defined-only", str(elf)]).stdout
+    sizes: dict[str, int] = {}
+    addr_to_name: dict[int, str] = {}
+    for line in syms.splitlines():
+        f = line.split()
+        if len(f) == 4 and f[2] in "tTwW":
+            sizes[f[3]] = int(f[1], 16)
+            addr_to_name[int(f[0], 16) & ~1] = f[3]
+    current = None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <(.+)>:$", line)
+        if m:
+            current = m.group(1)
+            continue
+        m = re.match(r"^\s+[0-9a-f]+:\s+\.word\s+0x([0-9a-f]+)", line)
+        if m and current:
+            target = addr_to_name.get(int(m.group(1), 16) & ~1)
+            if target and target != current:
+                graph[current].add(target)
+    return graph, sizes
+
+
+def reachable(graph: dict[str, set[str]], roots: list[str]) -> set[str]:
+    seen: set[str] = set()
+    stack = list(roots)
+    while stack:
+        f = stack.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        stack.extend(graph.get(f, ()))
+    return seen
+
+
+def find_roots(graph: dict, wanted: list[str]) -> list[str]:
+    """Mangled names whose demangled form contains each wanted function name."""
+    dem = run(["arm-none-eabi-c++filt"], input="\n".join(graph)).stdout.splitlines()
+    roots = []
+    for want in wanted:
+        hits = [m for m, d in zip(graph, dem) if re.search(rf"\b{want}\(", d) or m == want]
+        if not hits:
+            raise SystemExit(f"call-graph check: no function {want} in the image")
+        roots.extend(hits)
+    return roots
+
+
+def double_check(elf: Path) -> tuple[dict, list[str]]:
+    graph, _ = disassembly(elf)
+    forbidden = lambda s: bool(SOFT_DOUBLE.match(s)) or s in DOUBLE_LIBM  # noqa: E731
+    hot = reachable(graph, find_roots(graph, HOT_ROOTS_BENCH))
+    hot_bad = sorted(s for s in hot if forbidden(s))
+    control = reachable(graph, ["predstop_double_control"])
+    control_bad = sorted(s for s in control if forbidden(s))
+    image_bad = sorted(s for s in graph if forbidden(s))
+    failures = []
+    if hot_bad:
+        failures.append(f"double math reachable from the float hot path: {', '.join(hot_bad)}")
+    if not control_bad:
+        failures.append("negative control: the walk found no double helper in predstop_double_control")
+    return {"hot_path_functions": len(hot), "forbidden_reachable_from_hot_path": hot_bad,
+            "negative_control_found": control_bad,
+            "in_image_not_reachable": sorted(set(image_bad) - set(hot_bad))}, failures
+
+
+def sizes(elf: Path) -> dict:
+    out = run(["arm-none-eabi-size", "-A", str(elf)]).stdout
+    sec = {}
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) >= 2 and f[0].startswith(".") and f[1].isdigit():
+            sec[f[0]] = int(f[1])
+    text = sec.get(".isr_vector", 0) + sec.get(".text", 0) + sec.get(".ARM.exidx", 0) + \
+        sec.get(".ARM.extab", 0) + sec.get(".init_array", 0)
+    return {"text": text, "data": sec.get(".data", 0), "bss": sec.get(".bss", 0),
+            "stack_reserved": sec.get(".stack", 0)}
+
+
+def class_sizes(elf: Path) -> tuple[dict, int]:
+    graph, fsize = disassembly(elf)
+    out = {}
+    union: set[str] = set()
+    for cls, wanted in CLASS_ROOTS_MINIMAL.items():
+        funcs = reachable(graph, find_roots(graph, wanted))
+        union |= funcs
+        dem = run(["arm-none-eabi-c++filt"], input="\n".join(sorted(funcs))).stdout.splitlines()
+        out[cls] = {"text": sum(fsize.get(f, 0) for f in funcs),
+                    "functions": {d: fsize.get(f, 0) for f, d in zip(sorted(funcs), dem)}}
+    return out, sum(fsize.get(f, 0) for f in union)
+
+
+def tool_version(cmd: list[str]) -> str:
+    proc = run(cmd)
+    return (proc.stdout or proc.stderr).splitlines()[0].strip() if proc.returncode == 0 else "?"
+
+
+def markdown(results: dict) -> str:
+    c = results["calls"]
+    img = results["image"]
+    lines = [
+        "<!-- embedded:begin (bash bench/embedded/run writes this section) -->",
+        "## On a Cortex-M4F (QEMU mps2-an386, exact instruction counts)",
+        "",
+        f"Generated by `bash bench/embedded/run` ({results['toolchain']}, {results['qemu']}; flags "
+        f"`{results['flags']}`). Instructions per call, counted exactly (QEMU -icount + SysTick), "
+        "including the call itself; worst case and median over the shared input set "
+        "(recorded paper run, synthetic ramp with ε̂ ≠ 0, 200 direct ε ≠ 0 states, faults).",
+        "",
+        "| call | input | worst | typical | stack [B] | calls |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, entry in c.items():
+        lines.append(f"| {name} | all | {entry['instructions_worst']} | {entry['instructions_typical']} | "
+                     f"{entry['stack_bytes_worst']} | {entry['calls']} |")
+        for cat, by in entry["by_input"].items():
+            lines.append(f"| | {cat} | {by['instructions_worst']} | {by['instructions_typical']} | "
+                         f"{by['stack_bytes_worst']} | {by['calls']} |")
+    lines += ["", "Image with decoder + tracking observer + predictive stop (`minimal.cpp`): "
+              f"text {img['text']} B, data {img['data']} B, bss {img['bss']} B, "
+              f"stack high-water {img['stack_high_water']} B (painted).", "",
+              "| class | text [B] (code reachable from its configure + sample call, libm included) |",
+              "|---|---|"]
+    for cls, v in img["classes"].items():
+        lines.append(f"| {cls} | {v['text']} |")
+    lines += ["", "| target | measured | bound | met |", "|---|---|---|---|"]
+    for t in results["targets"]:
+        lines.append(f"| {t['name']} | {t['measured']} | {t['bound']} | {'yes' if t['met'] else 'NO'} |")
+    agree = results["host_agreement"]
+    lines += ["", f"Host (x86-64 float) vs target: {agree['lines_compared']} output lines, "
+              f"{agree['lines_bit_identical']} bit-identical, {agree['discrete_mismatches']} discrete mismatches; "
+              "largest differences: " + ", ".join(
+                  f"{k} {v['max_abs_difference']:.2g} ({v['max_ulp']:.0f} ulp)"
+                  for k, v in agree["max_difference"].items()) + ".",
+              "<!-- embedded:end -->"]
+    return "\n".join(lines) + "\n"
+
+
+def write_section(path: Path, section: str) -> None:
+    text = path.read_text() if path.exists() else ""
+    begin = text.find("<!-- embedded:begin")
+    end = text.find("<!-- embedded:end -->")
+    if begin >= 0 and end >= 0:
+        text = text[:begin] + section + text[end + len("<!-- embedded:end -->\n"):]
+    else:
+        text = text.rstrip("\n") + "\n\n" + section
+    atomic_write(path, text)
+
+
+def atomic_write(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build-dir", type=Path, required=True, help="the cross build directory")
+    ap.add_argument("--json", type=Path, required=True, help="results file to write")
+    ap.add_argument("--markdown", type=Path, help="RESULTS.md whose embedded section to rewrite")
+    args = ap.parse_args()
+    for tool in ("qemu-system-arm", "arm-none-eabi-objdump", "arm-none-eabi-nm", "arm-none-eabi-size"):
+        if shutil.which(tool) is None:
+            raise SystemExit(f"{tool}: not found (bash .ci/setup installs it)")
+    b = args.build_dir
+    failures: list[str] = []
+
+    rc, bench_out = qemu(b / "predstop_fw_bench.elf")
+    if rc != 0 or "done" not in bench_out:
+        raise SystemExit(f"predstop_fw_bench.elf failed under QEMU (exit {rc}):\n{bench_out[-2000:]}")
+    counts, _, f = instruction_counts(bench_out)
+    failures += f
+
+    host_exe = build_host_driver(b)
+    host_out = run([str(host_exe)]).stdout
+    agreement, f = compare(parse_outputs(host_out), parse_outputs(bench_out))
+    failures += f
+
+    doubles, f = double_check(b / "predstop_fw_bench.elf")
+    failures += f
+
+    rc, minimal_out = qemu(b / "predstop_fw_minimal.elf")
+    m = re.search(r"^H (\d+)$", minimal_out, re.M)
+    if rc != 0 or not m:
+        raise SystemExit(f"predstop_fw_minimal.elf failed under QEMU (exit {rc}):\n{minimal_out}")
+    image = sizes(b / "predstop_fw_minimal.elf")
+    image["stack_high_water"] = int(m.group(1))
+    image["classes"], image["classes_text_union"] = class_sizes(b / "predstop_fw_minimal.elf")
+
+    rc, loop_out = qemu(b / "predstop_drive_loop.elf")
+    if rc != 0 or "drive_loop: ok" not in loop_out:
+        failures.append(f"examples/drive_loop on the target: exit {rc}: {loop_out.strip()}")
+
+    calls = counts["calls"]
+    stop = calls["predictive_stop.step"]["by_input"]
+    targets = []
+    for call, cat, bound, what in BOUNDS:
+        entry = calls[call] if cat is None else calls[call]["by_input"][cat]
+        targets.append({"name": f"{call} worst, {what} <= {bound} instructions",
+                        "measured": entry["instructions_worst"], "bound": bound,
+                        "met": entry["instructions_worst"] <= bound})
+    targets.append({"name": "predictive_stop.step worst, driving with ε ≠ 0 (Newton) <= 300 instructions",
+                    "measured": stop["drive_newton"]["instructions_worst"], "bound": 300,
+                    "met": stop["drive_newton"]["instructions_worst"] <= 300, "ci_bound": NEWTON_BOUND})
+    core_stack = max(calls[c]["stack_bytes_worst"] for c in
+                     ("decoder.decode", "tracking_observer.update", "predictive_stop.step"))
+    targets.append({"name": "stack of decode/update/step <= 256 B", "measured": core_stack,
+                    "bound": STACK_TARGET, "met": core_stack <= STACK_TARGET})
+    targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
+                    "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
+                    "ci_bound": 10240})
+    core_text = image["classes_text_union"]
+    targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
+                    "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET})
+    for t in targets:
+        limit = t.get("ci_bound", t["bound"])
+        if t["measured"] > limit:
+            failures.append(f"bound exceeded: {t['name']}: {t['measured']} > {limit}")
+
+    results = {
+        "generated_by": "bash bench/embedded/run",
+        "board": "qemu-system-arm -M mps2-an386 (Cortex-M4F, FPv4-SP)",
+        "toolchain": tool_version(["arm-none-eabi-g++", "--version"]),
+        "qemu": tool_version(["qemu-system-arm", "--version"]),
+        "flags": "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c++17 -O2 -DNDEBUG "
+                 "-fno-math-errno -fno-exceptions -fno-rtti -ffunction-sections -fdata-sections, "
+                 "--specs=nano.specs -Wl,--gc-sections",
+        "host": f"{platform.machine()} {platform.system()}, {tool_version([os.environ.get('CXX', 'c++'), '--version'])}",
+        "counting": counts["counting"],
+        "calls": calls,
+        "image": image,
+        "bench_image": {**sizes(b / "predstop_fw_bench.elf"),
+                        "stack_high_water": counts["bench_stack_high_water"]},
+        "targets": targets,
+        "host_agreement": agreement,
+        "double_check": doubles,
+        "drive_loop_example": loop_out.strip().splitlines(),
+    }
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(args.json, json.dumps(results, indent=2, ensure_ascii=False) + "\n")
+    if args.markdown:
+        write_section(args.markdown, markdown(results))
+    for t in targets:
+        print(f"{'met ' if t['met'] else 'MISS'} {t['name']}: {t['measured']} (bound {t['bound']})")
+    print(f"host vs target: {agreement['lines_compared']} lines, {agreement['lines_bit_identical']} "
+          f"bit-identical, {agreement['discrete_mismatches']} discrete mismatches")
+    print(f"wrote {args.json}")
+    if failures:
+        print("embedded checks FAILED:", *failures, sep="\n  ", file=sys.stderr)
+        return 1
+    print("embedded checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

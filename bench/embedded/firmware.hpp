@@ -1,0 +1,106 @@
+#pragma once
+//! \file firmware.hpp
+//! Bare-metal support for the mps2-an386 images: semihosting output and exit, the SysTick
+//! instruction counter (QEMU -icount: every instruction advances virtual time by 2^shift ns,
+//! SysTick counts the 25 MHz processor clock, so ticks/instructions is a constant > 2 and the
+//! count of a region is recovered exactly), and the painted stack's high-water mark.
+//! Formatting is integer-only: no printf, so no soft-double helper is linked.
+
+#include <cstdint>
+
+extern "C" std::uint32_t __stack_bottom[];
+extern "C" std::uint32_t __stack_top[];
+
+namespace predstop_fw {
+
+inline constexpr bool kMeasures = true;  //!< this platform counts instructions and stack
+inline constexpr std::uint32_t kPaint = 0x5AC3A55Cu;  //!< stack paint pattern
+
+//! Semihosting call (Arm semihosting 2.0: BKPT 0xAB in Thumb state).
+inline int semihost(int op, const void* arg) noexcept {
+  register int r0 asm("r0") = op;
+  register const void* r1 asm("r1") = arg;
+  asm volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
+  return r0;
+}
+
+//! Print a NUL-terminated string on the host (SYS_WRITE0).
+inline void write(const char* s) noexcept { semihost(0x04, s); }
+
+//! End the simulation: status 0 → exit code 0, anything else → a nonzero exit code.
+[[noreturn]] inline void exit(int status) noexcept {
+  // SYS_EXIT with ADP_Stopped_ApplicationExit (0x20026) or ADP_Stopped_RunTimeErrorUnknown.
+  semihost(0x18, reinterpret_cast<const void*>(status == 0 ? 0x20026 : 0x20023));
+  for (;;) {
+  }
+}
+
+//! SysTick registers (Armv7-M, System Control Space).
+inline volatile std::uint32_t& systick(std::uintptr_t offset) noexcept {
+  return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u + offset);
+}
+
+//! Free-running 24-bit down-counter on the processor clock, no interrupt.
+inline void start_counter() noexcept {
+  systick(0x0) = 0;            // CSR: off
+  systick(0x4) = 0x00FFFFFFu;  // RVR: full 24-bit range
+  systick(0x8) = 0;            // CVR: any write clears
+  systick(0x0) = 0x5;          // CSR: ENABLE | CLKSOURCE = processor clock, TICKINT = 0
+}
+
+//! Current counter value (counts down).
+inline std::uint32_t counter() noexcept { return systick(0x8); }
+
+//! Ticks elapsed between two counter() readings (modulo the 24-bit wrap).
+inline std::uint32_t elapsed(std::uint32_t start, std::uint32_t end) noexcept {
+  return (start - end) & 0x00FFFFFFu;
+}
+
+//! Current stack pointer.
+inline std::uint32_t* stack_pointer() noexcept {
+  std::uint32_t* sp;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+}
+
+//! Paint the free stack below the current stack pointer (leaving a 64-byte margin).
+__attribute__((always_inline)) inline void paint_stack() noexcept {
+  std::uint32_t* const limit = stack_pointer() - 16;
+  for (volatile std::uint32_t* p = __stack_bottom; p < limit; ++p) *p = kPaint;
+}
+
+//! Lowest stack address written since the last paint.
+inline const std::uint32_t* stack_low_water() noexcept {
+  const volatile std::uint32_t* p = __stack_bottom;
+  while (p < __stack_top && *p == kPaint) ++p;
+  return const_cast<const std::uint32_t*>(p);
+}
+
+//! Bytes of stack used since the startup paint (the whole program's high-water mark).
+inline std::uint32_t stack_high_water() noexcept {
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
+                                    reinterpret_cast<std::uintptr_t>(stack_low_water()));
+}
+
+//! Decimal text of an unsigned number into buf (at least 11 bytes); returns the end.
+inline char* put_unsigned(char* buf, std::uint32_t v) noexcept {
+  char tmp[10];
+  int n = 0;
+  do {
+    tmp[n++] = static_cast<char>('0' + v % 10u);
+    v /= 10u;
+  } while (v != 0);
+  while (n > 0) *buf++ = tmp[--n];
+  return buf;
+}
+
+//! Eight hex digits of v into buf; returns the end.
+inline char* put_hex(char* buf, std::uint32_t v) noexcept {
+  for (int shift = 28; shift >= 0; shift -= 4) {
+    const std::uint32_t d = (v >> shift) & 0xFu;
+    *buf++ = static_cast<char>(d < 10 ? '0' + d : 'a' + d - 10);
+  }
+  return buf;
+}
+
+}  // namespace predstop_fw
