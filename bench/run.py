@@ -149,7 +149,11 @@ def main() -> None:
         "targets": {name: check(name, value) for name, value in ratios.items()},
     }
     (HERE / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
-    (HERE / "RESULTS.md").write_text(render(results))
+    # Keep the section bench/embedded/run writes (between its markers) across regenerations.
+    old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
+    begin, end = old.find("<!-- embedded:begin"), old.find("<!-- embedded:end -->")
+    embedded = old[begin:end + len("<!-- embedded:end -->\n")] if 0 <= begin < end else ""
+    (HERE / "RESULTS.md").write_text(render(results) + ("\n" + embedded if embedded else ""))
     print((HERE / "RESULTS.md").read_text())
 
 

@@ -30,8 +30,10 @@ set(CMAKE_CXX_FLAGS_INIT
     "${PREDSTOP_M4F_CPU_FLAGS} -fno-math-errno -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti")
 set(CMAKE_ASM_FLAGS_INIT "${PREDSTOP_M4F_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${PREDSTOP_M4F_CPU_FLAGS} --specs=nano.specs -Wl,--gc-sections")
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
+# Release is -O2, as the numbers of bench/embedded are quoted (CMake's own default is -O3; the
+# *_RELEASE_INIT variables would only be prepended to it, so the cache entries are set here).
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "C flags of Release builds")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "C++ flags of Release builds")
 
 # Headers and libraries come from the cross sysroot; programs (python3, qemu) from the host.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

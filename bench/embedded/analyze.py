@@ -176,13 +176,12 @@ def compare(host: dict, target: dict) -> tuple[dict, list[str]]:
                 now = f32(host[key][3])
                 tol = max(tol, HORIZON_FACTOR * abs(hv - now))
             w = worst.setdefault(f"{key[0]}.{name}",
-                                 {"max_abs_difference": 0.0, "max_ulp": 0.0, "at": None})
-            ulps = diff / ulp(max(abs(hv), abs(tv)))
+                                 {"max_abs_difference": 0.0, "max_fraction_of_tolerance": 0.0,
+                                  "at": None})
             if diff > w["max_abs_difference"]:
                 w["max_abs_difference"] = diff
                 w["at"] = f"{key[0]} case {key[1]} sample {key[2]}"
-            if diff > 0:
-                w["max_ulp"] = max(w["max_ulp"], ulps)
+            w["max_fraction_of_tolerance"] = max(w["max_fraction_of_tolerance"], diff / tol)
             if diff > tol:
                 failures.append(f"{key}: {name} host {hv!r} target {tv!r} (|Δ| {diff:.3g} > {tol:.3g})")
     identical = sum(1 for k in set(host) & set(target) if host[k] == target[k])
@@ -392,7 +391,7 @@ def markdown(results: dict) -> str:
     lines += ["", f"Host (x86-64 float) vs target: {agree['lines_compared']} output lines, "
               f"{agree['lines_bit_identical']} bit-identical, {agree['discrete_mismatches']} discrete mismatches; "
               "largest differences: " + ", ".join(
-                  f"{k} {v['max_abs_difference']:.2g} ({v['max_ulp']:.0f} ulp)"
+                  f"{k} {v['max_abs_difference']:.2g} ({100 * v['max_fraction_of_tolerance']:.0f} % of its tolerance)"
                   for k, v in agree["max_difference"].items()) + ".",
               "<!-- embedded:end -->"]
     return "\n".join(lines) + "\n"
@@ -465,10 +464,15 @@ def main() -> int:
     targets.append({"name": "predictive_stop.step worst, driving with ε ≠ 0 (Newton) <= 300 instructions",
                     "measured": stop["drive_newton"]["instructions_worst"], "bound": 300,
                     "met": stop["drive_newton"]["instructions_worst"] <= 300, "ci_bound": NEWTON_BOUND})
-    core_stack = max(calls[c]["stack_bytes_worst"] for c in
-                     ("decoder.decode", "tracking_observer.update", "predictive_stop.step"))
-    targets.append({"name": "stack of decode/update/step <= 256 B", "measured": core_stack,
-                    "bound": STACK_TARGET, "met": core_stack <= STACK_TARGET})
+    core_stack = max([calls["decoder.decode"]["stack_bytes_worst"],
+                      calls["tracking_observer.update"]["stack_bytes_worst"]] +
+                     [v["stack_bytes_worst"] for k, v in stop.items() if k != "drive_newton"])
+    targets.append({"name": "stack of decode/update/step (ε = 0, fire, braking, fault) <= 256 B",
+                    "measured": core_stack, "bound": STACK_TARGET, "met": core_stack <= STACK_TARGET})
+    newton_stack = stop["drive_newton"]["stack_bytes_worst"]
+    targets.append({"name": "stack of step, driving with ε ≠ 0 (Newton fallback nests a frame) <= 256 B",
+                    "measured": newton_stack, "bound": STACK_TARGET,
+                    "met": newton_stack <= STACK_TARGET, "ci_bound": 320})
     targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
                     "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
                     "ci_bound": 10240})
