@@ -37,3 +37,4 @@ set_tests_properties(installed_consumer PROPERTIES TIMEOUT 600)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/magnet_tests.cmake OPTIONAL)
+predstop_add_gtest(test_numeric_robustness test_numeric_robustness.cpp)

@@ -1,0 +1,304 @@
+// Numeric robustness of the core under hostile but finite input (issue 13, findings 6, 7, 9, 10,
+// 11): after a configure() that returned Ok no output is NaN or Inf; input that would make one
+// latches a fault and commands the brake; a filter never freezes without saying so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "predstop/event_time.hpp"
+#include "predstop/kalman_observer.hpp"
+#include "predstop/kinematics.hpp"
+#include "predstop/magnet_decoder.hpp"
+#include "predstop/observer.hpp"
+#include "predstop/pid.hpp"
+#include "predstop/predictive_stop.hpp"
+#include "predstop/ramp_stop.hpp"
+
+namespace {
+
+using predstop::CommandKind;
+using predstop::Estimate;
+using predstop::Status;
+
+template <class Scalar>
+class NumericRobustness : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(NumericRobustness, Scalars);
+
+template <class Scalar>
+bool finite_command(const predstop::Command<Scalar>& c) {
+  return std::isfinite(c.fire_time) && std::isfinite(c.speed_reference) &&
+         std::isfinite(c.torque_reference) && std::isfinite(c.predicted_stop_angle) &&
+         std::isfinite(c.predicted_overshoot);
+}
+
+template <class Scalar>
+bool finite_estimate(const Estimate<Scalar>& e) {
+  return std::isfinite(e.time) && std::isfinite(e.angle) && std::isfinite(e.speed) &&
+         std::isfinite(e.acceleration);
+}
+
+// Finding 6: field_low = 0 is accepted, and a (0, 0) sample has no direction: atan2(0, 0) = 0
+// but the unit vector x/m, y/m of the harmonic table is 0/0.
+TYPED_TEST(NumericRobustness, DecoderFlagsAZeroFieldWhenTheBandStartsAtZero) {
+  using S = TypeParam;
+  predstop::MagnetDecoderParams<S> p;
+  p.field_low = S(0);
+  p.calibration.harmonic_cos[1] = S(0.01);  // any error table: it is evaluated at x/m, y/m
+  predstop::MagnetDecoder<S> d;
+  ASSERT_EQ(d.configure(p), Status::Ok);
+  ASSERT_TRUE(d.decode(S(0.8), S(0.6)).ok());
+  const S good = d.decode(S(0.8), S(0.6)).angle;
+  const auto r = d.decode(S(0), S(0));
+  EXPECT_TRUE(std::isfinite(r.angle));
+  EXPECT_TRUE(r.has(predstop::DecoderFlag::FieldLow));
+  EXPECT_EQ(r.angle, good);  // the last good angle is held
+  const auto next = d.decode(S(0.8), S(0.6));
+  EXPECT_TRUE(next.ok());
+  EXPECT_EQ(next.angle, good);  // and the NaN did not become the last good angle
+}
+
+// Finding 6, float: with an amplitude of 1e-45 the squares of in-band samples underflow.
+TEST(NumericRobustnessFloat, DecoderWithATinyAmplitudeNeverReturnsNaN) {
+  predstop::MagnetDecoderParams<float> p;
+  p.calibration.amplitude = 1e-45f;
+  p.field_low = 0.0f;
+  predstop::MagnetDecoder<float> d;
+  ASSERT_EQ(d.configure(p), Status::Ok);
+  for (float bx : {0.0f, 1e-45f, -1e-45f, 3e-45f}) {
+    for (float by : {0.0f, 1e-45f, -2e-45f}) {
+      const auto r = d.decode(bx, by);
+      EXPECT_TRUE(std::isfinite(r.angle)) << bx << " " << by;
+      EXPECT_TRUE(std::isfinite(r.field)) << bx << " " << by;
+    }
+  }
+}
+
+// Finding 6 (outputs): a sample whose corrected field overflows reports a finite field.
+TYPED_TEST(NumericRobustness, DecoderFieldIsFiniteWhenTheCorrectionOverflows) {
+  using S = TypeParam;
+  predstop::MagnetDecoderParams<S> p;
+  p.calibration.offset_x = -std::numeric_limits<S>::max();
+  predstop::MagnetDecoder<S> d;
+  ASSERT_EQ(d.configure(p), Status::Ok);
+  const auto r = d.decode(std::numeric_limits<S>::max(), S(0));
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(std::isfinite(r.field));
+  EXPECT_TRUE(std::isfinite(r.angle));
+}
+
+// Finding 7: float Kalman with the default priors, q = 14, r = 1.6e-8, dt ≈ 10 ms gave
+// P22 = −2 at samples 3–5 (the prior 1e8 rad²/s⁴ falls to ~10 in float's 24 bits).
+TEST(NumericRobustnessFloat, KalmanCovarianceStaysPositiveWithWidePriors) {
+  predstop::KalmanObserverParams<float> p;
+  p.process_noise = 14.0f;
+  p.measurement_noise = 1.6e-8f;
+  predstop::KalmanObserver<float> f;
+  predstop::KalmanObserver<double> ref;
+  ASSERT_EQ(f.configure(p), Status::Ok);
+  predstop::KalmanObserverParams<double> pd;
+  pd.process_noise = 14.0;
+  pd.measurement_noise = 1.6e-8;
+  ASSERT_EQ(ref.configure(pd), Status::Ok);
+  const double dt = 0.0101;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * dt;
+    const double angle = 3.0 * t + 0.5 * 20.0 * t * t + 1e-4 * std::sin(7.0 * k);
+    ASSERT_EQ(f.update(float(t), float(angle)), Status::Ok) << k;
+    ASSERT_EQ(ref.update(t, angle), Status::Ok);
+    const auto& P = f.covariance();
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_GT(P(i, i), 0.0f) << "sample " << k << " P" << i << i;
+      for (int j = 0; j < 3; ++j)
+        ASSERT_LE(P(i, j) * P(i, j), 1.0001f * P(i, i) * P(j, j)) << k << " " << i << j;
+    }
+    // The float estimate follows the double one to within its own uncertainty.
+    const auto e = f.estimate();
+    const auto r = ref.estimate();
+    ASSERT_NEAR(e.speed, r.speed, 3.0 * std::sqrt(ref.covariance()(1, 1)) + 1e-3) << k;
+    ASSERT_NEAR(e.acceleration, r.acceleration, 3.0 * std::sqrt(ref.covariance()(2, 2)) + 1e-2)
+        << k;
+  }
+}
+
+// Finding 9: one forward timestamp glitch (t = 1000 s) made every later sample
+// NonIncreasingTime, with no fault and a frozen estimate.
+TYPED_TEST(NumericRobustness, KalmanResynchronizesAfterAForwardTimeGlitch) {
+  using S = TypeParam;
+  predstop::KalmanObserverParams<S> p;
+  p.process_noise = S(10);
+  p.measurement_noise = S(1e-6);
+  predstop::KalmanObserver<S> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  const double ts = 1e-3;
+  int k = 0;
+  for (; k < 500; ++k) ASSERT_EQ(o.update(S(k * ts), S(2.0 * k * ts)), Status::Ok);
+  o.update(S(1000), S(2.0 * k * ts));  // the glitch
+  ++k;
+  int skipped = 0;
+  for (; k < 3000; ++k) {
+    const Status s = o.update(S(k * ts), S(2.0 * k * ts));
+    if (s == Status::NonIncreasingTime) ++skipped;
+    ASSERT_TRUE(s == Status::Ok || s == Status::NonIncreasingTime) << int(s);
+  }
+  EXPECT_LE(skipped, p.max_consecutive_outliers);
+  EXPECT_FALSE(o.faulted());
+  const auto e = o.estimate();
+  EXPECT_NEAR(double(e.time), (k - 1) * ts, 1e-3);
+  EXPECT_NEAR(double(e.speed), 2.0, 0.05);
+}
+
+// Finding 11 (observers): a measurement so large that the update overflows latches a fault and
+// keeps the last finite estimate.
+TYPED_TEST(NumericRobustness, ObserversFaultInsteadOfReturningInf) {
+  using S = TypeParam;
+  const S huge = std::numeric_limits<S>::max();
+  {
+    predstop::KalmanObserver<S> o;
+    ASSERT_EQ(o.configure({}), Status::Ok);
+    ASSERT_EQ(o.update(S(0), S(0)), Status::Ok);
+    ASSERT_EQ(o.update(S(0.001), S(0.001)), Status::Ok);
+    const Status s = o.update(S(0.002), huge);
+    EXPECT_TRUE(finite_estimate(o.estimate()));
+    EXPECT_TRUE(o.covariance().allFinite());
+    EXPECT_EQ(s, Status::Fault);
+    EXPECT_TRUE(o.faulted());
+  }
+  {
+    predstop::TrackingObserver<S> o;
+    ASSERT_EQ(o.configure({}), Status::Ok);
+    ASSERT_EQ(o.update(S(0), -huge), Status::Ok);
+    const Status s = o.update(S(0.001), huge);
+    EXPECT_TRUE(finite_estimate(o.estimate()));
+    EXPECT_EQ(s, Status::Fault);
+    EXPECT_TRUE(o.faulted());
+  }
+}
+
+// Finding 10: ω = 0 with b > 0 was 0/0; so was b·ω/a < ~1e-154 (double), ~1e-22 (float).
+TYPED_TEST(NumericRobustness, CoulombViscousDistanceAtTinySpeed) {
+  using S = TypeParam;
+  EXPECT_EQ(predstop::braking_distance_coulomb_viscous(S(0), S(40), S(2)), S(0));
+  for (double w : {1e-30, 1e-25, 1e-20, 1e-12}) {
+    const S got = predstop::braking_distance_coulomb_viscous(S(w), S(40), S(2));
+    const double expected = w * w / 80.0;
+    EXPECT_TRUE(std::isfinite(got)) << w;
+    EXPECT_NEAR(double(got), expected, 1e-5 * expected + 1e-44) << w;
+  }
+  if (sizeof(S) == sizeof(double)) {
+    const S got = predstop::braking_distance_coulomb_viscous(S(1e-160), S(1), S(1));
+    EXPECT_NEAR(double(got), 0.5e-320, 1e-322);  // subnormal, but not NaN
+  }
+}
+
+// Finding 10 at the controller: a speed whose braking distance was NaN kept it driving, Ok.
+TYPED_TEST(NumericRobustness, PredictiveStopIsNeverDrivingOnANaNPrediction) {
+  using S = TypeParam;
+  predstop::PredictiveStopParams<S> p;
+  p.target = S(1);
+  p.viscous_coefficient = S(1e-3);
+  p.dead_time = S(0);
+  p.rest_speed = S(0);
+  predstop::PredictiveStop<S> c;
+  ASSERT_EQ(c.configure(p), Status::Ok);
+  const S w = sizeof(S) == sizeof(double) ? S(1e-170) : S(1e-30);  // (b·ω/a)² underflows
+  const Estimate<S> est{S(0), S(0), w, S(0)};
+  EXPECT_TRUE(std::isfinite(c.stop_angle_if_braking_now(est)));
+  const auto out = c.step(est);
+  EXPECT_TRUE(finite_command(out));
+  EXPECT_EQ(out.status, Status::Ok);
+  EXPECT_EQ(out.kind, CommandKind::Drive);
+  EXPECT_GT(double(out.fire_time), 1e20);  // the command instant lies >= 1e30 s ahead
+}
+
+// Finding 11: PredictiveStop with acceleration = −max gave non-finite outputs with Ok.
+TYPED_TEST(NumericRobustness, PredictiveStopFaultsOnAnAbsurdAcceleration) {
+  using S = TypeParam;
+  const S huge = std::numeric_limits<S>::max();
+  for (S acc : {-huge, huge}) {
+    for (S w : {S(2.5), S(1e-3), huge / S(4), huge}) {
+     for (S b : {S(0), S(1e-4)}) {
+      predstop::PredictiveStopParams<S> p;
+      p.target = S(10);
+      p.brake_lag = S(0.005);
+      p.viscous_coefficient = b;
+      predstop::PredictiveStop<S> c;
+      ASSERT_EQ(c.configure(p), Status::Ok);
+      const auto out = c.step({S(0.5), S(0), w, acc});
+      EXPECT_TRUE(finite_command(out)) << double(acc) << " " << double(w);
+      if (out.status != Status::Ok) {
+        EXPECT_EQ(out.kind, CommandKind::Brake);
+        EXPECT_EQ(out.status, Status::Fault);
+        EXPECT_EQ(c.phase(), predstop::StopPhase::Fault);
+      }
+     }
+    }
+  }
+}
+
+// Finding 11: RampStop whose reference speed would be Inf.
+TYPED_TEST(NumericRobustness, RampStopFaultsInsteadOfAnInfiniteReference) {
+  using S = TypeParam;
+  const S huge = std::numeric_limits<S>::max();
+  predstop::RampStopParams<S> p;
+  p.target = huge;
+  p.deceleration = huge;
+  predstop::RampStop<S> c;
+  ASSERT_EQ(c.configure(p), Status::Ok);
+  for (int k = 0; k < 3; ++k) {
+    const auto out = c.step({S(k) * S(1e-3), -huge, huge, S(0)});
+    EXPECT_TRUE(finite_command(out)) << k;
+    if (out.status != Status::Ok) {
+      EXPECT_EQ(out.kind, CommandKind::Brake);
+      EXPECT_EQ(c.phase(), predstop::StopPhase::Fault);
+    }
+  }
+  // And a driving controller never keeps driving on a start angle that is not finite.
+  predstop::RampStopParams<S> q;
+  q.target = S(1);
+  q.deceleration = S(1e-30);
+  predstop::RampStop<S> r;
+  ASSERT_EQ(r.configure(q), Status::Ok);
+  const auto out = r.step({S(0), S(0), huge, S(0)});
+  EXPECT_TRUE(finite_command(out));
+  EXPECT_EQ(out.kind, CommandKind::Brake);
+}
+
+// Finding 11: after ±1e305 glitches the PID's filtered derivative became Inf − Inf = NaN and the
+// clamp let the NaN through.
+TEST(NumericRobustnessDouble, PidFaultsOnGlitchesInsteadOfReturningNaN) {
+  predstop::PidParams<double> p;
+  predstop::Pid<double> pid;
+  ASSERT_EQ(pid.configure(p), Status::Ok);
+  const double glitches[] = {0.0, 1e305, -1e305, 1e305, 0.0};
+  for (int k = 0; k < 5; ++k) {
+    const auto out = pid.step({k * 1e-3, glitches[k], 0.0, 0.0});
+    EXPECT_TRUE(finite_command(out)) << k;
+    if (out.status != Status::Ok) {
+      EXPECT_EQ(out.kind, CommandKind::Brake);
+    }
+  }
+  EXPECT_TRUE(pid.faulted());
+  EXPECT_TRUE(std::isfinite(pid.filtered_rate()));
+  EXPECT_TRUE(std::isfinite(pid.integral()));
+}
+
+// Finding 11: ω² overflowed for |ω| > 1.3e154 and the solve returned τ = 0 (wrong) with Ok.
+TYPED_TEST(NumericRobustness, EventTimeWithAHugeSpeed) {
+  using S = TypeParam;
+  const S w = std::sqrt(std::numeric_limits<S>::max()) * S(4);
+  const S e = w * S(2);  // reached after 2 s at constant speed
+  for (S acc : {S(0), S(1), S(-1), w / S(100)}) {
+    const auto ev = predstop::solve_event_time(S(0), w, acc, e);
+    ASSERT_EQ(ev.status, Status::Ok) << double(acc);
+    const double tau = ev.tau;
+    const double residual = double(w) * tau + 0.5 * double(acc) * tau * tau - double(e);
+    EXPECT_LT(std::abs(residual), 1e-5 * double(e)) << double(acc) << " tau=" << tau;
+  }
+  // Decelerating from a huge speed towards a target it does not reach.
+  const auto nr = predstop::solve_event_time(S(0), w, -w, S(w));
+  EXPECT_EQ(nr.status, Status::NotReached);
+}
+
+}  // namespace
