@@ -45,13 +45,19 @@ inline EventTime<Scalar> solve_event_time(Scalar angle, Scalar speed, Scalar acc
   if (acceleration == Scalar(0)) {
     if (speed != Scalar(0)) consider(e / speed);
   } else {
-    const Scalar disc = speed * speed + Scalar(2) * acceleration * e;
+    // D and q in units of m = max(|ω|, √|ε|·√|e|), so that ω² and ε·e cannot overflow (ω beyond
+    // 1.3e154 in double used to give D = Inf and τ = 0): D/m² <= 3, q = m·q_m.
+    const Scalar cross = std::sqrt(std::abs(acceleration)) * std::sqrt(std::abs(e));
+    const Scalar m = std::abs(speed) > cross ? std::abs(speed) : cross;
+    const Scalar ws = speed / m;
+    const Scalar cs = cross / m;
+    const Scalar disc = ws * ws + Scalar(2) * sign(acceleration * sign(e)) * cs * cs;
     if (disc >= Scalar(0)) {
       const Scalar root = std::sqrt(disc);
-      const Scalar q = Scalar(-0.5) * (speed + (speed >= Scalar(0) ? root : -root));
-      if (q != Scalar(0)) {
-        consider(q / (Scalar(0.5) * acceleration));
-        consider(-e / q);
+      const Scalar qm = Scalar(-0.5) * (ws + (speed >= Scalar(0) ? root : -root));
+      if (qm != Scalar(0)) {
+        consider(Scalar(2) * qm / acceleration * m);  // τ1 = q/(ε/2)
+        consider(-(e / m) / qm);                       // τ2 = −e/q
       } else {
         // ω = 0 and D = 0 would need e = 0, handled above; here ω = 0, D > 0 cannot give q = 0.
         consider(std::sqrt(Scalar(2) * e / acceleration));

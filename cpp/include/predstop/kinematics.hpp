@@ -18,7 +18,11 @@ constexpr Scalar kinetic_energy(Scalar inertia, Scalar speed) noexcept {
 //! Braking distance under a constant deceleration: Δθ = ω² / (2|ε|) [rad] (eq. 5, 12).
 template <class Scalar>
 inline Scalar braking_distance_constant(Scalar speed, Scalar deceleration) noexcept {
-  return speed * speed / (Scalar(2) * std::abs(deceleration));
+  // Ordered so that an intermediate overflows only when the distance itself does.
+  const Scalar w = std::abs(speed);
+  const Scalar a = std::abs(deceleration);
+  if (w > Scalar(1)) return w * (Scalar(0.5) * (w / a));
+  return Scalar(0.5) * w * w / a;
 }
 
 //! Time to stop under a constant deceleration: ω / |ε| [s].
@@ -28,25 +32,23 @@ inline Scalar stop_time_constant(Scalar speed, Scalar deceleration) noexcept {
 }
 
 namespace detail {
-//! x − ln(1 + x) without cancellation for small |x| (x > −1).
+//! (x − ln(1 + x)) / x² = Σ_{n>=2} (−x)^(n−2)/n, finite down to x = 0 (x > −1): the quotient of
+//! x_minus_log1p by x² is 0/0 once x² underflows (x < ~1e-154 in double, ~1e-19 in float).
 template <class Scalar>
-inline Scalar x_minus_log1p(Scalar x) noexcept {
+inline Scalar x_minus_log1p_over_x2(Scalar x) noexcept {
   if (std::abs(x) < Scalar(0.05)) {
-    // Alternating series Σ_{n>=2} (−1)^n xⁿ/n, summed until a term no longer changes the sum
-    // (at most 16 terms: < 1e-20 relative at |x| = 0.05); stopping early also keeps the powers
-    // of x out of the subnormal range.
     const Scalar negligible = std::numeric_limits<Scalar>::epsilon() * Scalar(0.25);
-    Scalar term = x * x;  // (−x)ⁿ up to sign, n = 2
-    Scalar sum = term / Scalar(2);
+    Scalar term = Scalar(1);  // (−x)^(n−2), n = 2
+    Scalar sum = Scalar(0.5);
     for (int n = 3; n < 18; ++n) {
       term *= -x;
       const Scalar add = term / Scalar(n);
       sum += add;
-      if (std::abs(add) <= negligible * std::abs(sum)) break;
+      if (std::abs(add) <= negligible * sum) break;
     }
     return sum;
   }
-  return x - std::log1p(x);
+  return (x - std::log1p(x)) / (x * x);
 }
 //! ln(1 + x) / x, stable as x → 0.
 template <class Scalar>
@@ -64,8 +66,11 @@ inline Scalar braking_distance_coulomb_viscous(Scalar speed, Scalar a, Scalar b)
   const Scalar w = std::abs(speed);
   if (b <= Scalar(0)) return braking_distance_constant(w, a);
   const Scalar x = b * w / a;
-  // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0.
-  return w * w / a * detail::x_minus_log1p(x) / (x * x);
+  // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0
+  // and as ω → 0 (the quotient is evaluated as one series, never as 0/0).
+  // For x > 1 the form (ω/b)·(1 − ln(1+x)/x) has no cancellation and no ω² to overflow.
+  if (x > Scalar(1)) return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
+  return braking_distance_constant(w, a) * Scalar(2) * detail::x_minus_log1p_over_x2(x);
 }
 
 //! Time to rest for ω̇ = −(a + b ω) from ω0 >= 0: (1/b)·ln(1 + b ω0 / a) [s] (→ ω0/a as b → 0).

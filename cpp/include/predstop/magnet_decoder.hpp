@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "predstop/detail/angle.hpp"
 #include "predstop/detail/harmonics.hpp"
@@ -140,7 +141,8 @@ inline Status validate(const MagnetDecoderParams<Scalar>& p) noexcept {
 template <class Scalar>
 struct MagnetReading {
   Scalar angle{0};          //!< θ, unwrapped [rad]; the last good angle when flags != 0
-  Scalar field{0};          //!< corrected |B| (units of bx); single channel |bx − offset_x|
+  Scalar field{0};          //!< corrected |B| (units of bx); single channel |bx − offset_x|;
+                            //!< the largest finite value when it overflows
   std::uint32_t flags{0};   //!< DecoderFlag bits; 0 = good sample
 
   bool ok() const noexcept { return flags == 0; }
@@ -192,13 +194,21 @@ class MagnetDecoder {
     ellipse_.apply(bx, by, x, y);
     const Scalar m = std::sqrt(x * x + y * y);
     r.field = m;
-    if (!(m >= field_low_)) r.flags |= flag_bit(DecoderFlag::FieldLow);  // also catches m = 0
+    // m = 0 has no direction (x/m = 0/0) even when field_low = 0; x² + y² may also underflow.
+    if (!(m >= field_low_) || !(m > Scalar(0))) r.flags |= flag_bit(DecoderFlag::FieldLow);
     if (m > field_high_) r.flags |= flag_bit(DecoderFlag::FieldHigh);
-    if (!is_finite(m)) r.flags |= flag_bit(DecoderFlag::NonFinite);  // overflow of x² + y²
+    if (!is_finite(m)) {  // overflow of x² + y² (or of the correction): report a finite field
+      r.flags |= flag_bit(DecoderFlag::NonFinite);
+      r.field = std::numeric_limits<Scalar>::max();
+    }
     if (r.flags != 0) return r;
     // θ = atan2(By', Bx') minus the harmonic error table evaluated at the electrical angle.
     const Scalar wrapped =
         std::atan2(y, x) - detail::harmonic_error(params_.calibration, x / m, y / m);
+    if (!is_finite(wrapped)) {  // guard: a NaN never becomes the last good angle
+      r.flags = flag_bit(DecoderFlag::NonFinite);
+      return r;
+    }
     r.angle = unwrap(wrapped);
     return r;
   }
@@ -220,6 +230,7 @@ class MagnetDecoder {
     const Scalar centered = b - params_.calibration.offset_x;
     const Scalar s = centered / params_.calibration.amplitude;
     r.field = std::abs(centered);
+    if (!is_finite(r.field)) r.field = std::numeric_limits<Scalar>::max();  // b − offset overflowed
     if (!(std::abs(s) <= sin_range_)) {
       r.flags = flag_bit(DecoderFlag::OutOfRange);
       return r;

@@ -65,12 +65,49 @@ class TrackingObserver {
   }
 
   //! One sample with the (unwrapped) measured angle taken `latency` before `time`.
-  //! Non-finite input latches a fault and returns Status::Fault with the last finite estimate.
+  //! Non-finite input, or input so large that the estimate would not be finite, latches a fault
+  //! and returns Status::Fault with the last finite estimate.
   Status update(Scalar time, Scalar measured_angle) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle)) {
       faulted_ = true;
       return Status::Fault;
     }
+    const Status status = track(time, measured_angle);
+    const Estimate<Scalar> e = estimate();
+    if (is_finite(angle_) && is_finite(speed_) && is_finite(acceleration_) &&
+        is_finite(e.angle) && is_finite(e.speed))
+      return status;
+    time_ = saved_[0];  // overflow: back to the last finite estimate, latched fault
+    angle_ = saved_[1];
+    speed_ = saved_[2];
+    acceleration_ = saved_[3];
+    faulted_ = true;
+    return Status::Fault;
+  }
+
+  //! Estimate extrapolated over the latency to the sample instant (θ + ωL + ½αL², ω + αL).
+  Estimate<Scalar> estimate() const noexcept {
+    const Scalar L = params_.latency;
+    Estimate<Scalar> e;
+    e.time = time_;
+    e.angle = angle_ + speed_ * L + Scalar(0.5) * acceleration_ * L * L;
+    e.speed = speed_ + acceleration_ * L;
+    e.acceleration = acceleration_;
+    return e;
+  }
+
+  bool faulted() const noexcept { return faulted_; }
+  bool initialized() const noexcept { return initialized_; }
+  int consecutive_outliers() const noexcept { return outliers_; }
+  const TrackingObserverParams<Scalar>& params() const noexcept { return params_; }
+
+ private:
+  //! The observer step proper (prediction, gate, correction, acceleration filter).
+  Status track(Scalar time, Scalar measured_angle) noexcept {
+    saved_[0] = time_;
+    saved_[1] = angle_;
+    saved_[2] = speed_;
+    saved_[3] = acceleration_;
     time_ = time;
     if (!initialized_) {
       angle_ = measured_angle;
@@ -103,24 +140,8 @@ class TrackingObserver {
     return status;
   }
 
-  //! Estimate extrapolated over the latency to the sample instant (θ + ωL + ½αL², ω + αL).
-  Estimate<Scalar> estimate() const noexcept {
-    const Scalar L = params_.latency;
-    Estimate<Scalar> e;
-    e.time = time_;
-    e.angle = angle_ + speed_ * L + Scalar(0.5) * acceleration_ * L * L;
-    e.speed = speed_ + acceleration_ * L;
-    e.acceleration = acceleration_;
-    return e;
-  }
-
-  bool faulted() const noexcept { return faulted_; }
-  bool initialized() const noexcept { return initialized_; }
-  int consecutive_outliers() const noexcept { return outliers_; }
-  const TrackingObserverParams<Scalar>& params() const noexcept { return params_; }
-
- private:
   TrackingObserverParams<Scalar> params_{};
+  Scalar saved_[4]{};  // time, angle, speed, acceleration before the step in progress
   Scalar time_{0};
   Scalar angle_{0};
   Scalar speed_{0};

@@ -57,10 +57,12 @@ class Pid {
     if (is_finite(target)) params_.target = target; else faulted_ = true;
   }
 
-  //! One sample; returns a SpeedReference command, or Brake with Status::Fault on bad input.
+  //! One sample; returns a SpeedReference command, or Brake with Status::Fault (latched) on
+  //! non-finite input or input so large that the output would not be finite.
   Command<Scalar> step(const Estimate<Scalar>& est) noexcept {
     Command<Scalar> out;
-    if (!configured_ || faulted_ || !is_finite(est.angle) || !is_finite(est.time)) {
+    if (!configured_ || faulted_ || !is_finite(est.angle) || !is_finite(est.time) ||
+        !is_finite(est.speed) || !is_finite(est.acceleration)) {
       faulted_ = true;
       out.kind = CommandKind::Brake;
       out.fire_time = is_finite(est.time) ? est.time : Scalar(0);
@@ -70,16 +72,28 @@ class Pid {
     const Scalar ts = params_.sample_period;
     const Scalar error = params_.target - est.angle;
     // Derivative on measurement, backward-Euler first-order filter: Tf·ḋ + d = dθ/dt.
+    Scalar derivative = derivative_;
     if (has_previous_) {
       const Scalar tf = params_.derivative_filter_time;
       const Scalar raw_rate = (est.angle - previous_angle_) / ts;
-      derivative_ = (tf * derivative_ + ts * raw_rate) / (tf + ts);
+      derivative = (tf * derivative_ + ts * raw_rate) / (tf + ts);
     }
-    previous_angle_ = est.angle;
-    has_previous_ = true;
 
     const Scalar limit = params_.output_limit;
-    const Scalar unsaturated = params_.kp * error + integral_ - params_.kd * derivative_;
+    const Scalar unsaturated = params_.kp * error + integral_ - params_.kd * derivative;
+    // Input so large that the error, the rate or the sum overflows (Inf, or Inf − Inf = NaN,
+    // which no clamp stops) is a fault: brake, keep the last finite state.
+    if (!is_finite(error) || !is_finite(derivative) || !is_finite(unsaturated) ||
+        !is_finite(params_.ki * error * ts)) {
+      faulted_ = true;
+      out.kind = CommandKind::Brake;
+      out.fire_time = est.time;
+      out.status = Status::Fault;
+      return out;
+    }
+    derivative_ = derivative;
+    previous_angle_ = est.angle;
+    has_previous_ = true;
     const Scalar u = clamp(unsaturated, limit);
     // Anti-windup by conditional integration: integrate only when not pushing further into
     // saturation; the integral itself never exceeds the output range.

@@ -89,8 +89,12 @@ class PredictiveStop {
     return est.angle + reach(est.speed, acceleration_of(est));
   }
 
-  //! One sample (eq. 12–16 generalized). noexcept, allocation-free.
-  Command<Scalar> step(const Estimate<Scalar>& est) noexcept {
+  //! One sample (eq. 12–16 generalized). noexcept, allocation-free. Never returns a NaN or Inf:
+  //! an estimate so large that the prediction overflows latches the fault and brakes.
+  Command<Scalar> step(const Estimate<Scalar>& est) noexcept { return life_.checked(plan(est)); }
+
+  //! The decision of step() before its output guard.
+  Command<Scalar> plan(const Estimate<Scalar>& est) noexcept {
     Command<Scalar> out;
     if (life_.pre_step(est, configured_, params_.rest_speed, out)) return out;
 
@@ -105,6 +109,7 @@ class PredictiveStop {
 
     // Rest angle if braking now; at or past the target → too close to stop: brake now.
     const Scalar stop_now = est.angle + reach(w, acc);
+    if (!is_finite(stop_now)) return life_.numeric_fault();
     const Scalar late = dir * (stop_now - params_.target);
     const bool smoothing = params_.fire_time_filter > Scalar(0);
     if (late >= Scalar(0)) {
@@ -118,6 +123,7 @@ class PredictiveStop {
     // refines g(τ) = θ(τ) + reach(ω(τ)) − θ_ref = 0 from that first estimate.
     const EventTime<Scalar> first =
         solve_event_time(est.angle, w, acc, params_.target - reach(w, acc));
+    if (first.status == Status::NonFiniteMeasurement) return life_.numeric_fault();
     if (first.status == Status::AlreadyPassed) return life_.schedule(t, t, stop_now, late);
     if (first.status != Status::Ok) return out;  // keep driving: the target is not approached
     Scalar tau = first.tau;

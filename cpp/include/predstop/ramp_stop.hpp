@@ -55,8 +55,12 @@ class RampStop {
     ramp_start_speed_ = Scalar(0);
   }
 
-  //! One sample. Driving → (ramp start) Braking → Stopped; Fault on bad input (brake).
-  Command<Scalar> step(const Estimate<Scalar>& est) noexcept {
+  //! One sample. Driving → (ramp start) Braking → Stopped; Fault on bad input (brake), also on
+  //! input so large that the reference would not be finite: never returns a NaN or Inf.
+  Command<Scalar> step(const Estimate<Scalar>& est) noexcept { return life_.checked(plan(est)); }
+
+  //! The decision of step() before its output guard.
+  Command<Scalar> plan(const Estimate<Scalar>& est) noexcept {
     Command<Scalar> out;
     if (life_.check_input(est, configured_, out)) return out;
     const Scalar a = params_.deceleration;
@@ -71,6 +75,7 @@ class RampStop {
           params_.target - dir * braking_distance_constant(est.speed, a);
       const EventTime<Scalar> ev =
           solve_event_time(est.angle, est.speed, est.acceleration, start_angle);
+      if (ev.status == Status::NonFiniteMeasurement) return life_.numeric_fault();
       const bool due = ev.status == Status::AlreadyPassed ||
                        (ev.status == Status::Ok && ev.tau < params_.sample_period);
       if (!due) {

@@ -36,8 +36,12 @@ class ReactiveStop {
 
   void reset() noexcept { life_.reset(); }
 
-  //! One sample: brake as soon as the target is reached in the direction of the move.
-  Command<Scalar> step(const Estimate<Scalar>& est) noexcept {
+  //! One sample: brake as soon as the target is reached in the direction of the move. Never
+  //! returns a NaN or Inf (an overshoot that overflows latches the fault and brakes).
+  Command<Scalar> step(const Estimate<Scalar>& est) noexcept { return life_.checked(plan(est)); }
+
+  //! The decision of step() before its output guard.
+  Command<Scalar> plan(const Estimate<Scalar>& est) noexcept {
     Command<Scalar> out;
     if (life_.pre_step(est, configured_, params_.rest_speed, out)) return out;
     out.kind = CommandKind::Drive;

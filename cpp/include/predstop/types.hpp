@@ -26,7 +26,8 @@ enum class Status : std::uint8_t {
   InvalidDeceleration,     //!< ramp deceleration must be finite and > 0
   InvalidBand,             //!< ramp final_band / hold_band must be finite and > 0
   NotConfigured,           //!< step() called before a successful configure()
-  NonFiniteMeasurement,    //!< NaN or Inf in the measurement: the controller commands a brake
+  NonFiniteMeasurement,    //!< NaN or Inf in the measurement, or a measurement so large that a
+                           //!< result would be: the controller commands a brake
   NotReached,              //!< event time: the target is never reached (no real positive root)
   AlreadyPassed,           //!< event time: the target lies behind the direction of motion
   Fault,                   //!< the controller is latched in its fault state
@@ -71,7 +72,8 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidDeceleration: return "deceleration: must be finite and > 0 [rad/s^2]";
     case Status::InvalidBand: return "final_band/hold_band: must be finite and > 0 [rad]";
     case Status::NotConfigured: return "not configured: call configure() first";
-    case Status::NonFiniteMeasurement: return "measurement is NaN or Inf: braking";
+    case Status::NonFiniteMeasurement:
+      return "measurement is NaN or Inf, or so large that a result would be: braking";
     case Status::NotReached: return "target is not reached";
     case Status::AlreadyPassed: return "target already passed";
     case Status::Fault: return "controller is in its fault state";

@@ -15,6 +15,7 @@ struct StopLifecycle {
   Status fault_reason{Status::Ok};
   Scalar fire_time{0};             // instant the brake command was (or will be) issued [s]
   Scalar last_time{0};             // last finite sample instant [s]
+  Scalar last_angle{0};            // angle of the last finite sample [rad]
   Scalar predicted_stop_angle{0};  // [rad]
   Scalar predicted_overshoot{0};   // [rad]
   Scalar direction{0};             // direction of the move, latched at its first sample (±1)
@@ -57,6 +58,26 @@ struct StopLifecycle {
     return brake_command(Status::Ok);
   }
 
+  //! Output guard shared by every stopping controller: a command with a NaN or Inf field (input
+  //! finite but so large that the prediction overflows) latches the fault and brakes instead.
+  Command<Scalar> checked(const Command<Scalar>& c) noexcept {
+    if (is_finite(c.fire_time) && is_finite(c.speed_reference) && is_finite(c.torque_reference) &&
+        is_finite(c.predicted_stop_angle) && is_finite(c.predicted_overshoot))
+      return c;
+    return numeric_fault();
+  }
+
+  //! Latch the fault for a prediction that is not finite; the brake command reports the last
+  //! finite sample's angle as the rest angle (no prediction is possible) and no overshoot.
+  Command<Scalar> numeric_fault() noexcept {
+    if (!is_finite(predicted_stop_angle) || !is_finite(predicted_overshoot)) {
+      predicted_stop_angle = last_angle;
+      predicted_overshoot = Scalar(0);
+    }
+    if (!is_finite(fire_time)) fire_time = last_time;
+    return enter_fault(Status::NonFiniteMeasurement);
+  }
+
   //! Input and fault checks shared by every stopping controller. Returns true (with a brake
   //! command in `out`) when the controller is or becomes faulted.
   bool check_input(const Estimate<Scalar>& est, bool configured, Command<Scalar>& out) noexcept {
@@ -74,6 +95,7 @@ struct StopLifecycle {
       return true;
     }
     last_time = est.time;
+    last_angle = est.angle;
     return false;
   }
 
