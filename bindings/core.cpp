@@ -54,7 +54,8 @@ void bind_enums(py::module_& m) {
       .value("NON_FINITE_SAMPLE", Status::NonFiniteSample)
       .value("DEGENERATE_ELLIPSE", Status::DegenerateEllipse)
       .value("INCOMPLETE_TURN", Status::IncompleteTurn)
-      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter);
+      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter)
+      .value("BRAKE_FAULT", Status::BrakeFault);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

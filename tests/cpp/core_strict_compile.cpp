@@ -23,6 +23,9 @@ int exercise() {
   if (pid.configure(PidParams<Scalar>{}) != Status::Ok) return 1;
   TrackingObserver<Scalar> observer;
   if (observer.configure(TrackingObserverParams<Scalar>{}) != Status::Ok) return 1;
+  BrakeMonitor<Scalar> monitor;
+  if (monitor.configure(BrakeMonitorParams<Scalar>{}) != Status::Ok) return 1;
+  monitor.arm(Scalar(0.5));
   int brakes = 0;
   for (int k = 0; k < 1000; ++k) {
     const Scalar t = Scalar(k) * Scalar(1e-3);
@@ -32,6 +35,7 @@ int exercise() {
     brakes += reactive.step(est).kind == CommandKind::Brake;
     (void)pid.step(observer.estimate());
     (void)ramp.step(est);
+    (void)monitor.update(est);
   }
   return brakes > 0 ? 0 : 1;
 }

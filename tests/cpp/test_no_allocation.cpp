@@ -96,6 +96,9 @@ void run_all_steps() {
   KalmanObserverParams<Scalar> kp;
   kp.outlier_gate = Scalar(5);
   MagnetDecoder<Scalar> decoder;
+  BrakeMonitor<Scalar> monitor;
+  ASSERT_EQ(monitor.configure(BrakeMonitorParams<Scalar>{}), Status::Ok);
+  monitor.arm(Scalar(0.5));
   ASSERT_EQ(predictive.configure(pp), Status::Ok);
   ASSERT_EQ(reactive.configure(rp), Status::Ok);
   ASSERT_EQ(pid.configure(ip), Status::Ok);
@@ -119,6 +122,7 @@ void run_all_steps() {
       sink += decoder.decode(std::cos(est.angle), std::sin(est.angle)).angle;
       sink += solve_event_time(est.angle, est.speed, est.acceleration, Scalar(3)).tau;
       sink += braking_distance_coulomb_viscous(est.speed, Scalar(44), Scalar(0.2));
+      sink += monitor.update(est).measured_deceleration;
     }
   });
   EXPECT_EQ(n, 0);

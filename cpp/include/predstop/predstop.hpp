@@ -9,6 +9,7 @@
 #include "predstop/reactive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
 #include "predstop/pid.hpp"
+#include "predstop/brake_monitor.hpp"
 #include "predstop/observer.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/magnet_decoder.hpp"

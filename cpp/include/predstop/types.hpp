@@ -48,6 +48,9 @@ enum class Status : std::uint8_t {
   DegenerateEllipse,       //!< calibration: the (bx, by) samples do not determine an ellipse
   IncompleteTurn,          //!< calibration: the samples do not cover one full turn
   InvalidFireTimeFilter,   //!< predictive fire_time_filter must be finite and >= 0
+  BrakeFault,              //!< brake monitor: measured deceleration below the required share
+  InvalidBrakeFraction,    //!< brake monitor fraction must be finite and in (0, 1]
+  InvalidMonitorWindow,    //!< brake monitor window must be finite and > 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -107,6 +110,10 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::IncompleteTurn:
       return "samples: must cover at least one full turn, evenly enough for 8 harmonics";
     case Status::InvalidFireTimeFilter: return "fire_time_filter: must be finite and >= 0 [s]";
+    case Status::BrakeFault:
+      return "brake fault: measured deceleration below the required share of the expected one";
+    case Status::InvalidBrakeFraction: return "fraction: must be finite and in (0, 1]";
+    case Status::InvalidMonitorWindow: return "window: must be finite and > 0 [s]";
   }
   return "unknown status";
 }
@@ -139,6 +146,8 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidFieldBand: return "field_low";
     case Status::InvalidSingleChannelRange: return "single_channel_range";
     case Status::InvalidFireTimeFilter: return "fire_time_filter";
+    case Status::InvalidBrakeFraction: return "fraction";
+    case Status::InvalidMonitorWindow: return "window";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:
