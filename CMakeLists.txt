@@ -11,6 +11,9 @@ option(PREDSTOP_BUILD_TESTS "Build the GoogleTest suites and register them with 
 option(PREDSTOP_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" OFF)
 option(PREDSTOP_BUILD_PYTHON "Build the pybind11 module predstop._core" OFF)
 option(PREDSTOP_BUILD_SIM "Build the SUNDIALS plant simulator predstop::sim" ON)
+option(PREDSTOP_BUILD_FUZZ "Build the libFuzzer target tests/fuzz/fuzz_core (needs clang)" OFF)
+set(PREDSTOP_SANITIZE "" CACHE STRING
+    "Sanitizers for every target of this build, e.g. address,undefined (a separate build dir)")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -30,6 +33,13 @@ target_compile_features(predstop INTERFACE cxx_std_17)
 add_library(predstop_warnings INTERFACE)
 target_compile_options(predstop_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror>)
+
+# --- sanitized build (opt-in, its own build dir: .ci/test uses build/asan) ----------------------
+if(PREDSTOP_SANITIZE)
+  add_compile_options(-fsanitize=${PREDSTOP_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g -O1)
+  add_link_options(-fsanitize=${PREDSTOP_SANITIZE} -fno-sanitize-recover=all)
+endif()
 
 # --- compiled plant simulator -----------------------------------------------------------------
 if(PREDSTOP_BUILD_SIM)
@@ -57,6 +67,10 @@ endif()
 if(PREDSTOP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
+endif()
+
+if(PREDSTOP_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(PREDSTOP_BUILD_BENCH)

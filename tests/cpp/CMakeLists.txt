@@ -16,7 +16,24 @@ predstop_add_gtest(test_predictive_stop test_predictive_stop.cpp)
 predstop_add_gtest(test_reactive_stop test_reactive_stop.cpp)
 predstop_add_gtest(test_ramp_stop test_ramp_stop.cpp)
 predstop_add_gtest(test_pid test_pid.cpp)
-predstop_add_gtest(test_no_allocation test_no_allocation.cpp)
+# A suite that replaces malloc to count allocations. Under PREDSTOP_SANITIZE it cannot run (the
+# sanitizer must own malloc; even listing its tests crashes), so it is built and registered as
+# one ctest named after the binary, which .ci/test excludes by that name (ctest -E).
+function(predstop_add_malloc_counting_gtest name)
+  if(NOT PREDSTOP_SANITIZE)
+    predstop_add_gtest(${ARGV})
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE predstop::predstop predstop_warnings GTest::gtest_main
+                        ${ARG_LIBS})
+  # Its operator new forwards to malloc on purpose; GCC flags that only in this build.
+  target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+predstop_add_malloc_counting_gtest(test_no_allocation test_no_allocation.cpp)
 
 # The core must build for drives without exceptions or RTTI, warnings as errors.
 add_executable(core_strict_compile core_strict_compile.cpp)
@@ -39,3 +56,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sim_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/magnet_tests.cmake OPTIONAL)
 predstop_add_gtest(test_numeric_robustness test_numeric_robustness.cpp)
 predstop_add_gtest(test_brake_monitor test_brake_monitor.cpp)
+
+# Seeded random driver over every core class and free function (tests/fuzz/core_harness.hpp).
+set(PREDSTOP_RANDOM_CASES 300000 CACHE STRING "cases of the random_core ctest")
+add_executable(random_core ${PROJECT_SOURCE_DIR}/tests/fuzz/random_core.cpp)
+target_link_libraries(random_core PRIVATE predstop::predstop predstop_warnings)
+add_test(NAME random_core COMMAND random_core ${PREDSTOP_RANDOM_CASES} 1)
+set_tests_properties(random_core PROPERTIES TIMEOUT 300)

@@ -301,4 +301,58 @@ TYPED_TEST(NumericRobustness, EventTimeWithAHugeSpeed) {
   EXPECT_EQ(nr.status, Status::NotReached);
 }
 
+// Found by tests/fuzz (random_core): a prior σ whose square overflows (2.6e23 in float) was
+// accepted, and every update then faulted on an infinite covariance.
+TEST(NumericRobustnessFloat, KalmanRejectsPriorsWhoseVarianceOverflows) {
+  predstop::KalmanObserverParams<float> p;
+  p.initial_speed_std = 2.6e23f;
+  predstop::KalmanObserver<float> o;
+  EXPECT_EQ(o.configure(p), Status::InvalidInitialUncertainty);
+  p.initial_speed_std = 100.0f;
+  p.initial_acceleration_std = 1e20f;
+  EXPECT_EQ(o.configure(p), Status::InvalidInitialUncertainty);
+}
+
+// Found by tests/fuzz: reset(speed) with a speed whose extrapolation over the latency overflows
+// gave an infinite estimate before the first update.
+TYPED_TEST(NumericRobustness, ObserversIgnoreAResetSpeedThatWouldOverflow) {
+  using S = TypeParam;
+  const S huge = std::numeric_limits<S>::max();
+  predstop::KalmanObserverParams<S> kp;
+  kp.latency = S(19);
+  predstop::KalmanObserver<S> k;
+  ASSERT_EQ(k.configure(kp), Status::Ok);
+  k.reset(huge / S(2));
+  EXPECT_TRUE(finite_estimate(k.estimate()));
+  EXPECT_EQ(k.update(S(0), S(0)), Status::Ok);
+  predstop::TrackingObserverParams<S> tp;
+  tp.latency = S(2);
+  predstop::TrackingObserver<S> t;
+  ASSERT_EQ(t.configure(tp), Status::Ok);
+  t.reset(-huge);
+  EXPECT_TRUE(finite_estimate(t.estimate()));
+  EXPECT_EQ(t.update(S(0), S(0)), Status::Ok);
+}
+
+// Found by tests/fuzz: b·ω/a and ω² overflowed or underflowed in an intermediate although the
+// result is a normal number (references: the same formulas in long double).
+TEST(NumericRobustnessFloat, KinematicsWithoutSpuriousOverflowOrUnderflow) {
+  const float a = std::numeric_limits<float>::max();
+  const float d = predstop::braking_distance_coulomb_viscous(516876.938f, a, 2.65866019e34f);
+  EXPECT_NEAR(d, 1.76490218e-29f, 1e-4f * 1.76490218e-29f);  // b·ω overflowed: x = Inf
+  const float t =
+      predstop::stop_time_coulomb_viscous(-1.40129846e-45f, 8.5759466e-43f, 0.841339707f);
+  EXPECT_NEAR(t, 0.0016328648f, 1e-4f * 0.0016328648f);  // b·ω was a subnormal
+}
+
+TEST(NumericRobustnessDouble, KinematicsWithoutSpuriousOverflowOrUnderflow) {
+  const double m = std::numeric_limits<double>::max();
+  EXPECT_NEAR(predstop::stop_time_coulomb_viscous(m, m, 1913.65122), 0.00394914741,
+              1e-9 * 0.00394914741);
+  EXPECT_NEAR(predstop::braking_distance_coulomb_viscous(m, m, 1913.65122), 9.35694948e304,
+              1e-8 * 9.35694948e304);
+  EXPECT_NEAR(predstop::braking_distance_constant(1e-200, 1e-300), 5e-101, 1e-10 * 5e-101);
+  EXPECT_NEAR(predstop::braking_distance_constant(1e200, 1e100), 5e299, 1e-10 * 5e299);
+}
+
 }  // namespace

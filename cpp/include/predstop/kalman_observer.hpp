@@ -39,8 +39,10 @@ inline Status validate(const KalmanObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
   if (!detail::finite_positive(p.initial_speed_std) ||
-      !detail::finite_positive(p.initial_acceleration_std))
-    return Status::InvalidInitialUncertainty;
+      !detail::finite_positive(p.initial_acceleration_std) ||
+      !is_finite(p.initial_speed_std * p.initial_speed_std) ||
+      !is_finite(p.initial_acceleration_std * p.initial_acceleration_std))
+    return Status::InvalidInitialUncertainty;  // the prior variances must be finite too
   return Status::Ok;
 }
 
@@ -56,10 +58,12 @@ class KalmanObserver {
     return s;
   }
 
-  //! Forget the state; the next update() initializes on its measurement with speed `speed`.
+  //! Forget the state; the next update() initializes on its measurement with speed `speed`
+  //! (0 when it is not finite or so large that the extrapolation over the latency overflows).
   void reset(Scalar speed = Scalar(0)) noexcept {
     initialized_ = false;
-    x_ = Vector3(Scalar(0), is_finite(speed) ? speed : Scalar(0), Scalar(0));
+    const bool usable = is_finite(speed) && is_finite(speed * params_.latency);
+    x_ = Vector3(Scalar(0), usable ? speed : Scalar(0), Scalar(0));
     S_ = prior_sqrt();
     P_ = S_ * S_.transpose();
     outliers_ = 0;

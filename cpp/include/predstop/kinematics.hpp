@@ -18,11 +18,11 @@ constexpr Scalar kinetic_energy(Scalar inertia, Scalar speed) noexcept {
 //! Braking distance under a constant deceleration: Δθ = ω² / (2|ε|) [rad] (eq. 5, 12).
 template <class Scalar>
 inline Scalar braking_distance_constant(Scalar speed, Scalar deceleration) noexcept {
-  // Ordered so that an intermediate overflows only when the distance itself does.
-  const Scalar w = std::abs(speed);
-  const Scalar a = std::abs(deceleration);
-  if (w > Scalar(1)) return w * (Scalar(0.5) * (w / a));
-  return Scalar(0.5) * w * w / a;
+  // As q² with q = ω/√(2|ε|): q over- or underflows only when q² does (ω² alone overflows
+  // above 1.3e154 in double; ω²/(2|ε|) may still be a normal number).
+  const Scalar q = std::abs(speed) /
+                   (std::sqrt(Scalar(2)) * std::sqrt(std::abs(deceleration)));
+  return q * q;
 }
 
 //! Time to stop under a constant deceleration: ω / |ε| [s].
@@ -50,6 +50,15 @@ inline Scalar x_minus_log1p_over_x2(Scalar x) noexcept {
   }
   return (x - std::log1p(x)) / (x * x);
 }
+//! b·ω/a (a > 0) without a spurious overflow or underflow of an intermediate product.
+template <class Scalar>
+inline Scalar ratio_product(Scalar b, Scalar w, Scalar a) noexcept {
+  const Scalar r = w / a;
+  if (std::isnormal(r) || w == Scalar(0)) return b * r;
+  const Scalar p = b * w;
+  if (std::isnormal(p)) return p / a;
+  return (b / a) * w;
+}
 //! ln(1 + x) / x, stable as x → 0.
 template <class Scalar>
 inline Scalar log1p_over_x(Scalar x) noexcept {
@@ -65,7 +74,7 @@ template <class Scalar>
 inline Scalar braking_distance_coulomb_viscous(Scalar speed, Scalar a, Scalar b) noexcept {
   const Scalar w = std::abs(speed);
   if (b <= Scalar(0)) return braking_distance_constant(w, a);
-  const Scalar x = b * w / a;
+  const Scalar x = detail::ratio_product(b, w, a);
   // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0
   // and as ω → 0 (the quotient is evaluated as one series, never as 0/0).
   // For x > 1 the form (ω/b)·(1 − ln(1+x)/x) has no cancellation and no ω² to overflow.
@@ -78,7 +87,11 @@ template <class Scalar>
 inline Scalar stop_time_coulomb_viscous(Scalar speed, Scalar a, Scalar b) noexcept {
   const Scalar w = std::abs(speed);
   if (b <= Scalar(0)) return w / a;
-  return w / a * detail::log1p_over_x(b * w / a);
+  const Scalar x = detail::ratio_product(b, w, a);
+  if (!(x > Scalar(1))) return w / a * detail::log1p_over_x(x);
+  // ln(1 + x)/b; when b·ω/a overflows (x > 1.8e308), ln(1 + x) = ln b + ln ω − ln a.
+  const Scalar l = std::isfinite(x) ? std::log1p(x) : std::log(b) + std::log(w) - std::log(a);
+  return l / b;
 }
 
 //! Travel during a dead time τ_d at speed ω and acceleration α: ω τ_d + ½ α τ_d² [rad] (signed).

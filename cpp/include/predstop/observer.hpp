@@ -54,11 +54,12 @@ class TrackingObserver {
     return s;
   }
 
-  //! Forget the state; the next update() initializes on its measurement with speed `speed`.
+  //! Forget the state; the next update() initializes on its measurement with speed `speed`
+  //! (0 when it is not finite or so large that the extrapolation over the latency overflows).
   void reset(Scalar speed = Scalar(0)) noexcept {
     initialized_ = false;
     angle_ = Scalar(0);
-    speed_ = is_finite(speed) ? speed : Scalar(0);
+    speed_ = is_finite(speed) && is_finite(speed * params_.latency) ? speed : Scalar(0);
     acceleration_ = Scalar(0);
     outliers_ = 0;
     faulted_ = false;
