@@ -114,8 +114,11 @@ class Status:
       INVALID_HORIZON
     
       NON_FINITE_DRIVE_SIGNAL
+    
+      BRAKE_FAULT
     """
     ALREADY_PASSED: typing.ClassVar[Status]
+    BRAKE_FAULT: typing.ClassVar[Status]
     DEGENERATE_ELLIPSE: typing.ClassVar[Status]
     FAULT: typing.ClassVar[Status]
     INCOMPLETE_TURN: typing.ClassVar[Status]

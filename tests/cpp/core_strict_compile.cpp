@@ -29,6 +29,9 @@ int exercise() {
   if (drive_aware.configure(dp) != Status::Ok) return 1;
   CurrentObserver<Scalar> current_observer;
   if (current_observer.configure(CurrentObserverParams<Scalar>{}) != Status::Ok) return 1;
+  BrakeMonitor<Scalar> monitor;
+  if (monitor.configure(BrakeMonitorParams<Scalar>{}) != Status::Ok) return 1;
+  monitor.arm(Scalar(0.5));
   int brakes = 0;
   for (int k = 0; k < 1000; ++k) {
     const Scalar t = Scalar(k) * Scalar(1e-3);
@@ -42,6 +45,7 @@ int exercise() {
     const DriveSignals<Scalar> drive{Scalar(2.4), Scalar(0), current_observer.estimate().speed,
                                      Scalar(0)};
     brakes += drive_aware.step(est, drive).kind == CommandKind::Brake;
+    (void)monitor.update(est);
   }
   // Identification and adaptation, as a drive would run them during and between moves.
   DriveIdentifier<Scalar> drive_id;

@@ -109,6 +109,9 @@ void run_all_steps() {
   ASSERT_EQ(learner.configure(BrakingLearnerParams<Scalar>{}), Status::Ok);
   TerminalCorrection<Scalar> correction;
   ASSERT_EQ(correction.configure(TerminalCorrectionParams<Scalar>{}), Status::Ok);
+  BrakeMonitor<Scalar> monitor;
+  ASSERT_EQ(monitor.configure(BrakeMonitorParams<Scalar>{}), Status::Ok);
+  monitor.arm(Scalar(0.5));
   ASSERT_EQ(predictive.configure(pp), Status::Ok);
   ASSERT_EQ(reactive.configure(rp), Status::Ok);
   ASSERT_EQ(pid.configure(ip), Status::Ok);
@@ -153,6 +156,7 @@ void run_all_steps() {
         (void)correction.update(Scalar(1.5), Scalar(1.49));
         sink += correction.offset();
       }
+      sink += monitor.update(est).measured_deceleration;
     }
   });
   EXPECT_EQ(n, 0);

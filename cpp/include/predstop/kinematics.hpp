@@ -18,7 +18,11 @@ constexpr Scalar kinetic_energy(Scalar inertia, Scalar speed) noexcept {
 //! Braking distance under a constant deceleration: Δθ = ω² / (2|ε|) [rad] (eq. 5, 12).
 template <class Scalar>
 inline Scalar braking_distance_constant(Scalar speed, Scalar deceleration) noexcept {
-  return speed * speed / (Scalar(2) * std::abs(deceleration));
+  // As q² with q = ω/√(2|ε|): q over- or underflows only when q² does (ω² alone overflows
+  // above 1.3e154 in double; ω²/(2|ε|) may still be a normal number).
+  const Scalar q = std::abs(speed) /
+                   (std::sqrt(Scalar(2)) * std::sqrt(std::abs(deceleration)));
+  return q * q;
 }
 
 //! Time to stop under a constant deceleration: ω / |ε| [s].
@@ -28,25 +32,14 @@ inline Scalar stop_time_constant(Scalar speed, Scalar deceleration) noexcept {
 }
 
 namespace detail {
-//! x − ln(1 + x) without cancellation for small |x| (x > −1).
+//! b·ω/a (a > 0) without a spurious overflow or underflow of an intermediate product.
 template <class Scalar>
-inline Scalar x_minus_log1p(Scalar x) noexcept {
-  if (std::abs(x) < Scalar(0.05)) {
-    // Alternating series Σ_{n>=2} (−1)^n xⁿ/n, summed until a term no longer changes the sum
-    // (at most 16 terms: < 1e-20 relative at |x| = 0.05); stopping early also keeps the powers
-    // of x out of the subnormal range.
-    const Scalar negligible = std::numeric_limits<Scalar>::epsilon() * Scalar(0.25);
-    Scalar term = x * x;  // (−x)ⁿ up to sign, n = 2
-    Scalar sum = term / Scalar(2);
-    for (int n = 3; n < 18; ++n) {
-      term *= -x;
-      const Scalar add = term / Scalar(n);
-      sum += add;
-      if (std::abs(add) <= negligible * std::abs(sum)) break;
-    }
-    return sum;
-  }
-  return x - std::log1p(x);
+inline Scalar ratio_product(Scalar b, Scalar w, Scalar a) noexcept {
+  const Scalar r = w / a;
+  if (std::isnormal(r) || w == Scalar(0)) return b * r;
+  const Scalar p = b * w;
+  if (std::isnormal(p)) return p / a;
+  return (b / a) * w;
 }
 //! (x − ln(1 + x)) / x² (x > −1), stable as x → 0: for |x| < 0.05 the series
 //! Σ_{n>=2} (−x)^(n−2)/n by Horner with a fixed number of terms (6 in float, 13 in double: the
@@ -98,9 +91,12 @@ template <class Scalar>
 inline Scalar braking_distance_coulomb_viscous(Scalar speed, Scalar a, Scalar b) noexcept {
   const Scalar w = std::abs(speed);
   if (b <= Scalar(0)) return braking_distance_constant(w, a);
-  const Scalar x = b * w / a;
-  // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0.
-  return w * w / a * detail::x_minus_log1p(x) / (x * x);
+  const Scalar x = detail::ratio_product(b, w, a);
+  // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0
+  // and as ω → 0 (the quotient is evaluated as one series, never as 0/0).
+  // For x > 1 the form (ω/b)·(1 − ln(1+x)/x) has no cancellation and no ω² to overflow.
+  if (x > Scalar(1)) return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
+  return braking_distance_constant(w, a) * Scalar(2) * detail::x_minus_log1p_over_x2(x);
 }
 
 //! Time to rest for ω̇ = −(a + b ω) from ω0 >= 0: (1/b)·ln(1 + b ω0 / a) [s] (→ ω0/a as b → 0).
@@ -108,7 +104,11 @@ template <class Scalar>
 inline Scalar stop_time_coulomb_viscous(Scalar speed, Scalar a, Scalar b) noexcept {
   const Scalar w = std::abs(speed);
   if (b <= Scalar(0)) return w / a;
-  return w / a * detail::log1p_over_x(b * w / a);
+  const Scalar x = detail::ratio_product(b, w, a);
+  if (!(x > Scalar(1))) return w / a * detail::log1p_over_x(x);
+  // ln(1 + x)/b; when b·ω/a overflows (x > 1.8e308), ln(1 + x) = ln b + ln ω − ln a.
+  const Scalar l = std::isfinite(x) ? std::log1p(x) : std::log(b) + std::log(w) - std::log(a);
+  return l / b;
 }
 
 //! Travel during a dead time τ_d at speed ω and acceleration α: ω τ_d + ½ α τ_d² [rad] (signed).

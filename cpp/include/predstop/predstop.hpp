@@ -11,6 +11,7 @@
 #include "predstop/reactive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
 #include "predstop/pid.hpp"
+#include "predstop/brake_monitor.hpp"
 #include "predstop/observer.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/current_observer.hpp"

@@ -34,7 +34,8 @@ enum class Status : std::uint8_t {
   InvalidDeceleration,     //!< ramp deceleration must be finite and > 0
   InvalidBand,             //!< ramp final_band / hold_band must be finite and > 0
   NotConfigured,           //!< step() called before a successful configure()
-  NonFiniteMeasurement,    //!< NaN or Inf in the measurement: the controller commands a brake
+  NonFiniteMeasurement,    //!< NaN or Inf in the measurement, or a measurement so large that a
+                           //!< result would be: the controller commands a brake
   NotReached,              //!< event time: the target is never reached (no real positive root)
   AlreadyPassed,           //!< event time: the target lies behind the direction of motion
   Fault,                   //!< the controller is latched in its fault state
@@ -68,6 +69,9 @@ enum class Status : std::uint8_t {
   InvalidForgetting,       //!< estimator forgetting factor must be in (0, 1]
   InvalidCovarianceBound,  //!< estimator prior std / covariance bound: finite and > 0
   InvalidPlausibilityBand, //!< estimator band: finite with min < max, prior inside
+  BrakeFault,              //!< brake monitor: measured deceleration below the required share
+  InvalidBrakeFraction,    //!< brake monitor fraction must be finite and in (0, 1]
+  InvalidMonitorWindow,    //!< brake monitor window must be finite and > 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -92,7 +96,8 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidDeceleration: return "deceleration: must be finite and > 0 [rad/s^2]";
     case Status::InvalidBand: return "final_band/hold_band: must be finite and > 0 [rad]";
     case Status::NotConfigured: return "not configured: call configure() first";
-    case Status::NonFiniteMeasurement: return "measurement is NaN or Inf: braking";
+    case Status::NonFiniteMeasurement:
+      return "measurement is NaN or Inf, or so large that a result would be: braking";
     case Status::NotReached: return "target is not reached";
     case Status::AlreadyPassed: return "target already passed";
     case Status::Fault: return "controller is in its fault state";
@@ -143,6 +148,10 @@ constexpr const char* status_message(Status s) noexcept {
       return "prior_std/max_covariance_trace: must be finite and > 0";
     case Status::InvalidPlausibilityBand:
       return "band: bounds finite with min < max and the prior inside";
+    case Status::BrakeFault:
+      return "brake fault: measured deceleration below the required share of the expected one";
+    case Status::InvalidBrakeFraction: return "fraction: must be finite and in (0, 1]";
+    case Status::InvalidMonitorWindow: return "window: must be finite and > 0 [s]";
   }
   return "unknown status";
 }
@@ -187,6 +196,8 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidForgetting: return "forgetting";
     case Status::InvalidCovarianceBound: return "prior_std";
     case Status::InvalidPlausibilityBand: return "band";
+    case Status::InvalidBrakeFraction: return "fraction";
+    case Status::InvalidMonitorWindow: return "window";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:
