@@ -32,8 +32,9 @@ inline Scalar stop_time_constant(Scalar speed, Scalar deceleration) noexcept {
 }
 
 namespace detail {
-//! (x − ln(1 + x)) / x² = Σ_{n>=2} (−x)^(n−2)/n, finite down to x = 0 (x > −1): the quotient of
-//! x_minus_log1p by x² is 0/0 once x² underflows (x < ~1e-154 in double, ~1e-19 in float).
+//! (x − ln(1 + x)) / x² = Σ_{n>=2} (−x)^(n−2)/n for small |x|, finite down to x = 0 (x > −1):
+//! computing x − ln(1 + x) first and dividing by x² is 0/0 once x² underflows (x < ~1e-154 in
+//! double, ~1e-19 in float). At most 16 terms (< 1e-20 relative at |x| = 0.05).
 template <class Scalar>
 inline Scalar x_minus_log1p_over_x2(Scalar x) noexcept {
   if (std::abs(x) < Scalar(0.05)) {
@@ -78,7 +79,8 @@ inline Scalar braking_distance_coulomb_viscous(Scalar speed, Scalar a, Scalar b)
   // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0
   // and as ω → 0 (the quotient is evaluated as one series, never as 0/0).
   // For x > 1 the form (ω/b)·(1 − ln(1+x)/x) has no cancellation and no ω² to overflow.
-  if (x > Scalar(1)) return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
+  if (x > Scalar(1))
+    return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
   return braking_distance_constant(w, a) * Scalar(2) * detail::x_minus_log1p_over_x2(x);
 }
 
