@@ -95,7 +95,8 @@ inline Scalar braking_distance_coulomb_viscous(Scalar speed, Scalar a, Scalar b)
   // Δθ = (a/b²)(x − ln(1+x)), rewritten as (w²/a)·(x − ln(1+x))/x² to stay finite as b → 0
   // and as ω → 0 (the quotient is evaluated as one series, never as 0/0).
   // For x > 1 the form (ω/b)·(1 − ln(1+x)/x) has no cancellation and no ω² to overflow.
-  if (x > Scalar(1)) return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
+  if (x > Scalar(1))
+    return w / b * (Scalar(1) - (std::isfinite(x) ? std::log1p(x) / x : Scalar(0)));
   return braking_distance_constant(w, a) * Scalar(2) * detail::x_minus_log1p_over_x2(x);
 }
 
