@@ -68,6 +68,7 @@ void bind_enums(py::module_& m) {
       .value("INVALID_START_ACCELERATION", Status::InvalidStartAcceleration)
       .value("INVALID_HORIZON", Status::InvalidHorizon)
       .value("NON_FINITE_DRIVE_SIGNAL", Status::NonFiniteDriveSignal)
+      .value("INVALID_ELECTRICAL_TIME_CONSTANT", Status::InvalidElectricalTimeConstant)
       .value("BRAKE_FAULT", Status::BrakeFault);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));

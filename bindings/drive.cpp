@@ -45,6 +45,8 @@ void bind_drive(py::module_& m) {
       .def_readwrite("viscous_coefficient", &CP::viscous_coefficient, "B [N·m·s/rad]")
       .def_readwrite("load_torque", &CP::load_torque, "T_L along +θ [N·m]")
       .def_readwrite("stick_speed", &CP::stick_speed, "|ω̂| below which it may stick [rad/s]")
+      .def_readwrite("electrical_time_constant", &CP::electrical_time_constant,
+                     "τ_e = L/R [s]; 0 = quasi-static current")
       .def_readwrite("outlier_gate", &CP::outlier_gate, "|innovation| gate [rad], 0 = off")
       .def_readwrite("max_consecutive_outliers", &CP::max_consecutive_outliers);
   py::class_<CO>(m, "CurrentObserver")

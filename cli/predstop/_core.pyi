@@ -115,6 +115,8 @@ class Status:
     
       NON_FINITE_DRIVE_SIGNAL
     
+      INVALID_ELECTRICAL_TIME_CONSTANT
+    
       BRAKE_FAULT
     """
     ALREADY_PASSED: typing.ClassVar[Status]
@@ -133,6 +135,7 @@ class Status:
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
+    INVALID_ELECTRICAL_TIME_CONSTANT: typing.ClassVar[Status]
     INVALID_FIELD_BAND: typing.ClassVar[Status]
     INVALID_FILTER_TIME: typing.ClassVar[Status]
     INVALID_FIRE_TIME_FILTER: typing.ClassVar[Status]
@@ -1298,6 +1301,14 @@ class CurrentObserverParams:
         """
     @coulomb_torque.setter
     def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def electrical_time_constant(self) -> float:
+        """
+        τ_e = L/R [s]; 0 = quasi-static current
+        """
+    @electrical_time_constant.setter
+    def electrical_time_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def inertia(self) -> float:

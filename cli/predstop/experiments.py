@@ -118,6 +118,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.torque_constant = s["motor.torque_constant_nm_per_a"]
     cur.coulomb_torque = s["controller.model_coulomb_torque_nm"]
     cur.viscous_coefficient = s["controller.model_viscous_nms_per_rad"]
+    cur.electrical_time_constant = s["motor.inductance_h"] / s["motor.resistance_ohm"]  # nameplate L/R
     cfg.current_observer = cur
     cfg.observer_kind = {
         "tracking": _core.ObserverKind.TRACKING,

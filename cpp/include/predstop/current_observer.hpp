@@ -5,11 +5,15 @@
 //! disturbance state d that absorbs what the model misses (load, friction and inertia errors,
 //! current offset). A speed-loop transient therefore no longer biases ω̂, as it does in a
 //! tracking loop that must infer the acceleration from its own innovations.
-//! State x = (θ, ω, d), per sample (current averaged over the interval, ī = ½(i_k−1 + i_k)):
-//!   predict θ ← θ + ω Ts + ½(α_u + d) Ts², ω ← ω + (α_u + d) Ts
+//! State x = (θ, ω, d), per sample:
+//!   predict θ ← θ + ω Ts + ½(α_u(i_θ) + d) Ts², ω ← ω + (α_u(i_ω) + d) Ts
 //!   correct e = θ_m − θ: θ += k1 e, ω += k2 e, d += k3 e
 //! with the gains that place the three error poles at z = e^{−bw·Ts} exactly (deadbeat-free
-//! α-β-γ form): k1 = 1 − p³, k2 = 3(1 − p)²(1 + p)/(2Ts), k3 = (1 − p)³/Ts². While the shaft
+//! α-β-γ form): k1 = 1 − p³, k2 = 3(1 − p)²(1 + p)/(2Ts), k3 = (1 − p)³/Ts². Between samples the
+//! drive holds its voltage, so the current moves from i_k−1 towards its settled value i_∞ with
+//! the electrical time constant τ_e = L/R: i(s) = i_∞ + (i_k−1 − i_∞)e^{−s/τ_e}, i_∞ from the
+//! measured i_k. i_ω and i_θ are that current's averages weighted as the speed and the angle
+//! integrate it (exact for any Ts; τ_e = 0 is the quasi-static limit i_ω = i_θ = i_k). While the shaft
 //! sticks (|ω̂| below stick_speed and the motor torque within the Coulomb band) α_u = 0.
 //! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp).
 
@@ -31,6 +35,7 @@ struct CurrentObserverParams {
   Scalar viscous_coefficient{0};       //!< B [N·m·s/rad]
   Scalar load_torque{0};               //!< T_L along +θ [N·m]
   Scalar stick_speed{Scalar(0.02)};    //!< |ω̂| below which the shaft may be stuck [rad/s]
+  Scalar electrical_time_constant{0};  //!< τ_e = L/R of the motor [s]; 0 = quasi-static
   Scalar outlier_gate{0};              //!< |innovation| above which a sample is skipped [rad]; 0 = off
   int max_consecutive_outliers{3};     //!< after this many skipped samples, re-lock on the data
 };
@@ -48,6 +53,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.stick_speed))
     return Status::InvalidFriction;
   if (!is_finite(p.load_torque)) return Status::InvalidLoadTorque;
+  if (!detail::finite_non_negative(p.electrical_time_constant))
+    return Status::InvalidElectricalTimeConstant;
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
   return Status::Ok;
@@ -65,6 +72,13 @@ class CurrentObserver {
       k1_ = Scalar(1) - p * p * p;
       k2_ = Scalar(3) * q * q * (Scalar(1) + p) / (Scalar(2) * ts);
       k3_ = q * q * q / (ts * ts);
+      // Weights of the current's exponential approach over one sample (see the file comment).
+      const Scalar tau = params_.electrical_time_constant;
+      const Scalar r = tau / ts;
+      const Scalar e = r > Scalar(0) ? std::exp(-Scalar(1) / r) : Scalar(0);
+      settle_ = e;  // i_k = i_∞ + (i_k−1 − i_∞)·e
+      start_weight_speed_ = r * (Scalar(1) - e);                                  // of (i_k−1 − i_∞)
+      start_weight_angle_ = Scalar(2) * (r - r * r * (Scalar(1) - e));            // likewise
     }
     reset();
     return s;
@@ -97,11 +111,16 @@ class CurrentObserver {
     if (!(time > time_)) return Status::NonIncreasingTime;
     time_ = time;
     const Scalar ts = params_.sample_period;
-    const Scalar a = input_acceleration(Scalar(0.5) * (current_ + measured_current), speed_) +
-                     disturbance_;
+    // The current's path over the sample: settled value i_∞, then its speed and angle averages.
+    const Scalar settled = (measured_current - current_ * settle_) / (Scalar(1) - settle_);
+    const Scalar start = current_ - settled;
+    const Scalar a_speed =
+        input_acceleration(settled + start_weight_speed_ * start, speed_) + disturbance_;
+    const Scalar a_angle =
+        input_acceleration(settled + start_weight_angle_ * start, speed_) + disturbance_;
     current_ = measured_current;
-    angle_ += (speed_ + Scalar(0.5) * a * ts) * ts;
-    speed_ += a * ts;
+    angle_ += (speed_ + Scalar(0.5) * a_angle * ts) * ts;
+    speed_ += a_speed * ts;
     const Scalar innovation = measured_angle - angle_;
     const bool outside = params_.outlier_gate > Scalar(0) &&
                          std::abs(innovation) > params_.outlier_gate;
@@ -154,6 +173,9 @@ class CurrentObserver {
 
   CurrentObserverParams<Scalar> params_{};
   Scalar k1_{0}, k2_{0}, k3_{0};
+  Scalar settle_{0};              // e^{−Ts/τ_e}
+  Scalar start_weight_speed_{0};  // (τ_e/Ts)(1 − e^{−Ts/τ_e})
+  Scalar start_weight_angle_{0};  // 2[τ_e/Ts − (τ_e/Ts)²(1 − e^{−Ts/τ_e})]
   Scalar time_{0};
   Scalar angle_{0};
   Scalar speed_{0};

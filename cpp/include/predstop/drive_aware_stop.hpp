@@ -90,6 +90,7 @@ class DriveAwareStop {
       }
       if (dead_time_phase_ < Scalar(0)) dead_time_phase_ = Scalar(0);
       horizon_samples_ = static_cast<int>(std::ceil(params_.horizon / ts));
+      fire_weight_ = ts / (params_.stop.fire_time_filter + ts);
     }
     reset();
     return s;
@@ -194,10 +195,14 @@ class DriveAwareStop {
   static constexpr int kMaxRootIterations = 16;
 
   Command<Scalar> decide(Scalar t, Scalar fire, Scalar stop_now, Scalar late) noexcept {
-    const Scalar ts = params_.stop.sample_period;
-    const Scalar tf = params_.stop.fire_time_filter;
-    const Scalar when = tf > Scalar(0) ? average_.update(fire, ts, tf) : fire;
-    return detail::decide_fire(life_, t, when, ts, params_.stop.target, stop_now, late);
+    const Scalar when = params_.stop.fire_time_filter > Scalar(0)
+                            ? average_.update(fire, fire_weight_)
+                            : fire;
+    Command<Scalar> out;
+    out.kind = CommandKind::Drive;
+    detail::decide_fire(out, life_, t, when, params_.stop.sample_period, params_.stop.target,
+                        stop_now, late);
+    return out;
   }
 
   //! Illinois regula falsi for miss(δ) = 0 on [0, Ts], miss(0) = g0 < 0 <= g1 = miss(Ts).
@@ -264,6 +269,7 @@ class DriveAwareStop {
   int whole_samples_{0};           // ⌊τ_d/Ts⌋
   Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
   int horizon_samples_{0};
+  Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
   bool configured_{false};
 };
 

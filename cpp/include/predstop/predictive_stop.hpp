@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/detail/fire_time_average.hpp"
 #include "predstop/detail/stop_lifecycle.hpp"
 #include "predstop/detail/validate.hpp"
 #include "predstop/event_time.hpp"
@@ -71,7 +72,7 @@ class PredictiveStop {
   //! Back to Driving with the same parameters (e.g. for the next move).
   void reset() noexcept {
     life_.reset();
-    averaging_ = false;
+    average_.reset();
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -82,7 +83,7 @@ class PredictiveStop {
     }
     params_.target = target;
     life_.direction = Scalar(0);  // a new move: re-latch its direction at the next sample
-    averaging_ = false;           // and forget the previous move's command instant
+    average_.reset();             // and forget the previous move's command instant
   }
 
   //! Rest angle if the brake command were issued now, at the estimated state (signed) [rad].
@@ -121,7 +122,8 @@ class PredictiveStop {
         return out;
       }
       // The command angle was passed late/|ω| ago (exact at constant ω): average that instant.
-      decide(out, t, smoothed_fire_time(t - late / std::abs(w)), stop_now, late);
+      detail::decide_fire(out, life_, t, average_.update(t - late / std::abs(w), fire_weight_),
+                          params_.sample_period, params_.target, stop_now, late);
       return out;
     }
 
@@ -155,7 +157,8 @@ class PredictiveStop {
     }
 
     // eq. 16: t_cmd = t_c − τ_d (the delay is inside reach())
-    decide(out, t, smoothing ? smoothed_fire_time(t + tau) : t + tau, stop_now, late);
+    detail::decide_fire(out, life_, t, smoothing ? average_.update(t + tau, fire_weight_) : t + tau,
+                        params_.sample_period, params_.target, stop_now, late);
     return out;
   }
 
@@ -336,40 +339,13 @@ class PredictiveStop {
     return params_.use_acceleration ? est.acceleration : Scalar(0);
   }
 
-  //! Exponential average of the predicted command instant, t̄ ← t̄ + Ts/(T_f + Ts)·(t_c − t̄),
-  //! started on the move's first prediction (whose weight decays as e^(−Δt/T_f)).
-  Scalar smoothed_fire_time(Scalar predicted) noexcept {
-    if (!averaging_) {
-      average_fire_ = predicted;
-      averaging_ = true;
-    } else {
-      average_fire_ += fire_weight_ * (predicted - average_fire_);
-    }
-    return average_fire_;
-  }
-
-  //! Brake now once the (averaged) command instant has passed, reporting the rest angle of
-  //! braking now; schedule it when due before the next sample; else keep driving.
-  void decide(Command<Scalar>& out, Scalar t, Scalar fire, Scalar stop_now,
-              Scalar late) noexcept {
-    if (fire < t) {
-      out = life_.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
-    } else if (fire < t + params_.sample_period) {
-      out = life_.schedule(t, fire, params_.target, 0);
-    } else {  // the command instant lies beyond the next sample: keep driving
-      out.fire_time = fire;
-      out.predicted_stop_angle = params_.target;
-    }
-  }
-
   PredictiveStopParams<Scalar> params_{};
   detail::StopLifecycle<Scalar> life_{};
   BrakeSide sides_[2]{};           // reach() constants for motion along −θ [0] and +θ [1]
   Scalar half_dead_time_sq_{0};    // ½τ_d² [s²]
   Scalar viscous_rate_{0};         // b = B/J [1/s]
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
-  Scalar average_fire_{0};  // t̄, the averaged command instant [s]
-  bool averaging_{false};   // t̄ holds a prediction of the current move
+  detail::FireTimeAverage<Scalar> average_{};  // t̄, the averaged command instant
   bool configured_{false};
 };
 

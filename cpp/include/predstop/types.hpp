@@ -66,6 +66,7 @@ enum class Status : std::uint8_t {
   InvalidStartAcceleration,  //!< drive model start_acceleration must be finite and > 0
   InvalidHorizon,          //!< drive-aware stop horizon must be finite and >= 0
   NonFiniteDriveSignal,    //!< NaN or Inf in the drive's signals: the controller brakes
+  InvalidElectricalTimeConstant,  //!< current observer electrical_time_constant finite, >= 0
   InvalidForgetting,       //!< estimator forgetting factor must be in (0, 1]
   InvalidCovarianceBound,  //!< estimator prior std / covariance bound: finite and > 0
   InvalidPlausibilityBand, //!< estimator band: finite with min < max, prior inside
@@ -143,6 +144,8 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidHorizon: return "horizon: must be finite and >= 0 [s]";
     case Status::NonFiniteDriveSignal:
       return "drive signal (reference, integral, current or disturbance) is NaN or Inf: braking";
+    case Status::InvalidElectricalTimeConstant:
+      return "electrical_time_constant: must be finite and >= 0 [s]";
     case Status::InvalidForgetting: return "forgetting: must be in (0, 1]";
     case Status::InvalidCovarianceBound:
       return "prior_std/max_covariance_trace: must be finite and > 0";
@@ -193,6 +196,7 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidCruiseSpeed: return "cruise_speed";
     case Status::InvalidStartAcceleration: return "start_acceleration";
     case Status::InvalidHorizon: return "horizon";
+    case Status::InvalidElectricalTimeConstant: return "electrical_time_constant";
     case Status::InvalidForgetting: return "forgetting";
     case Status::InvalidCovarianceBound: return "prior_std";
     case Status::InvalidPlausibilityBand: return "band";

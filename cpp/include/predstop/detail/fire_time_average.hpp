@@ -16,14 +16,14 @@ struct FireTimeAverage {
 
   void reset() noexcept { running = false; }
 
-  //! t̄ ← t̄ + Ts/(T_f + Ts)·(t_c − t̄), started on the move's first prediction (whose weight
-  //! decays as e^(−Δt/T_f)).
-  Scalar update(Scalar predicted, Scalar sample_period, Scalar filter_time) noexcept {
+  //! t̄ ← t̄ + w·(t_c − t̄) with w = Ts/(T_f + Ts) (fixed at configure), started on the move's
+  //! first prediction (whose weight decays as e^(−Δt/T_f)).
+  Scalar update(Scalar predicted, Scalar weight) noexcept {
     if (!running) {
       average = predicted;
       running = true;
     } else {
-      average += sample_period / (filter_time + sample_period) * (predicted - average);
+      average += weight * (predicted - average);
     }
     return average;
   }
@@ -31,16 +31,19 @@ struct FireTimeAverage {
 
 //! Brake now once the (averaged) command instant `fire` has passed, reporting the rest angle of
 //! braking now; schedule it when due before the next sample; else keep driving.
+//! The answer is built in `out` (a Drive command on entry), so no Command is copied.
 template <class Scalar>
-inline Command<Scalar> decide_fire(StopLifecycle<Scalar>& life, Scalar t, Scalar fire,
-                                   Scalar sample_period, Scalar target, Scalar stop_now,
-                                   Scalar late) noexcept {
-  if (fire < t) return life.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
-  if (fire < t + sample_period) return life.schedule(t, fire, target, 0);
-  Command<Scalar> out;
-  out.fire_time = fire;
-  out.predicted_stop_angle = target;
-  return out;  // the command instant lies beyond the next sample: keep driving
+inline void decide_fire(Command<Scalar>& out, StopLifecycle<Scalar>& life, Scalar t, Scalar fire,
+                        Scalar sample_period, Scalar target, Scalar stop_now,
+                        Scalar late) noexcept {
+  if (fire < t) {
+    out = life.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
+  } else if (fire < t + sample_period) {
+    out = life.schedule(t, fire, target, 0);
+  } else {  // the command instant lies beyond the next sample: keep driving
+    out.fire_time = fire;
+    out.predicted_stop_angle = target;
+  }
 }
 
 }  // namespace predstop::detail

@@ -155,6 +155,7 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.coulomb_torque = paper::coulomb_torque_nm;
   o.viscous_coefficient = paper::viscous_nm_s_per_rad;
   o.load_torque = paper::load_torque_nm;
+  o.electrical_time_constant = paper::inductance_h / paper::resistance_ohm;
   return o;
 }
 
