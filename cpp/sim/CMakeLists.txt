@@ -4,6 +4,7 @@ find_package(SUNDIALS REQUIRED)
 
 add_library(predstop_sim STATIC
   src/angle_disturbance.cpp
+  src/brake_supervision.cpp
   src/current_sensor.cpp
   src/delay_line.cpp
   src/drive.cpp

@@ -98,6 +98,20 @@ IntegratorOptions integrator_options(const SimulationParams& s) {
 
 }  // namespace
 
+BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
+  const PredictiveStopParams<double>& b = c.predictive;
+  const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
+                                               : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+  BrakeExpectation e;
+  // T_L > 0 opposes motion along +θ: it helps the brake when moving that way.
+  e.deceleration_rad_s2 =
+      (b.brake_torque + b.coulomb_torque + direction * b.load_torque) / b.inertia;
+  e.brake_lag_s = b.brake_lag;
+  e.sample_period_s = c.simulation.sample_period_s;
+  e.latency_s = c.observer.latency;
+  return e;
+}
+
 void validate(const ExperimentConfig& config) {
   check::finite(config.target_rad, "config", "target_rad", "rad");
   validate(config.plant, "plant");
@@ -150,6 +164,7 @@ void validate(const ExperimentConfig& config) {
     default:
       throw ConfigError("controller: unknown controller kind");
   }
+  validate(c.brake_monitor, brake_expectation(c));
 }
 
 Experiment::Experiment(const ExperimentConfig& config)
@@ -158,6 +173,7 @@ Experiment::Experiment(const ExperimentConfig& config)
       sensor_(config_.sensor, config_.simulation.sample_period_s, config_.simulation.seed),
       current_sensor_(config_.current_sensor, config_.simulation.seed),
       drive_(config_.drive, config_.plant, config_.simulation.sample_period_s) {
+  supervision_.configure(config_.brake_monitor, brake_expectation(config_));
   if (config_.sensor.model == SensorModel::Ideal) return;
   const double ts = config_.simulation.sample_period_s;
   calibration_ = magnet_calibration(config_.sensor, ts, config_.simulation.seed);
@@ -307,6 +323,8 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   reactive_.configure(config_.reactive);
   ramp_.configure(config_.ramp);
   pid_.configure(config_.pid);
+  supervision_.reset();
+  bool brake_fault_first = false;  // the brake monitor's fault is the run's first
 
   const PlantParams& plant = config_.plant;
   const double target = config_.target_rad;
@@ -328,6 +346,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     plant_.disable_drive();
     plant_.set_brake_command(plant.brake_torque_nm);
     actuated = true;
+    supervision_.arm(r.actuation_time_s);
   };
 
   // --- the sampled loop ------------------------------------------------------------------------
@@ -335,7 +354,8 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     const double t = static_cast<double>(k) * ts;
     if (stop_latched && !actuated && r.actuation_time_s <= t) actuate();
     // While the drive runs, its voltage changes at every sample; afterwards the inputs stay.
-    plant_.advance_to(t, actuated ? Landing::Interpolated : Landing::Exact);
+    plant_.advance_to(t, actuated && !supervision_.motor_braking() ? Landing::Interpolated
+                                                                   : Landing::Exact);
     const double theta = plant_.y(kAngle);
     const double omega = plant_.y(kSpeed);
 
@@ -362,6 +382,16 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
       r.actuation_time_s = r.brake_fire_time_s + config_.drive.dead_time_s;
       if (r.actuation_time_s <= t) actuate();
     }
+    // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
+    const BrakeCheck<double>& brake = supervision_.update(t, meas.flags == 0 ? meas.angle : kNaN);
+    if (brake.status == Status::BrakeFault && std::isnan(r.brake_fault_time_s)) {
+      r.brake_fault_time_s = brake.fault_time;
+      if (std::isnan(r.fault_time_s)) {
+        r.fault_time_s = t;
+        r.fault_decoder_flags = meas.flags;
+        brake_fault_first = true;
+      }
+    }
     double voltage = plant.back_emf_v_s_per_rad * omega;  // disabled bridge
     double reference = kNaN;
     if (!actuated) {
@@ -369,6 +399,16 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
       plant_.set_voltage(out.voltage_v);
       voltage = out.voltage_v;
       reference = out.speed_reference_rad_s;
+    } else if (supervision_.motor_braking()) {  // the bridge back on, torque against the motion
+      Command<double> torque;
+      torque.kind = CommandKind::TorqueReference;
+      torque.torque_reference = supervision_.motor_torque_nm();
+      const DriveOutput out = drive_.update(torque, supervision_.speed());
+      plant_.set_voltage(out.voltage_v);
+      voltage = out.voltage_v;
+      if (std::isnan(r.motor_braking_time_s)) r.motor_braking_time_s = t;
+    } else if (plant_.inputs().drive_enabled) {
+      plant_.disable_drive();  // motor braking ended: at rest
     }
 
     r.t_s.push_back(t);
@@ -422,6 +462,11 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     case ControllerKind::Pid: r.fault_status = pid_.faulted() ? Status::Fault : Status::Ok; break;
     case ControllerKind::Callback:
     default: break;
+  }
+  if (brake_fault_first) r.fault_status = Status::BrakeFault;
+  if (supervision_.check().required_deceleration > 0.0) {
+    r.brake_measured_deceleration_rad_s2 = supervision_.check().measured_deceleration;
+    r.brake_required_deceleration_rad_s2 = supervision_.check().required_deceleration;
   }
   r.friction_work_j = plant_.y(kFrictionWork);
   r.brake_work_j = plant_.y(kBrakeWork);

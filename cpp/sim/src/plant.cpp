@@ -28,6 +28,9 @@ void validate(const PlantParams& p, const std::string& prefix) {
   check::positive(p.brake_torque_nm, prefix, "brake_torque_nm", "N*m");
   check::positive(p.brake_lag_s, prefix, "brake_lag_s", "s");
   check::positive(p.brake_presliding_rad, prefix, "brake_presliding_rad", "rad");
+  check::non_negative(p.brake_delivered_fraction, prefix, "brake_delivered_fraction", "1");
+  if (p.brake_delivered_fraction > 10.0)
+    check::fail(prefix, "brake_delivered_fraction", "must be <= 10 [1]");
   const std::string load = prefix + ".load";
   check::finite(p.load.torque_nm, load, "torque_nm", "N*m");
   switch (p.load.kind) {
@@ -140,7 +143,9 @@ void plant_rhs(const PlantParams& p, const PlantInputs& u, const double* y, doub
   const double drive = u.drive_enabled ? u.voltage_v - p.back_emf_v_s_per_rad * w : 0.0;
   ydot[kCurrent] = (drive - p.resistance_ohm * y[kCurrent]) / p.inductance_h;
   ydot[kBristle] = t.bristle_rate;
-  ydot[kBrakeLevel] = (u.brake_command_nm - y[kBrakeLevel]) / p.brake_lag_s;
+  // A failing brake delivers only its share of the commanded level.
+  ydot[kBrakeLevel] =
+      (p.brake_delivered_fraction * u.brake_command_nm - y[kBrakeLevel]) / p.brake_lag_s;
   ydot[kBrakeBristle] = t.brake_bristle_rate;
   ydot[kFrictionWork] = t.friction * w;
   ydot[kBrakeWork] = t.brake * w;

@@ -25,6 +25,12 @@
 //! reference, then the bridge is off and the brake holds. A Brake from the ramp stop only comes
 //! from its fault path.
 //!
+//! Brake supervision (brake_supervision.hpp): a safety channel of its own observes the angle
+//! every sample; the brake monitor is armed at the actuation instant and, on a BrakeFault, the
+//! run records it (fault_time_s, fault_status = BrakeFault when it came first) and, when
+//! brake_monitor.motor_braking_nm > 0, the bridge is re-enabled in torque mode against the
+//! motion until the safety estimate reads rest.
+//!
 //! Magnet path: the sensor is single-turn absolute — its first good decoded angle is taken in
 //! [−π, π) (whole turns off), the decoder's unwrapping counts the turns from there.
 //!
@@ -61,6 +67,7 @@
 #include "predstop/predictive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
 #include "predstop/reactive_stop.hpp"
+#include "predstop/sim/brake_supervision.hpp"
 #include "predstop/sim/current_sensor.hpp"
 #include "predstop/sim/drive.hpp"
 #include "predstop/sim/integrator.hpp"
@@ -236,7 +243,15 @@ struct ExperimentConfig {
   RampStopParams<double> ramp{paper_ramp()};                    //!< for controller = Ramp
   PidParams<double> pid{};                                      //!< for controller = Pid
   SimulationParams simulation{};
+  //! Deceleration monitoring of the latched stop (SS1) and motor braking on a BrakeFault; its
+  //! expectation is the `predictive` belief (brake_expectation())
+  BrakeSupervisionParams brake_monitor{};
 };
+
+//! What the drive's brake monitor expects of a stop (brake_supervision.hpp): a_e = (T_b + T_c +
+//! d·T_L)/J and τ_b of the controller's belief (`predictive`, also for the other controllers),
+//! d the direction of the move; Ts, and the measurement latency of `observer`.
+BrakeExpectation brake_expectation(const ExperimentConfig& config) noexcept;
 
 //! Throws ConfigError naming the first bad field, e.g. "plant.inertia_kgm2: must be finite and > 0
 //! [kg*m^2]". Only the selected controller's and observer's parameters are checked.
@@ -277,8 +292,16 @@ struct Result {
   //! Decoder flags (DecoderFlag bits) of that sample; 0 when the decoder saw nothing wrong
   std::uint32_t fault_decoder_flags{0};
   //! The controller's latched fault reason (e.g. NonFiniteMeasurement; Fault when the controller
-  //! keeps no reason), Ok when the controller did not fault
+  //! keeps no reason), BrakeFault when the brake monitor's fault came first, Ok without a fault
   Status fault_status{Status::Ok};
+  //! Brake monitor: sample at which it reported BrakeFault [s], NaN without
+  double brake_fault_time_s{kNaN};
+  //! Brake monitor: −Δω̂/Δt along the motion over its last judged window [rad/s²], NaN without
+  double brake_measured_deceleration_rad_s2{kNaN};
+  //! Brake monitor: fraction × the expected mean deceleration over that window [rad/s²]
+  double brake_required_deceleration_rad_s2{kNaN};
+  //! First sample of motor braking after a BrakeFault [s], NaN without
+  double motor_braking_time_s{kNaN};
 };
 
 //! A controller written outside the core (e.g. in Python): one call per sample.
@@ -344,6 +367,7 @@ class Experiment {
   ReactiveStop<double> reactive_{};
   RampStop<double> ramp_{};
   Pid<double> pid_{};
+  BrakeSupervision supervision_{};  // deceleration monitoring + motor braking (SS1)
 };
 
 }  // namespace predstop::sim

@@ -173,6 +173,33 @@ inline constexpr double ramp_hold_band_rad = 0.002;
 //! θ_ref [rad]: 90° from rest at 0.
 inline constexpr double target_rad = 90.0 * kDegree;
 
+// --- brake supervision: deceleration monitoring of the stop (IEC 61800-5-2 SS1) ----------------
+//! The drive checks every brake stop (brake_supervision.hpp): on in the reference run.
+inline constexpr bool brake_monitor_on = true;
+//! Required share of the expected deceleration [1]. A healthy stop decelerates at
+//! (T_b + T_c)/J = 44 rad/s², a brake at 30 % of its torque at 16 rad/s² (36 %); the window's
+//! measurement scatters by ≈ 3 rad/s² rms here, so 0.6 (26 rad/s²) leaves ≈ 6σ to a healthy
+//! brake and ≈ 3σ to the weak one (over 100 seeds: no false trip, 3 weak brakes caught one
+//! window late, ≈ 0.5 keeps more of them to the second window).
+inline constexpr double brake_monitor_fraction = 0.6;
+//! Window of one deceleration measurement [s]: 10 ms, a fifth of the 55 ms brake stop, so a
+//! 30 % brake is judged at τ_d + τ_b + 8 ms + 10 ms (+ 1–2 samples) after the fire time. A
+//! heavier or noisier drive needs a longer one (scenarios heavy: 40 ms, noisy: 30 ms).
+inline constexpr double brake_monitor_window_s = 0.01;
+//! Bandwidth of the safety channel's own speed estimate [rad/s] (a tracking observer on the angle
+//! measurement, independent of the control observer): 200 scattered the window's measurement
+//! too much for a 10 ms window, 120 lagged past the 20 ms allowed after τ_d + τ_b.
+inline constexpr double brake_monitor_bandwidth_rad_s = 150.0;
+//! Dead time of the monitor after the actuation, in units of 1/bw [1]: the allowance for the
+//! lag of the safety channel's speed estimate (8 ms at 150 rad/s; 1.4/bw put every first window
+//! past the 20 ms, 0.8/bw let the lagging estimate trip a healthy brake).
+inline constexpr double brake_monitor_lag_allowance = 1.2;
+//! Motor braking torque on a BrakeFault [N·m]: 0 = off in the reference run (the stop is the
+//! brake's; motor braking is the drive's option, e.g. 0.02 = the brake's own torque).
+inline constexpr double motor_braking_torque_nm = 0.0;
+//! Share of its torque the true brake delivers [1]: a healthy brake (fault injection: < 1).
+inline constexpr double brake_delivered_fraction = 1.0;
+
 // --- simulation ---------------------------------------------------------------------------------
 //! Longest run [s]; a run ends early once at rest.
 inline constexpr double duration_s = 2.0;

@@ -8,7 +8,7 @@
 //!   L di/dt = V − R i − K_e ω        (drive disabled: V = K_e ω, so L di/dt = −R i)
 //!   ż = ω − |ω| z / g(ω),  g(ω) = S(ω)/σ0,  S(ω) = T_c + (T_s − T_c) e^{−(ω/ω_s)²}      (LuGre)
 //!   T_f = σ0 z + σ1 ż + B ω
-//!   Ṫ_b = (T_cmd − T_b)/τ_b                                      (brake lag)
+//!   Ṫ_b = (k_b T_cmd − T_b)/τ_b                                  (brake lag; k_b = 1 healthy)
 //!   u̇_b = (ω − |ω| u_b)/z_b,  T_brake = T_b u_b                  (brake contact, see below)
 //!   Ẇ_f = T_f ω,  Ẇ_b = T_brake ω                                 (work done by friction/brake)
 //!
@@ -71,6 +71,9 @@ struct PlantParams {
   double brake_lag_s{paper::brake_lag_s};                    //!< τ_b [s]
   double brake_presliding_rad{paper::brake_presliding_rad};  //!< z_b [rad]
   LoadParams load{};                                         //!< T_L
+  //! k_b, share of the commanded level the true brake delivers [1]: 1 healthy, < 1 a worn or
+  //! failing brake (fault injection for the brake monitor), 0 a brake that does not engage
+  double brake_delivered_fraction{paper::brake_delivered_fraction};
 };
 
 //! Throws ConfigError naming the first bad field as "<prefix>.<field>: …".

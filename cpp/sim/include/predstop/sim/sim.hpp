@@ -16,5 +16,6 @@
 #include "predstop/sim/magnet_sensor.hpp"
 #include "predstop/sim/magnet_decoding.hpp"
 #include "predstop/sim/drive.hpp"
+#include "predstop/sim/brake_supervision.hpp"
 #include "predstop/sim/experiment.hpp"
 #include "predstop/sim/open_loop.hpp"

@@ -1,0 +1,91 @@
+#pragma once
+//! \file brake_supervision.hpp
+//! The drive's supervision of a brake stop in the engine: deceleration monitoring as for a safe
+//! stop 1 (IEC 61800-5-2 SS1) and, on a fault, motor braking.
+//!
+//! Safety channel: a tracking observer of its own on the same angle measurement (bandwidth
+//! bandwidth_rad_s, acceleration low-pass 4/bw, latency compensated like the control observer),
+//! independent of the observer that feeds the controller, feeds predstop::BrakeMonitor
+//! (brake_monitor.hpp) every sample. The monitor is armed at the actuation instant (fire time +
+//! τ_d: the drive disables the bridge and commands the brake); its dead time is the estimate's
+//! allowance lag_allowance_bandwidths/bw, its expectation the controller's belief of the brake,
+//! a_e = (T_b + T_c + d·T_L)/J along the direction of motion d, with the lag τ_b.
+//!
+//! Motor braking: on a BrakeFault with motor_braking_nm > 0 the bridge is re-enabled in torque
+//! mode against the motion (T = −d·motor_braking_nm, V = R·T/K_t + K_e·ω̂, saturated at the supply:
+//! the motor's limit) from that sample on, until the safety estimate reads rest (|ω̂| <= rest
+//! speed) or has reversed; then the bridge is off again. A sample the decoder flags reaches the
+//! channel as NaN: the monitor latches NonFiniteMeasurement (not a BrakeFault) and any motor
+//! braking ends, since the drive no longer knows the speed.
+
+#include <string>
+
+#include "predstop/brake_monitor.hpp"
+#include "predstop/observer.hpp"
+#include "predstop/sim/paper.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop::sim {
+
+struct BrakeSupervisionParams {
+  bool monitor{paper::brake_monitor_on};            //!< deceleration monitoring on or off
+  double fraction{paper::brake_monitor_fraction};   //!< required share of a_e, in (0, 1] [1]
+  double window_s{paper::brake_monitor_window_s};   //!< T_w of one measurement [s]
+  //! bw of the safety channel's speed estimate [rad/s]; bw·Ts <= 0.5
+  double bandwidth_rad_s{paper::brake_monitor_bandwidth_rad_s};
+  //! The monitor's dead time after the actuation, the allowance for the estimate's lag, in units
+  //! of 1/bw [1]
+  double lag_allowance_bandwidths{paper::brake_monitor_lag_allowance};
+  //! |innovation| above which the safety observer skips a sample [rad]; 0 = off
+  double outlier_gate_rad{0.0};
+  //! |ω̂| at or below which the stop is complete [rad/s]
+  double rest_speed_rad_s{paper::controller_rest_speed_rad_s};
+  //! motor braking torque on a BrakeFault [N·m]; 0 = no motor braking
+  double motor_braking_nm{paper::motor_braking_torque_nm};
+};
+
+//! What the drive believes of the brake stop it supervises (SI units).
+struct BrakeExpectation {
+  double deceleration_rad_s2{0.0};  //!< a_e = (T_b + T_c + d·T_L)/J [rad/s²]
+  double brake_lag_s{0.0};          //!< τ_b [s]
+  double sample_period_s{paper::sample_period_s};  //!< Ts [s]
+  double latency_s{0.0};            //!< age of the angle measurement [s]
+};
+
+
+//! Throws ConfigError naming the first bad field as "<prefix>.<field>: …" (only when monitor).
+void validate(const BrakeSupervisionParams& params, const BrakeExpectation& expectation,
+              const std::string& prefix = "brake_monitor");
+
+class BrakeSupervision {
+ public:
+  //! Validates (ConfigError) and configures the safety observer and the monitor.
+  void configure(const BrakeSupervisionParams& params, const BrakeExpectation& expectation);
+  //! Back to Idle: the observer unlocked, the monitor not armed, no motor braking.
+  void reset() noexcept;
+  //! The brake was commanded at `actuation_time` [s]. Ignored when the monitor is off.
+  void arm(double actuation_time) noexcept;
+  //! One sample: the measured angle at `time` (NaN for a flagged sample). noexcept.
+  const BrakeCheck<double>& update(double time, double angle) noexcept;
+
+  bool enabled() const noexcept { return params_.monitor; }
+  const BrakeCheck<double>& check() const noexcept { return monitor_.last(); }
+  //! The monitor reported BrakeFault (latched).
+  bool brake_fault() const noexcept { return monitor_.last().status == Status::BrakeFault; }
+  //! The drive is to apply motor_torque_nm() over the next sample.
+  bool motor_braking() const noexcept { return motor_braking_; }
+  //! Motor braking torque against the motion [N·m] (0 when not braking).
+  double motor_torque_nm() const noexcept;
+  //! The safety channel's speed estimate ω̂ [rad/s].
+  double speed() const noexcept { return observer_.estimate().speed; }
+  const BrakeMonitorParams<double>& monitor_params() const noexcept { return monitor_.params(); }
+
+ private:
+  BrakeSupervisionParams params_{};
+  TrackingObserver<double> observer_{};
+  BrakeMonitor<double> monitor_{};
+  bool motor_braking_{false};
+  bool motor_braking_done_{false};
+};
+
+}  // namespace predstop::sim

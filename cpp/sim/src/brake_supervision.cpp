@@ -1,0 +1,116 @@
+// Deceleration monitoring and motor braking of a brake stop; see brake_supervision.hpp.
+#include "predstop/sim/brake_supervision.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "check.hpp"
+
+namespace predstop::sim {
+
+namespace {
+
+TrackingObserverParams<double> safety_observer(const BrakeSupervisionParams& p,
+                                               const BrakeExpectation& e) noexcept {
+  TrackingObserverParams<double> o;
+  o.bandwidth = p.bandwidth_rad_s;
+  o.sample_period = e.sample_period_s;
+  o.latency = e.latency_s;
+  // (tf + Ts)·bw >= 4: well damped at any bandwidth (observer.hpp wants >= 2).
+  o.acceleration_filter_time = p.bandwidth_rad_s > 0.0 ? 4.0 / p.bandwidth_rad_s : 0.0;
+  o.outlier_gate = p.outlier_gate_rad;
+  return o;
+}
+
+BrakeMonitorParams<double> core_monitor_params(const BrakeSupervisionParams& p,
+                                          const BrakeExpectation& e) noexcept {
+  BrakeMonitorParams<double> m;
+  m.expected_deceleration = e.deceleration_rad_s2;
+  // Armed at the actuation instant: the dead time left is the estimate's own lag.
+  m.dead_time = p.bandwidth_rad_s > 0.0 ? p.lag_allowance_bandwidths / p.bandwidth_rad_s : 0.0;
+  m.brake_lag = e.brake_lag_s;
+  m.fraction = p.fraction;
+  m.window = p.window_s;
+  m.rest_speed = p.rest_speed_rad_s;
+  m.motor_braking = p.motor_braking_nm > 0.0;
+  return m;
+}
+
+}  // namespace
+
+void validate(const BrakeSupervisionParams& p, const BrakeExpectation& e,
+              const std::string& prefix) {
+  if (!p.monitor) return;
+  check::positive(p.bandwidth_rad_s, prefix, "bandwidth_rad_s", "rad/s");
+  check::non_negative(p.lag_allowance_bandwidths, prefix, "lag_allowance_bandwidths", "1");
+  check::non_negative(p.outlier_gate_rad, prefix, "outlier_gate_rad", "rad");
+  check::non_negative(p.motor_braking_nm, prefix, "motor_braking_nm", "N*m");
+  if (const Status s = predstop::validate(safety_observer(p, e)); s != Status::Ok) {
+    if (s == Status::InvalidBandwidth)
+      check::fail(prefix, "bandwidth_rad_s", "must be <= 0.5 / sample_period [rad/s]");
+    throw ConfigError(prefix + ".observer." + status_message(s));
+  }
+  const Status s = predstop::validate(core_monitor_params(p, e));
+  switch (s) {
+    case Status::Ok: return;
+    case Status::InvalidDeceleration:
+      check::fail(prefix, "expected_deceleration",
+                  "(T_b + T_c + d*T_L)/J of the controller's belief must be finite and > 0 "
+                  "[rad/s^2]");
+    case Status::InvalidBrakeLag: check::fail(prefix, "brake_lag", "must be finite and >= 0 [s]");
+    case Status::InvalidBrakeFraction: check::fail(prefix, "fraction", "must be in (0, 1] [1]");
+    case Status::InvalidMonitorWindow:
+      check::fail(prefix, "window_s", "must be finite and > 0 [s]");
+    case Status::InvalidRestSpeed:
+      check::fail(prefix, "rest_speed_rad_s", "must be finite and >= 0 [rad/s]");
+    default: throw ConfigError(prefix + "." + status_message(s));
+  }
+}
+
+void BrakeSupervision::configure(const BrakeSupervisionParams& params,
+                                 const BrakeExpectation& expectation) {
+  validate(params, expectation);
+  params_ = params;
+  if (!params_.monitor) return;
+  // Validated above: both return Ok.
+  observer_.configure(safety_observer(params_, expectation));
+  monitor_.configure(core_monitor_params(params_, expectation));
+  reset();
+}
+
+void BrakeSupervision::reset() noexcept {
+  observer_.reset();
+  monitor_.reset();
+  motor_braking_ = false;
+  motor_braking_done_ = false;
+}
+
+void BrakeSupervision::arm(double actuation_time) noexcept {
+  if (params_.monitor) monitor_.arm(actuation_time);
+}
+
+const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) noexcept {
+  if (!params_.monitor) return monitor_.last();
+  observer_.update(time, angle);
+  Estimate<double> est = observer_.estimate();
+  // A faulted channel (flagged sample) is nothing the monitor can judge: NaN latches its fault.
+  if (observer_.faulted()) est.speed = std::numeric_limits<double>::quiet_NaN();
+  monitor_.update(est);
+  const BrakeCheck<double>& c = monitor_.last();
+  if (c.status == Status::BrakeFault && c.motor_braking && !motor_braking_done_) {
+    // Until the safety estimate reads rest or reverses (the torque would drive it back).
+    const bool moving = std::abs(est.speed) > params_.rest_speed_rad_s && c.direction * est.speed > 0.0;
+    motor_braking_ = moving;
+    if (!moving) motor_braking_done_ = true;
+  } else if (motor_braking_) {
+    motor_braking_ = false;  // the channel faulted while braking: the speed is unknown
+    motor_braking_done_ = true;
+  }
+  return c;
+}
+
+double BrakeSupervision::motor_torque_nm() const noexcept {
+  return motor_braking_ ? -monitor_.last().direction * params_.motor_braking_nm : 0.0;
+}
+
+}  // namespace predstop::sim
