@@ -75,6 +75,10 @@ py::dict result_dict(const ps::Result& r) {
   d["fault_time_s"] = r.fault_time_s;
   d["fault_decoder_flags"] = r.fault_decoder_flags;
   d["fault_status"] = r.fault_status;
+  d["brake_fault_time_s"] = r.brake_fault_time_s;
+  d["brake_measured_deceleration_rad_s2"] = r.brake_measured_deceleration_rad_s2;
+  d["brake_required_deceleration_rad_s2"] = r.brake_required_deceleration_rad_s2;
+  d["motor_braking_time_s"] = r.motor_braking_time_s;
   put_stats(d, r.cvode);
   return d;
 }
@@ -156,7 +160,10 @@ void bind_plant(py::module_& m) {
       .def_readwrite("brake_lag_s", &PP::brake_lag_s, "brake lag τ_b [s]")
       .def_readwrite("brake_presliding_rad", &PP::brake_presliding_rad,
                      "brake contact deflection before sliding z_b [rad]")
-      .def_readwrite("load", &PP::load, "load torque model");
+      .def_readwrite("load", &PP::load, "load torque model")
+      .def_readwrite("brake_delivered_fraction", &PP::brake_delivered_fraction,
+                     "k_b, share of the commanded level the true brake delivers [1]; 1 healthy "
+                     "(fault injection: < 1)");
 
   using ST = ps::PlantState;
   py::class_<ST>(m, "PlantState", "plant state (SI units)")
@@ -359,6 +366,25 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("adc_bits", &CS::adc_bits, "ADC resolution; 0 = no ADC [bit]")
       .def_readwrite("full_scale_a", &CS::full_scale_a, "ADC range ±full scale [A]");
 
+  using BS = ps::BrakeSupervisionParams;
+  py::class_<BS>(m, "BrakeSupervisionParams",
+                 "deceleration monitoring of the brake stop (IEC 61800-5-2 SS1) and motor "
+                 "braking on a BRAKE_FAULT")
+      .def(py::init<>())
+      .def_readwrite("monitor", &BS::monitor, "monitoring on or off")
+      .def_readwrite("fraction", &BS::fraction, "required share of the expected deceleration [1]")
+      .def_readwrite("window_s", &BS::window_s, "window of one measurement [s]")
+      .def_readwrite("bandwidth_rad_s", &BS::bandwidth_rad_s,
+                     "bandwidth of the safety channel's speed estimate [rad/s]")
+      .def_readwrite("lag_allowance_bandwidths", &BS::lag_allowance_bandwidths,
+                     "monitor dead time after the actuation, in units of 1/bandwidth [1]")
+      .def_readwrite("outlier_gate_rad", &BS::outlier_gate_rad,
+                     "safety observer outlier gate [rad]; 0 = off")
+      .def_readwrite("rest_speed_rad_s", &BS::rest_speed_rad_s,
+                     "|ω̂| at or below which the stop is complete [rad/s]")
+      .def_readwrite("motor_braking_nm", &BS::motor_braking_nm,
+                     "motor braking torque on a BRAKE_FAULT [N·m]; 0 = off");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -391,7 +417,8 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("reactive", &EC::reactive, "ReactiveStopParams")
       .def_readwrite("ramp", &EC::ramp, "RampStopParams (controller = RAMP)")
       .def_readwrite("pid", &EC::pid, "PidParams")
-      .def_readwrite("simulation", &EC::simulation);
+      .def_readwrite("simulation", &EC::simulation)
+      .def_readwrite("brake_monitor", &EC::brake_monitor, "BrakeSupervisionParams");
 
   py::class_<ps::Experiment>(m, "Experiment",
                              "closed loop of DESIGN.md §2, entirely in C++; run() releases the "
@@ -425,7 +452,9 @@ void bind_experiment(py::module_& m) {
           "theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
           "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
-          "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status).")
+          "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, "
+          "brake_fault_time_s, brake_measured_deceleration_rad_s2, "
+          "brake_required_deceleration_rad_s2, motor_braking_time_s).")
       .def_property_readonly("config", &ps::Experiment::config,
                              "the configuration as used (target and Ts copied in)")
       .def_property_readonly("calibration", &ps::Experiment::calibration,

@@ -52,6 +52,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     plant.back_emf_v_s_per_rad = s["motor.back_emf_v_s_per_rad"]
     plant.brake_torque_nm = s["brake.torque_nm"]
     plant.brake_lag_s = s["brake.lag_s"]
+    plant.brake_delivered_fraction = s["brake.delivered_pct"] / 100.0
     load = plant.load
     load.torque_nm = s["load.torque_nm"]
     load.step_torque_nm = s["load.torque_nm"] + s["load.step_torque_nm"]
@@ -172,6 +173,15 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     ramp.inertia = s["controller.model_inertia_kgm2"]
     cfg.ramp = ramp
 
+    # The drive's brake monitor: its own speed estimate (its outlier gate is the engine's, 1°).
+    monitor = cfg.brake_monitor
+    monitor.monitor = s["brake.monitor"] == "on"
+    monitor.fraction = s["brake.monitor_fraction"]
+    monitor.window_s = s["brake.monitor_window_s"]
+    monitor.bandwidth_rad_s = s["brake.monitor_bandwidth_rad_s"]
+    monitor.motor_braking_nm = s["brake.motor_braking_nm"]
+    cfg.brake_monitor = monitor
+
     if controller == "predictive" and mode == "ramp":
         cfg.controller = _core.ControllerKind.RAMP
     else:
@@ -252,6 +262,8 @@ ENGINE_KEYS = {
     "ramp.deceleration": "controller.ramp_deceleration_dps2",
     "ramp.final_band": "controller.ramp_final_band_deg",
     "simulation.sample_period_s": "simulation.sample_rate_hz",
+    "brake_monitor.bandwidth_rad_s": "brake.monitor_bandwidth_rad_s",
+    "brake_monitor.expected_deceleration": "controller.model_brake_torque_nm",
 }
 
 

@@ -22,6 +22,9 @@ PLANT = {
     "brake.dead_time_s": 0.027,
     "brake.lag_s": 0.008,
     "load.torque_nm": 0.001,
+    # Its brake decelerates at 63 % of what the controller believes, near the brake monitor's
+    # threshold (50 %); recording stops for identification here, not testing the monitor.
+    "brake.monitor": "off",
 }
 SETS = [arg for key, value in PLANT.items() for arg in ("--set", f"{key}={value}")]
 SPEEDS_DPS = (90.0, 160.0, 240.0)

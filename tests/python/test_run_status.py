@@ -20,8 +20,10 @@ from predstop.scenario import builtin_names, load_scenario
 
 PID_SPIKES = ["--controller", "pid", "--set", "sensor.spike_probability=0.05", "--set", "sensor.spike_deg=10"]
 FIELD_LOSS = ["--set", "magnet.model=harmonic", "--set", "magnet.field_loss_time_s=0.3"]
+# The brake monitor off: it would (rightly) call this brake a brake_fault; these tests are about
+# a shaft that has or has not come to rest (test_brake_monitor.py has the monitor's verdicts).
 WEAK_BRAKE = ["--set", "brake.torque_nm=1e-6", "--set", "plant.coulomb_torque_nm=0",
-              "--set", "plant.static_torque_nm=0"]
+              "--set", "plant.static_torque_nm=0", "--set", "brake.monitor=off"]
 
 
 @pytest.fixture()

@@ -37,7 +37,7 @@ struct BrakeSupervisionParams {
   //! of 1/bw [1]
   double lag_allowance_bandwidths{paper::brake_monitor_lag_allowance};
   //! |innovation| above which the safety observer skips a sample [rad]; 0 = off
-  double outlier_gate_rad{0.0};
+  double outlier_gate_rad{paper::brake_monitor_outlier_gate_rad};
   //! |ω̂| at or below which the stop is complete [rad/s]
   double rest_speed_rad_s{paper::controller_rest_speed_rad_s};
   //! motor braking torque on a BrakeFault [N·m]; 0 = no motor braking

@@ -178,10 +178,10 @@ inline constexpr double target_rad = 90.0 * kDegree;
 inline constexpr bool brake_monitor_on = true;
 //! Required share of the expected deceleration [1]. A healthy stop decelerates at
 //! (T_b + T_c)/J = 44 rad/s², a brake at 30 % of its torque at 16 rad/s² (36 %); the window's
-//! measurement scatters by ≈ 3 rad/s² rms here, so 0.6 (26 rad/s²) leaves ≈ 6σ to a healthy
-//! brake and ≈ 3σ to the weak one (over 100 seeds: no false trip, 3 weak brakes caught one
-//! window late, ≈ 0.5 keeps more of them to the second window).
-inline constexpr double brake_monitor_fraction = 0.6;
+//! measurement scatters by ≈ 3 rad/s² rms here. At 0.6 three of 200 nominal seeds tripped in the
+//! first window (the estimate still lagging); at 0.5 none did, and a weak brake read high by
+//! the noise is caught one window later.
+inline constexpr double brake_monitor_fraction = 0.5;
 //! Window of one deceleration measurement [s]: 10 ms, a fifth of the 55 ms brake stop, so a
 //! 30 % brake is judged at τ_d + τ_b + 8 ms + 10 ms (+ 1–2 samples) after the fire time. A
 //! heavier or noisier drive needs a longer one (scenarios heavy: 40 ms, noisy: 30 ms).
@@ -194,6 +194,10 @@ inline constexpr double brake_monitor_bandwidth_rad_s = 150.0;
 //! lag of the safety channel's speed estimate (8 ms at 150 rad/s; 1.4/bw put every first window
 //! past the 20 ms, 0.8/bw let the lagging estimate trip a healthy brake).
 inline constexpr double brake_monitor_lag_allowance = 1.2;
+//! Outlier gate of the safety channel's observer [rad]: 1°, 20× the sensor's noise and 7× the
+//! travel of one sample at cruise; a spike (an EMI burst, 1–10°) would otherwise read as a
+//! deceleration step.
+inline constexpr double brake_monitor_outlier_gate_rad = 1.0 * kDegree;
 //! Motor braking torque on a BrakeFault [N·m]: 0 = off in the reference run (the stop is the
 //! brake's; motor braking is the drive's option, e.g. 0.02 = the brake's own torque).
 inline constexpr double motor_braking_torque_nm = 0.0;
