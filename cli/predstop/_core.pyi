@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -1960,6 +1960,14 @@ class PlantParams:
     def back_emf_v_s_per_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def brake_delivered_fraction(self) -> float:
+        """
+        k_b, share of the commanded level the true brake delivers [1]; 1 healthy (fault injection: < 1)
+        """
+    @brake_delivered_fraction.setter
+    def brake_delivered_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def brake_lag_s(self) -> float:
         """
         brake lag τ_b [s]
@@ -2838,6 +2846,76 @@ class CurrentSensorParams:
     @white_noise_rms_a.setter
     def white_noise_rms_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class BrakeSupervisionParams:
+    """
+    deceleration monitoring of the brake stop (IEC 61800-5-2 SS1) and motor braking on a BRAKE_FAULT
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def bandwidth_rad_s(self) -> float:
+        """
+        bandwidth of the safety channel's speed estimate [rad/s]
+        """
+    @bandwidth_rad_s.setter
+    def bandwidth_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fraction(self) -> float:
+        """
+        required share of the expected deceleration [1]
+        """
+    @fraction.setter
+    def fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lag_allowance_bandwidths(self) -> float:
+        """
+        monitor dead time after the actuation, in units of 1/bandwidth [1]
+        """
+    @lag_allowance_bandwidths.setter
+    def lag_allowance_bandwidths(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def monitor(self) -> bool:
+        """
+        monitoring on or off
+        """
+    @monitor.setter
+    def monitor(self, arg0: bool) -> None:
+        ...
+    @property
+    def motor_braking_nm(self) -> float:
+        """
+        motor braking torque on a BRAKE_FAULT [N·m]; 0 = off
+        """
+    @motor_braking_nm.setter
+    def motor_braking_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_gate_rad(self) -> float:
+        """
+        safety observer outlier gate [rad]; 0 = off
+        """
+    @outlier_gate_rad.setter
+    def outlier_gate_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_speed_rad_s(self) -> float:
+        """
+        |ω̂| at or below which the stop is complete [rad/s]
+        """
+    @rest_speed_rad_s.setter
+    def rest_speed_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def window_s(self) -> float:
+        """
+        window of one measurement [s]
+        """
+    @window_s.setter
+    def window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -2846,6 +2924,14 @@ class ExperimentConfig:
     sensor: SensorParams
     simulation: SimulationParams
     def __init__(self) -> None:
+        ...
+    @property
+    def brake_monitor(self) -> BrakeSupervisionParams:
+        """
+        BrakeSupervisionParams
+        """
+    @brake_monitor.setter
+    def brake_monitor(self, arg0: BrakeSupervisionParams) -> None:
         ...
     @property
     def controller(self) -> ControllerKind:
@@ -2977,7 +3063,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s).
         """
     @property
     def calibration(self) -> CalibrationFit:
