@@ -174,8 +174,11 @@ TEST(BrakeSupervision, BadParametersNameTheField) {
             "brake_monitor.fraction: must be in (0, 1] [1]");
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.window_s = -1.0; }),
             "brake_monitor.window_s: must be finite and > 0 [s]");
+  EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.bandwidth_rad_s = 0.0; }),
+            "brake_monitor.bandwidth_rad_s: must be finite and > 0 [rad/s]");
+  // Above the observer's bound 0.5/Ts it is limited there, not refused.
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.bandwidth_rad_s = 600.0; }),
-            "brake_monitor.bandwidth_rad_s: must be <= 0.5 / sample_period [rad/s]");
+            "");
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.motor_braking_nm = -1.0; }),
             "brake_monitor.motor_braking_nm: must be finite and >= 0 [N*m]");
   EXPECT_EQ(

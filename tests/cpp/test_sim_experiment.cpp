@@ -345,9 +345,11 @@ TEST(Validation, ErrorsNameTheField) {
     EXPECT_EQ(message.rfind(c.field, 0), 0u) << "expected '" << c.field << "…', got '" << message
                                             << "'";
   }
-  // Only the selected controller is checked.
+  // Only the selected controller is checked (the brake monitor, on by default, expects the
+  // predictive belief of the brake for every controller: off here).
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) {
               c.controller = ps::ControllerKind::Reactive;
+              c.brake_monitor.monitor = false;
               c.predictive.inertia = 0.0;
             }),
             "");

@@ -10,7 +10,7 @@ import math
 import pytest
 from click.testing import CliRunner
 
-from predstop import _core, experiments
+from predstop import experiments
 from predstop.cli import EXIT_NOT_STOPPED, main
 from predstop.errors import ScenarioError
 from predstop.scenario import builtin_names, load_scenario
@@ -103,7 +103,7 @@ def test_bad_monitor_keys_name_the_key():
         load_scenario("paper", ["brake.monitor_fraction=0"])
     with pytest.raises(ScenarioError, match="brake.delivered_pct"):
         load_scenario("paper", ["brake.delivered_pct=-5"])
-    with pytest.raises(_core.ParameterError, match="^brake.monitor_bandwidth_rad_s: "):
-        _run(["brake.monitor_bandwidth_rad_s=600"])
-    result = CliRunner().invoke(main, ["run", "--set", "brake.monitor_bandwidth_rad_s=600"])
+    result = CliRunner().invoke(main, ["run", "--set", "brake.monitor_bandwidth_rad_s=0"])
     assert result.exit_code == 2 and "brake.monitor_bandwidth_rad_s" in result.output
+    # Above the observer's bound 0.5/Ts the engine limits it there.
+    assert _run(["brake.monitor_bandwidth_rad_s=600"]).status == "stopped"

@@ -1,6 +1,7 @@
 // Deceleration monitoring and motor braking of a brake stop; see brake_supervision.hpp.
 #include "predstop/sim/brake_supervision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,11 +14,12 @@ namespace {
 TrackingObserverParams<double> safety_observer(const BrakeSupervisionParams& p,
                                                const BrakeExpectation& e) noexcept {
   TrackingObserverParams<double> o;
-  o.bandwidth = p.bandwidth_rad_s;
+  // Limited to the observer's stability bound bw·Ts <= 0.5 at slow sample rates.
+  o.bandwidth = std::min(p.bandwidth_rad_s, 0.5 / e.sample_period_s);
   o.sample_period = e.sample_period_s;
   o.latency = e.latency_s;
   // (tf + Ts)·bw >= 4: well damped at any bandwidth (observer.hpp wants >= 2).
-  o.acceleration_filter_time = p.bandwidth_rad_s > 0.0 ? 4.0 / p.bandwidth_rad_s : 0.0;
+  o.acceleration_filter_time = o.bandwidth > 0.0 ? 4.0 / o.bandwidth : 0.0;
   o.outlier_gate = p.outlier_gate_rad;
   return o;
 }
@@ -27,7 +29,8 @@ BrakeMonitorParams<double> core_monitor_params(const BrakeSupervisionParams& p,
   BrakeMonitorParams<double> m;
   m.expected_deceleration = e.deceleration_rad_s2;
   // Armed at the actuation instant: the dead time left is the estimate's own lag.
-  m.dead_time = p.bandwidth_rad_s > 0.0 ? p.lag_allowance_bandwidths / p.bandwidth_rad_s : 0.0;
+  const double bw = std::min(p.bandwidth_rad_s, 0.5 / e.sample_period_s);
+  m.dead_time = bw > 0.0 ? p.lag_allowance_bandwidths / bw : 0.0;
   m.brake_lag = e.brake_lag_s;
   m.fraction = p.fraction;
   m.window = p.window_s;

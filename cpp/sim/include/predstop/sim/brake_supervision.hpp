@@ -31,7 +31,7 @@ struct BrakeSupervisionParams {
   bool monitor{paper::brake_monitor_on};            //!< deceleration monitoring on or off
   double fraction{paper::brake_monitor_fraction};   //!< required share of a_e, in (0, 1] [1]
   double window_s{paper::brake_monitor_window_s};   //!< T_w of one measurement [s]
-  //! bw of the safety channel's speed estimate [rad/s]; bw·Ts <= 0.5
+  //! bw of the safety channel's speed estimate [rad/s]; limited to 0.5/Ts (observer stability)
   double bandwidth_rad_s{paper::brake_monitor_bandwidth_rad_s};
   //! The monitor's dead time after the actuation, the allowance for the estimate's lag, in units
   //! of 1/bw [1]
