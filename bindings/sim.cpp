@@ -76,6 +76,33 @@ py::dict result_dict(const ps::Result& r) {
   d["fault_decoder_flags"] = r.fault_decoder_flags;
   d["fault_status"] = r.fault_status;
   put_stats(d, r.cvode);
+  py::list moves;
+  for (const ps::MoveResult& mv : r.moves) {
+    py::dict x;
+    x["move"] = mv.move;
+    x["first_sample"] = mv.first_sample;
+    x["samples"] = mv.samples;
+    x["start_time_s"] = mv.start_time_s;
+    x["start_angle_rad"] = mv.start_angle_rad;
+    x["target_rad"] = mv.target_rad;
+    x["cruise_speed_rad_s"] = mv.cruise_speed_rad_s;
+    x["plant_brake_torque_nm"] = mv.plant_brake_torque_nm;
+    x["plant_load_torque_nm"] = mv.plant_load_torque_nm;
+    x["command_time_s"] = mv.command_time_s;
+    x["stop_time_s"] = mv.stop_time_s;
+    x["overshoot_rad"] = mv.overshoot_rad;
+    x["final_error_rad"] = mv.final_error_rad;
+    x["at_rest"] = mv.at_rest;
+    x["fault_time_s"] = mv.fault_time_s;
+    x["fault_status"] = mv.fault_status;
+    x["belief"] = mv.belief;
+    x["aim_offset_rad"] = mv.aim_offset_rad;
+    x["adaptation_status"] = mv.adaptation_status;
+    x["estimate"] = mv.estimate;
+    x["estimate_std"] = mv.estimate_std;
+    moves.append(x);
+  }
+  d["moves"] = moves;
   return d;
 }
 
@@ -359,6 +386,35 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("adc_bits", &CS::adc_bits, "ADC resolution; 0 = no ADC [bit]")
       .def_readwrite("full_scale_a", &CS::full_scale_a, "ADC range ±full scale [A]");
 
+  using MS = ps::MoveSequenceParams;
+  py::class_<MS> ms(m, "MoveSequenceParams",
+                    "a run as N consecutive moves, each from rest where the previous ended; the "
+                    "plant's state carries over");
+  vector_property(ms, "targets_rad", &MS::targets_rad, "absolute targets, one per move [rad]");
+  vector_property(ms, "cruise_speeds_rad_s", &MS::cruise_speeds_rad_s,
+                  "|cruise speed| per move (empty: the drive's) [rad/s]");
+  ms.def(py::init<>())
+      .def_readwrite("moves", &MS::moves, "number of moves when targets_rad is empty [1]")
+      .def_readwrite("step_rad", &MS::step_rad,
+                     "signed step between targets; 0: target_rad (target_m = target_rad + m·step) [rad]")
+      .def_readwrite("brake_fade_per_move", &MS::brake_fade_per_move,
+                     "true brake torque × (1 − fade)^m in move m (0-based) [1]")
+      .def_readwrite("load_change_nm_per_move", &MS::load_change_nm_per_move,
+                     "true constant load + m·change in move m [N·m]");
+  py::enum_<ps::AdaptationKind>(m, "AdaptationKind", "learning across stops")
+      .value("OFF", ps::AdaptationKind::Off)
+      .value("BRAKING", ps::AdaptationKind::Braking)
+      .value("TERMINAL", ps::AdaptationKind::Terminal);
+  using AP = ps::AdaptationParams;
+  py::class_<AP>(m, "AdaptationParams",
+                 "learning across stops between moves (controller = PREDICTIVE); the learner's "
+                 "prior is set from the predictive belief by the engine")
+      .def(py::init<>())
+      .def_readwrite("kind", &AP::kind, "AdaptationKind")
+      .def_readwrite("learner", &AP::learner, "BrakingLearnerParams (band, prior σ, drift σ)")
+      .def_readwrite("terminal", &AP::terminal, "TerminalCorrectionParams")
+      .def_readwrite("frozen", &AP::frozen, "fit and report, never change the belief");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -391,7 +447,9 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("reactive", &EC::reactive, "ReactiveStopParams")
       .def_readwrite("ramp", &EC::ramp, "RampStopParams (controller = RAMP)")
       .def_readwrite("pid", &EC::pid, "PidParams")
-      .def_readwrite("simulation", &EC::simulation);
+      .def_readwrite("simulation", &EC::simulation)
+      .def_readwrite("sequence", &EC::sequence, "MoveSequenceParams (one move by default)")
+      .def_readwrite("adaptation", &EC::adaptation, "AdaptationParams (off by default)");
 
   py::class_<ps::Experiment>(m, "Experiment",
                              "closed loop of DESIGN.md §2, entirely in C++; run() releases the "
@@ -425,9 +483,21 @@ void bind_experiment(py::module_& m) {
           "theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
           "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
-          "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status).")
+          "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status; those of the "
+          "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
+          "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
+          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
+          "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,
                              "the configuration as used (target and Ts copied in)")
+      .def_property_readonly("learner", &ps::Experiment::learner, py::return_value_policy::reference_internal,
+                             "the braking learner's state (carries over between runs)")
+      .def_property_readonly("terminal_correction", &ps::Experiment::terminal_correction,
+                             py::return_value_policy::reference_internal, "the terminal correction's state")
+      .def("reset_adaptation", &ps::Experiment::reset_adaptation, "back to the prior belief")
+      .def("set_adaptation_frozen", &ps::Experiment::set_adaptation_frozen, py::arg("frozen"),
+           "freeze (fit and report, never change the belief) or release the adaptation")
       .def_property_readonly("calibration", &ps::Experiment::calibration,
                              "CalibrationFit of the magnet decoder in use (residuals 0 unless "
                              "calibration_source = FIT)");

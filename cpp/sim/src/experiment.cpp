@@ -37,6 +37,15 @@ const char* predictor_name(PredictorKind kind) noexcept {
   return "unknown";
 }
 
+const char* adaptation_name(AdaptationKind kind) noexcept {
+  switch (kind) {
+    case AdaptationKind::Off: return "off";
+    case AdaptationKind::Braking: return "braking";
+    case AdaptationKind::Terminal: return "terminal";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -59,6 +68,34 @@ void validate_simulation(const SimulationParams& s) {
   if (s.max_steps < 1) check::fail(p, "max_steps", "must be >= 1 [steps per sample]");
   check::non_negative(s.settle_time_s, p, "settle_time_s", "s");
   check::non_negative(s.rest_speed_rad_s, p, "rest_speed_rad_s", "rad/s");
+}
+
+// Number of moves of a sequence.
+int move_count(const MoveSequenceParams& q) noexcept {
+  return q.targets_rad.empty() ? q.moves : static_cast<int>(q.targets_rad.size());
+}
+
+constexpr int kMaxMoves = 100000;
+
+void validate_sequence(const MoveSequenceParams& q, const SimulationParams& sim) {
+  const std::string p = "sequence";
+  if (q.targets_rad.empty() && (q.moves < 1 || q.moves > kMaxMoves))
+    check::fail(p, "moves", "must be in [1, 100000] [1]");
+  if (q.targets_rad.size() > static_cast<std::size_t>(kMaxMoves))
+    check::fail(p, "targets_rad", "at most 100000 targets");
+  for (const double x : q.targets_rad) check::finite(x, p, "targets_rad", "rad");
+  check::finite(q.step_rad, p, "step_rad", "rad");
+  const int n = move_count(q);
+  if (!q.cruise_speeds_rad_s.empty() &&
+      q.cruise_speeds_rad_s.size() < static_cast<std::size_t>(n))
+    check::fail(p, "cruise_speeds_rad_s", "needs one speed per move (or none) [rad/s]");
+  for (const double v : q.cruise_speeds_rad_s) check::positive(std::abs(v), p, "cruise_speeds_rad_s", "rad/s");
+  if (!(std::isfinite(q.brake_fade_per_move) && q.brake_fade_per_move > -1.0 &&
+        q.brake_fade_per_move < 1.0))
+    check::fail(p, "brake_fade_per_move", "must be in (-1, 1) [1]");
+  check::finite(q.load_change_nm_per_move, p, "load_change_nm_per_move", "N*m");
+  if (static_cast<double>(n) * sim.duration_s / sim.sample_period_s > kMaxSamples)
+    check::fail(p, "moves", "moves * duration_s must be <= 1e7 * sample_period_s [s]");
 }
 
 // The configuration with the experiment-owned fields copied into the core parameters.
@@ -105,7 +142,20 @@ void validate(const ExperimentConfig& config) {
   validate(config.sensor, "sensor");
   validate(config.current_sensor, "current_sensor");
   validate_simulation(config.simulation);
+  validate_sequence(config.sequence, config.simulation);
   const ExperimentConfig c = prepared(config);
+  if (c.controller == ControllerKind::Callback && move_count(c.sequence) > 1)
+    check::fail("sequence", "moves", "a callback controller runs one move");
+  if (c.adaptation.kind != AdaptationKind::Off && c.adaptation.kind != AdaptationKind::Braking &&
+      c.adaptation.kind != AdaptationKind::Terminal)
+    throw ConfigError("adaptation.kind: unknown adaptation kind");
+  if (const Status s = predstop::validate(c.adaptation.terminal); s != Status::Ok)
+    fail_core("adaptation.terminal", s);
+  for (const double dir : {1.0, -1.0}) {
+    BrakingLearnerParams<double> l = c.adaptation.learner;
+    l.prior = braking_model_of(c.predictive, dir);
+    if (const Status s = predstop::validate(l); s != Status::Ok) fail_core("adaptation.learner", s);
+  }
   switch (c.observer_kind) {
     case ObserverKind::Tracking:
       if (const Status s = predstop::validate(c.observer); s != Status::Ok)
@@ -131,6 +181,11 @@ void validate(const ExperimentConfig& config) {
         d.drive = c.drive_model;
         d.horizon = c.prediction_horizon_s;
         if (const Status s = predstop::validate(d); s != Status::Ok) fail_core("drive_model", s);
+        for (const double v : c.sequence.cruise_speeds_rad_s) {  // each move's drive loop
+          d.drive.cruise_speed = std::abs(v);
+          if (const Status s = predstop::validate(d); s != Status::Ok)
+            fail_core("sequence.cruise_speeds_rad_s: drive_model", s);
+        }
       } else if (c.predictor != PredictorKind::ConstantSpeed) {
         throw ConfigError("predictor: unknown predictor kind");
       }
@@ -158,6 +213,20 @@ Experiment::Experiment(const ExperimentConfig& config)
       sensor_(config_.sensor, config_.simulation.sample_period_s, config_.simulation.seed),
       current_sensor_(config_.current_sensor, config_.simulation.seed),
       drive_(config_.drive, config_.plant, config_.simulation.sample_period_s) {
+  BrakingLearnerParams<double> learner = config_.adaptation.learner;
+  learner.prior = braking_model_of(config_.predictive, config_.target_rad < 0.0 ? -1.0 : 1.0);
+  if (config_.sensor.model == SensorModel::Ideal) {
+    // One sample's σ: white and colored noise, and the quantization step q (q²/12).
+    const int bits = config_.sensor.resolution_bits;
+    const double q = bits > 0 ? 6.283185307179586 / std::ldexp(1.0, bits) : 0.0;
+    learner.angle_noise_std = std::sqrt(config_.sensor.white_noise_rms_rad * config_.sensor.white_noise_rms_rad +
+                                        config_.sensor.colored_noise_rms_rad * config_.sensor.colored_noise_rms_rad +
+                                        q * q / 12.0);
+    if (!(learner.angle_noise_std > 0.0)) learner.angle_noise_std = 1e-6;
+  }
+  learner_.configure(learner);  // validated above
+  terminal_.configure(config_.adaptation.terminal);
+  set_adaptation_frozen(config_.adaptation.frozen);
   if (config_.sensor.model == SensorModel::Ideal) return;
   const double ts = config_.simulation.sample_period_s;
   calibration_ = magnet_calibration(config_.sensor, ts, config_.simulation.seed);
@@ -165,6 +234,16 @@ Experiment::Experiment(const ExperimentConfig& config)
   if (const Status s = predstop::validate(decoder_params_); s != Status::Ok)
     throw ConfigError(std::string("sensor.magnet.") + status_message(s));
   magnet_.emplace(config_.sensor, ts, config_.simulation.seed);
+}
+
+void Experiment::reset_adaptation() noexcept {
+  learner_.reset();
+  terminal_.reset();
+}
+
+void Experiment::set_adaptation_frozen(bool frozen) noexcept {
+  learner_.set_frozen(frozen);
+  terminal_.set_frozen(frozen);
 }
 
 Result Experiment::run() {
@@ -281,18 +360,22 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   const SimulationParams& sim = config_.simulation;
   const double ts = sim.sample_period_s;
   const auto samples = static_cast<std::size_t>(std::floor(sim.duration_s / ts + 1e-9)) + 1;
+  const int moves = move_count(config_.sequence);
 
   // --- setup: the only allocations of a run --------------------------------------------------
   Result r;
+  const std::size_t rows = samples * static_cast<std::size_t>(moves);
   for (std::vector<double>* v :
        {&r.t_s, &r.theta_rad, &r.omega_rad_s, &r.current_a, &r.brake_torque_nm, &r.voltage_v,
         &r.theta_meas_rad, &r.theta_est_rad, &r.omega_est_rad_s, &r.current_meas_a, &r.fire_time_s,
         &r.speed_reference_rad_s})
-    v->reserve(samples);
-  r.phase.reserve(samples);
-  r.command_kind.reserve(samples);
-  r.decoder_flags.reserve(samples);
+    v->reserve(rows);
+  r.phase.reserve(rows);
+  r.command_kind.reserve(rows);
+  r.decoder_flags.reserve(rows);
+  r.moves.reserve(static_cast<std::size_t>(moves));
 
+  plant_.set_params(config_.plant);  // undo the drift of a previous run
   plant_.reset(PlantState{}, 0.0);
   sensor_.reset(sim.seed);
   current_sensor_.reset(sim.seed);
@@ -300,18 +383,156 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     magnet_->reset(sim.seed);
     decoder_.configure(decoder_params_);  // validated at construction; resets the unwrapping
   }
-  drive_.reset();
-  configure_observer();
-  predictive_.configure(config_.predictive);
-  drive_aware_.configure(drive_aware_params());
-  reactive_.configure(config_.reactive);
-  ramp_.configure(config_.ramp);
-  pid_.configure(config_.pid);
 
-  const PlantParams& plant = config_.plant;
-  const double target = config_.target_rad;
-  const double direction = target != 0.0 ? (target > 0.0 ? 1.0 : -1.0)
-                                         : (config_.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+  double previous_target = 0.0;
+  double previous_direction = 0.0;
+  double t0 = 0.0;
+  for (int m = 0; m < moves; ++m) {
+    const MoveSetup move = move_setup(m, previous_target, previous_direction);
+    begin_move(move);
+    // The last move's scalars only: each move latches its own stop.
+    r.brake_fire_time_s = r.actuation_time_s = r.stop_time_s = r.ramp_start_time_s = kNaN;
+    r.final_error_rad = kNaN;
+    r.settled = false;
+    run_move(callback, move, t0, r);
+    MoveResult& out = r.moves.back();
+    learn(move, out);
+    if (!std::isnan(out.fault_time_s) || out.fault_status != Status::Ok) break;
+    previous_target = move.target;
+    previous_direction = move.direction;
+    t0 = r.t_s.back() + ts;
+  }
+  r.friction_work_j = plant_.y(kFrictionWork);
+  r.brake_work_j = plant_.y(kBrakeWork);
+  r.cvode = plant_.stats();
+  return r;
+}
+
+Experiment::MoveSetup Experiment::move_setup(int index, double previous_target,
+                                             double previous_direction) const {
+  const MoveSequenceParams& q = config_.sequence;
+  MoveSetup m;
+  m.index = index;
+  if (!q.targets_rad.empty()) {
+    m.target = q.targets_rad[static_cast<std::size_t>(index)];
+  } else {
+    const double step = q.step_rad != 0.0 ? q.step_rad : config_.target_rad;
+    m.target = config_.target_rad + static_cast<double>(index) * step;
+  }
+  const double cruise = config_.drive.cruise_speed_rad_s;
+  if (index == 0) {
+    // As a single move always was: the sign of the target, else of the cruise speed.
+    m.direction = m.target != 0.0 ? (m.target > 0.0 ? 1.0 : -1.0) : (cruise >= 0.0 ? 1.0 : -1.0);
+  } else {
+    const double d = m.target - previous_target;
+    m.direction = d != 0.0 ? (d > 0.0 ? 1.0 : -1.0) : previous_direction;
+  }
+  if (q.cruise_speeds_rad_s.empty())
+    m.cruise = index == 0 ? cruise : m.direction * std::abs(cruise);
+  else
+    m.cruise = m.direction * std::abs(q.cruise_speeds_rad_s[static_cast<std::size_t>(index)]);
+  const bool terminal = config_.adaptation.kind == AdaptationKind::Terminal &&
+                        config_.controller == ControllerKind::Predictive;
+  m.aim = terminal ? terminal_.aimed_target(m.target) : m.target;
+  m.predictive = config_.predictive;
+  if (config_.adaptation.kind == AdaptationKind::Braking &&
+      config_.controller == ControllerKind::Predictive && learner_.stops() > 0)
+    m.predictive = learner_.apply(m.predictive, m.direction);
+  m.predictive.target = m.aim;
+  return m;
+}
+
+void Experiment::begin_move(const MoveSetup& move) {
+  const double ts = config_.simulation.sample_period_s;
+  if (move.index > 0) {
+    // Drift, then release the brake and enable the drive at 0 V: the state carries over.
+    const MoveSequenceParams& q = config_.sequence;
+    PlantParams p = config_.plant;
+    p.brake_torque_nm *= std::pow(1.0 - q.brake_fade_per_move, move.index);
+    p.load.torque_nm += static_cast<double>(move.index) * q.load_change_nm_per_move;
+    p.load.step_torque_nm += static_cast<double>(move.index) * q.load_change_nm_per_move;
+    plant_.set_params(p);
+    plant_.set_brake_command(0.0);
+    plant_.set_voltage(0.0);
+  }
+  DriveParams drive = config_.drive;
+  drive.cruise_speed_rad_s = move.cruise;
+  drive_ = SpeedDrive(drive, config_.plant, ts);  // at rest: the ramp restarts from 0
+  configure_observer();  // re-initialized from the move's first measurement
+  DriveAwareStopParams<double> d = drive_aware_params();
+  d.stop = move.predictive;
+  d.drive.cruise_speed = move.cruise;
+  predictive_.configure(move.predictive);
+  drive_aware_.configure(d);
+  ReactiveStopParams<double> reactive = config_.reactive;
+  reactive.target = move.aim;
+  reactive_.configure(reactive);
+  RampStopParams<double> ramp = config_.ramp;
+  ramp.target = move.aim;
+  ramp_.configure(ramp);
+  PidParams<double> pid = config_.pid;
+  pid.target = move.aim;
+  pid_.configure(pid);
+  learner_.set_brake_share(brake_share_of(move.predictive, move.direction));
+  stop_recorded_ = false;
+  rest_angle_sum_ = 0.0;
+  rest_angle_count_ = 0;
+}
+
+void Experiment::learn(const MoveSetup& move, MoveResult& out) {
+  out.belief = braking_model_of(move.predictive, move.direction);
+  out.aim_offset_rad = move.aim - move.target;
+  out.estimate = learner_.model();
+  out.estimate_std = learner_.std_dev();
+  if (config_.controller != ControllerKind::Predictive ||
+      config_.adaptation.kind == AdaptationKind::Off)
+    return;
+  const bool usable = out.at_rest && std::isnan(out.fault_time_s) &&
+                      out.fault_status == Status::Ok && rest_angle_count_ > 0;
+  if (!usable) {
+    out.adaptation_status = Status::Fault;  // a fault, or no rest: nothing is learned
+    return;
+  }
+  const double rest = rest_angle_sum_ / static_cast<double>(rest_angle_count_);
+  if (config_.adaptation.kind == AdaptationKind::Terminal) {
+    out.adaptation_status = terminal_.update(rest, move.target);
+    return;
+  }
+  if (!stop_recorded_) {
+    out.adaptation_status = Status::TooFewSamples;
+    return;
+  }
+  // The rest angle's σ: one sample's over the samples averaged.
+  const BrakingLearnerParams<double>& lp = learner_.params();
+  learner_.set_measurement_noise(lp.angle_noise_std,
+                                 lp.angle_noise_std / std::sqrt(static_cast<double>(rest_angle_count_)));
+  out.adaptation_status = learner_.finish_stop(rest);
+  out.estimate = learner_.model();
+  out.estimate_std = learner_.std_dev();
+}
+
+void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& move, double t0,
+                          Result& r) {
+  const SimulationParams& sim = config_.simulation;
+  const double ts = sim.sample_period_s;
+  const auto samples = static_cast<std::size_t>(std::floor(sim.duration_s / ts + 1e-9)) + 1;
+  MoveResult mr;
+  mr.move = move.index + 1;
+  mr.first_sample = r.t_s.size();
+  mr.start_time_s = t0;
+  mr.start_angle_rad = plant_.y(kAngle);
+  mr.target_rad = move.target;
+  mr.cruise_speed_rad_s = move.cruise;
+  mr.plant_brake_torque_nm = plant_.params().brake_torque_nm;
+  mr.plant_load_torque_nm = plant_.params().load.torque_nm;
+  const double fault_before = r.fault_time_s;
+  r.fault_time_s = kNaN;
+  const bool learning = config_.adaptation.kind == AdaptationKind::Braking &&
+                        config_.controller == ControllerKind::Predictive;
+
+  const PlantParams& plant = plant_.params();
+  const double target = move.target;
+  const double direction = move.direction;
   const bool ramp_mode = config_.controller == ControllerKind::Ramp;
   const bool stop_based = config_.controller == ControllerKind::Predictive ||
                           config_.controller == ControllerKind::Reactive || ramp_mode;
@@ -332,7 +553,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
 
   // --- the sampled loop ------------------------------------------------------------------------
   for (std::size_t k = 0; k < samples; ++k) {
-    const double t = static_cast<double>(k) * ts;
+    const double t = t0 + static_cast<double>(k) * ts;
     if (stop_latched && !actuated && r.actuation_time_s <= t) actuate();
     // While the drive runs, its voltage changes at every sample; afterwards the inputs stay.
     plant_.advance_to(t, actuated ? Landing::Interpolated : Landing::Exact);
@@ -361,7 +582,14 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
       r.brake_fire_time_s = (std::isfinite(cmd.fire_time) && cmd.fire_time > t) ? cmd.fire_time : t;
       r.actuation_time_s = r.brake_fire_time_s + config_.drive.dead_time_s;
       if (r.actuation_time_s <= t) actuate();
+      // The learner's braking phase: from the command instant, on the measured angle.
+      if (learning)
+        stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
+                                             est.angle + est.speed * (r.brake_fire_time_s - t),
+                                             est.speed) == Status::Ok;
     }
+    if (stop_recorded_ && t >= r.brake_fire_time_s)
+      learner_.add_sample(t, meas.angle, meas.flags != 0 || fault ? 1 : 0);
     double voltage = plant.back_emf_v_s_per_rad * omega;  // disabled bridge
     double reference = kNaN;
     if (!actuated) {
@@ -397,8 +625,14 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     if (std::abs(omega) > sim.rest_speed_rad_s) {
       moved = true;
       rest_since = kNaN;
+      rest_angle_sum_ = 0.0;
+      rest_angle_count_ = 0;
     } else if (moved && std::isnan(rest_since)) {
       rest_since = t;
+    }
+    if (!std::isnan(rest_since) && meas.flags == 0) {
+      rest_angle_sum_ += meas.angle;  // what the drive sees of the rest angle
+      ++rest_angle_count_;
     }
     if (moved && !std::isnan(rest_since) && t - rest_since >= sim.settle_time_s) {
       r.settled = true;
@@ -423,10 +657,16 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     case ControllerKind::Callback:
     default: break;
   }
-  r.friction_work_j = plant_.y(kFrictionWork);
-  r.brake_work_j = plant_.y(kBrakeWork);
-  r.cvode = plant_.stats();
-  return r;
+  mr.samples = r.t_s.size() - mr.first_sample;
+  mr.command_time_s = r.brake_fire_time_s - t0;
+  mr.stop_time_s = r.stop_time_s - t0;
+  mr.overshoot_rad = overshoot;
+  mr.final_error_rad = r.final_error_rad;
+  mr.at_rest = !std::isnan(rest_since);
+  mr.fault_time_s = r.fault_time_s;
+  mr.fault_status = r.fault_status;
+  if (!std::isnan(fault_before)) r.fault_time_s = fault_before;
+  r.moves.push_back(mr);
 }
 
 }  // namespace predstop::sim

@@ -112,6 +112,14 @@ void PlantIntegrator::set_brake_command(double torque_nm) noexcept {
   restart_pending_ = true;
 }
 
+void PlantIntegrator::set_params(const PlantParams& params) {
+  validate(params, "plant");
+  if (params.load.kind != params_.load.kind)
+    check::fail("plant", "load.kind", "cannot change after construction");
+  params_ = params;
+  restart_pending_ = true;
+}
+
 void PlantIntegrator::advance_to(double t, Landing landing) {
   if (!(t >= t_)) {
     throw std::invalid_argument("PlantIntegrator::advance_to: t = " + std::to_string(t) +

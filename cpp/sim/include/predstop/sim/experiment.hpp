@@ -50,6 +50,7 @@
 #include <optional>
 #include <vector>
 
+#include "predstop/adaptation.hpp"
 #include "predstop/calibration.hpp"
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
@@ -214,6 +215,48 @@ inline RampStopParams<double> paper_ramp() {
   return p;
 }
 
+//! Braking samples the engine's learner keeps per stop (as the Python binding's BrakingLearner).
+inline constexpr int kLearnerCapacity = 4096;
+
+//! A run as N consecutive moves (one run = one move by default). Move m (0-based) starts from rest
+//! where move m − 1 ended — the plant's state carries over, the brake is released, the drive's
+//! ramp restarts from rest, observer and controller are configured afresh — towards target_m:
+//! targets_rad[m] when targets_rad is given, else target_rad + m·step_rad (step_rad = 0: the step
+//! is target_rad, i.e. target_m = (m + 1)·target_rad). Drift per move: the true brake torque is
+//! T_b·(1 − brake_fade_per_move)^m and the true constant load T_L + m·load_change_nm_per_move.
+//! A faulted move ends the sequence (a drive does not start the next move after a fault).
+struct MoveSequenceParams {
+  int moves{1};                     //!< number of moves when targets_rad is empty [1]
+  double step_rad{0.0};             //!< signed step between targets; 0: target_rad [rad]
+  std::vector<double> targets_rad;  //!< absolute targets, one per move (overrides moves, step)
+  //! |cruise speed| of each move (empty: the drive's); at least one per move [rad/s]. Move 0
+  //! keeps the configured sign when empty; otherwise the sign is the move's direction.
+  std::vector<double> cruise_speeds_rad_s;
+  double brake_fade_per_move{0.0};      //!< relative loss of brake torque per move, in (−1, 1) [1]
+  double load_change_nm_per_move{0.0};  //!< change of the constant load per move [N·m]
+};
+
+//! Learning across stops (adaptation.hpp), between moves, never during a stop.
+enum class AdaptationKind : std::uint8_t {
+  Off = 0,  //!< the controller's model stays as configured
+  Braking,  //!< BrakingLearner: a, τ_d, τ_b from each stop's measured braking phase (eq. 12–16)
+  Terminal, //!< TerminalCorrection: an aim offset from each final error (the baseline)
+};
+
+//! Name of an adaptation kind ("off", "braking", "terminal").
+const char* adaptation_name(AdaptationKind kind) noexcept;
+
+//! Settings of the learning across stops (used by controller = Predictive; other controllers
+//! ignore them). The learner's prior is the predictive belief (braking_model_of); its angle noise
+//! is the sensor's (white, colored and quantization) unless the sensor is a magnet path, where
+//! the learner's own angle_noise_std is kept.
+struct AdaptationParams {
+  AdaptationKind kind{AdaptationKind::Off};
+  BrakingLearnerParams<double> learner{};         //!< band, prior σ, drift σ; prior set by the engine
+  TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
+  bool frozen{false};  //!< fit and report, but never change the belief
+};
+
 struct ExperimentConfig {
   double target_rad{paper::target_rad};  //!< θ_ref of the move, from rest at θ = 0 [rad]
   PlantParams plant{};                   //!< the true plant
@@ -236,13 +279,45 @@ struct ExperimentConfig {
   RampStopParams<double> ramp{paper_ramp()};                    //!< for controller = Ramp
   PidParams<double> pid{};                                      //!< for controller = Pid
   SimulationParams simulation{};
+  MoveSequenceParams sequence{};  //!< one move by default
+  AdaptationParams adaptation{};  //!< off by default
 };
 
 //! Throws ConfigError naming the first bad field, e.g. "plant.inertia_kgm2: must be finite and > 0
 //! [kg*m^2]". Only the selected controller's and observer's parameters are checked.
 void validate(const ExperimentConfig& config);
 
+//! One move of a sequence. Times from the move's start [s], angles absolute [rad].
+struct MoveResult {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  int move{0};                   //!< 1-based index
+  std::size_t first_sample{0};   //!< index of the move's first row in the trajectory
+  std::size_t samples{0};        //!< rows of the move
+  double start_time_s{0.0};      //!< absolute time of the move's first sample [s]
+  double start_angle_rad{0.0};   //!< true θ at the move's start [rad]
+  double target_rad{0.0};        //!< θ_ref of the move [rad]
+  double cruise_speed_rad_s{0.0};      //!< signed cruise speed of the move [rad/s]
+  double plant_brake_torque_nm{0.0};   //!< true T_b in this move (after fade) [N·m]
+  double plant_load_torque_nm{0.0};    //!< true constant T_L in this move [N·m]
+  double command_time_s{kNaN};   //!< fire time of the stop, from the move's start; NaN without
+  double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
+  double overshoot_rad{0.0};     //!< largest excursion past θ_ref along the move, >= 0 [rad]
+  double final_error_rad{kNaN};  //!< θ_end − θ_ref once at rest, else NaN [rad]
+  bool at_rest{false};           //!< at rest at the move's end
+  double fault_time_s{kNaN};     //!< first faulted sample (absolute) [s], NaN without
+  Status fault_status{Status::Ok};  //!< the controller's latched fault reason
+  BrakingModel<double> belief{};    //!< the braking model the stop used in this move
+  double aim_offset_rad{0.0};       //!< terminal correction: aim offset used in this move [rad]
+  //! learner's status for this stop (Ok: it updated the belief; NotConfigured: adaptation off or
+  //! not a predictive stop; Fault: the move faulted or did not rest, nothing learned)
+  Status adaptation_status{Status::NotConfigured};
+  BrakingModel<double> estimate{};      //!< learner's belief after the move
+  BrakingModel<double> estimate_std{};  //!< its standard deviation after the move
+};
+
 //! One run, one row per sample (arrays of equal length), plus scalars. Times in s, angles in rad.
+//! For a sequence the rows of all moves follow each other (time continues) and the scalars are
+//! those of the last move run (absolute times); `moves` holds every move's results.
 struct Result {
   std::vector<double> t_s;                    //!< sample instants
   std::vector<double> theta_rad;              //!< true θ
@@ -279,12 +354,14 @@ struct Result {
   //! The controller's latched fault reason (e.g. NonFiniteMeasurement; Fault when the controller
   //! keeps no reason), Ok when the controller did not fault
   Status fault_status{Status::Ok};
+  std::vector<MoveResult> moves;  //!< one per move run (a fault ends the sequence)
 };
 
 //! A controller written outside the core (e.g. in Python): one call per sample.
 using ControllerCallback = std::function<Command<double>(const Estimate<double>&)>;
 
-//! One experiment engine; run() may be called repeatedly (each run starts afresh). Not
+//! One experiment engine; run() may be called repeatedly (each run starts afresh, except the
+//! braking learner's belief, which carries over as a drive's would: reset_adaptation()). Not
 //! thread-safe: use one Experiment per thread.
 class Experiment {
  public:
@@ -306,6 +383,14 @@ class Experiment {
   //! (calibration_source = Fit; residuals 0 otherwise); the default calibration for the ideal
   //! sensor.
   const CalibrationFit<double>& calibration() const noexcept { return calibration_; }
+  //! The braking learner (adaptation kind = Braking): model(), std_dev(), last_fit(), stops().
+  const BrakingLearner<double, kLearnerCapacity>& learner() const noexcept { return learner_; }
+  //! The terminal correction (adaptation kind = Terminal): offset(), stops().
+  const TerminalCorrection<double>& terminal_correction() const noexcept { return terminal_; }
+  //! Back to the prior belief (learner and terminal correction).
+  void reset_adaptation() noexcept;
+  //! Freeze (fit and report, never change the belief) or release the adaptation.
+  void set_adaptation_frozen(bool frozen) noexcept;
 
  private:
   //! Sensor output at sample t: θ_meas and the decoder's flags (0 for the ideal sensor).
@@ -314,7 +399,23 @@ class Experiment {
     std::uint32_t flags;
   };
 
+  //! What one move of a sequence is given (move_setup()).
+  struct MoveSetup {
+    int index;         // 0-based
+    double target;     // θ_ref of the move [rad]
+    double aim;        // the target the controller is given (terminal correction) [rad]
+    double direction;  // ±1
+    double cruise;     // signed cruise speed [rad/s]
+    PredictiveStopParams<double> predictive;  // the belief used in this move
+  };
+
   Result run_loop(const ControllerCallback* callback);
+  MoveSetup move_setup(int index, double previous_target, double previous_direction) const;
+  void begin_move(const MoveSetup& move);
+  //! One move's sampled loop: appends its rows to r and its results to r.moves.
+  void run_move(const ControllerCallback* callback, const MoveSetup& move, double t0, Result& r);
+  //! Between moves: the learner or the correction takes the last move's stop.
+  void learn(const MoveSetup& move, MoveResult& out);
   Measurement measure(double t, double theta, double omega) noexcept;
   //! The drive-aware stop's parameters composed from the configuration.
   DriveAwareStopParams<double> drive_aware_params() const noexcept;
@@ -344,6 +445,12 @@ class Experiment {
   ReactiveStop<double> reactive_{};
   RampStop<double> ramp_{};
   Pid<double> pid_{};
+  BrakingLearner<double, kLearnerCapacity> learner_{};
+  TerminalCorrection<double> terminal_{};
+  // The last move's braking phase as a drive sees it (measured angle), for learn().
+  bool stop_recorded_{false};
+  double rest_angle_sum_{0.0};
+  long rest_angle_count_{0};
 };
 
 }  // namespace predstop::sim

@@ -66,6 +66,9 @@ class PlantIntegrator {
   void disable_drive() noexcept;
   //! Commanded brake level T_cmd [N·m] from now on; T_b follows with the lag τ_b.
   void set_brake_command(double torque_nm) noexcept;
+  //! New plant parameters from now on, the state kept (e.g. brake fade or a load change between
+  //! two moves). Validates (ConfigError, prefix "plant"); the load kind must stay the same.
+  void set_params(const PlantParams& params);
 
   //! Integrate to t >= time(); load steps in between are always landed on exactly. Throws
   //! SimulationError (flag name, number and CVODE's message) on a CVODE failure, e.g.
