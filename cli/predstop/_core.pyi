@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -2838,6 +2838,148 @@ class CurrentSensorParams:
     @white_noise_rms_a.setter
     def white_noise_rms_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class MoveSequenceParams:
+    """
+    a run as N consecutive moves, each from rest where the previous ended; the plant's state carries over
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def brake_fade_per_move(self) -> float:
+        """
+        true brake torque × (1 − fade)^m in move m (0-based) [1]
+        """
+    @brake_fade_per_move.setter
+    def brake_fade_per_move(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def cruise_speeds_rad_s(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        |cruise speed| per move (empty: the drive's) [rad/s]
+        """
+    @cruise_speeds_rad_s.setter
+    def cruise_speeds_rad_s(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def load_change_nm_per_move(self) -> float:
+        """
+        true constant load + m·change in move m [N·m]
+        """
+    @load_change_nm_per_move.setter
+    def load_change_nm_per_move(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def moves(self) -> int:
+        """
+        number of moves when targets_rad is empty [1]
+        """
+    @moves.setter
+    def moves(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def step_rad(self) -> float:
+        """
+        signed step between targets; 0: target_rad (target_m = target_rad + m·step) [rad]
+        """
+    @step_rad.setter
+    def step_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def targets_rad(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        absolute targets, one per move [rad]
+        """
+    @targets_rad.setter
+    def targets_rad(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+class AdaptationKind:
+    """
+    learning across stops
+    
+    Members:
+    
+      OFF
+    
+      BRAKING
+    
+      TERMINAL
+    """
+    BRAKING: typing.ClassVar[AdaptationKind]
+    OFF: typing.ClassVar[AdaptationKind]
+    TERMINAL: typing.ClassVar[AdaptationKind]
+    __members__: typing.ClassVar[dict[str, AdaptationKind]]
+    @typing.overload
+    def __eq__(self, other: AdaptationKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: AdaptationKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class AdaptationParams:
+    """
+    learning across stops between moves (controller = PREDICTIVE); the learner's prior is set from the predictive belief by the engine
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def frozen(self) -> bool:
+        """
+        fit and report, never change the belief
+        """
+    @frozen.setter
+    def frozen(self, arg0: bool) -> None:
+        ...
+    @property
+    def kind(self) -> AdaptationKind:
+        """
+        AdaptationKind
+        """
+    @kind.setter
+    def kind(self, arg0: AdaptationKind) -> None:
+        ...
+    @property
+    def learner(self) -> BrakingLearnerParams:
+        """
+        BrakingLearnerParams (band, prior σ, drift σ)
+        """
+    @learner.setter
+    def learner(self, arg0: BrakingLearnerParams) -> None:
+        ...
+    @property
+    def terminal(self) -> TerminalCorrectionParams:
+        """
+        TerminalCorrectionParams
+        """
+    @terminal.setter
+    def terminal(self, arg0: TerminalCorrectionParams) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -2846,6 +2988,14 @@ class ExperimentConfig:
     sensor: SensorParams
     simulation: SimulationParams
     def __init__(self) -> None:
+        ...
+    @property
+    def adaptation(self) -> AdaptationParams:
+        """
+        AdaptationParams (off by default)
+        """
+    @adaptation.setter
+    def adaptation(self, arg0: AdaptationParams) -> None:
         ...
     @property
     def controller(self) -> ControllerKind:
@@ -2960,6 +3110,14 @@ class ExperimentConfig:
     def reactive(self, arg0: ReactiveStopParams) -> None:
         ...
     @property
+    def sequence(self) -> MoveSequenceParams:
+        """
+        MoveSequenceParams (one move by default)
+        """
+    @sequence.setter
+    def sequence(self, arg0: MoveSequenceParams) -> None:
+        ...
+    @property
     def target_rad(self) -> float:
         """
         θ_ref of the move from rest at 0 [rad]
@@ -2975,9 +3133,17 @@ class Experiment:
         """
         validate the config (ParameterError names the field)
         """
+    def reset_adaptation(self) -> None:
+        """
+        back to the prior belief
+        """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        """
+    def set_adaptation_frozen(self, frozen: bool) -> None:
+        """
+        freeze (fit and report, never change the belief) or release the adaptation
         """
     @property
     def calibration(self) -> CalibrationFit:
@@ -2988,6 +3154,16 @@ class Experiment:
     def config(self) -> ExperimentConfig:
         """
         the configuration as used (target and Ts copied in)
+        """
+    @property
+    def learner(self) -> BrakingLearner:
+        """
+        the braking learner's state (carries over between runs)
+        """
+    @property
+    def terminal_correction(self) -> TerminalCorrection:
+        """
+        the terminal correction's state
         """
 def brake_share_of(params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """

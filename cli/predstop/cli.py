@@ -114,21 +114,34 @@ def _exit_unless_stopped(results: Any) -> None:
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Write the trajectory as CSV (time first, units in column names).")
 @click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
+@click.option("--moves", type=click.IntRange(min=1, max=10000), default=None,
+              help="Run a sequence of N moves (sets motion.moves); per-move rows in the output.")
+@click.option("--moves-csv", "moves_csv", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write one row per move of the sequence as CSV.")
 def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, controller: str | None,
-        mode: str | None, csv_path: Path | None, as_json: bool) -> None:
+        mode: str | None, csv_path: Path | None, as_json: bool, moves: int | None,
+        moves_csv: Path | None) -> None:
     """Run one closed-loop simulation and print its stop metrics and status (stopped,
-    not_stopped, fault:<reason>, brake_fault). Exit code 3 when the status is not stopped."""
+    not_stopped, fault:<reason>, brake_fault). With --moves N (or motion.moves) the run is N
+    consecutive moves; the metrics are the last move's, "moves" lists every move. Exit code 3
+    when the status is not stopped."""
     from predstop import experiments
     from predstop.output import write_columns_csv
 
+    if moves is not None:
+        overrides = (*overrides, f"motion.moves={moves}")
     scenario = _load(scenario_name, overrides, seed)
     result = experiments.run(scenario, controller=controller, mode=mode)
     if csv_path is not None:
         write_columns_csv(csv_path, result.columns())
+    if moves_csv is not None:
+        experiments.write_moves_csv(moves_csv, result)
     if as_json:
-        click.echo(json.dumps(result.summary(), indent=2, sort_keys=True))
+        click.echo(json.dumps(result.to_json(), indent=2, sort_keys=True))
     else:
         click.echo(experiments.format_table([result]))
+        if result.moves:
+            click.echo(experiments.format_moves_table(result))
     _exit_unless_stopped([result])
 
 

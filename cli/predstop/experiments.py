@@ -172,6 +172,8 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     ramp.inertia = s["controller.model_inertia_kgm2"]
     cfg.ramp = ramp
 
+    _configure_sequence(cfg, s)
+
     if controller == "predictive" and mode == "ramp":
         cfg.controller = _core.ControllerKind.RAMP
     else:
@@ -182,6 +184,37 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
             "mpc": _core.ControllerKind.CALLBACK,
         }[controller]
     return cfg
+
+
+SPEED_DRAW_STREAM = 0x6D6F766573  # the per-move speed draw's own stream of simulation.seed
+_ADAPTATION = {"off": "OFF", "on": "BRAKING", "terminal": "TERMINAL"}
+
+
+def move_speeds_dps(s: Scenario) -> np.ndarray | None:
+    """|cruise speed| of each move [deg/s] when motion.speed_random_max_dps > 0: uniform in
+    [speed_random_min_dps, speed_random_max_dps], drawn from simulation.seed (same seed, same
+    speeds); None otherwise (every move at motion.speed_dps)."""
+    hi = s["motion.speed_random_max_dps"]
+    if hi <= 0.0:
+        return None
+    rng = np.random.default_rng([s["simulation.seed"], SPEED_DRAW_STREAM])
+    return rng.uniform(s["motion.speed_random_min_dps"], hi, s["motion.moves"])
+
+
+def _configure_sequence(cfg: "_core.ExperimentConfig", s: Scenario) -> None:
+    """Move sequence (motion.moves, step, per-move speeds, drift) and learning across stops."""
+    seq = cfg.sequence
+    seq.moves = s["motion.moves"]
+    seq.step_rad = 0.0 if s["motion.step_deg"] == AUTO else s["motion.step_deg"] * RAD
+    speeds = move_speeds_dps(s)
+    if speeds is not None:
+        seq.cruise_speeds_rad_s = speeds * RAD
+    seq.brake_fade_per_move = s["brake.fade_per_move_pct"] / 100.0
+    seq.load_change_nm_per_move = s["load.change_per_move_nm"]
+    cfg.sequence = seq
+    adaptation = cfg.adaptation
+    adaptation.kind = getattr(_core.AdaptationKind, _ADAPTATION[s["controller.adaptation"]])
+    cfg.adaptation = adaptation
 
 
 AUTO_MARGIN = 1.5  # simulation.duration_s = "auto": this many times the predicted move + stop
@@ -198,8 +231,11 @@ def auto_duration_s(s: Scenario) -> float:
     five time constants of its final approach) and the PID (five 1/kp). Times AUTO_MARGIN, plus
     settle_s and AUTO_EXTRA_S, at most AUTO_MAX_S and AUTO_MAX_SAMPLES samples. The engine ends a
     run once at rest for settle_s, so the margin costs nothing for a run that stops."""
-    distance = abs(s["motion.target_deg"]) * RAD
+    step = s["motion.step_deg"]
+    distance = max(abs(s["motion.target_deg"]), 0.0 if step == AUTO else abs(step)) * RAD
     speed = abs(s["motion.speed_dps"]) * RAD
+    if s["motion.speed_random_max_dps"] > 0.0:  # the slowest move takes longest
+        speed = s["motion.speed_random_min_dps"] * RAD
     accel = s["motion.acceleration_dps2"] * RAD
     load = abs(s["load.torque_nm"]) + abs(s["load.step_torque_nm"]) + s["load.spring_nm_per_rad"] * distance
     kt, ke, r = s["motor.torque_constant_nm_per_a"], s["motor.back_emf_v_s_per_rad"], s["motor.resistance_ohm"]
@@ -213,7 +249,10 @@ def auto_duration_s(s: Scenario) -> float:
     else:
         move = speed / accel + (distance - ramp_distance) / speed
     inertia = s["plant.inertia_kgm2"]
-    decel = (s["brake.torque_nm"] + s["plant.coulomb_torque_nm"] - load) / inertia
+    moves = s["motion.moves"] - 1  # the drift of the last move is the largest
+    load += abs(s["load.change_per_move_nm"]) * moves
+    brake = s["brake.torque_nm"] * min(1.0, (1.0 - s["brake.fade_per_move_pct"] / 100.0) ** moves)
+    decel = (brake + s["plant.coulomb_torque_nm"] - load) / inertia
     brake_stop = s["brake.dead_time_s"] + s["brake.lag_s"] + (speed / decel if decel > 0.0 else AUTO_MAX_S)
     ramp_decel = s["controller.ramp_deceleration_dps2"] * RAD
     ramp_stop = speed / ramp_decel + 5.0 * math.sqrt(s["controller.ramp_final_band_deg"] * RAD / (2.0 * ramp_decel))
@@ -252,6 +291,10 @@ ENGINE_KEYS = {
     "ramp.deceleration": "controller.ramp_deceleration_dps2",
     "ramp.final_band": "controller.ramp_final_band_deg",
     "simulation.sample_period_s": "simulation.sample_rate_hz",
+    "sequence.moves": "motion.moves",
+    "sequence.cruise_speeds_rad_s": "motion.speed_random_min_dps",
+    "sequence.brake_fade_per_move": "brake.fade_per_move_pct",
+    "sequence.load_change_nm_per_move": "load.change_per_move_nm",
 }
 
 
@@ -335,6 +378,7 @@ class RunResult:
     extras: Mapping[str, Any] = field(default_factory=dict)
     status: str = "stopped"  # run status: stopped, not_stopped, fault:<reason>, brake_fault (run_status)
     fault_time_s: float = math.nan  # first faulted sample [s], NaN without a fault
+    moves: Sequence[Mapping[str, Any]] = ()  # per-move rows (move_rows) when motion.moves > 1
 
     def summary(self) -> dict[str, Any]:
         """Flat metrics dict (JSON-ready)."""
@@ -343,6 +387,15 @@ class RunResult:
         out["status"] = self.status
         out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
         out.update(self.extras)
+        if self.moves:
+            out.update(sequence_summary(self.moves))
+        return out
+
+    def to_json(self) -> dict[str, Any]:
+        """summary() plus, for a sequence, "moves": one dict per move (move_rows)."""
+        out = self.summary()
+        if self.moves:
+            out["moves"] = [dict(m) for m in self.moves]
         return out
 
     def columns(self) -> dict[str, np.ndarray]:
@@ -365,7 +418,18 @@ class RunResult:
             "command": a["command_kind"],
             "target_deg": np.full(n, self.target_rad * deg),
             "command_time_s": np.full(n, self.metrics.command_time_s),
-        }
+        } | (self._move_columns(n) if self.moves else {})
+
+    def _move_columns(self, n: int) -> dict[str, np.ndarray]:
+        """A sequence: each row's move index, target and command time (from the move's start)."""
+        index = np.zeros(n, dtype=np.int64)
+        target = np.full(n, math.nan)
+        command = np.full(n, math.nan)
+        for m in self.moves:
+            rows = slice(m["first_sample"], m["first_sample"] + m["samples"])
+            index[rows], target[rows] = m["move"], m["target_deg"]
+            command[rows] = math.nan if m["command_time_s"] is None else m["start_time_s"] + m["command_time_s"]
+        return {"move": index, "target_deg": target, "command_time_s": command}
 
 
 def run(scenario: Scenario, controller: str | None = None, mode: str | None = None) -> RunResult:
@@ -380,15 +444,23 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
         raise _scenario_error(exc) from None
     raw = experiment.run(mpc)
     arrays = {k: np.asarray(v) for k, v in raw.items() if isinstance(v, np.ndarray)}
-    ramp_start = float(raw["ramp_start_time_s"])
-    command_time = ramp_start if math.isfinite(ramp_start) else float(raw["brake_fire_time_s"])
+    moves = tuple(move_rows(raw["moves"])) if scenario["motion.moves"] > 1 else ()
+    # A sequence: the run's metrics are its last move's, in time from that move's start.
+    last = raw["moves"][-1]
+    rows = slice(last["first_sample"], last["first_sample"] + last["samples"])
+    t0 = float(last["start_time_s"])
+    ramp_start = float(raw["ramp_start_time_s"]) - t0
+    command_time = ramp_start if math.isfinite(ramp_start) else float(raw["brake_fire_time_s"]) - t0
     ramp_mask = None
     if math.isfinite(ramp_start):
         # The ramp: from its start while the controller commands a speed reference (Fig. 2–3).
-        ramp_mask = (arrays["t_s"] >= ramp_start) & (arrays["command_kind"] == int(_core.CommandKind.SPEED_REFERENCE))
+        ramp_mask = ((arrays["t_s"][rows] - t0 >= ramp_start)
+                     & (arrays["command_kind"][rows] == int(_core.CommandKind.SPEED_REFERENCE)))
+    target_rad = float(last["target_rad"])
     metrics = compute_metrics(
-        arrays["t_s"], arrays["theta_rad"], arrays["omega_rad_s"], cfg.target_rad, float(raw["overshoot_rad"]),
-        command_time_s=command_time, speed_reference_rad_s=arrays["speed_reference_rad_s"],
+        arrays["t_s"][rows] - t0, arrays["theta_rad"][rows], arrays["omega_rad_s"][rows], target_rad,
+        float(raw["overshoot_rad"]),
+        command_time_s=command_time, speed_reference_rad_s=arrays["speed_reference_rad_s"][rows],
         ramp_mask=ramp_mask, rest_window_s=scenario["simulation.settle_s"],
     )
     extras: dict[str, Any] = {"cvode_steps": int(raw["cvode_steps"])}
@@ -401,7 +473,73 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
     fault_time = float(raw["fault_time_s"])
     status = run_status(metrics.at_rest, fault_time, int(raw["fault_decoder_flags"]), raw["fault_status"])
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
-                     cfg.target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time)
+                     target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time, moves=moves)
+
+
+def _finite(x: float, scale: float = 1.0) -> float | None:
+    return float(x) * scale if math.isfinite(x) else None
+
+
+def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
+    final_error_deg, overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's
+    start), the true brake torque and load of the move (drift), and the braking model: the belief
+    the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
+    deg = 180.0 / math.pi
+    out = []
+    for m in moves:
+        b, e, sd = m["belief"], m["estimate"], m["estimate_std"]
+        out.append({
+            "move": int(m["move"]),
+            "target_deg": float(m["target_rad"]) * deg,
+            "final_error_deg": _finite(m["final_error_rad"], deg),
+            "overshoot_deg": float(m["overshoot_rad"]) * deg,
+            "at_rest": bool(m["at_rest"]),
+            "command_time_s": _finite(m["command_time_s"]),
+            "stop_time_s": _finite(m["stop_time_s"]),
+            "start_time_s": float(m["start_time_s"]),
+            "first_sample": int(m["first_sample"]),
+            "samples": int(m["samples"]),
+            "cruise_speed_dps": float(m["cruise_speed_rad_s"]) * deg,
+            "plant_brake_torque_nm": float(m["plant_brake_torque_nm"]),
+            "plant_load_torque_nm": float(m["plant_load_torque_nm"]),
+            "fault_time_s": _finite(m["fault_time_s"]),
+            "aim_offset_deg": float(m["aim_offset_rad"]) * deg,
+            "model_deceleration_rad_s2": float(b.deceleration),
+            "model_dead_time_s": float(b.dead_time),
+            "model_brake_lag_s": float(b.brake_lag),
+            "adaptation_status": m["adaptation_status"].name.lower(),
+            "estimate_deceleration_rad_s2": float(e.deceleration),
+            "estimate_dead_time_s": float(e.dead_time),
+            "estimate_brake_lag_s": float(e.brake_lag),
+            "estimate_deceleration_std_rad_s2": float(sd.deceleration),
+            "estimate_dead_time_std_s": float(sd.dead_time),
+            "estimate_brake_lag_std_s": float(sd.brake_lag),
+        })
+    return out
+
+
+def late_moves(count: int) -> range:
+    """The moves a sequence is judged on once learned: the second half (6–10 of 10), 1-based."""
+    return range(count // 2 + 1, count + 1)
+
+
+def sequence_summary(moves: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """One sweep row's view of a sequence: move count, the first move's error, and max |final
+    error| over the late moves (late_moves(); None if one of them did not rest)."""
+    late = [m for m in moves if m["move"] in late_moves(len(moves))]
+    errors = [m["final_error_deg"] for m in late]
+    return {
+        "moves_run": len(moves),
+        "first_move_final_error_deg": moves[0]["final_error_deg"],
+        "late_moves_max_abs_error_deg": (max(abs(e) for e in errors)
+                                          if errors and all(e is not None for e in errors) else None),
+    }
+
+
+def write_moves_csv(path: Path, result: RunResult) -> None:
+    """One row per move (move_rows), atomically."""
+    write_rows_csv(path, [dict(m) for m in result.moves])
 
 
 STOPPED, NOT_STOPPED, BRAKE_FAULT = "stopped", "not_stopped", "brake_fault"
@@ -473,6 +611,22 @@ def _cell(value: Any, fmt: str) -> str:
         return "-".rjust(width)
     text = format(value, fmt)
     return text if text.startswith(" ") else " " + text
+
+
+def format_moves_table(result: RunResult) -> str:
+    """Plain-text table of a sequence, one row per move: error, overshoot, times, learned model."""
+    head = (f"{'move':>5}{'target':>9}{'final err':>11}{'overshoot':>11}{'command':>9}{'stop':>9}"
+            f"{'decel':>9}{'±':>7}{'τ_d':>8}{'±':>7}  rest")
+    units = f"{'':>5}{'[deg]':>9}{'[deg]':>11}{'[deg]':>11}{'[s]':>9}{'[s]':>9}{'[rad/s²]':>9}{'':>7}{'[ms]':>8}{'[ms]':>7}"
+    lines = [head, units]
+    for m in result.moves:
+        lines.append(
+            f"{m['move']:>5}{_cell(m['target_deg'], '9.2f')}{_cell(m['final_error_deg'], '11.3f')}"
+            f"{_cell(m['overshoot_deg'], '11.3f')}{_cell(m['command_time_s'], '9.4f')}{_cell(m['stop_time_s'], '9.3f')}"
+            f"{_cell(m['estimate_deceleration_rad_s2'], '9.2f')}{_cell(m['estimate_deceleration_std_rad_s2'], '7.2f')}"
+            f"{_cell(1e3 * m['estimate_dead_time_s'], '8.2f')}{_cell(1e3 * m['estimate_dead_time_std_s'], '7.2f')}"
+            f"  {'yes' if m['at_rest'] else 'no'}")
+    return "\n".join(lines)
 
 
 def format_table(results: Sequence[RunResult]) -> str:

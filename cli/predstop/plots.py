@@ -14,6 +14,7 @@ from predstop.tables import numeric_column, read_text_columns
 
 TRAJECTORY_COLUMNS = ("time_s", "angle_deg", "speed_dps", "target_deg")
 SWEEP_COLUMNS = ("controller", "final_error_deg", "overshoot_deg")
+MOVES_COLUMNS = ("move", "final_error_deg", "estimate_deceleration_rad_s2", "estimate_dead_time_s")
 
 
 def _pyplot():
@@ -102,12 +103,42 @@ def plot_sweep(path: Path, out: Path) -> Path:
     return out
 
 
+def plot_moves(path: Path, out: Path) -> Path:
+    """A sequence's per-move CSV (`predstop run --moves-csv`): final error, and the learned
+    deceleration and dead time with ±1σ, against the move index."""
+    plt = _pyplot()
+    cols = read_text_columns(path)
+    move = numeric_column(cols, "move", path)
+    fig, (ax_e, ax_a, ax_d) = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
+    ax_e.plot(move, numeric_column(cols, "final_error_deg", path), "o-", ms=3)
+    ax_e.axhline(0.0, color="k", lw=0.8, ls="--")
+    ax_e.set_ylabel("final error [deg]")
+    for ax, name, std, scale, label in (
+            (ax_a, "estimate_deceleration_rad_s2", "estimate_deceleration_std_rad_s2", 1.0, "deceleration [rad/s²]"),
+            (ax_d, "estimate_dead_time_s", "estimate_dead_time_std_s", 1e3, "dead time [ms]")):
+        value = numeric_column(cols, name, path) * scale
+        ax.plot(move, value, "o-", ms=3, label="estimate after the move")
+        if std in cols:
+            sigma = numeric_column(cols, std, path) * scale
+            ax.fill_between(move, value - sigma, value + sigma, alpha=0.25, label="±1σ")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    ax_d.set_xlabel("move")
+    ax_e.set_title(path.stem)
+    _save(fig, out)
+    plt.close(fig)
+    return out
+
+
 def plot_files(inputs: Sequence[Path], out: Path | None = None) -> list[Path]:
-    """Plot trajectory CSVs together (one figure) or each sweep CSV (one figure each)."""
+    """Plot trajectory CSVs together (one figure), each sweep CSV and each per-move CSV of a
+    sequence (one figure each)."""
     sweeps, trajectories = [], []
     for path in inputs:
         cols = read_text_columns(path)
-        if all(c in cols for c in SWEEP_COLUMNS) and "time_s" not in cols:
+        if all(c in cols for c in MOVES_COLUMNS) and "time_s" not in cols:
+            sweeps.append(path)
+        elif all(c in cols for c in SWEEP_COLUMNS) and "time_s" not in cols:
             sweeps.append(path)
         else:
             trajectories.append(path)
@@ -117,7 +148,9 @@ def plot_files(inputs: Sequence[Path], out: Path | None = None) -> list[Path]:
     if trajectories:
         written.append(plot_trajectories(trajectories, out or trajectories[0].with_suffix(".png")))
     for path in sweeps:
-        written.append(plot_sweep(path, out or path.with_suffix(".png")))
+        cols = read_text_columns(path)
+        figure = plot_moves if all(c in cols for c in MOVES_COLUMNS) else plot_sweep
+        written.append(figure(path, out or path.with_suffix(".png")))
     return written
 
 

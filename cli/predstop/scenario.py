@@ -103,6 +103,11 @@ SCHEMA: tuple[Key, ...] = (
     _k("motion", "target_deg", float, "deg", "target angle θ_ref; every move starts at rest at 0°"),
     _k("motion", "speed_dps", float, "deg/s", "cruise speed; its sign is the direction of motion"),
     _k("motion", "acceleration_dps2", float, "deg/s²", "start-up ramp of the speed reference", **POS),
+    _k("motion", "moves", int, "1", "consecutive moves of one run, each from rest where the last ended", minimum=1, maximum=10000),
+    _k("motion", "step_deg", float, "deg", "target step per move (target_m = target_deg + (m−1)·step); \"auto\": target_deg",
+       auto=True),
+    _k("motion", "speed_random_min_dps", float, "deg/s", "moves > 1: |cruise speed| per move drawn in [min, max] (seeded)", **NONNEG),
+    _k("motion", "speed_random_max_dps", float, "deg/s", "upper end of the per-move speed draw; 0: every move at speed_dps", **NONNEG),
     _k("plant", "inertia_kgm2", float, "kg·m²", "rotor + load inertia J", **POS),
     _k("plant", "viscous_nms_per_rad", float, "N·m·s/rad", "viscous friction B", **NONNEG),
     _k("plant", "coulomb_torque_nm", float, "N·m", "LuGre Coulomb friction T_c", **NONNEG),
@@ -120,6 +125,7 @@ SCHEMA: tuple[Key, ...] = (
     _k("brake", "torque_nm", float, "N·m", "full brake torque T_b", **POS),
     _k("brake", "lag_s", float, "s", "first-order brake torque lag τ_b", **NONNEG),
     _k("brake", "dead_time_s", float, "s", "command-to-actuation dead time τ_d", **NONNEG),
+    _k("brake", "fade_per_move_pct", float, "%", "true brake torque × (1 − fade/100)^(m−1) in move m", minimum=-50.0, maximum=50.0),
     _k("load", "torque_nm", float, "N·m", "constant load torque T_L (along +θ)"),
     _k("load", "step_torque_nm", float, "N·m", "extra load torque applied by the step"),
     _k("load", "step_time_s", float, "s", "instant of the load step (negative: no time step)"),
@@ -127,6 +133,7 @@ SCHEMA: tuple[Key, ...] = (
     _k("load", "step_by", str, "", "what triggers the load step", choices=("none", "time", "angle")),
     _k("load", "spring_nm_per_rad", float, "N·m/rad", "spring load k·(θ − θ0)", **NONNEG),
     _k("load", "spring_zero_deg", float, "deg", "spring rest angle θ0"),
+    _k("load", "change_per_move_nm", float, "N·m", "true constant load + (m−1)·change in move m"),
     _k("sensor", "bits", int, "bit", "angle quantization per revolution", minimum=4, maximum=24),
     _k("sensor", "noise_deg_rms", float, "deg", "white measurement noise", **NONNEG),
     _k("sensor", "colored_noise_deg_rms", float, "deg", "first-order Gauss–Markov noise", **NONNEG),
@@ -199,6 +206,9 @@ SCHEMA: tuple[Key, ...] = (
     _k("controller", "mpc_horizon", int, "1", "MPC horizon N (model steps)", minimum=2, maximum=500),
     _k("controller", "mpc_step_s", float, "s", "MPC model step h", **POS),
     _k("controller", "mpc_torque_limit_nm", float, "N·m", "MPC bound on the motor torque |u|", **POS),
+    _k("controller", "adaptation", str, "",
+       "learning across stops (predictive): braking learner on, off, or the terminal-error baseline",
+       choices=("off", "on", "terminal")),
     _k("simulation", "sample_rate_hz", float, "Hz", "control and sensor sample rate 1/Ts", **POS),
     _k("simulation", "duration_s", float, "s",
        "maximum simulated time; \"auto\": derived from the move so that every feasible stop finishes",
@@ -366,6 +376,11 @@ def validate(name: str, flat: Mapping[str, Any]) -> Scenario:
         raise ScenarioError("magnet.calibration", "fit needs two channels (magnet.channels = 2)")
     if values["load.spring_nm_per_rad"] > 0.0 and values["load.step_by"] != "none":
         raise ScenarioError("load.step_by", "a load is either a spring or a step, not both")
+    if values["motion.step_deg"] == 0.0:
+        raise ScenarioError("motion.step_deg", "must be non-zero or \"auto\" [deg]")
+    if values["motion.speed_random_max_dps"] > 0.0 and not (
+            0.0 < values["motion.speed_random_min_dps"] <= values["motion.speed_random_max_dps"]):
+        raise ScenarioError("motion.speed_random_min_dps", "must be > 0 and <= motion.speed_random_max_dps")
     _check_load_holdable(values)
     return Scenario(name=name, values=values)
 

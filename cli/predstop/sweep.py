@@ -199,6 +199,8 @@ class SweepSummary:
         self._statuses: dict[str, Counter[str]] = {c: Counter() for c in self.controllers}
         self._err: dict[str, array] = {c: array("d") for c in self.controllers}
         self._over: dict[str, array] = {c: array("d") for c in self.controllers}
+        # Move sequences: each run's max |final error| over its late moves (sequence_summary).
+        self._late: dict[str, array] = {c: array("d") for c in self.controllers}
 
     def add(self, rows: Iterable[Mapping[str, Any]]) -> None:
         for r in rows:
@@ -210,6 +212,8 @@ class SweepSummary:
             if status == STOPPED and r["final_error_deg"] is not None:
                 self._err[name].append(float(r["final_error_deg"]))
                 self._over[name].append(float(r["overshoot_deg"]))
+            if status == STOPPED and r.get("late_moves_max_abs_error_deg") is not None:
+                self._late[name].append(float(r["late_moves_max_abs_error_deg"]))
 
     def summary(self) -> list[dict[str, Any]]:
         """p50/p95/p99 of |final error| and of overshoot, mean overshoot and mean signed final
@@ -230,6 +234,10 @@ class SweepSummary:
             entry["overshoot_deg_mean"] = float(np.mean(over)) if over.size else None
             entry["final_error_deg_mean"] = float(np.mean(err)) if err.size else None
             entry["at_rest_fraction"] = self._at_rest[name] / runs if runs else None
+            if len(self._late[name]):  # a sweep over sequences (motion.moves > 1)
+                late = np.frombuffer(self._late[name], dtype=float)
+                for p in PERCENTILES:
+                    entry[f"late_moves_max_abs_error_deg_p{p}"] = float(np.percentile(late, p))
             out.append(entry)
         return out
 

@@ -151,11 +151,7 @@ void validate(const ExperimentConfig& config) {
     throw ConfigError("adaptation.kind: unknown adaptation kind");
   if (const Status s = predstop::validate(c.adaptation.terminal); s != Status::Ok)
     fail_core("adaptation.terminal", s);
-  for (const double dir : {1.0, -1.0}) {
-    BrakingLearnerParams<double> l = c.adaptation.learner;
-    l.prior = braking_model_of(c.predictive, dir);
-    if (const Status s = predstop::validate(l); s != Status::Ok) fail_core("adaptation.learner", s);
-  }
+
   switch (c.observer_kind) {
     case ObserverKind::Tracking:
       if (const Status s = predstop::validate(c.observer); s != Status::Ok)
@@ -205,6 +201,13 @@ void validate(const ExperimentConfig& config) {
     default:
       throw ConfigError("controller: unknown controller kind");
   }
+  if (c.controller == ControllerKind::Predictive && c.adaptation.kind == AdaptationKind::Braking) {
+    for (const double dir : {1.0, -1.0}) {  // the prior (the belief) inside the learner's band
+      BrakingLearnerParams<double> l = c.adaptation.learner;
+      l.prior = braking_model_of(c.predictive, dir);
+      if (const Status s = predstop::validate(l); s != Status::Ok) fail_core("adaptation.learner", s);
+    }
+  }
 }
 
 Experiment::Experiment(const ExperimentConfig& config)
@@ -224,7 +227,7 @@ Experiment::Experiment(const ExperimentConfig& config)
                                         q * q / 12.0);
     if (!(learner.angle_noise_std > 0.0)) learner.angle_noise_std = 1e-6;
   }
-  learner_.configure(learner);  // validated above
+  learner_.configure(learner);  // validated above when adaptation uses it
   terminal_.configure(config_.adaptation.terminal);
   set_adaptation_frozen(config_.adaptation.frozen);
   if (config_.sensor.model == SensorModel::Ideal) return;
