@@ -585,6 +585,9 @@ def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[st
         row["at_rest"] = summary["at_rest"]
         row["status"] = summary["status"]
         row["fault_time_s"] = summary["fault_time_s"]
+        if r.moves:  # a sequence: its first and late moves, and every move
+            row.update(sequence_summary(r.moves))
+            row["moves"] = [dict(m) for m in r.moves]
         rows.append(row)
     return {"scenario": scenario.name, "seed": scenario["simulation.seed"], "results": rows}
 

@@ -118,3 +118,16 @@ def test_sequence_is_deterministic(tmp_path):
     assert paths[0].read_bytes() == paths[1].read_bytes()
     with paths[0].open() as f:
         assert not math.isnan(float(next(csv.DictReader(f))["estimate_dead_time_s"]))
+
+
+def test_compare_and_sweep_over_sequences():
+    result = CliRunner().invoke(main, ["compare", "--controllers", "reactive,predictive", "--set", "motion.moves=2",
+                                       "--json"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    rows = {r["controller"]: r for r in json.loads(result.output)["results"]}
+    assert [m["move"] for m in rows["predictive"]["moves"]] == [1, 2]
+    assert rows["reactive"]["late_moves_max_abs_error_deg"] > rows["predictive"]["late_moves_max_abs_error_deg"]
+    swept = CliRunner().invoke(main, ["sweep", "--runs", "2", "--controllers", "predictive", "--set", "motion.moves=2",
+                                      "--json"], catch_exceptions=False)
+    assert swept.exit_code == 0, swept.output
+    assert "late_moves_max_abs_error_deg_p99" in swept.output
