@@ -81,7 +81,24 @@ TEST(Allocation, RunAllocatesOnlyAtSetup) {
     const long short_run = allocations_of_a_run(kind, 0.2);
     const long long_run = allocations_of_a_run(kind, 0.6);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 15);  // the result's 15 buffers, nothing else
+    EXPECT_EQ(short_run, 16);  // the result's 15 buffers and its list of moves, nothing else
+  }
+}
+
+// A sequence allocates its buffers once, for all its moves: no allocation between moves.
+TEST(Allocation, MoveSequenceAllocatesOnlyAtSetup) {
+  for (const ps::AdaptationKind kind : {ps::AdaptationKind::Off, ps::AdaptationKind::Braking}) {
+    ps::ExperimentConfig c;
+    c.sequence.moves = 3;
+    c.adaptation.kind = kind;
+    c.simulation.duration_s = 2.0;
+    ps::Experiment e(c);
+    g_allocations = 0;
+    g_counting = true;
+    const ps::Result r = e.run();
+    g_counting = false;
+    EXPECT_EQ(r.moves.size(), 3u);
+    EXPECT_EQ(g_allocations, 16);
   }
 }
 
@@ -91,7 +108,7 @@ TEST(Allocation, MagnetPathAllocatesOnlyAtSetup) {
     const long short_run = allocations_of_a_run(ps::ControllerKind::Predictive, 0.2, model);
     const long long_run = allocations_of_a_run(ps::ControllerKind::Predictive, 0.6, model);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 15);
+    EXPECT_EQ(short_run, 16);
   }
 }
 
@@ -103,7 +120,7 @@ TEST(Allocation, KalmanObserverAllocatesOnlyAtSetup) {
     const long long_run =
         allocations_of_a_run(kind, 0.6, ps::SensorModel::Ideal, ps::ObserverKind::Kalman);
     EXPECT_EQ(short_run, long_run);
-    EXPECT_EQ(short_run, 15);
+    EXPECT_EQ(short_run, 16);
   }
 }
 
