@@ -59,7 +59,9 @@ TEST(BrakeSupervision, AHealthyBrakeNeverTripsTheMonitor) {
       EXPECT_EQ(r.fault_status, Status::Ok);
       EXPECT_TRUE(std::isnan(r.motor_braking_time_s));
       EXPECT_TRUE(r.settled);
-      if (kind != ps::ControllerKind::Ramp) {  // a brake stop is judged at least once
+      // The predictive stop's windows are all judged while braking; the reactive stop's last
+      // measured window can fall into its overshoot's turn-around, which is not judged.
+      if (kind == ps::ControllerKind::Predictive) {
         ASSERT_TRUE(std::isfinite(r.brake_required_deceleration_rad_s2));
         margin = std::min(margin, r.brake_measured_deceleration_rad_s2 /
                                       r.brake_required_deceleration_rad_s2);
