@@ -9,7 +9,7 @@ pybind11_add_module(_core MODULE
   magnet.cpp)
 target_link_libraries(_core PRIVATE predstop::predstop predstop_warnings)
 if(TARGET predstop_sim)
-  target_sources(_core PRIVATE sim.cpp)
+  target_sources(_core PRIVATE sim.cpp replay.cpp)
   target_link_libraries(_core PRIVATE predstop::sim)
   target_compile_definitions(_core PRIVATE PREDSTOP_BINDINGS_HAVE_SIM=1)
 endif()

@@ -12,6 +12,7 @@ void bind_drive(py::module_& m);
 void bind_identification(py::module_& m);
 #ifdef PREDSTOP_BINDINGS_HAVE_SIM
 void bind_sim(py::module_& m);
+void bind_replay(py::module_& m);
 #endif
 }  // namespace predstop::bindings
 
@@ -28,5 +29,6 @@ PYBIND11_MODULE(_core, m) {
   predstop::bindings::bind_identification(m);
 #ifdef PREDSTOP_BINDINGS_HAVE_SIM
   predstop::bindings::bind_sim(m);
+  predstop::bindings::bind_replay(m);
 #endif
 }

@@ -172,9 +172,12 @@ def compare(scenario_name: str, overrides: tuple[str, ...], seed: int | None, co
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Write one row per run and controller.")
 @click.option("--json", "as_json", is_flag=True, help="Print the per-controller summary as JSON.")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Run on the Dask cluster of this scheduler (e.g. tcp://HOST:8786) instead of local "
+              "processes; same rows and bytes (needs pip install predstop[distributed]).")
 def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs: int, jobs: int,
           vary: tuple[str, ...], controllers: str, mode: str | None, csv_path: Path | None,
-          as_json: bool) -> None:
+          as_json: bool, scheduler: str | None) -> None:
     """Monte Carlo over seeds and varied keys; p50/p95/p99 of |final error| and overshoot over the
     runs that stopped, and a count of each status. Rows stream to --csv as they finish."""
     from predstop import sweep as sweep_api
@@ -183,7 +186,7 @@ def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs
     names = _controllers(controllers)
     scenario = _load(scenario_name, overrides, seed)
     ranges = sweep_api.parse_vary(vary)
-    batches = sweep_api.iter_sweep(scenario, runs, jobs, ranges, names, mode)  # checks the cases
+    batches = sweep_api.iter_sweep(scenario, runs, jobs, ranges, names, mode, scheduler)  # checks the cases
     writer = rows_csv_writer(csv_path) if csv_path is not None else contextlib.nullcontext(None)
     with writer as write, click.progressbar(length=runs * len(names), label="sweep", file=sys.stderr,
                                             show_pos=True) as bar:
@@ -346,3 +349,27 @@ def identify(input_paths: tuple[Path, ...], output_path: Path, base: str, as_jso
     else:
         click.echo(result.format_table())
         click.echo(f"wrote {output_path}")
+
+
+@main.command()
+@click.option("--input", "input_path", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="Log CSV: time_s (evenly spaced), angle_meas_deg or bx, by; current_meas_a; optionally "
+              "speed_ref_dps, command, command_time_s (the columns of `predstop run --csv`).")
+@click.option("--calibration", "calibration_path", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Calibration JSON from `predstop calibrate` (needed with bx, by).")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="Output CSV: per sample θ̂, ω̂, ε̂, event time, command instant, predicted rest angle.")
+@scenario_options
+@click.option("--json", "as_json", is_flag=True, help="Print the replayed (and recorded) stop as JSON.")
+def replay(input_path: Path, calibration_path: Path | None, csv_path: Path, scenario_name: str,
+           overrides: tuple[str, ...], seed: int | None, as_json: bool) -> None:
+    """Replay a recorded sensor log through the core's decoder, observer and predictive stop."""
+    from predstop.replay import replay_csv
+
+    scenario = _load(scenario_name, overrides, seed)
+    result = replay_csv(scenario, input_path, csv_path, calibration_path)
+    if as_json:
+        click.echo(json.dumps(result.summary(), indent=2, sort_keys=True))
+    else:
+        click.echo(result.format())
+        click.echo(f"wrote {csv_path}")

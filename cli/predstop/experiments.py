@@ -355,6 +355,7 @@ class RunResult:
             "angle_deg": a["theta_rad"] * deg,
             "speed_dps": a["omega_rad_s"] * deg,
             "current_a": a["current_a"],
+            "current_meas_a": a["current_meas_a"],
             "brake_torque_nm": a["brake_torque_nm"],
             "voltage_v": a["voltage_v"],
             "angle_meas_deg": a["theta_meas_rad"] * deg,
@@ -372,7 +373,12 @@ def run(scenario: Scenario, controller: str | None = None, mode: str | None = No
     """Run one closed-loop simulation of `scenario` with `controller` (default: the scenario's)."""
     controller = controller or scenario["controller.kind"]
     mode = mode or scenario["controller.mode"]
-    cfg = build_config(scenario, controller, mode)
+    return run_config(scenario, build_config(scenario, controller, mode), controller, mode)
+
+
+def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: str, mode: str) -> RunResult:
+    """run() with the engine configuration already built (build_config(scenario, controller, mode);
+    a sweep builds it once and changes only cfg.simulation.seed between runs)."""
     mpc = build_mpc(scenario) if controller == "mpc" else None
     try:
         experiment = _core.Experiment(cfg)

@@ -14,6 +14,7 @@ from predstop.tables import numeric_column, read_text_columns
 
 TRAJECTORY_COLUMNS = ("time_s", "angle_deg", "speed_dps", "target_deg")
 SWEEP_COLUMNS = ("controller", "final_error_deg", "overshoot_deg")
+REPLAY_COLUMNS = ("time_s", "angle_est_deg", "speed_est_dps", "fire_time_s", "rest_angle_deg", "target_deg")
 
 
 def _pyplot():
@@ -102,12 +103,51 @@ def plot_sweep(path: Path, out: Path) -> Path:
     return out
 
 
+def plot_replay(path: Path, out: Path) -> Path:
+    """A replayed log (predstop replay): measured and estimated angle with the target and the
+    predicted rest angle, the speed estimate, and the predicted command instant per sample."""
+    plt = _pyplot()
+
+    cols = read_text_columns(path)
+    t = numeric_column(cols, "time_s", path)
+    target = float(numeric_column(cols, "target_deg", path)[0])
+    fire = numeric_column(cols, "fire_time_s", path)
+    fig, (ax_th, ax_w, ax_f) = plt.subplots(3, 1, figsize=(8, 9), constrained_layout=True)
+    if "angle_meas_deg" in cols:
+        ax_th.plot(t, numeric_column(cols, "angle_meas_deg", path), ".", ms=1.2, alpha=0.4, label="θ measured")
+    ax_th.plot(t, numeric_column(cols, "angle_est_deg", path), label="θ̂")
+    ax_th.plot(t, numeric_column(cols, "rest_angle_deg", path), "--", lw=0.9, label="predicted rest angle")
+    ax_th.axhline(target, color="k", lw=0.8, ls="--", label="θ_ref")
+    ax_w.plot(t, numeric_column(cols, "speed_est_dps", path), label="ω̂")
+    ax_f.plot(t, fire, label="predicted command instant")
+    t_cmd = numeric_column(cols, "command_time_s", path)[0] if "command_time_s" in cols else np.nan
+    if np.isfinite(t_cmd):
+        for ax in (ax_th, ax_w, ax_f):
+            ax.axvline(t_cmd, color="k", ls=":", lw=1, label="command" if ax is ax_f else None)
+    finite = fire[np.isfinite(fire)]
+    if finite.size:
+        ax_f.set_ylim(float(np.min(finite)) - 0.05, float(np.max(finite)) + 0.05)
+    ax_th.set_ylabel("angle [deg]")
+    ax_w.set_ylabel("speed [deg/s]")
+    ax_f.set_ylabel("command instant [s]")
+    ax_f.set_xlabel("time [s]")
+    ax_th.set_title(f"Replay of {path.name}: angle, estimate, predicted rest angle")
+    for ax in (ax_th, ax_w, ax_f):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    _save(fig, out)
+    plt.close(fig)
+    return out
+
+
 def plot_files(inputs: Sequence[Path], out: Path | None = None) -> list[Path]:
-    """Plot trajectory CSVs together (one figure) or each sweep CSV (one figure each)."""
+    """Plot trajectory CSVs together (one figure), each sweep CSV and each replay CSV (one figure
+    each)."""
     sweeps, trajectories = [], []
     for path in inputs:
         cols = read_text_columns(path)
-        if all(c in cols for c in SWEEP_COLUMNS) and "time_s" not in cols:
+        if (all(c in cols for c in SWEEP_COLUMNS) and "time_s" not in cols) or (
+                all(c in cols for c in REPLAY_COLUMNS) and "angle_deg" not in cols):
             sweeps.append(path)
         else:
             trajectories.append(path)
@@ -117,7 +157,8 @@ def plot_files(inputs: Sequence[Path], out: Path | None = None) -> list[Path]:
     if trajectories:
         written.append(plot_trajectories(trajectories, out or trajectories[0].with_suffix(".png")))
     for path in sweeps:
-        written.append(plot_sweep(path, out or path.with_suffix(".png")))
+        single = plot_replay if "fire_time_s" in read_text_columns(path) else plot_sweep
+        written.append(single(path, out or path.with_suffix(".png")))
     return written
 
 

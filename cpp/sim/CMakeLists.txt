@@ -16,6 +16,7 @@ add_library(predstop_sim STATIC
   src/noise.cpp
   src/open_loop.cpp
   src/plant.cpp
+  src/replay.cpp
   src/sensor.cpp
   src/sundials.cpp)
 add_library(predstop::sim ALIAS predstop_sim)

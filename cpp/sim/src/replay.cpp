@@ -1,0 +1,189 @@
+// Replay of a recorded sensor log through the core's pipeline; see replay.hpp.
+#include "predstop/sim/replay.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "predstop/event_time.hpp"
+#include "predstop/sim/errors.hpp"
+
+namespace predstop::sim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The configured observer (the engine's choice, experiment.cpp), without a virtual call.
+struct ReplayObserver {
+  ObserverKind kind;
+  TrackingObserver<double> tracking{};
+  KalmanObserver<double> kalman{};
+  CurrentObserver<double> current{};
+
+  explicit ReplayObserver(const ExperimentConfig& c) : kind(c.observer_kind) {
+    tracking.configure(c.observer);
+    kalman.configure(c.kalman);
+    current.configure(c.current_observer);
+  }
+  void update(double t, double angle, double i) noexcept {
+    switch (kind) {
+      case ObserverKind::Kalman: kalman.update(t, angle); break;
+      case ObserverKind::Current: current.update(t, angle, i); break;
+      case ObserverKind::Tracking:
+      default: tracking.update(t, angle); break;
+    }
+  }
+  Estimate<double> estimate() const noexcept {
+    switch (kind) {
+      case ObserverKind::Kalman: return kalman.estimate();
+      case ObserverKind::Current: return current.estimate();
+      case ObserverKind::Tracking:
+      default: return tracking.estimate();
+    }
+  }
+  bool faulted() const noexcept {
+    switch (kind) {
+      case ObserverKind::Kalman: return kalman.faulted();
+      case ObserverKind::Current: return current.faulted();
+      case ObserverKind::Tracking:
+      default: return tracking.faulted();
+    }
+  }
+  double disturbance() const noexcept {
+    return kind == ObserverKind::Current ? current.disturbance() : 0.0;
+  }
+};
+
+}  // namespace
+
+ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
+                    const MagnetDecoderParams<double>* decoder_params) {
+  if (config.controller != ControllerKind::Predictive)
+    throw ConfigError("controller: replay runs the predictive stop (brake mode) only");
+  if (log.samples == 0 || log.time_s == nullptr) throw ConfigError("log.time_s: no samples");
+  const bool field = log.bx != nullptr || log.by != nullptr;
+  if (field && (log.bx == nullptr || log.by == nullptr))
+    throw ConfigError("log.bx: bx and by are given together");
+  if (!field && log.angle_rad == nullptr) throw ConfigError("log.angle_rad: no angle and no field");
+  // The engine's preparation (experiment-owned fields copied in) and validation.
+  const Experiment engine(config);
+  const ExperimentConfig& c = engine.config();
+
+  MagnetDecoder<double> decoder;
+  if (field) {
+    if (decoder_params == nullptr) throw ConfigError("decoder: field samples need a calibration");
+    if (const Status s = decoder.configure(*decoder_params); s != Status::Ok)
+      throw ConfigError(std::string("decoder.") + status_message(s));
+  }
+  ReplayObserver observer(c);
+  PredictiveStop<double> predictive;
+  predictive.configure(c.predictive);
+  DriveAwareStop<double> drive_aware;
+  DriveAwareStopParams<double> dp;
+  dp.stop = c.predictive;
+  dp.drive = c.drive_model;
+  dp.horizon = c.prediction_horizon_s;
+  drive_aware.configure(dp);
+  const bool drive_model = c.predictor == PredictorKind::DriveModel;
+  // The drive's own PI rebuilds the integrator (and, without a logged reference, the ramp).
+  SpeedDrive drive(c.drive, c.plant, c.simulation.sample_period_s);
+  drive.reset();
+
+  const std::size_t n = log.samples;
+  ReplayResult r;
+  for (std::vector<double>* v : {&r.theta_est_rad, &r.omega_est_rad_s, &r.alpha_est_rad_s2,
+                                 &r.event_time_s, &r.fire_time_s, &r.rest_angle_rad, &r.angle_rad})
+    v->reserve(n);
+  r.command_kind.reserve(n);
+  r.phase.reserve(n);
+  r.decoder_flags.reserve(n);
+
+  const double target = c.target_rad;
+  const double direction = target != 0.0 ? (target > 0.0 ? 1.0 : -1.0)
+                                          : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+  bool armed = false;
+  bool latched = false;
+  bool actuated = false;
+  double actuation_time = kNaN;
+
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = log.time_s[k];
+    if (latched && !actuated && actuation_time <= t) actuated = true;
+    double angle = kNaN;
+    std::uint32_t flags = 0;
+    if (field) {
+      const MagnetReading<double> reading = decoder.decode(log.bx[k], log.by[k]);
+      angle = reading.angle;
+      flags = reading.flags;
+    } else {
+      angle = log.angle_rad[k];
+      if (!std::isfinite(angle)) flags = flag_bit(DecoderFlag::NonFinite);
+    }
+    const double current = log.current_a != nullptr ? log.current_a[k] : 0.0;
+    observer.update(t, flags == 0 ? angle : kNaN, current);
+    const Estimate<double> est = observer.estimate();
+    const bool fault = observer.faulted();
+    if (!armed && (fault || direction * est.speed > c.drive.stop_arm_speed_rad_s)) armed = true;
+    Estimate<double> seen = est;
+    if (fault) seen.angle = seen.speed = seen.acceleration = kNaN;
+
+    Command<double> cmd{};
+    StopPhase phase = StopPhase::Driving;
+    if (armed) {
+      if (drive_model) {
+        DriveSignals<double> signals;
+        signals.speed_reference = drive.reference();
+        signals.integral = drive.integral();
+        signals.current = current;
+        signals.disturbance = observer.disturbance();
+        cmd = drive_aware.step(seen, signals);
+        phase = drive_aware.phase();
+      } else {
+        cmd = predictive.step(seen);
+        phase = predictive.phase();
+      }
+    }
+    const bool is_stop = cmd.kind == CommandKind::Brake || cmd.kind == CommandKind::Hold;
+    if (!latched && is_stop) {
+      latched = true;
+      r.command_time_s = (std::isfinite(cmd.fire_time) && cmd.fire_time > t) ? cmd.fire_time : t;
+      r.command_rest_angle_rad = cmd.predicted_stop_angle;
+      r.command_sample = static_cast<std::ptrdiff_t>(k);
+      actuation_time = r.command_time_s + c.drive.dead_time_s;
+      if (actuation_time <= t) actuated = true;
+    }
+    if (!actuated) {
+      if (log.speed_reference_rad_s != nullptr) {
+        const double reference = log.speed_reference_rad_s[k];
+        if (std::isfinite(reference)) {
+          Command<double> follow;
+          follow.kind = CommandKind::SpeedReference;
+          follow.speed_reference = reference;
+          drive.update(follow, est.speed);
+        }
+      } else {
+        drive.update(cmd, est.speed);
+      }
+    }
+
+    // A prediction is shown once armed: a Brake, or a Drive whose command instant lies ahead.
+    const bool predicted = armed && (is_stop || (cmd.kind == CommandKind::Drive && cmd.fire_time > t));
+    const EventTime<double> event =
+        solve_event_time(seen.angle, seen.speed, seen.acceleration, target);
+    r.theta_est_rad.push_back(est.angle);
+    r.omega_est_rad_s.push_back(est.speed);
+    r.alpha_est_rad_s2.push_back(est.acceleration);
+    r.event_time_s.push_back(event.status == Status::Ok ? t + event.tau : kNaN);
+    r.fire_time_s.push_back(predicted ? cmd.fire_time : kNaN);
+    r.rest_angle_rad.push_back(predicted ? cmd.predicted_stop_angle : kNaN);
+    r.angle_rad.push_back(angle);
+    r.command_kind.push_back(static_cast<std::uint8_t>(cmd.kind));
+    r.phase.push_back(static_cast<std::uint8_t>(phase));
+    r.decoder_flags.push_back(flags);
+    if (std::isnan(r.fault_time_s) && (fault || phase == StopPhase::Fault)) r.fault_time_s = t;
+  }
+  r.fault_status = drive_model ? drive_aware.fault_reason() : predictive.fault_reason();
+  return r;
+}
+
+}  // namespace predstop::sim
