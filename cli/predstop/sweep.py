@@ -97,14 +97,29 @@ def check_cases(scenario: Scenario, vary: Mapping[str, tuple[float, float]], sta
 
 
 def _one_run(scenario: Scenario, index: int, vary: Mapping[str, tuple[float, float]], controllers: Sequence[str],
-             mode: str | None) -> list[dict[str, Any]]:
+             mode: str | None, configs: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """The rows of run `index`. Without varied keys only the seed differs from the (validated)
+    scenario: the case is not validated again, and the engine configuration of each controller is
+    built once (kept in `configs`) with only its seed changed per run."""
     from predstop import experiments
 
-    case, drawn = draw_case(scenario, index, vary)
+    if vary or configs is None:
+        case, drawn = draw_case(scenario, index, vary)
+    else:
+        values, drawn = _draw(scenario, index, vary)
+        case = Scenario(scenario.name, values)
     rows = []
     for name in controllers:
+        run_mode = mode or case["controller.mode"]
         try:
-            result = experiments.run(case, controller=name, mode=mode)
+            if vary or configs is None:
+                cfg = experiments.build_config(case, name, run_mode)
+            else:
+                cfg = configs.get(name) or configs.setdefault(name, experiments.build_config(case, name, run_mode))
+                sim = cfg.simulation
+                sim.seed = case["simulation.seed"]
+                cfg.simulation = sim
+            result = experiments.run_config(case, cfg, name, run_mode)
         except (_core.ParameterError, _core.SimulationError) as exc:
             raise type(exc)(f"run {index}, {name}: {exc}") from None
         row: dict[str, Any] = {"run": index, "seed": case["simulation.seed"], "controller": name}
@@ -117,8 +132,9 @@ def _one_run(scenario: Scenario, index: int, vary: Mapping[str, tuple[float, flo
 def _run_chunk(args: tuple[Scenario, int, int, Mapping[str, tuple[float, float]], Sequence[str], str | None]) -> list[dict[str, Any]]:
     scenario, start, stop, vary, controllers, mode = args
     rows: list[dict[str, Any]] = []
+    configs: dict[str, Any] = {}
     for index in range(start, stop):
-        rows.extend(_one_run(scenario, index, vary, controllers, mode))
+        rows.extend(_one_run(scenario, index, vary, controllers, mode, configs))
     return rows
 
 
@@ -134,11 +150,14 @@ def iter_sweep(
     vary: Mapping[str, tuple[float, float]] | None = None,
     controllers: Sequence[str] = ("reactive", "predictive", "pid"),
     mode: str | None = None,
+    scheduler: str | None = None,
 ) -> Iterator[list[dict[str, Any]]]:
     """The rows of `runs` cases × `controllers`, in run order, a batch at a time. The arguments and
     the first UPFRONT_RUNS drawn cases are validated here, before any work starts (SweepCaseError
     names the run and the key); every later case before it is submitted. At most
-    IN_FLIGHT_PER_JOB × jobs tasks are queued or running at any time."""
+    IN_FLIGHT_PER_JOB × jobs tasks are queued or running at any time. With `scheduler` (the
+    address of a Dask distributed scheduler, e.g. "tcp://10.0.0.5:8786") the tasks run on that
+    cluster instead of local processes (predstop.distributed): same tasks, same rows, same order."""
     if not 1 <= runs <= MAX_RUNS:
         raise ScenarioError("runs", f"must be between 1 and {MAX_RUNS} (got {runs})")
     if not 1 <= jobs <= MAX_JOBS:
@@ -146,12 +165,23 @@ def iter_sweep(
     vary = dict(vary or {})
     controllers = tuple(controllers)
     checked = min(runs, UPFRONT_RUNS)
+    if scheduler is not None:
+        from predstop.distributed import connect
+
+        client = connect(scheduler)  # before any case is checked: a missing extra is one line
+        check_cases(scenario, vary, 0, checked)
+        return _stream(scenario, runs, jobs, vary, controllers, mode, checked, client)
     check_cases(scenario, vary, 0, checked)
     return _stream(scenario, runs, jobs, vary, controllers, mode, checked)
 
 
 def _stream(scenario: Scenario, runs: int, jobs: int, vary: dict[str, tuple[float, float]],
-            controllers: tuple[str, ...], mode: str | None, checked: int) -> Iterator[list[dict[str, Any]]]:
+            controllers: tuple[str, ...], mode: str | None, checked: int,
+            client: Any = None) -> Iterator[list[dict[str, Any]]]:
+    if client is not None:
+        from predstop.distributed import cluster_slots, stream_on_cluster
+
+        jobs = cluster_slots(client)
     chunk = _chunk_runs(runs, jobs)
 
     def task(start: int) -> tuple[Scenario, int, int, dict[str, tuple[float, float]], tuple[str, ...], str | None]:
@@ -160,6 +190,9 @@ def _stream(scenario: Scenario, runs: int, jobs: int, vary: dict[str, tuple[floa
             check_cases(scenario, vary, max(start, checked), stop)
         return (scenario, start, stop, vary, controllers, mode)
 
+    if client is not None:
+        yield from stream_on_cluster(client, _run_chunk, task, range(0, runs, chunk), IN_FLIGHT_PER_JOB * jobs)
+        return
     if jobs == 1:
         for start in range(0, runs, chunk):
             yield _run_chunk(task(start))
@@ -251,9 +284,10 @@ def run_sweep(
     progress: Callable[[int], Any] | None = None,
     on_rows: Callable[[list[dict[str, Any]]], Any] | None = None,
     keep_rows: bool = True,
+    scheduler: str | None = None,
 ) -> SweepResult:
-    """Run `runs` cases × `controllers` (see collect)."""
-    batches = iter_sweep(scenario, runs, jobs, vary, controllers, mode)
+    """Run `runs` cases × `controllers` (see collect; `scheduler`: see iter_sweep)."""
+    batches = iter_sweep(scenario, runs, jobs, vary, controllers, mode, scheduler)
     return collect(batches, controllers, progress=progress, on_rows=on_rows, keep_rows=keep_rows)
 
 
