@@ -149,11 +149,15 @@ def main() -> None:
         "targets": {name: check(name, value) for name, value in ratios.items()},
     }
     (HERE / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
-    # Keep the section bench/embedded/run writes (between its markers) across regenerations.
+    # Keep the sections bench/embedded/run and bench/sweep_throughput.py write (between their
+    # markers) across regenerations.
     old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
-    begin, end = old.find("<!-- embedded:begin"), old.find("<!-- embedded:end -->")
-    embedded = old[begin:end + len("<!-- embedded:end -->\n")] if 0 <= begin < end else ""
-    (HERE / "RESULTS.md").write_text(render(results) + ("\n" + embedded if embedded else ""))
+    kept = ""
+    for marker in ("embedded", "sweep"):
+        begin, end = old.find(f"<!-- {marker}:begin"), old.find(f"<!-- {marker}:end -->")
+        section = old[begin:end + len(f"<!-- {marker}:end -->\n")] if 0 <= begin < end else ""
+        kept += ("\n" + section) if section else ""
+    (HERE / "RESULTS.md").write_text(render(results) + kept)
     print((HERE / "RESULTS.md").read_text())
 
 
