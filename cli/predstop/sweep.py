@@ -169,7 +169,11 @@ def iter_sweep(
         from predstop.distributed import connect
 
         client = connect(scheduler)  # before any case is checked: a missing extra is one line
-        check_cases(scenario, vary, 0, checked)
+        try:
+            check_cases(scenario, vary, 0, checked)
+        except BaseException:
+            client.close()
+            raise
         return _stream(scenario, runs, jobs, vary, controllers, mode, checked, client)
     check_cases(scenario, vary, 0, checked)
     return _stream(scenario, runs, jobs, vary, controllers, mode, checked)

@@ -100,3 +100,12 @@ def test_unreachable_scheduler_is_one_line(tmp_path, monkeypatch):
     monkeypatch.setattr(dist, "CONNECT_TIMEOUT_S", 1.0)
     with pytest.raises(dist.DistributedError, match="cannot connect"):
         dist.connect("tcp://127.0.0.1:9")
+
+
+def test_an_invalid_drawn_case_is_named_before_any_work(cluster):
+    from predstop.errors import SweepCaseError
+
+    scenario = load_scenario("paper")
+    with pytest.raises(SweepCaseError, match="run 0: motion.target_deg"):
+        sweep.iter_sweep(scenario, 5, 1, {"motion.target_deg": (-20.0, -10.0)}, ("predictive",),
+                         scheduler=cluster.scheduler_address)
