@@ -195,6 +195,18 @@ TEST(DriveAwareStop, NonFiniteDriveSignalLatchesAFaultAndBrakes) {
   EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
 }
 
+TEST(DriveAwareStop, AbsurdFiniteSignalsFaultInsteadOfANonFiniteCommand) {
+  DriveAwareStop<float> stop;
+  DriveAwareStopParams<float> p;
+  p.stop.target = 100.0f;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  const Command<float> c = stop.step({0.0f, 0.0f, 1.0f, 0.0f}, {1.0f, 0.0f, 1e30f, 0.0f});
+  EXPECT_TRUE(std::isfinite(c.fire_time));
+  EXPECT_TRUE(std::isfinite(c.predicted_stop_angle));
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(stop.phase(), StopPhase::Fault);
+}
+
 // The observer driven by the current tracks a known trajectory without the lag of a loop that
 // must infer the acceleration, and its disturbance state finds an unmodeled load.
 TEST(CurrentObserver, TracksAnAcceleratingShaftAndFindsTheLoad) {

@@ -158,6 +158,8 @@ class DriveAwareStop {
     };
 
     const Scalar late = miss(Scalar(0));
+    // Finite but absurd signals (e.g. a current of 1e30 A) can overflow the model: fault, brake.
+    if (!is_finite(late)) return life_.numeric_fault();
     const Scalar stop_now = target + dir * late;
     const bool smoothing = params_.stop.fire_time_filter > Scalar(0);
     if (late >= Scalar(0)) {
@@ -168,12 +170,14 @@ class DriveAwareStop {
       return decide(t, t - passed, stop_now, late);
     }
     const Scalar at_next = miss(ts);
+    if (!is_finite(at_next)) return life_.numeric_fault();
     if (at_next >= Scalar(0))
       return decide(t, t + root_in_sample(miss, late, at_next, ts), stop_now, late);
     // Only the averaged instant needs it far ahead; otherwise extrapolate from the window.
     Scalar fire = t;
     const bool within = look_ahead(second, v_second, at_next, t, ts, dir, target,
                                    smoothing ? horizon_samples_ : 0, fire);
+    if (!is_finite(fire)) return life_.numeric_fault();
     if (!within) {
       // An extrapolation past the horizon (at the speed the model reaches there) is no
       // prediction worth averaging: a move still accelerating would bias the average late.
