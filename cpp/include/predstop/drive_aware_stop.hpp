@@ -104,13 +104,9 @@ class DriveAwareStop {
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
   void set_target(Scalar target) noexcept {
-    if (!is_finite(target)) {
-      life_.enter_fault(Status::InvalidTarget);
-      return;
-    }
+    if (!life_.retarget(target)) return;
     params_.stop.target = target;
     brake_.set_target(target);
-    life_.direction = Scalar(0);
     average_.reset();
   }
 

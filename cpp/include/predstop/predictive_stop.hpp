@@ -77,13 +77,9 @@ class PredictiveStop {
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
   void set_target(Scalar target) noexcept {
-    if (!is_finite(target)) {
-      life_.enter_fault(Status::InvalidTarget);
-      return;
-    }
+    if (!life_.retarget(target)) return;
     params_.target = target;
-    life_.direction = Scalar(0);  // a new move: re-latch its direction at the next sample
-    average_.reset();             // and forget the previous move's command instant
+    average_.reset();  // a new move: forget the previous move's command instant
   }
 
   //! Rest angle if the brake command were issued now, at the estimated state (signed) [rad].

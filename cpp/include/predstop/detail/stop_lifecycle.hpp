@@ -39,6 +39,17 @@ struct StopLifecycle {
     return c;
   }
 
+  //! A new target for a move not stopped yet: false (fault latched) when it is not finite,
+  //! else the move's direction is re-latched at the next sample.
+  bool retarget(Scalar target) noexcept {
+    if (!is_finite(target)) {
+      enter_fault(Status::InvalidTarget);
+      return false;
+    }
+    direction = Scalar(0);
+    return true;
+  }
+
   //! Latch the fault state and command an immediate brake.
   Command<Scalar> enter_fault(Status reason) noexcept {
     if (phase != StopPhase::Fault) {
