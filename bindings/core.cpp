@@ -69,7 +69,12 @@ void bind_enums(py::module_& m) {
       .value("INVALID_HORIZON", Status::InvalidHorizon)
       .value("NON_FINITE_DRIVE_SIGNAL", Status::NonFiniteDriveSignal)
       .value("INVALID_ELECTRICAL_TIME_CONSTANT", Status::InvalidElectricalTimeConstant)
-      .value("BRAKE_FAULT", Status::BrakeFault);
+      .value("BRAKE_FAULT", Status::BrakeFault)
+      .value("INVALID_BRAKE_FRACTION", Status::InvalidBrakeFraction)
+      .value("INVALID_MONITOR_WINDOW", Status::InvalidMonitorWindow)
+      .value("INVALID_COAST_DECELERATION", Status::InvalidCoastDeceleration)
+      .value("INVALID_MONITOR_HISTORY", Status::InvalidMonitorHistory)
+      .value("INVALID_ANGLE_NOISE", Status::InvalidAngleNoise);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

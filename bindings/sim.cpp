@@ -400,11 +400,12 @@ void bind_experiment(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("monitor", &BS::monitor, "monitoring on or off")
       .def_readwrite("fraction", &BS::fraction, "required share of the expected deceleration [1]")
-      .def_readwrite("window_s", &BS::window_s, "window of one measurement [s]")
+      .def_readwrite("window_s", &BS::window_s,
+                     "how long the brake acts at full torque before the first judgement [s]")
       .def_readwrite("bandwidth_rad_s", &BS::bandwidth_rad_s,
                      "bandwidth of the safety channel's speed estimate [rad/s]")
-      .def_readwrite("lag_allowance_bandwidths", &BS::lag_allowance_bandwidths,
-                     "monitor dead time after the actuation, in units of 1/bandwidth [1]")
+      .def_readwrite("history_s", &BS::history_s,
+                     "how far before the actuation the monitor's fit of the angle reaches [s]")
       .def_readwrite("outlier_gate_rad", &BS::outlier_gate_rad,
                      "safety observer outlier gate [rad]; 0 = off")
       .def_readwrite("rest_speed_rad_s", &BS::rest_speed_rad_s,

@@ -118,6 +118,16 @@ class Status:
       INVALID_ELECTRICAL_TIME_CONSTANT
     
       BRAKE_FAULT
+    
+      INVALID_BRAKE_FRACTION
+    
+      INVALID_MONITOR_WINDOW
+    
+      INVALID_COAST_DECELERATION
+    
+      INVALID_MONITOR_HISTORY
+    
+      INVALID_ANGLE_NOISE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -125,12 +135,15 @@ class Status:
     FAULT: typing.ClassVar[Status]
     INCOMPLETE_TURN: typing.ClassVar[Status]
     INVALID_ACCELERATION_FILTER_TIME: typing.ClassVar[Status]
+    INVALID_ANGLE_NOISE: typing.ClassVar[Status]
     INVALID_BACK_EMF: typing.ClassVar[Status]
     INVALID_BAND: typing.ClassVar[Status]
     INVALID_BANDWIDTH: typing.ClassVar[Status]
+    INVALID_BRAKE_FRACTION: typing.ClassVar[Status]
     INVALID_BRAKE_LAG: typing.ClassVar[Status]
     INVALID_BRAKE_TORQUE: typing.ClassVar[Status]
     INVALID_CALIBRATION: typing.ClassVar[Status]
+    INVALID_COAST_DECELERATION: typing.ClassVar[Status]
     INVALID_COVARIANCE_BOUND: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
@@ -149,6 +162,8 @@ class Status:
     INVALID_LATENCY: typing.ClassVar[Status]
     INVALID_LOAD_TORQUE: typing.ClassVar[Status]
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
+    INVALID_MONITOR_HISTORY: typing.ClassVar[Status]
+    INVALID_MONITOR_WINDOW: typing.ClassVar[Status]
     INVALID_OUTLIER_GATE: typing.ClassVar[Status]
     INVALID_OUTPUT_LIMIT: typing.ClassVar[Status]
     INVALID_PLAUSIBILITY_BAND: typing.ClassVar[Status]
@@ -2880,12 +2895,12 @@ class BrakeSupervisionParams:
     def fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def lag_allowance_bandwidths(self) -> float:
+    def history_s(self) -> float:
         """
-        monitor dead time after the actuation, in units of 1/bandwidth [1]
+        how far before the actuation the monitor's fit of the angle reaches [s]
         """
-    @lag_allowance_bandwidths.setter
-    def lag_allowance_bandwidths(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @history_s.setter
+    def history_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def monitor(self) -> bool:
@@ -2922,7 +2937,7 @@ class BrakeSupervisionParams:
     @property
     def window_s(self) -> float:
         """
-        window of one measurement [s]
+        how long the brake acts at full torque before the first judgement [s]
         """
     @window_s.setter
     def window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:

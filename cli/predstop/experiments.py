@@ -179,6 +179,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     monitor.monitor = s["brake.monitor"] == "on"
     monitor.fraction = s["brake.monitor_fraction"]
     monitor.window_s = s["brake.monitor_window_s"]
+    monitor.history_s = s["brake.monitor_history_s"]
     monitor.bandwidth_rad_s = s["brake.monitor_bandwidth_rad_s"]
     monitor.motor_braking_nm = s["brake.motor_braking_nm"]
     cfg.brake_monitor = monitor

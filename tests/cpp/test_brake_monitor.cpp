@@ -1,8 +1,8 @@
-// Brake monitor (deceleration monitoring of an SS1 stop, IEC 61800-5-2): synthetic speed
-// estimates of a stop whose brake delivers a share k of its torque, after the dead time and
-// with the first-order lag of kinematics.hpp; a healthy brake passes, a 30 % brake or a failed
-// one is a BrakeFault within dead time + lag + 20 ms, on exact estimates and through the
-// tracking observer on the paper's noisy sensor.
+// Brake monitor (deceleration monitoring of an SS1 stop, IEC 61800-5-2): synthetic angles of a
+// stop whose brake delivers a share k of its torque, after the dead time and with the
+// first-order lag of kinematics.hpp. A healthy brake passes; a 30 % brake, a failed one or a load
+// that wins is a BrakeFault within dead time + lag + 20 ms, on exact angles and on the paper's
+// noisy 12-bit sensor.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,6 @@
 #include <random>
 
 #include "predstop/brake_monitor.hpp"
-#include "predstop/observer.hpp"
 
 namespace {
 
@@ -22,28 +21,58 @@ using predstop::BrakeMonitorParams;
 using predstop::BrakeMonitorPhase;
 using predstop::Estimate;
 using predstop::Status;
+using predstop::kBrakeMonitorConfidence;
 
 constexpr double kTs = 1e-3;         // sample period [s]
-constexpr double kCommand = 0.1;     // brake command instant t_c [s]
+constexpr double kCommand = 0.1003;  // brake command instant t_c, between samples [s]
 constexpr double kDead = 0.02;       // τ_d [s]
 constexpr double kLag = 0.005;       // τ_b [s]
 constexpr double kDecel = 40.0;      // a_e of the healthy brake: 0.02 N·m / 5e-4 kg·m² [rad/s²]
+constexpr double kDeadline = kCommand + kDead + kLag + 0.020;  // latest detection allowed [s]
+constexpr double kPi = 3.141592653589793;
 
-//! The stop: ω0 until t_c + τ_d, then ω̇ = −(a_c + k·a_e·(1 − e^{−u/τ_b})) − load, until rest.
+//! The stop along its direction: speed ω0 + c·u until the bridge goes off at u = τ_d (c, the
+//! drive's acceleration, also before t_c), then ω̇ = −(a_c − load) − k·a_e·(1 − e^{−s/τ_b})
+//! until rest, where it stays.
 struct SyntheticStop {
-  double speed0 = 2.5;      // ω0, signed [rad/s]
-  double share = 1.0;       // k, share of the brake torque delivered
-  double friction = 0.0;    // a_c, acting at once [rad/s²]
-  double load = 0.0;        // deceleration lost to a load (negative: it accelerates) [rad/s²]
+  double speed0 = 2.5;       // ω at t_c, signed [rad/s]
+  double drive_accel = 0.0;  // c, along the motion, until the bridge is off [rad/s²]
+  double share = 1.0;        // k, share of the brake torque delivered
+  double friction = 0.0;     // a_c, acting once the bridge is off [rad/s²]
+  double load = 0.0;         // acceleration a load adds along the motion [rad/s²]
 
-  double speed(double t) const {
-    const double u = t - kCommand - kDead;
-    const double dir = speed0 > 0 ? 1.0 : -1.0;
-    if (u <= 0) return speed0;
-    const double brake = share * kDecel * (u - kLag * (1.0 - std::exp(-u / kLag)));
-    const double v = std::abs(speed0) - brake - (friction - load) * u;
-    if (v <= 0 && friction - load + share * kDecel > 0) return 0.0;
-    return dir * v;
+  double direction() const { return speed0 > 0 ? 1.0 : -1.0; }
+  double coast() const { return friction - load; }
+  // Along the motion, after the bridge is off (s >= 0), ignoring rest.
+  double free_speed(double s) const {
+    const double va = std::abs(speed0) + drive_accel * kDead;
+    return va - coast() * s - share * kDecel * (s - kLag * (1.0 - std::exp(-s / kLag)));
+  }
+  double free_angle(double s) const {
+    const double va = std::abs(speed0) + drive_accel * kDead;
+    const double g = 0.5 * s * s - kLag * s + kLag * kLag * (1.0 - std::exp(-s / kLag));
+    return va * s - 0.5 * coast() * s * s - share * kDecel * g;
+  }
+  //! The instant after the bridge is off at which the shaft rests (∞: it never does) [s].
+  double rest() const {
+    if (free_speed(10.0) > 0) return std::numeric_limits<double>::infinity();
+    double lo = 0, hi = 10.0;
+    for (int i = 0; i < 200; ++i) (free_speed(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+    return lo;
+  }
+  //! (angle, speed) at t, both signed.
+  void at(double t, double rest_s, double& angle, double& speed) const {
+    const double u = t - kCommand;
+    const double d = direction();
+    if (u <= kDead) {
+      angle = d * (std::abs(speed0) * u + 0.5 * drive_accel * u * u);
+      speed = d * (std::abs(speed0) + drive_accel * u);
+      return;
+    }
+    const double angle_a = std::abs(speed0) * kDead + 0.5 * drive_accel * kDead * kDead;
+    const double s = std::min(u - kDead, rest_s);
+    angle = d * (angle_a + free_angle(s));
+    speed = u - kDead >= rest_s ? 0.0 : d * free_speed(s);
   }
 };
 
@@ -53,25 +82,36 @@ BrakeMonitorParams<Scalar> monitor_params(bool motor_braking = false) {
   p.expected_deceleration = Scalar(kDecel);
   p.dead_time = Scalar(kDead);
   p.brake_lag = Scalar(kLag);
-  p.fraction = Scalar(0.5);
-  p.window = Scalar(0.01);
+  p.fraction = Scalar(0.68);
+  p.window = Scalar(0.0185);
+  p.history = Scalar(0.04);
   p.rest_speed = Scalar(1e-3);
   p.motor_braking = motor_braking;
   return p;
 }
 
-//! Runs the monitor over the stop for 1 s; returns the last check.
+//! Runs the monitor over the stop from t = 0 to 1 s with optional white angle noise [rad] and a
+//! 12-bit quantization; the speed it sees is exact. Returns the last check.
 template <class Scalar>
 BrakeCheck<Scalar> run(BrakeMonitor<Scalar>& m, const SyntheticStop& stop, double noise_rms = 0,
-                       unsigned seed = 1) {
+                       unsigned seed = 1, bool quantize = false) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, noise_rms > 0 ? noise_rms : 1.0);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double lsb = 2.0 * kPi / 4096.0;
+  const double rest_s = stop.rest();
   BrakeCheck<Scalar> last;
+  bool armed = false;
   for (int k = 0; k <= 1000; ++k) {
     const double t = k * kTs;
-    if (k == static_cast<int>(std::lround(kCommand / kTs))) m.arm(Scalar(kCommand));
-    const double w = stop.speed(t) + (noise_rms > 0 ? noise(rng) : 0.0);
-    last = m.update(Estimate<Scalar>{Scalar(t), Scalar(0), Scalar(w), Scalar(0)});
+    if (!armed && t >= kCommand) {
+      m.arm(Scalar(kCommand));
+      armed = true;
+    }
+    double angle = 0, speed = 0;
+    stop.at(t, rest_s, angle, speed);
+    angle += 1.0 + noise_rms * noise(rng);  // 1 rad: away from 0
+    if (quantize) angle = lsb * std::round(angle / lsb);
+    last = m.update(Estimate<Scalar>{Scalar(t), Scalar(angle), Scalar(speed), Scalar(0)});
     if (last.status != Status::Ok) break;
   }
   return last;
@@ -84,40 +124,45 @@ TYPED_TEST_SUITE(BrakeMonitorTest, Scalars);
 
 TYPED_TEST(BrakeMonitorTest, AHealthyBrakePassesAndTheStopEndsAtRest) {
   using S = TypeParam;
-  for (double w0 : {2.5, -2.5, 0.5, 20.0}) {
-    BrakeMonitor<S> m;
-    ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
-    SyntheticStop stop;
-    stop.speed0 = w0;
-    const auto c = run(m, stop);
-    EXPECT_EQ(c.status, Status::Ok) << w0 << " at " << c.fault_time;
-    EXPECT_EQ(c.phase, BrakeMonitorPhase::Stopped) << w0;
-    EXPECT_FALSE(c.motor_braking);
+  for (double w0 : {2.5, -2.5, 0.5, 7.0}) {
+    for (double accel : {0.0, 25.0, -10.0}) {
+      BrakeMonitor<S> m;
+      ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
+      SyntheticStop stop;
+      stop.speed0 = w0;
+      stop.drive_accel = accel;
+      const auto c = run(m, stop);
+      EXPECT_EQ(c.status, Status::Ok) << w0 << " " << accel << " at " << c.fault_time;
+      EXPECT_EQ(c.phase, BrakeMonitorPhase::Stopped) << w0 << " " << accel;
+      EXPECT_FALSE(c.motor_braking);
+    }
   }
 }
 
 TYPED_TEST(BrakeMonitorTest, ABrakeAtThirtyPercentIsDetectedWithinDeadTimeLagAnd20ms) {
   using S = TypeParam;
   for (bool motor : {false, true}) {
-    for (double w0 : {2.5, -2.5, 20.0}) {
-      BrakeMonitor<S> m;
-      ASSERT_EQ(m.configure(monitor_params<S>(motor)), Status::Ok);
-      SyntheticStop stop;
-      stop.speed0 = w0;
-      stop.share = 0.3;
-      const auto c = run(m, stop);
-      EXPECT_EQ(c.status, Status::BrakeFault) << w0;
-      EXPECT_EQ(c.phase, BrakeMonitorPhase::Fault);
-      EXPECT_GE(double(c.fault_time), kCommand + kDead + kLag);
-      EXPECT_LE(double(c.fault_time), kCommand + kDead + kLag + 0.020 + 1e-9) << w0;
-      EXPECT_EQ(c.motor_braking, motor);
-      EXPECT_EQ(double(c.direction), w0 > 0 ? 1.0 : -1.0);
-      EXPECT_LT(c.measured_deceleration, c.required_deceleration);
-      // 30 % of the lag-weighted expectation (the required value is half of it).
-      EXPECT_NEAR(double(c.measured_deceleration), 0.3 * 2.0 * double(c.required_deceleration),
-                  1e-3 * kDecel);
-      // Latched: later samples do not clear it.
-      EXPECT_EQ(m.update({S(0.9), S(0), S(0), S(0)}).status, Status::BrakeFault);
+    for (double w0 : {2.5, -2.5, 7.0}) {
+      for (double accel : {0.0, 25.0}) {  // at cruise, or still on the start ramp
+        BrakeMonitor<S> m;
+        ASSERT_EQ(m.configure(monitor_params<S>(motor)), Status::Ok);
+        SyntheticStop stop;
+        stop.speed0 = w0;
+        stop.share = 0.3;
+        stop.drive_accel = accel;
+        const auto c = run(m, stop);
+        EXPECT_EQ(c.status, Status::BrakeFault) << w0;
+        EXPECT_EQ(c.phase, BrakeMonitorPhase::Fault);
+        EXPECT_GE(double(c.fault_time), kCommand + kDead + kLag);
+        EXPECT_LE(double(c.fault_time), kDeadline + 1e-9) << w0;
+        EXPECT_EQ(c.motor_braking, motor);
+        EXPECT_EQ(double(c.direction), w0 > 0 ? 1.0 : -1.0);
+        // The fit of exact angles measures the brake's share itself.
+        EXPECT_NEAR(double(c.measured_deceleration), 0.3 * kDecel, 2e-3 * kDecel) << w0 << " " << accel;
+        EXPECT_NEAR(double(c.required_deceleration), 0.68 * kDecel, 1e-6 * kDecel);
+        // Latched: later samples do not clear it.
+        EXPECT_EQ(m.update({S(0.9), S(1), S(0), S(0)}).status, Status::BrakeFault);
+      }
     }
   }
 }
@@ -133,112 +178,157 @@ TYPED_TEST(BrakeMonitorTest, AFailedBrakeAndALoadThatWinsAreBrakeFaults) {
     ASSERT_EQ(m.configure(monitor_params<S>(true)), Status::Ok);
     const auto c = run(m, stop);
     EXPECT_EQ(c.status, Status::BrakeFault);
-    EXPECT_LE(double(c.fault_time), kCommand + kDead + kLag + 0.020 + 1e-9);
+    EXPECT_LE(double(c.fault_time), kDeadline + 1e-9);
     EXPECT_TRUE(c.motor_braking);
   }
 }
 
-//! The stop seen through the tracking observer: angle of the synthetic stop (integrated at
-//! 0.1 ms) + 0.05° rms noise, the paper's sensor, sampled at 1 kHz. Returns the last check.
-template <class Scalar>
-BrakeCheck<Scalar> run_observed(BrakeMonitor<Scalar>& m, const SyntheticStop& stop, unsigned seed) {
-  predstop::TrackingObserverParams<Scalar> op;
-  op.bandwidth = Scalar(200);
-  op.acceleration_filter_time = Scalar(0.02);  // (tf + Ts)·bw = 4.2: well damped
-  op.sample_period = Scalar(kTs);
-  predstop::TrackingObserver<Scalar> observer;
-  if (observer.configure(op) != Status::Ok) return {};
-  observer.reset(Scalar(stop.speed0));
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.05 * 3.141592653589793 / 180.0);
-  double angle = 0;
-  BrakeCheck<Scalar> last;
-  for (int k = 0; k <= 1000; ++k) {
-    const double t = k * kTs;
-    if (k > 0) {
-      for (int i = 0; i < 10; ++i) {
-        const double s0 = t - kTs + i * kTs / 10;
-        angle += 0.5 * (stop.speed(s0) + stop.speed(s0 + kTs / 10)) * kTs / 10;
-      }
-    }
-    observer.update(Scalar(t), Scalar(angle + noise(rng)));
-    if (k == static_cast<int>(std::lround(kCommand / kTs))) m.arm(Scalar(kCommand));
-    last = m.update(observer.estimate());
-    if (last.status != Status::Ok) break;
-  }
-  return last;
-}
-
-TYPED_TEST(BrakeMonitorTest, ThroughTheTrackingObserverAWeakBrakeIsCaughtAndAHealthyOneIsNot) {
+TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAHealthyOneIsNot) {
   using S = TypeParam;
-  // The check waits for the estimate too: dead time + 10 ms (≈ 2/bw) before it starts.
-  const double estimate_lag = 0.010;
-  double latest = 0;
+  // 0.05° rms white noise and a 12-bit quantization: ≈ 1 mrad rms per sample; the paper's
+  // friction (T_c/J = 4 rad/s², known): 44 rad/s² healthy, 16 at 30 %.
+  const double noise = 0.05 * kPi / 180.0;
+  const double lsb = 2.0 * kPi / 4096.0;
+  auto p = monitor_params<S>();
+  p.expected_deceleration = S(kDecel + 4.0);
+  p.coast_deceleration = S(4.0);
+  p.angle_noise = S(std::sqrt(noise * noise + lsb * lsb / 12.0));
   int false_trips = 0;
-  int missed = 0;
-  int first_window = 0;
-  for (unsigned seed = 1; seed <= 40; ++seed) {
-    BrakeMonitorParams<S> p = monitor_params<S>();
-    p.dead_time = S(kDead + estimate_lag);
-    p.rest_speed = S(0.05);  // a noisy estimate never reads exactly 0
-    BrakeMonitor<S> healthy;
-    ASSERT_EQ(healthy.configure(p), Status::Ok);
-    false_trips += run_observed(healthy, SyntheticStop{}, seed).status != Status::Ok;
-    BrakeMonitor<S> weak;
-    ASSERT_EQ(weak.configure(p), Status::Ok);
-    SyntheticStop weak_stop;
-    weak_stop.share = 0.3;
-    const auto c = run_observed(weak, weak_stop, seed);
-    if (c.status == Status::BrakeFault) {
-      const double after = double(c.fault_time) - (kCommand + kDead + kLag);
-      latest = std::max(latest, after);
-      first_window += after <= estimate_lag + 0.020 + 1e-9;
-    } else {
-      ++missed;
+  int late = 0;
+  double latest = 0;
+  double sum = 0, sum2 = 0, std_sum = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    for (double accel : {0.0, 25.0}) {
+      SyntheticStop healthy;
+      healthy.drive_accel = accel;
+      healthy.friction = 4.0;
+      BrakeMonitor<S> h;
+      ASSERT_EQ(h.configure(p), Status::Ok);
+      false_trips += run(h, healthy, noise, seed, true).status != Status::Ok;
+      SyntheticStop weak = healthy;
+      weak.share = 0.3;
+      BrakeMonitor<S> w;
+      ASSERT_EQ(w.configure(p), Status::Ok);
+      const auto c = run(w, weak, noise, 1000 + seed, true);
+      ASSERT_EQ(c.status, Status::BrakeFault) << seed;
+      latest = std::max(latest, double(c.fault_time) - kCommand);
+      late += double(c.fault_time) > kDeadline + 1e-9;
+      std_sum += double(c.deceleration_std);
+      sum += double(c.measured_deceleration);
+      sum2 += double(c.measured_deceleration) * double(c.measured_deceleration);
+      ++n;
     }
   }
-  EXPECT_EQ(false_trips, 0);
-  EXPECT_EQ(missed, 0);
-  // Detected in the first or second window after dead time + lag + the estimate's 10 ms (a
-  // window lost to noise costs one window, T_w = 10 ms, plus a sample).
-  EXPECT_LE(latest, estimate_lag + 2 * 0.010 + 2 * kTs + 1e-9);
-  std::printf("through the observer: weak brake detected at most %.1f ms after dead time + lag "
-              "(%d of 40 within 20 ms of the estimate allowance)\n",
-              latest * 1e3, first_window);
+  const double mean = sum / n;
+  const double sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  // The first judgement scatters by ≈ 4.4 rad/s² rms, 3.1 of them from the threshold on either
+  // side: a trip or a late detection (at the next sample or two) is a ~0.1 % event.
+  EXPECT_LE(false_trips, 1);
+  EXPECT_LE(late, 2);
+  EXPECT_LE(latest, kDeadline - kCommand + 3 * kTs);
+  EXPECT_NEAR(mean, 4.0 + 0.3 * kDecel, 3.0 * sd / std::sqrt(double(n)) + 0.2);
+  // The fit's own σ_b (from angle_noise) is the scatter the judgements show.
+  EXPECT_NEAR(std_sum / n, sd, 0.15 * sd);
+  std::printf("noisy sensor: 30 %% brake measured %.1f ± %.1f rad/s² (true %.1f), %d of %d after "
+              "the deadline (%.1f ms), latest %.1f ms after the command; %d of %d healthy stops "
+              "tripped\n",
+              mean, sd, 4.0 + 0.3 * kDecel, late, n, 1e3 * (kDeadline - kCommand), 1e3 * latest,
+              false_trips, n);
 }
 
-TYPED_TEST(BrakeMonitorTest, FrictionCountsAndAStopInsideTheFirstWindowPasses) {
+TYPED_TEST(BrakeMonitorTest, FrictionCountsAndAStopBeforeTheFirstJudgementPasses) {
   using S = TypeParam;
-  BrakeMonitor<S> m;
-  ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
-  SyntheticStop slow;
-  slow.speed0 = 0.05;  // at rest 1–2 ms after the check starts
-  EXPECT_EQ(run(m, slow).phase, BrakeMonitorPhase::Stopped);
-  // A 30 % brake plus strong friction still decelerates by more than half of a_e: no fault.
+  for (double w0 : {0.05, 0.5}) {  // at rest before t_c + τ_d + τ_b + T_w
+    BrakeMonitor<S> m;
+    ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
+    SyntheticStop slow;
+    slow.speed0 = w0;
+    const auto c = run(m, slow);
+    EXPECT_EQ(c.status, Status::Ok) << w0;
+    EXPECT_EQ(c.phase, BrakeMonitorPhase::Stopped) << w0;
+  }
+  // A 30 % brake plus strong, known friction still decelerates by more than 68 % of a_e.
+  auto p = monitor_params<S>();
+  p.expected_deceleration = S(kDecel + 60.0);
+  p.coast_deceleration = S(60.0);
   BrakeMonitor<S> f;
-  ASSERT_EQ(f.configure(monitor_params<S>()), Status::Ok);
+  ASSERT_EQ(f.configure(p), Status::Ok);
   SyntheticStop with_friction;
   with_friction.share = 0.3;
-  with_friction.friction = 20.0;
-  EXPECT_EQ(run(f, with_friction).status, Status::Ok);
+  with_friction.friction = 60.0;  // 72 of the expected 100 rad/s²
+  with_friction.speed0 = 6.0;
+  const auto c = run(f, with_friction);
+  EXPECT_EQ(c.status, Status::Ok) << predstop::status_message(c.status) << " " << c.fault_time << " "
+                                  << c.measured_deceleration;
+  EXPECT_NEAR(double(c.measured_deceleration), 60.0 + 0.3 * kDecel, 2e-3 * kDecel);
 }
 
-TYPED_TEST(BrakeMonitorTest, NothingIsCheckedBeforeArmingOrInsideTheDeadTimeAndLag) {
+TYPED_TEST(BrakeMonitorTest, ANoisierSensorHoldsTheJudgementUntilTheFitIsPrecise) {
+  using S = TypeParam;
+  const double noise = 0.2 * kPi / 180.0;  // 4× the paper's: σ_b ≈ 18 rad/s² at the deadline
+  int false_trips = 0;
+  double earliest = 1.0;
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    auto p = monitor_params<S>();
+    p.angle_noise = S(noise);
+    SyntheticStop fast;
+    fast.speed0 = 7.0;
+    BrakeMonitor<S> h;
+    ASSERT_EQ(h.configure(p), Status::Ok);
+    false_trips += run(h, fast, noise, seed).status != Status::Ok;
+    SyntheticStop weak = fast;
+    weak.share = 0.3;
+    BrakeMonitor<S> w;
+    ASSERT_EQ(w.configure(p), Status::Ok);
+    const auto c = run(w, weak, noise, 1000 + seed);
+    ASSERT_EQ(c.status, Status::BrakeFault) << seed;
+    earliest = std::min(earliest, double(c.fault_time));
+    EXPECT_LE(kBrakeMonitorConfidence * double(c.deceleration_std),
+              (1.0 - 0.68) * kDecel + 1e-6);
+  }
+  EXPECT_EQ(false_trips, 0);
+  EXPECT_GT(earliest, kDeadline);  // later than on the paper's sensor: the fit needs the time
+}
+
+TYPED_TEST(BrakeMonitorTest, WithoutHistoryTheFitStillMeasuresTheBrake) {
+  using S = TypeParam;
+  auto p = monitor_params<S>();
+  p.history = S(0);
+  BrakeMonitor<S> m;
+  ASSERT_EQ(m.configure(p), Status::Ok);
+  SyntheticStop weak;
+  weak.share = 0.3;
+  const auto c = run(m, weak);
+  EXPECT_EQ(c.status, Status::BrakeFault);
+  EXPECT_NEAR(double(c.measured_deceleration), 0.3 * kDecel, 5e-3 * kDecel);
+}
+
+TYPED_TEST(BrakeMonitorTest, NothingIsJudgedBeforeArmingOrBeforeDeadTimeLagAndWindow) {
   using S = TypeParam;
   BrakeMonitor<S> m;
   ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
+  double angle = 0;
   for (int k = 0; k < 100; ++k) {  // the shaft accelerates: no brake command, no check
-    const auto c = m.update({S(k * kTs), S(0), S(1.0 + k * 0.1), S(0)});
+    const double w = 1.0 + k * 0.1;
+    angle += w * kTs;
+    const auto c = m.update({S(k * kTs), S(angle), S(w), S(0)});
     ASSERT_EQ(c.status, Status::Ok);
     ASSERT_EQ(c.phase, BrakeMonitorPhase::Idle);
   }
   m.arm(S(0.1));
-  for (int k = 100; k <= 124; ++k) {  // up to t_c + τ_d + τ_b: still accelerating, no fault
-    const auto c = m.update({S(k * kTs), S(0), S(1.0 + k * 0.1), S(0)});
+  for (int k = 100; k <= 143; ++k) {  // up to t_c + τ_d + τ_b + T_w: still accelerating, no fault
+    const double w = 1.0 + k * 0.1;
+    angle += w * kTs;
+    const auto c = m.update({S(k * kTs), S(angle), S(w), S(0)});
     ASSERT_EQ(c.status, Status::Ok) << k;
     ASSERT_EQ(c.phase, BrakeMonitorPhase::Waiting) << k;
   }
-  EXPECT_EQ(m.update({S(0.125), S(0), S(13.5), S(0)}).phase, BrakeMonitorPhase::Checking);
+  // The first judgement: a shaft that keeps accelerating has no brake at all.
+  const double w = 1.0 + 144 * 0.1;
+  const auto c = m.update({S(0.144), S(angle + w * kTs), S(w), S(0)});
+  EXPECT_EQ(c.status, Status::BrakeFault);
+  EXPECT_LT(double(c.measured_deceleration), 0.0);
   m.reset();
   EXPECT_EQ(m.phase(), BrakeMonitorPhase::Idle);
 }
@@ -246,15 +336,17 @@ TYPED_TEST(BrakeMonitorTest, NothingIsCheckedBeforeArmingOrInsideTheDeadTimeAndL
 TYPED_TEST(BrakeMonitorTest, SamplesThatCannotBeJudgedLatchAFault) {
   using S = TypeParam;
   const S nan = std::numeric_limits<S>::quiet_NaN();
-  {
+  for (int which : {0, 1, 2}) {  // NaN speed, NaN angle, NaN time
     BrakeMonitor<S> m;
     ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
     m.arm(S(0));
     ASSERT_EQ(m.update({S(0.001), S(0), S(2), S(0)}).status, Status::Ok);
-    const auto c = m.update({S(0.002), S(0), nan, S(0)});
-    EXPECT_EQ(c.status, Status::NonFiniteMeasurement);
+    Estimate<S> bad{S(0.002), S(0.002), S(2), S(0)};
+    (which == 0 ? bad.speed : which == 1 ? bad.angle : bad.time) = nan;
+    const auto c = m.update(bad);
+    EXPECT_EQ(c.status, Status::NonFiniteMeasurement) << which;
     EXPECT_EQ(c.phase, BrakeMonitorPhase::Fault);
-    EXPECT_EQ(m.update({S(0.003), S(0), S(2), S(0)}).status, Status::NonFiniteMeasurement);
+    EXPECT_EQ(m.update({S(0.003), S(0.004), S(2), S(0)}).status, Status::NonFiniteMeasurement);
   }
   {
     BrakeMonitor<S> m;
@@ -274,6 +366,17 @@ TYPED_TEST(BrakeMonitorTest, SamplesThatCannotBeJudgedLatchAFault) {
     m.arm(std::numeric_limits<S>::infinity());
     EXPECT_EQ(m.update({S(0.1), S(0), S(2), S(0)}).status, Status::NonFiniteMeasurement);
   }
+  {  // finite but absurd angles overflow the fit: a fault, never a NaN verdict
+    BrakeMonitor<S> m;
+    ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
+    m.arm(S(0));
+    const S huge = std::numeric_limits<S>::max() / S(4);
+    BrakeCheck<S> c;
+    for (int k = 1; k <= 100 && c.status == Status::Ok; ++k)
+      c = m.update({S(k * kTs), (k % 2 ? huge : -huge), S(2), S(0)});
+    EXPECT_NE(c.status, Status::Ok);
+    EXPECT_TRUE(std::isfinite(double(c.measured_deceleration)));
+  }
 }
 
 TYPED_TEST(BrakeMonitorTest, RejectsInvalidParametersNamingTheField) {
@@ -289,24 +392,19 @@ TYPED_TEST(BrakeMonitorTest, RejectsInvalidParametersNamingTheField) {
   const S inf = std::numeric_limits<S>::infinity();
   check([](auto& p) { p.expected_deceleration = S(0); }, Status::InvalidDeceleration,
         "deceleration");
+  check([](auto& p) { p.coast_deceleration = S(kDecel); }, Status::InvalidCoastDeceleration,
+        "coast_deceleration");
+  check([&](auto& p) { p.coast_deceleration = -inf; }, Status::InvalidCoastDeceleration,
+        "coast_deceleration");
   check([&](auto& p) { p.dead_time = inf; }, Status::InvalidDeadTime, "dead_time");
   check([](auto& p) { p.brake_lag = S(-1); }, Status::InvalidBrakeLag, "brake_lag");
   check([](auto& p) { p.fraction = S(0); }, Status::InvalidBrakeFraction, "fraction");
   check([](auto& p) { p.fraction = S(1.5); }, Status::InvalidBrakeFraction, "fraction");
   check([](auto& p) { p.window = S(0); }, Status::InvalidMonitorWindow, "window");
+  check([](auto& p) { p.history = S(-1e-3); }, Status::InvalidMonitorHistory, "history");
+  check([&](auto& p) { p.angle_noise = inf; }, Status::InvalidAngleNoise, "angle_noise");
   check([](auto& p) { p.rest_speed = S(-1); }, Status::InvalidRestSpeed, "rest_speed");
   EXPECT_STRNE(predstop::status_message(Status::BrakeFault), "unknown status");
-}
-
-TYPED_TEST(BrakeMonitorTest, ExpectedMeanFollowsTheBrakeLag) {
-  using S = TypeParam;
-  BrakeMonitor<S> m;
-  ASSERT_EQ(m.configure(monitor_params<S>()), Status::Ok);
-  m.arm(S(kCommand));
-  // Over [τ_b, 3τ_b] after the dead time: a_e·(1 − τ_b(e^-1 − e^-3)/(2τ_b)).
-  const double t0 = kCommand + kDead + kLag;
-  const double expected = kDecel * (1.0 - (std::exp(-1.0) - std::exp(-3.0)) / 2.0);
-  EXPECT_NEAR(double(m.expected_mean(S(t0), S(t0 + 2 * kLag))), expected, 1e-4 * expected);
 }
 
 }  // namespace

@@ -82,7 +82,8 @@ TEST(BrakeSupervision, ABrakeAtThirtyPercentIsABrakeFaultWithinDeadTimeLagAnd20m
     ASSERT_TRUE(std::isfinite(r.brake_fault_time_s)) << seed;
     EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s, kDetectionBound + 1e-9) << seed;
   }
-  // With the paper's sensor noise a window may read high: that stop is caught one window later.
+  // With the paper's sensor noise: the fit's first judgement (σ ≈ 4.4 rad/s², 3.1 σ from the
+  // threshold) catches every one of these (1000 of 1000 seeds in `predstop sweep`).
   constexpr int kSeeds = 30;
   double latest = 0.0;
   int within = 0;
@@ -94,13 +95,13 @@ TEST(BrakeSupervision, ABrakeAtThirtyPercentIsABrakeFaultWithinDeadTimeLagAnd20m
     EXPECT_EQ(r.fault_decoder_flags, 0u);
     const double after = r.brake_fault_time_s - r.brake_fire_time_s;
     EXPECT_GE(after, ps::paper::dead_time_s + ps::paper::brake_lag_s) << seed;
-    EXPECT_LE(after, kDetectionBound + ps::paper::brake_monitor_window_s + 2e-3 + 1e-9) << seed;
+    EXPECT_LE(after, kDetectionBound + 2e-3 + 1e-9) << seed;
     EXPECT_LT(r.brake_measured_deceleration_rad_s2, r.brake_required_deceleration_rad_s2);
     EXPECT_TRUE(std::isnan(r.motor_braking_time_s));  // motor braking off on `paper`
     latest = std::max(latest, after);
     within += after <= kDetectionBound + 1e-9;
   }
-  EXPECT_GE(within, kSeeds * 9 / 10);
+  EXPECT_EQ(within, kSeeds);
   std::printf("30 %% brake: %d of %d detected within %.0f ms of the fire instant, latest %.1f ms\n",
               within, kSeeds, kDetectionBound * 1e3, latest * 1e3);
 }
@@ -112,7 +113,7 @@ TEST(BrakeSupervision, MotorBrakingStopsTheShaftWhenTheBrakeIsWeakOrDead) {
       ASSERT_TRUE(std::isfinite(r.brake_fault_time_s)) << share << " " << seed;
       EXPECT_EQ(r.fault_status, Status::BrakeFault);
       EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s,
-                kDetectionBound + ps::paper::brake_monitor_window_s + 2e-3 + 1e-9);
+                kDetectionBound + 2e-3 + 1e-9);
       // The bridge is back on from the detecting sample, driving against the motion.
       ASSERT_TRUE(std::isfinite(r.motor_braking_time_s));
       EXPECT_DOUBLE_EQ(r.motor_braking_time_s, r.brake_fault_time_s);
@@ -141,7 +142,7 @@ TEST(BrakeSupervision, ADeadBrakeWithoutMotorBrakingLeavesTheShaftRunning) {
   ASSERT_TRUE(std::isfinite(r.brake_fault_time_s));
   EXPECT_EQ(r.fault_status, Status::BrakeFault);
   EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s,
-            kDetectionBound + ps::paper::brake_monitor_window_s + 2e-3 + 1e-9);
+            kDetectionBound + 2e-3 + 1e-9);
   EXPECT_FALSE(r.settled);
   EXPECT_TRUE(std::isnan(r.final_error_rad));
   EXPECT_GT(std::abs(r.omega_rad_s.back()), 1.0);

@@ -73,6 +73,9 @@ enum class Status : std::uint8_t {
   BrakeFault,              //!< brake monitor: measured deceleration below the required share
   InvalidBrakeFraction,    //!< brake monitor fraction must be finite and in (0, 1]
   InvalidMonitorWindow,    //!< brake monitor window must be finite and > 0
+  InvalidCoastDeceleration,  //!< brake monitor coast_deceleration finite, < the expected one
+  InvalidMonitorHistory,   //!< brake monitor history must be finite and >= 0
+  InvalidAngleNoise,       //!< brake monitor angle_noise must be finite and >= 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -155,6 +158,10 @@ constexpr const char* status_message(Status s) noexcept {
       return "brake fault: measured deceleration below the required share of the expected one";
     case Status::InvalidBrakeFraction: return "fraction: must be finite and in (0, 1]";
     case Status::InvalidMonitorWindow: return "window: must be finite and > 0 [s]";
+    case Status::InvalidCoastDeceleration:
+      return "coast_deceleration: must be finite and < expected_deceleration [rad/s^2]";
+    case Status::InvalidMonitorHistory: return "history: must be finite and >= 0 [s]";
+    case Status::InvalidAngleNoise: return "angle_noise: must be finite and >= 0 [rad]";
   }
   return "unknown status";
 }
@@ -202,6 +209,9 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidPlausibilityBand: return "band";
     case Status::InvalidBrakeFraction: return "fraction";
     case Status::InvalidMonitorWindow: return "window";
+    case Status::InvalidCoastDeceleration: return "coast_deceleration";
+    case Status::InvalidMonitorHistory: return "history";
+    case Status::InvalidAngleNoise: return "angle_noise";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

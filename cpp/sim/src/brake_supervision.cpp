@@ -28,10 +28,11 @@ BrakeMonitorParams<double> core_monitor_params(const BrakeSupervisionParams& p,
                                           const BrakeExpectation& e) noexcept {
   BrakeMonitorParams<double> m;
   m.expected_deceleration = e.deceleration_rad_s2;
-  // Armed at the actuation instant: the dead time left is the estimate's own lag.
-  const double bw = std::min(p.bandwidth_rad_s, 0.5 / e.sample_period_s);
-  m.dead_time = bw > 0.0 ? p.lag_allowance_bandwidths / bw : 0.0;
+  m.coast_deceleration = e.coast_deceleration_rad_s2;
+  m.dead_time = 0.0;  // armed at the actuation: the dead time is behind it
   m.brake_lag = e.brake_lag_s;
+  m.history = p.history_s;
+  m.angle_noise = e.angle_noise_rad;
   m.fraction = p.fraction;
   m.window = p.window_s;
   m.rest_speed = p.rest_speed_rad_s;
@@ -45,7 +46,7 @@ void validate(const BrakeSupervisionParams& p, const BrakeExpectation& e,
               const std::string& prefix) {
   if (!p.monitor) return;
   check::positive(p.bandwidth_rad_s, prefix, "bandwidth_rad_s", "rad/s");
-  check::non_negative(p.lag_allowance_bandwidths, prefix, "lag_allowance_bandwidths", "1");
+  check::non_negative(p.history_s, prefix, "history_s", "s");
   check::non_negative(p.outlier_gate_rad, prefix, "outlier_gate_rad", "rad");
   check::non_negative(p.motor_braking_nm, prefix, "motor_braking_nm", "N*m");
   if (const Status s = predstop::validate(safety_observer(p, e)); s != Status::Ok) {
@@ -74,6 +75,7 @@ void BrakeSupervision::configure(const BrakeSupervisionParams& params,
                                  const BrakeExpectation& expectation) {
   validate(params, expectation);
   params_ = params;
+  latency_s_ = expectation.latency_s;
   if (!params_.monitor) return;
   // Validated above: both return Ok.
   observer_.configure(safety_observer(params_, expectation));
@@ -94,11 +96,17 @@ void BrakeSupervision::arm(double actuation_time) noexcept {
 
 const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) noexcept {
   if (!params_.monitor) return monitor_.last();
-  observer_.update(time, angle);
+  const Status seen = observer_.update(time, angle);
   Estimate<double> est = observer_.estimate();
   // A faulted channel (flagged sample) is nothing the monitor can judge: NaN latches its fault.
   if (observer_.faulted()) est.speed = std::numeric_limits<double>::quiet_NaN();
-  monitor_.update(est);
+  // The fit takes the raw angle, at the instant it was measured; a spike the gate rejected is
+  // left out of it (its sample is skipped, the observer's prediction is not data).
+  if (seen != Status::OutlierRejected) {
+    est.time = time - latency_s_;
+    est.angle = angle;
+    monitor_.update(est);
+  }
   const BrakeCheck<double>& c = monitor_.last();
   if (c.status == Status::BrakeFault && c.motor_braking && !motor_braking_done_) {
     // Until the safety estimate reads rest or reverses (the torque would drive it back).

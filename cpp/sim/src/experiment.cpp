@@ -135,6 +135,17 @@ IntegratorOptions integrator_options(const SimulationParams& s) {
 
 }  // namespace
 
+//! One angle sample's σ [rad]: white and colored noise and the quantization step q (q²/12) of
+//! the ideal sensor; the field noise over the field's amplitude on the magnet path.
+double sample_angle_noise_rad(const SensorParams& s) noexcept {
+  if (s.model != SensorModel::Ideal)
+    return s.magnet.amplitude_t > 0.0 ? s.magnet.field_noise_rms_t / s.magnet.amplitude_t : 0.0;
+  const int bits = s.resolution_bits;
+  const double q = bits > 0 ? 6.283185307179586 / std::ldexp(1.0, bits) : 0.0;
+  return std::sqrt(s.white_noise_rms_rad * s.white_noise_rms_rad +
+                   s.colored_noise_rms_rad * s.colored_noise_rms_rad + q * q / 12.0);
+}
+
 BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
   const PredictiveStopParams<double>& b = c.predictive;
   const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
@@ -143,9 +154,11 @@ BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
   // T_L > 0 opposes motion along +θ: it helps the brake when moving that way.
   e.deceleration_rad_s2 =
       (b.brake_torque + b.coulomb_torque + direction * b.load_torque) / b.inertia;
+  e.coast_deceleration_rad_s2 = (b.coulomb_torque + direction * b.load_torque) / b.inertia;
   e.brake_lag_s = b.brake_lag;
   e.sample_period_s = c.simulation.sample_period_s;
   e.latency_s = c.observer.latency;
+  e.angle_noise_rad = sample_angle_noise_rad(c.sensor);
   return e;
 }
 
@@ -234,15 +247,8 @@ Experiment::Experiment(const ExperimentConfig& config)
   supervision_.configure(config_.brake_monitor, brake_expectation(config_));
   BrakingLearnerParams<double> learner = config_.adaptation.learner;
   learner.prior = braking_model_of(config_.predictive, config_.target_rad < 0.0 ? -1.0 : 1.0);
-  if (config_.sensor.model == SensorModel::Ideal) {
-    // One sample's σ: white and colored noise, and the quantization step q (q²/12).
-    const int bits = config_.sensor.resolution_bits;
-    const double q = bits > 0 ? 6.283185307179586 / std::ldexp(1.0, bits) : 0.0;
-    learner.angle_noise_std = std::sqrt(config_.sensor.white_noise_rms_rad * config_.sensor.white_noise_rms_rad +
-                                        config_.sensor.colored_noise_rms_rad * config_.sensor.colored_noise_rms_rad +
-                                        q * q / 12.0);
-    if (!(learner.angle_noise_std > 0.0)) learner.angle_noise_std = 1e-6;
-  }
+  if (config_.sensor.model == SensorModel::Ideal)
+    learner.angle_noise_std = std::max(sample_angle_noise_rad(config_.sensor), 1e-6);
   learner_.configure(learner);  // validated above when adaptation uses it
   terminal_.configure(config_.adaptation.terminal);
   set_adaptation_frozen(config_.adaptation.frozen);
@@ -614,7 +620,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
     const BrakeCheck<double>& brake = supervision_.update(t, meas.flags == 0 ? meas.angle : kNaN);
     if (brake.status == Status::BrakeFault && std::isnan(r.brake_fault_time_s)) {
-      r.brake_fault_time_s = brake.fault_time;
+      r.brake_fault_time_s = t;  // the detecting sample (the monitor dates it by the latency)
       if (std::isnan(r.fault_time_s)) {
         r.fault_time_s = t;
         r.fault_decoder_flags = meas.flags;

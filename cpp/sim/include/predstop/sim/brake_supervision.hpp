@@ -3,13 +3,15 @@
 //! The drive's supervision of a brake stop in the engine: deceleration monitoring as for a safe
 //! stop 1 (IEC 61800-5-2 SS1) and, on a fault, motor braking.
 //!
-//! Safety channel: a tracking observer of its own on the same angle measurement (bandwidth
-//! bandwidth_rad_s, acceleration low-pass 4/bw, latency compensated like the control observer),
-//! independent of the observer that feeds the controller, feeds predstop::BrakeMonitor
-//! (brake_monitor.hpp) every sample. The monitor is armed at the actuation instant (fire time +
-//! τ_d: the drive disables the bridge and commands the brake); its dead time is the estimate's
-//! allowance lag_allowance_bandwidths/bw, its expectation the controller's belief of the brake,
-//! a_e = (T_b + T_c + d·T_L)/J along the direction of motion d, with the lag τ_b.
+//! Safety channel: predstop::BrakeMonitor (brake_monitor.hpp) fits the stop to the measured
+//! angles (from history_s before the actuation on, dated by the sensor's latency); a tracking
+//! observer of its own on the same measurement (bandwidth bandwidth_rad_s, acceleration
+//! low-pass 4/bw), independent of the observer that feeds the controller, gives it the direction
+//! and the rest of the shaft, and keeps the samples its outlier gate rejects out of the fit. The
+//! monitor is armed at the actuation (fire time + the drive's dead time: the drive knows when it
+//! disabled the bridge and commanded the brake), so its own dead time is 0; its expectation is
+//! the controller's belief of the brake: lag τ_b, a_e = (T_b + T_c + d·T_L)/J and
+//! a_c = (T_c + d·T_L)/J along the direction of motion d.
 //!
 //! Motor braking: on a BrakeFault with motor_braking_nm > 0 the bridge is re-enabled in torque
 //! mode against the motion (T = −d·motor_braking_nm, V = R·T/K_t + K_e·ω̂, saturated at the supply:
@@ -30,12 +32,12 @@ namespace predstop::sim {
 struct BrakeSupervisionParams {
   bool monitor{paper::brake_monitor_on};            //!< deceleration monitoring on or off
   double fraction{paper::brake_monitor_fraction};   //!< required share of a_e, in (0, 1] [1]
-  double window_s{paper::brake_monitor_window_s};   //!< T_w of one measurement [s]
+  //! T_w: how long the brake acts at full torque before the first judgement [s]
+  double window_s{paper::brake_monitor_window_s};
   //! bw of the safety channel's speed estimate [rad/s]; limited to 0.5/Ts (observer stability)
   double bandwidth_rad_s{paper::brake_monitor_bandwidth_rad_s};
-  //! The monitor's dead time after the actuation, the allowance for the estimate's lag, in units
-  //! of 1/bw [1]
-  double lag_allowance_bandwidths{paper::brake_monitor_lag_allowance};
+  //! How far before the fire time the monitor's fit of the angle reaches back [s]
+  double history_s{paper::brake_monitor_history_s};
   //! |innovation| above which the safety observer skips a sample [rad]; 0 = off
   double outlier_gate_rad{paper::brake_monitor_outlier_gate_rad};
   //! |ω̂| at or below which the stop is complete [rad/s]
@@ -47,9 +49,11 @@ struct BrakeSupervisionParams {
 //! What the drive believes of the brake stop it supervises (SI units).
 struct BrakeExpectation {
   double deceleration_rad_s2{0.0};  //!< a_e = (T_b + T_c + d·T_L)/J [rad/s²]
+  double coast_deceleration_rad_s2{0.0};  //!< a_c = (T_c + d·T_L)/J, the bridge off [rad/s²]
   double brake_lag_s{0.0};          //!< τ_b [s]
   double sample_period_s{paper::sample_period_s};  //!< Ts [s]
   double latency_s{0.0};            //!< age of the angle measurement [s]
+  double angle_noise_rad{0.0};      //!< σ of one angle sample; 0 = judge without it [rad]
 };
 
 
@@ -63,7 +67,8 @@ class BrakeSupervision {
   void configure(const BrakeSupervisionParams& params, const BrakeExpectation& expectation);
   //! Back to Idle: the observer unlocked, the monitor not armed, no motor braking.
   void reset() noexcept;
-  //! The brake was commanded at `actuation_time` [s]. Ignored when the monitor is off.
+  //! The drive disabled the bridge and commanded the brake at `actuation_time` [s] (fire time
+  //! + the drive's dead time). Ignored when the monitor is off.
   void arm(double actuation_time) noexcept;
   //! One sample: the measured angle at `time` (NaN for a flagged sample). noexcept.
   const BrakeCheck<double>& update(double time, double angle) noexcept;
@@ -84,6 +89,7 @@ class BrakeSupervision {
   BrakeSupervisionParams params_{};
   TrackingObserver<double> observer_{};
   BrakeMonitor<double> monitor_{};
+  double latency_s_{0.0};  // age of the angle measurement [s]
   bool motor_braking_{false};
   bool motor_braking_done_{false};
 };

@@ -177,23 +177,23 @@ inline constexpr double target_rad = 90.0 * kDegree;
 //! The drive checks every brake stop (brake_supervision.hpp): on in the reference run.
 inline constexpr bool brake_monitor_on = true;
 //! Required share of the expected deceleration [1]. A healthy stop decelerates at
-//! (T_b + T_c)/J = 44 rad/s², a brake at 30 % of its torque at 16 rad/s² (36 %); the window's
-//! measurement scatters by ≈ 3 rad/s² rms here. At 0.6 three of 200 nominal seeds tripped in the
-//! first window (the estimate still lagging); at 0.5 none did, and a weak brake read high by
-//! the noise is caught one window later.
-inline constexpr double brake_monitor_fraction = 0.5;
-//! Window of one deceleration measurement [s]: 10 ms, a fifth of the 55 ms brake stop, so a
-//! 30 % brake is judged at τ_d + τ_b + 8 ms + 10 ms (+ 1–2 samples) after the fire time. A
-//! heavier or noisier drive needs a longer one (scenarios heavy: 40 ms, noisy: 30 ms).
-inline constexpr double brake_monitor_window_s = 0.01;
+//! (T_b + T_c)/J = 44 rad/s², a brake at 30 % of its torque at 16 rad/s² (36 %): 0.68 puts the
+//! threshold (30 rad/s²) midway, 3.5 standard deviations of the first judgement (≈ 4 rad/s²
+//! here) from either. At 0.5 a fifth of the 30 % brakes read above it at the first judgement.
+inline constexpr double brake_monitor_fraction = 0.68;
+//! How long the brake acts at full torque before the monitor's first judgement [s]: 18.5 ms, so
+//! that the first judgement falls within 20 ms after τ_d + τ_b whatever the phase of the fire
+//! time within the 1 ms sample (and the 0.1 ms age of the sample). A heavier or noisier drive
+//! needs a longer one (scenarios heavy, noisy).
+inline constexpr double brake_monitor_window_s = 0.0185;
+//! How far before the actuation the monitor's fit of the angle reaches back [s]: 60 ms of the
+//! approach (40 ms before the fire time) pin down the speed the brake has to remove (40 ms:
+//! ≈ 5 rad/s² rms at the first judgement instead of 4.4).
+inline constexpr double brake_monitor_history_s = 0.06;
 //! Bandwidth of the safety channel's own speed estimate [rad/s] (a tracking observer on the angle
-//! measurement, independent of the control observer): 200 scattered the window's measurement
-//! too much for a 10 ms window, 120 lagged past the 20 ms allowed after τ_d + τ_b.
+//! measurement, independent of the control observer): the direction of the stop, its rest, the
+//! speed motor braking acts against, and the outlier gate of the monitor's samples.
 inline constexpr double brake_monitor_bandwidth_rad_s = 150.0;
-//! Dead time of the monitor after the actuation, in units of 1/bw [1]: the allowance for the
-//! lag of the safety channel's speed estimate (8 ms at 150 rad/s; 1.4/bw put every first window
-//! past the 20 ms, 0.8/bw let the lagging estimate trip a healthy brake).
-inline constexpr double brake_monitor_lag_allowance = 1.2;
 //! Outlier gate of the safety channel's observer [rad]: 1°, 20× the sensor's noise and 7× the
 //! travel of one sample at cruise; a spike (an EMI burst, 1–10°) would otherwise read as a
 //! deceleration step.
