@@ -74,7 +74,8 @@ void bind_enums(py::module_& m) {
       .value("INVALID_MONITOR_WINDOW", Status::InvalidMonitorWindow)
       .value("INVALID_COAST_DECELERATION", Status::InvalidCoastDeceleration)
       .value("INVALID_MONITOR_HISTORY", Status::InvalidMonitorHistory)
-      .value("INVALID_ANGLE_NOISE", Status::InvalidAngleNoise);
+      .value("INVALID_ANGLE_NOISE", Status::InvalidAngleNoise)
+      .value("INVALID_CRUISE_BANDWIDTH", Status::InvalidCruiseBandwidth);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

@@ -37,6 +37,10 @@ void bind_drive(py::module_& m) {
                  "observer on (θ, ω, d) driven by the measured motor current (SI units)")
       .def(py::init<>())
       .def_readwrite("bandwidth", &CP::bandwidth, "triple error pole at e^(−bw·Ts) [rad/s]")
+      .def_readwrite("cruise_bandwidth", &CP::cruise_bandwidth,
+                     "bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off")
+      .def_readwrite("narrowing_time", &CP::narrowing_time,
+                     "time constant of that narrowing, from the start of the motion [s]")
       .def_readwrite("sample_period", &CP::sample_period, "Ts [s]")
       .def_readwrite("latency", &CP::latency, "measurement age [s]")
       .def_readwrite("inertia", &CP::inertia, "J [kg·m²]")

@@ -128,6 +128,8 @@ class Status:
       INVALID_MONITOR_HISTORY
     
       INVALID_ANGLE_NOISE
+    
+      INVALID_CRUISE_BANDWIDTH
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -145,6 +147,7 @@ class Status:
     INVALID_CALIBRATION: typing.ClassVar[Status]
     INVALID_COAST_DECELERATION: typing.ClassVar[Status]
     INVALID_COVARIANCE_BOUND: typing.ClassVar[Status]
+    INVALID_CRUISE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
@@ -1318,6 +1321,14 @@ class CurrentObserverParams:
     def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def cruise_bandwidth(self) -> float:
+        """
+        bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off
+        """
+    @cruise_bandwidth.setter
+    def cruise_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def electrical_time_constant(self) -> float:
         """
         τ_e = L/R [s]; 0 = quasi-static current
@@ -1354,6 +1365,14 @@ class CurrentObserverParams:
         ...
     @max_consecutive_outliers.setter
     def max_consecutive_outliers(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def narrowing_time(self) -> float:
+        """
+        time constant of that narrowing, from the start of the motion [s]
+        """
+    @narrowing_time.setter
+    def narrowing_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def outlier_gate(self) -> float:

@@ -113,6 +113,8 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     # motor's nameplate torque constant; its gate is the tracking observer's, in degrees.
     cur = cfg.current_observer
     cur.bandwidth = s["observer.current_bandwidth_rad_s"]
+    cur.cruise_bandwidth = s["observer.current_cruise_bandwidth_rad_s"]
+    cur.narrowing_time = s["observer.current_narrowing_time_s"]
     cur.latency = s["sensor.latency_s"]
     cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
     cur.inertia = s["controller.model_inertia_kgm2"]
@@ -290,6 +292,7 @@ ENGINE_KEYS = {
     "kalman.outlier_gate": "observer.outlier_gate_deg",
     "kalman.latency": "sensor.latency_s",
     "current_observer.bandwidth": "observer.current_bandwidth_rad_s",
+    "current_observer.cruise_bandwidth": "observer.current_cruise_bandwidth_rad_s",
     "current_observer.latency": "sensor.latency_s",
     "current_observer.outlier_gate": "observer.outlier_gate_deg",
     "drive_model.horizon": "controller.prediction_horizon_s",

@@ -188,6 +188,11 @@ SCHEMA: tuple[Key, ...] = (
        "current-input observer on (θ, ω, d) driven by the measured motor current", choices=OBSERVERS),
     _k("observer", "current_bandwidth_rad_s", float, "rad/s",
        "current observer: triple error pole at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
+    _k("observer", "current_cruise_bandwidth_rad_s", float, "rad/s",
+       "current observer: the pole narrows to this while the shaft keeps moving, "
+       "bw_c + (bw − bw_c)·e^(−t/current_narrowing_time_s) (0 = off; <= current_bandwidth_rad_s)", **NONNEG),
+    _k("observer", "current_narrowing_time_s", float, "s",
+       "current observer: time constant of that narrowing, from the start of the motion", **NONNEG),
     _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
     _k("observer", "outlier_gate_deg", float, "deg",
        "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "

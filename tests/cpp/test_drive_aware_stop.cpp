@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
@@ -251,6 +252,53 @@ TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
               return q;
             }()),
             Status::InvalidBandwidth);
+}
+
+// The pole narrows from bw to bw_c while the shaft keeps moving: the cruise estimate passes less
+// of the angle noise; the start and a new start after sticking keep the wide pole.
+TEST(CurrentObserver, ThePoleNarrowsWhileTheShaftMovesAndWidensAgainWhenItSticks) {
+  CurrentObserverParams<double> wide;
+  wide.bandwidth = 30.0;
+  wide.coulomb_torque = 0.0;
+  CurrentObserverParams<double> narrowing = wide;
+  narrowing.cruise_bandwidth = 15.0;
+  narrowing.narrowing_time = 0.3;
+  CurrentObserver<double> a, b;
+  ASSERT_EQ(a.configure(wide), Status::Ok);
+  ASSERT_EQ(b.configure(narrowing), Status::Ok);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  double sum_a = 0, sum_b = 0, early = 0;
+  int n = 0;
+  double th = 0;
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = k * 1e-3;
+    const bool moving = k < 3000 || k >= 3500;  // stands still from 3.0 to 3.5 s
+    const double w = moving ? 2.0 : 0.0;
+    const double m = th + noise(rng);
+    a.update(t, m, 0.0);
+    b.update(t, m, 0.0);
+    th += w * 1e-3;
+    const double ea = a.estimate().speed - w, eb = b.estimate().speed - w;
+    if (k >= 1500 && k < 3000) {
+      sum_a += ea * ea;
+      sum_b += eb * eb;
+      ++n;
+    }
+    if ((k > 5 && k < 20) || (k > 3505 && k < 3520))
+      early = std::max(early, std::abs(a.estimate().speed - b.estimate().speed));
+  }
+  const double rms_a = std::sqrt(sum_a / n), rms_b = std::sqrt(sum_b / n);
+  EXPECT_LT(rms_b, 0.6 * rms_a) << rms_a << " " << rms_b;  // ≈ (15/30)^1.5 = 0.35
+  EXPECT_LT(early, 0.01 * 2.0);  // the starts see (nearly) the wide pole: 1 % of the step
+  CurrentObserver<double> c;
+  CurrentObserverParams<double> bad = narrowing;
+  bad.cruise_bandwidth = 40.0;  // wider than bw
+  EXPECT_EQ(c.configure(bad), Status::InvalidCruiseBandwidth);
+  bad.cruise_bandwidth = 15.0;
+  bad.narrowing_time = 0.0;
+  EXPECT_EQ(c.configure(bad), Status::InvalidCruiseBandwidth);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidCruiseBandwidth), "cruise_bandwidth");
 }
 
 }  // namespace

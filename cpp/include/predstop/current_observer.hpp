@@ -16,6 +16,8 @@
 //! integrate it (exact for any Ts; τ_e = 0 is the quasi-static limit i_ω = i_θ = i_k). While the shaft
 //! sticks (|ω̂| below stick_speed and the motor torque within the Coulomb band) α_u = 0.
 //! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp).
+//! Optionally the pole narrows while the shaft keeps moving (cruise_bandwidth, narrowing_time):
+//! the start needs the wide one, the cruise passes less angle noise into ω̂ with the narrow one.
 
 #include <cmath>
 
@@ -27,6 +29,11 @@ namespace predstop {
 template <class Scalar>
 struct CurrentObserverParams {
   Scalar bandwidth{Scalar(60)};        //!< bw [rad/s]: the triple error pole at e^{−bw·Ts}
+  //! bw_c [rad/s]: with 0 < bw_c < bw the pole narrows from bw to bw_c as the shaft keeps
+  //! moving, bw(τ) = bw_c + (bw − bw_c)·e^{−τ/T_n}, τ the time since |ω̂| rose to stick_speed;
+  //! 0 = bw throughout
+  Scalar cruise_bandwidth{0};
+  Scalar narrowing_time{0};            //!< T_n of that narrowing [s]
   Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
   Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
   Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
@@ -45,6 +52,9 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
   if (!detail::finite_positive(p.bandwidth) || p.bandwidth * p.sample_period > Scalar(0.5))
     return Status::InvalidBandwidth;
+  if (!detail::finite_non_negative(p.cruise_bandwidth) || p.cruise_bandwidth > p.bandwidth ||
+      (p.cruise_bandwidth > Scalar(0) && !detail::finite_positive(p.narrowing_time)))
+    return Status::InvalidCruiseBandwidth;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
   if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
@@ -67,11 +77,6 @@ class CurrentObserver {
     const Status s = detail::adopt_params(params, params_, configured_);
     if (configured_) {
       const Scalar ts = params_.sample_period;
-      const Scalar p = std::exp(-params_.bandwidth * ts);
-      const Scalar q = Scalar(1) - p;
-      k1_ = Scalar(1) - p * p * p;
-      k2_ = Scalar(3) * q * q * (Scalar(1) + p) / (Scalar(2) * ts);
-      k3_ = q * q * q / (ts * ts);
       // Weights of the current's exponential approach over one sample (see the file comment).
       const Scalar tau = params_.electrical_time_constant;
       const Scalar r = tau / ts;
@@ -90,6 +95,9 @@ class CurrentObserver {
     angle_ = speed_ = disturbance_ = Scalar(0);
     current_ = Scalar(0);
     outliers_ = 0;
+    moving_ = false;
+    moving_since_ = Scalar(0);
+    if (configured_) gains(params_.bandwidth);  // the wide pole until the shaft moves
     faulted_ = false;
   }
 
@@ -133,6 +141,7 @@ class CurrentObserver {
       angle_ = measured_angle;  // re-lock: the jump persisted, it is real
       return Status::Ok;
     }
+    narrow(time);
     angle_ += k1_ * innovation;
     speed_ += k2_ * innovation;
     disturbance_ += k3_ * innovation;
@@ -171,8 +180,39 @@ class CurrentObserver {
     return (drive - p.viscous_coefficient * speed - p.coulomb_torque * friction_sign) / p.inertia;
   }
 
+  //! The gains that place the triple error pole at p = e^{−bw·Ts}.
+  void gains(Scalar bw) noexcept {
+    const Scalar ts = params_.sample_period;
+    const Scalar p = std::exp(-bw * ts);
+    const Scalar q = Scalar(1) - p;
+    k1_ = Scalar(1) - p * p * p;
+    k2_ = Scalar(3) * q * q * (Scalar(1) + p) / (Scalar(2) * ts);
+    k3_ = q * q * q / (ts * ts);
+  }
+
+  //! bw(τ) while the shaft moves (see cruise_bandwidth); back to bw when it sticks. The start
+  //! (breakaway, the speed loop's transient) needs the wide pole, the cruise the narrow one.
+  void narrow(Scalar time) noexcept {
+    const CurrentObserverParams<Scalar>& p = params_;
+    if (!(p.cruise_bandwidth > Scalar(0))) return;
+    if (std::abs(speed_) < p.stick_speed) {
+      if (moving_) gains(p.bandwidth);
+      moving_ = false;
+      return;
+    }
+    if (!moving_) {
+      moving_ = true;
+      moving_since_ = time;
+    }
+    const Scalar tau = time - moving_since_;
+    gains(p.cruise_bandwidth +
+          (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time));
+  }
+
   CurrentObserverParams<Scalar> params_{};
   Scalar k1_{0}, k2_{0}, k3_{0};
+  Scalar moving_since_{0};  // instant |ω̂| last rose to stick_speed [s]
+  bool moving_{false};
   Scalar settle_{0};              // e^{−Ts/τ_e}
   Scalar start_weight_speed_{0};  // (τ_e/Ts)(1 − e^{−Ts/τ_e})
   Scalar start_weight_angle_{0};  // 2[τ_e/Ts − (τ_e/Ts)²(1 − e^{−Ts/τ_e})]

@@ -76,6 +76,7 @@ enum class Status : std::uint8_t {
   InvalidCoastDeceleration,  //!< brake monitor coast_deceleration finite, < the expected one
   InvalidMonitorHistory,   //!< brake monitor history must be finite and >= 0
   InvalidAngleNoise,       //!< brake monitor angle_noise must be finite and >= 0
+  InvalidCruiseBandwidth,  //!< current observer cruise_bandwidth in [0, bandwidth], T_n > 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -162,6 +163,9 @@ constexpr const char* status_message(Status s) noexcept {
       return "coast_deceleration: must be finite and < expected_deceleration [rad/s^2]";
     case Status::InvalidMonitorHistory: return "history: must be finite and >= 0 [s]";
     case Status::InvalidAngleNoise: return "angle_noise: must be finite and >= 0 [rad]";
+    case Status::InvalidCruiseBandwidth:
+      return "cruise_bandwidth: must be finite, >= 0 and <= bandwidth, with narrowing_time "
+             "finite and > 0 when it is > 0 [rad/s]";
   }
   return "unknown status";
 }
@@ -212,6 +216,7 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidCoastDeceleration: return "coast_deceleration";
     case Status::InvalidMonitorHistory: return "history";
     case Status::InvalidAngleNoise: return "angle_noise";
+    case Status::InvalidCruiseBandwidth: return "cruise_bandwidth";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

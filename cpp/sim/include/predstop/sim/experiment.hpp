@@ -156,6 +156,8 @@ inline constexpr PredictorKind paper_predictor = PredictorKind::DriveModel;
 inline CurrentObserverParams<double> paper_current_observer() {
   CurrentObserverParams<double> o;
   o.bandwidth = paper::current_observer_bandwidth_rad_s;
+  o.cruise_bandwidth = paper::current_observer_cruise_bandwidth_rad_s;
+  o.narrowing_time = paper::current_observer_narrowing_time_s;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
   o.inertia = paper::inertia_kgm2;

@@ -143,6 +143,14 @@ inline constexpr double kalman_initial_acceleration_std_rad_s2 = 1.0;
 //! observer's passes less angle noise into ω̂ (bw·Ts = 0.03). Over 300 envelope runs
 //! (30–400 °/s, 5–720°) the drive-aware p99 was 0.16° at 60 rad/s, 0.11° at 30 and 20.
 inline constexpr double current_observer_bandwidth_rad_s = 30.0;
+//! Narrowing of that pole while the shaft keeps moving [rad/s], [s]: off on `paper`. With a
+//! perfect model 30 → 15 rad/s at 0.3 s cut the error's spread from 0.044° to 0.027° for
+//! commands 0.6–2 s into the move (1000 envelope runs, seed 3; nominal p99 0.068° → 0.054°),
+//! but with an unknown plant (J ±30 %, load ±3 mN·m) the narrow pole follows the model's error
+//! more slowly: p50 0.84° → 1.03°, p95 7.3° → 8.5°. A default must hold for the plant one has;
+//! a well-identified drive can turn it on (README, observer).
+inline constexpr double current_observer_cruise_bandwidth_rad_s = 0.0;
+inline constexpr double current_observer_narrowing_time_s = 0.3;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
