@@ -418,8 +418,11 @@ void run_brake_monitor(Report& rep, Reader& r) {
   p.expected_deceleration = r.around<S>(40);
   p.dead_time = r.around<S>(0.02);
   p.brake_lag = r.around<S>(0.005);
-  p.fraction = r.around<S>(0.5);
-  p.window = r.around<S>(0.01);
+  p.coast_deceleration = r.chance(128) ? r.around<S>(4) : S(0);
+  p.fraction = r.around<S>(0.68);
+  p.window = r.around<S>(0.0185);
+  p.history = r.around<S>(0.04);
+  p.angle_noise = r.chance(128) ? r.around<S>(1e-3) : S(0);
   p.rest_speed = r.around<S>(1e-3);
   p.motor_braking = r.chance(128);
   BrakeMonitor<S> m;
@@ -433,6 +436,7 @@ void run_brake_monitor(Report& rep, Reader& r) {
     if (k == arm_at) m.arm(r.chance(230) ? e.time : r.scalar<S>());
     const BrakeCheck<S> c = m.update(e);
     rep.check(finite(c.measured_deceleration) && finite(c.required_deceleration) &&
+                  finite(c.deceleration_std) && finite(c.fitted_speed) &&
                   finite(c.fault_time) && finite(c.direction),
               "non-finite brake check", k);
     rep.check(c.status == Status::Ok || c.status == Status::BrakeFault ||
