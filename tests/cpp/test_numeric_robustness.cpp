@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/current_observer.hpp"
 #include "predstop/event_time.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/kinematics.hpp"
@@ -353,6 +354,54 @@ TEST(NumericRobustnessDouble, KinematicsWithoutSpuriousOverflowOrUnderflow) {
               1e-8 * 9.35694948e304);
   EXPECT_NEAR(predstop::braking_distance_constant(1e-200, 1e-300), 5e-101, 1e-10 * 5e-101);
   EXPECT_NEAR(predstop::braking_distance_constant(1e200, 1e100), 5e299, 1e-10 * 5e299);
+}
+
+// Found by tests/fuzz (the current observer had no overflow guard): a finite but huge current
+// made the estimate infinite with Status::Ok.
+TYPED_TEST(NumericRobustness, CurrentObserverFaultsInsteadOfReturningInf) {
+  using S = TypeParam;
+  predstop::CurrentObserver<S> o;
+  ASSERT_EQ(o.configure({}), Status::Ok);
+  ASSERT_EQ(o.update(S(0), S(0), S(0.1)), Status::Ok);
+  ASSERT_EQ(o.update(S(0.001), S(0.001), S(0.1)), Status::Ok);
+  const Status s = o.update(S(0.002), S(0.002), std::numeric_limits<S>::max());
+  EXPECT_EQ(s, Status::Fault);
+  EXPECT_TRUE(o.faulted());
+  EXPECT_TRUE(finite_estimate(o.estimate()));
+  EXPECT_TRUE(std::isfinite(o.disturbance()));
+}
+
+// Found by tests/fuzz: after one forward time glitch every later sample was NonIncreasingTime,
+// for good (the Kalman observer re-initializes after max_consecutive_outliers of them).
+TYPED_TEST(NumericRobustness, CurrentObserverReacquiresAfterAForwardTimeGlitch) {
+  using S = TypeParam;
+  predstop::CurrentObserverParams<S> p;  // max_consecutive_outliers = 3
+  predstop::CurrentObserver<S> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::Ok);
+  ASSERT_EQ(o.update(S(1e6), S(0.0264), S(0)), Status::Ok);  // the glitch
+  for (int k = 11; k < 11 + p.max_consecutive_outliers; ++k)
+    EXPECT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::NonIncreasingTime) << k;
+  const int k = 11 + p.max_consecutive_outliers;
+  EXPECT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::Ok);  // acquired afresh
+  EXPECT_EQ(o.estimate().time, S(k * 1e-3));
+  EXPECT_EQ(o.update(S((k + 1) * 1e-3), S((k + 1) * 2.4e-3), S(0)), Status::Ok);
+  EXPECT_TRUE(finite_estimate(o.estimate()));
+}
+
+// Found by tests/fuzz: a load whose acceleration T_L/J overflows, or its extrapolation over the
+// latency, was accepted and made the estimate infinite at rest already.
+TEST(NumericRobustnessFloat, CurrentObserverRejectsALoadOrLatencyThatOverflowsAtRest) {
+  predstop::CurrentObserverParams<float> p;
+  p.load_torque = -std::numeric_limits<float>::max();
+  predstop::CurrentObserver<float> o;
+  EXPECT_EQ(o.configure(p), Status::InvalidLoadTorque);
+  p.load_torque = 1e-3f;  // 2 rad/s² at rest
+  p.latency = 1e20f;
+  EXPECT_EQ(o.configure(p), Status::InvalidLatency);
+  p.latency = 1e-3f;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  EXPECT_TRUE(finite_estimate(o.estimate()));
 }
 
 }  // namespace

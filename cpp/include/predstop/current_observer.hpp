@@ -15,7 +15,8 @@
 //! measured i_k. i_ω and i_θ are that current's averages weighted as the speed and the angle
 //! integrate it (exact for any Ts; τ_e = 0 is the quasi-static limit i_ω = i_θ = i_k). While the shaft
 //! sticks (|ω̂| below stick_speed and the motor torque within the Coulomb band) α_u = 0.
-//! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp).
+//! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp); a time
+//! that does not increase is skipped and re-acquired after a few, as in the Kalman observer.
 
 #include <cmath>
 
@@ -53,6 +54,13 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.stick_speed))
     return Status::InvalidFriction;
   if (!is_finite(p.load_torque)) return Status::InvalidLoadTorque;
+  // The friction and load accelerations must be numbers, and so must their extrapolation over
+  // the latency: (|T_L| + T_c)/J or its ·L² overflowing (T_L = −3e38 in float, L = 1e23 s) would
+  // make every estimate infinite, at rest already.
+  if (!is_finite(p.coulomb_torque / p.inertia)) return Status::InvalidFriction;
+  const Scalar rest_acceleration = (std::abs(p.load_torque) + p.coulomb_torque) / p.inertia;
+  if (!is_finite(rest_acceleration)) return Status::InvalidLoadTorque;
+  if (!is_finite(rest_acceleration * p.latency * p.latency)) return Status::InvalidLatency;
   if (!detail::finite_non_negative(p.electrical_time_constant))
     return Status::InvalidElectricalTimeConstant;
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
@@ -90,25 +98,87 @@ class CurrentObserver {
     angle_ = speed_ = disturbance_ = Scalar(0);
     current_ = Scalar(0);
     outliers_ = 0;
+    stale_ = 0;
     faulted_ = false;
   }
 
   //! One sample: the (unwrapped) angle measured `latency` before `time` and the motor current
-  //! measured at `time` [A]. Non-finite input latches a fault (Status::Fault, last estimate kept).
+  //! measured at `time` [A]. Non-finite input, or input so large that the estimate would not be
+  //! finite, latches a fault (Status::Fault, last finite estimate kept). A time that does not
+  //! increase skips the sample (Status::NonIncreasingTime); after max_consecutive_outliers such
+  //! samples in a row the observer re-initializes on the next one, so it never freezes.
   Status update(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle) ||
         !is_finite(measured_current)) {
       faulted_ = true;
       return Status::Fault;
     }
-    if (!initialized_) {
-      time_ = time;
-      angle_ = measured_angle;
-      current_ = measured_current;
-      initialized_ = true;
-      return Status::Ok;
+    // A finite but huge current, angle or latency can overflow the state or its extrapolation:
+    // keep the last finite estimate and latch the fault, as the tracking observer does.
+    const Scalar saved[5] = {time_, angle_, speed_, disturbance_, current_};
+    const bool was_initialized = initialized_;
+    const Status status = observe(time, measured_angle, measured_current);
+    const Estimate<Scalar> e = estimate();
+    if (is_finite(angle_) && is_finite(speed_) && is_finite(disturbance_) && is_finite(e.angle) &&
+        is_finite(e.speed) && is_finite(e.acceleration))
+      return status;
+    time_ = saved[0];
+    angle_ = saved[1];
+    speed_ = saved[2];
+    disturbance_ = saved[3];
+    current_ = saved[4];
+    initialized_ = was_initialized;
+    faulted_ = true;
+    return Status::Fault;
+  }
+
+  //! Estimate extrapolated over the latency to the sample instant; ε = α_u(i_k) + d̂.
+  Estimate<Scalar> estimate() const noexcept {
+    const Scalar L = params_.latency;
+    const Scalar a = acceleration();
+    Estimate<Scalar> e;
+    e.time = time_;
+    e.angle = angle_ + speed_ * L + Scalar(0.5) * a * L * L;
+    e.speed = speed_ + a * L;
+    e.acceleration = a;
+    return e;
+  }
+
+  //! ε̂ at the last sample: the current's acceleration plus the disturbance [rad/s²].
+  Scalar acceleration() const noexcept {
+    return input_acceleration(current_, speed_) + disturbance_;
+  }
+  //! d̂, the acceleration the motor model does not explain [rad/s²].
+  Scalar disturbance() const noexcept { return disturbance_; }
+  bool faulted() const noexcept { return faulted_; }
+  bool initialized() const noexcept { return initialized_; }
+  const CurrentObserverParams<Scalar>& params() const noexcept { return params_; }
+
+ private:
+  //! (Re-)initialize on a measurement at rest (as after reset()).
+  Status start(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+    time_ = time;
+    angle_ = measured_angle;
+    current_ = measured_current;
+    speed_ = disturbance_ = Scalar(0);
+    outliers_ = 0;
+    stale_ = 0;
+    initialized_ = true;
+    return Status::Ok;
+  }
+
+  //! The observer step proper (prediction, gate, correction).
+  Status observe(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+    if (!initialized_) return start(time, measured_angle, measured_current);
+    if (!(time > time_)) {
+      if (stale_ < params_.max_consecutive_outliers) {
+        ++stale_;
+        return Status::NonIncreasingTime;
+      }
+      // A forward time glitch or a clock reset would skip every later sample: acquire afresh.
+      return start(time, measured_angle, measured_current);
     }
-    if (!(time > time_)) return Status::NonIncreasingTime;
+    stale_ = 0;
     time_ = time;
     const Scalar ts = params_.sample_period;
     // The current's path over the sample: settled value i_∞, then its speed and angle averages.
@@ -139,29 +209,6 @@ class CurrentObserver {
     return Status::Ok;
   }
 
-  //! Estimate extrapolated over the latency to the sample instant; ε = α_u(i_k) + d̂.
-  Estimate<Scalar> estimate() const noexcept {
-    const Scalar L = params_.latency;
-    const Scalar a = acceleration();
-    Estimate<Scalar> e;
-    e.time = time_;
-    e.angle = angle_ + speed_ * L + Scalar(0.5) * a * L * L;
-    e.speed = speed_ + a * L;
-    e.acceleration = a;
-    return e;
-  }
-
-  //! ε̂ at the last sample: the current's acceleration plus the disturbance [rad/s²].
-  Scalar acceleration() const noexcept {
-    return input_acceleration(current_, speed_) + disturbance_;
-  }
-  //! d̂, the acceleration the motor model does not explain [rad/s²].
-  Scalar disturbance() const noexcept { return disturbance_; }
-  bool faulted() const noexcept { return faulted_; }
-  bool initialized() const noexcept { return initialized_; }
-  const CurrentObserverParams<Scalar>& params() const noexcept { return params_; }
-
- private:
   //! α_u = (K_t i − B ω − T_c sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
   Scalar input_acceleration(Scalar current, Scalar speed) const noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
@@ -182,6 +229,7 @@ class CurrentObserver {
   Scalar disturbance_{0};
   Scalar current_{0};  // current of the last sample [A]
   int outliers_{0};
+  int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};
   bool faulted_{false};
   bool configured_{false};
