@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "predstop/current_observer.hpp"
+#include "predstop/drive_aware_stop.hpp"
 #include "predstop/event_time.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/kinematics.hpp"
@@ -402,6 +403,26 @@ TEST(NumericRobustnessFloat, CurrentObserverRejectsALoadOrLatencyThatOverflowsAt
   p.latency = 1e-3f;
   ASSERT_EQ(o.configure(p), Status::Ok);
   EXPECT_TRUE(finite_estimate(o.estimate()));
+}
+
+// Found by tests/fuzz: the drive-aware stop had no output guard; two finite times far apart
+// (−0.9·max, then +0.9·max) made the averaged command instant Inf in a Drive command.
+TYPED_TEST(NumericRobustness, DriveAwareStopFaultsInsteadOfAnInfiniteCommandInstant) {
+  using S = TypeParam;
+  predstop::DriveAwareStopParams<S> p;
+  p.stop.target = S(0.3);
+  p.stop.fire_time_filter = S(0.06);
+  predstop::DriveAwareStop<S> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  const S m = std::numeric_limits<S>::max();
+  const predstop::DriveSignals<S> drive{S(2.4), S(0.05), S(0.1), S(0)};
+  const predstop::Command<S> first = stop.step({-m * S(0.9), S(0), S(2.4), S(0)}, drive);
+  ASSERT_TRUE(finite_command(first));
+  const predstop::Command<S> c = stop.step({m * S(0.9), S(0.0024), S(2.4), S(0)}, drive);
+  EXPECT_TRUE(finite_command(c));
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(c.status, Status::Fault);
+  EXPECT_EQ(stop.phase(), predstop::StopPhase::Fault);
 }
 
 }  // namespace

@@ -159,7 +159,7 @@ class DriveAwareStop {
     const Scalar stop_now = target + dir * late;
     const bool smoothing = params_.stop.fire_time_filter > Scalar(0);
     if (late >= Scalar(0)) {
-      if (!smoothing) return life_.schedule(t, t, stop_now, late);  // too close: brake now
+      if (!smoothing) return life_.checked(life_.schedule(t, t, stop_now, late));  // brake now
       // The command instant was passed about late/|ω| ago: average that instant.
       const Scalar w = std::abs(model_.state_after(first, v_first, dead_time_phase_).speed);
       const Scalar passed = w > Scalar(0) ? late / w : Scalar(0);
@@ -202,7 +202,9 @@ class DriveAwareStop {
     out.kind = CommandKind::Drive;
     detail::decide_fire(out, life_, t, when, params_.stop.sample_period, params_.stop.target,
                         stop_now, late);
-    return out;
+    // The output guard of the other stops: finite input whose instant overflows (a time near
+    // the largest number, or the average of two far apart) faults instead of an Inf command.
+    return life_.checked(out);
   }
 
   //! Illinois regula falsi for miss(δ) = 0 on [0, Ts], miss(0) = g0 < 0 <= g1 = miss(Ts).
