@@ -425,4 +425,20 @@ TYPED_TEST(NumericRobustness, DriveAwareStopFaultsInsteadOfAnInfiniteCommandInst
   EXPECT_EQ(stop.phase(), predstop::StopPhase::Fault);
 }
 
+// Found by tests/fuzz (UBSan): τ_d/Ts and horizon/Ts past INT_MAX were cast to int at
+// configure (undefined behaviour), and a step costs that many model samples.
+TYPED_TEST(NumericRobustness, DriveAwareStopBoundsItsSampleCounts) {
+  using S = TypeParam;
+  predstop::DriveAwareStopParams<S> p;
+  predstop::DriveAwareStop<S> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  p.stop.sample_period = S(1e-12);  // τ_d = 20 ms: 2e10 samples
+  EXPECT_EQ(stop.configure(p), Status::InvalidDeadTime);
+  p = predstop::DriveAwareStopParams<S>{};
+  p.horizon = S(1e4);  // 1e7 samples
+  EXPECT_EQ(stop.configure(p), Status::InvalidHorizon);
+  p.horizon = S(100);
+  EXPECT_EQ(stop.configure(p), Status::Ok);
+}
+
 }  // namespace

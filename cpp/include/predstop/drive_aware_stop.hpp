@@ -12,7 +12,8 @@
 //! inside the sample (regula falsi on the model's sub-sampled trajectory), so the accuracy does not
 //! depend on Ts; a move too short to stop on the target brakes at once and reports the overshoot.
 //! Cost per sample: τ_d/Ts + 2 model samples and two rest-angle evaluations, plus the look-ahead
-//! of the averaged command instant (bounded by `horizon`) when fire_time_filter > 0.
+//! of the averaged command instant (bounded by `horizon`) when fire_time_filter > 0; validate()
+//! bounds τ_d/Ts and horizon/Ts to 1e6 samples each.
 
 #include <cmath>
 #include <limits>
@@ -65,6 +66,11 @@ inline Status validate(const DriveAwareStopParams<Scalar>& p) noexcept {
   if (const Status s = validate(p.stop); s != Status::Ok) return s;
   if (const Status s = validate(drive_model_of(p)); s != Status::Ok) return s;
   if (!detail::finite_non_negative(p.horizon)) return Status::InvalidHorizon;
+  // τ_d/Ts and horizon/Ts become sample counts (int) and the model samples of a step: a count
+  // past INT_MAX was undefined behaviour, a large one an unbounded step. At most 1e6 each.
+  const Scalar max_samples = Scalar(1e6);
+  if (!(p.stop.dead_time / p.stop.sample_period <= max_samples)) return Status::InvalidDeadTime;
+  if (!(p.horizon / p.stop.sample_period <= max_samples)) return Status::InvalidHorizon;
   return Status::Ok;
 }
 
