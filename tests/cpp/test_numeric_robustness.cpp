@@ -9,6 +9,7 @@
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/event_time.hpp"
+#include "predstop/identification.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/kinematics.hpp"
 #include "predstop/magnet_decoder.hpp"
@@ -439,6 +440,30 @@ TYPED_TEST(NumericRobustness, DriveAwareStopBoundsItsSampleCounts) {
   EXPECT_EQ(stop.configure(p), Status::InvalidHorizon);
   p.horizon = S(100);
   EXPECT_EQ(stop.configure(p), Status::Ok);
+}
+
+// Found by tests/fuzz: a finite current whose K_t·i overflows left the identifier's current
+// filter Inf (NaN with current_filter_time = 0): every later sample was NonFiniteSample.
+TYPED_TEST(NumericRobustness, DriveIdentifierSurvivesACurrentWhoseTorqueOverflows) {
+  using S = TypeParam;
+  for (const S filter : {S(0), S(0.02)}) {
+    predstop::DriveIdentifierParams<S> p;
+    p.torque_constant = S(4);
+    p.current_filter_time = filter;
+    predstop::DriveIdentifier<S> id;
+    ASSERT_EQ(id.configure(p), Status::Ok);
+    predstop::DriveSample<S> d;
+    d.estimate = Estimate<S>{S(0), S(0), S(2.4), S(10)};
+    d.current = S((6e-4 * 10 + 3e-3) / 4);
+    for (int k = 0; k < 20; ++k) ASSERT_EQ(id.update(d), Status::Ok) << k;
+    predstop::DriveSample<S> spike = d;
+    spike.current = std::numeric_limits<S>::max() / S(2);
+    const S inertia = id.inertia();
+    EXPECT_EQ(id.update(spike), Status::NonFiniteSample);
+    EXPECT_EQ(id.inertia(), inertia);
+    EXPECT_EQ(id.update(d), Status::Ok) << double(filter);
+    EXPECT_TRUE(std::isfinite(id.inertia()) && std::isfinite(id.inertia_std()));
+  }
 }
 
 }  // namespace

@@ -251,8 +251,9 @@ class DriveIdentifier {
   void set_frozen(bool frozen) noexcept { rls_.set_frozen(frozen); }
   bool frozen() const noexcept { return rls_.frozen(); }
 
-  //! One sample while the drive drives (not while braking). Faulted or non-finite samples and
-  //! samples near rest change nothing. noexcept, allocation-free.
+  //! One sample while the drive drives (not while braking). Faulted or non-finite samples (or a
+  //! current so large that K_t·i overflows) and samples near rest change nothing. noexcept,
+  //! allocation-free.
   Status update(const DriveSample<Scalar>& s) noexcept {
     if (!configured_) return Status::NotConfigured;
     const Estimate<Scalar>& e = s.estimate;
@@ -264,13 +265,17 @@ class DriveIdentifier {
       ++spikes_;
       return Status::OutlierRejected;
     }
-    spikes_ = 0;
-    last_current_ = s.current;
     const Scalar torque = params_.torque_constant * s.current;
     const Scalar ts = params_.sample_period;
     const Scalar tf = params_.current_filter_time;
     // Both sides of eq. 1 through the same filter: LPF(K_t·i) = J·α̂ + T_resist·LPF(sign ω̂).
-    filtered_torque_ = (tf * filtered_torque_ + ts * torque) / (tf + ts);
+    const Scalar filtered_torque = (tf * filtered_torque_ + ts * torque) / (tf + ts);
+    // A finite current so large that K_t·i overflows would leave the filter Inf (NaN once
+    // multiplied by tf = 0) for good, and every later sample rejected: changes nothing instead.
+    if (!is_finite(filtered_torque)) return Status::NonFiniteSample;
+    spikes_ = 0;
+    last_current_ = s.current;
+    filtered_torque_ = filtered_torque;
     filtered_sign_ = (tf * filtered_sign_ + ts * sign(e.speed)) / (tf + ts);
     if (std::abs(e.speed) < params_.min_speed) return Status::Ok;
     typename Rls::Vector phi;
