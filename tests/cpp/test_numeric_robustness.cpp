@@ -466,4 +466,31 @@ TYPED_TEST(NumericRobustness, DriveIdentifierSurvivesACurrentWhoseTorqueOverflow
   }
 }
 
+// Found by tests/fuzz: a strongly exciting regressor (α = 27768 rad/s² beside sgn ω ≈ 1, float)
+// cancelled a variance to ~0 beside a large covariance. That P is no covariance (P01² > P00·P11);
+// the trace bound does not see it, forgetting grew it until it overflowed, and every later
+// sample was NonFiniteSample.
+TEST(NumericRobustnessFloat, RlsCovarianceStaysACovarianceUnderStrongExcitation) {
+  for (const float lambda : {0.999f, 0.011f}) {
+    predstop::RlsParams<float, 2> p;
+    p.prior << 5e-4f, 2e-3f;
+    p.prior_std << 2.5e-4f, 5e-3f;
+    p.forgetting = lambda;
+    p.noise_std = 2e-4f;
+    p.max_covariance_trace = 1e22f;
+    predstop::RecursiveLeastSquares<float, 2> rls;
+    ASSERT_EQ(rls.configure(p), Status::Ok);
+    float sign = 0.0f;  // sgn ω through the identifier's low-pass, as the identifier has it
+    for (int k = 0; k < 300; ++k) {
+      sign = (0.02f * sign + 0.001f) / 0.021f;
+      const Eigen::Vector2f phi(27768.6f, sign);
+      ASSERT_EQ(rls.update(phi, 6.5e-4f * 27768.6f + 3e-3f * sign), Status::Ok)
+          << lambda << " " << k;
+      const auto& P = rls.covariance();
+      ASSERT_LE(std::abs(P(0, 1)), std::sqrt(P(0, 0)) * std::sqrt(P(1, 1)) * 1.0001f)
+          << lambda << " " << k;
+    }
+  }
+}
+
 }  // namespace

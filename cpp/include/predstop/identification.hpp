@@ -112,6 +112,16 @@ class RecursiveLeastSquares {
     p = Scalar(0.5) * (p + p.transpose()).eval();  // keep P symmetric in finite precision
     for (int i = 0; i < N; ++i)
       if (!(p(i, i) > Scalar(0))) p(i, i) = std::numeric_limits<Scalar>::min();
+    // Rounding can leave P indefinite (a variance cancelled to ~0 beside a large covariance, e.g.
+    // after a strongly exciting sample in float): the trace bound does not see that covariance,
+    // forgetting grows it as λ⁻ᵏ until it overflows, and every later sample is rejected. A
+    // covariance has |P_ij| <= √(P_ii·P_jj): clamp to that.
+    for (int i = 0; i < N; ++i) {
+      for (int j = i + 1; j < N; ++j) {
+        const Scalar c = std::sqrt(p(i, i)) * std::sqrt(p(j, j));
+        if (p(i, j) > c || p(i, j) < -c) p(i, j) = p(j, i) = p(i, j) > Scalar(0) ? c : -c;
+      }
+    }
     const Scalar trace = p.trace();
     if (!x.allFinite() || !p.allFinite() || !is_finite(trace)) return Status::NonFiniteSample;
     if (trace > params_.max_covariance_trace) p *= params_.max_covariance_trace / trace;
