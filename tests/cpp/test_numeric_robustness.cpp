@@ -493,4 +493,24 @@ TEST(NumericRobustnessFloat, RlsCovarianceStaysACovarianceUnderStrongExcitation)
   }
 }
 
+// Found by tests/fuzz: settings that make the update overflow or divide 0/0 were accepted: a
+// forgetting factor so small that P/λ overflows, a noise σ whose square underflows to 0 (the
+// update is 0/0 once P has collapsed) or overflows. Each locked the estimator out.
+TEST(NumericRobustnessFloat, RlsRejectsSettingsThatOverflowTheUpdate) {
+  predstop::RlsParams<float, 2> p;
+  predstop::RecursiveLeastSquares<float, 2> rls;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  p.forgetting = 1e-40f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidForgetting);
+  p.forgetting = 1.0f;
+  p.noise_std = 1e-27f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidMeasurementNoise);
+  p.noise_std = 1e20f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidMeasurementNoise);
+  predstop::DriveIdentifierParams<float> d;
+  d.current_noise_std = 7.5e-27f;  // K_t·σ squared underflows
+  predstop::DriveIdentifier<float> id;
+  EXPECT_EQ(id.configure(d), Status::InvalidMeasurementNoise);
+}
+
 }  // namespace

@@ -41,8 +41,16 @@ struct RlsParams {
 template <class Scalar, int N>
 inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
   if (!(p.forgetting > Scalar(0) && p.forgetting <= Scalar(1))) return Status::InvalidForgetting;
-  if (!detail::finite_positive(p.noise_std)) return Status::InvalidMeasurementNoise;
+  // σ² is the sample variance: one that underflows to 0 (1e-27 in float) makes the update 0/0
+  // once P has collapsed, and every later sample is rejected; one that overflows, never learns.
+  if (!detail::finite_positive(p.noise_std) || !is_finite(p.noise_std * p.noise_std) ||
+      p.noise_std * p.noise_std < std::numeric_limits<Scalar>::min())
+    return Status::InvalidMeasurementNoise;
   if (!detail::finite_positive(p.max_covariance_trace)) return Status::InvalidCovarianceBound;
+  // An update divides P (entries up to the trace bound) by λ: a λ so small that this overflows
+  // (1e-40 in float) would reject every sample once P has grown to the bound.
+  if (!is_finite(Scalar(4) * p.max_covariance_trace / p.forgetting))
+    return Status::InvalidForgetting;
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
   Scalar trace = 0;
