@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/adaptation.hpp"
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/event_time.hpp"
@@ -511,6 +512,24 @@ TEST(NumericRobustnessFloat, RlsRejectsSettingsThatOverflowTheUpdate) {
   d.current_noise_std = 7.5e-27f;  // K_t·σ squared underflows
   predstop::DriveIdentifier<float> id;
   EXPECT_EQ(id.configure(d), Status::InvalidMeasurementNoise);
+}
+
+// Found by tests/fuzz (as for the Kalman priors): a σ whose square overflows was accepted, and
+// the learner's covariance was infinite from the start (prior) or at every stop (drift, command).
+TEST(NumericRobustnessFloat, BrakingLearnerRejectsSigmasWhoseVarianceOverflows) {
+  predstop::BrakingLearner<float, 64> l;
+  predstop::BrakingLearnerParams<float> p;
+  p.prior_std.brake_lag = 7.6e32f;
+  EXPECT_EQ(l.configure(p), Status::InvalidCovarianceBound);
+  p = predstop::BrakingLearnerParams<float>{};
+  p.speed_prior_std = 1e20f;
+  EXPECT_EQ(l.configure(p), Status::InvalidCovarianceBound);
+  p = predstop::BrakingLearnerParams<float>{};
+  p.drift_std.dead_time = 1e20f;
+  EXPECT_EQ(l.configure(p), Status::InvalidProcessNoise);
+  p = predstop::BrakingLearnerParams<float>{};
+  ASSERT_EQ(l.configure(p), Status::Ok);
+  EXPECT_TRUE(std::isfinite(l.std_dev().brake_lag));
 }
 
 }  // namespace

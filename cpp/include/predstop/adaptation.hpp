@@ -104,14 +104,22 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !in_band(p.prior.brake_lag, p.lower.brake_lag, p.upper.brake_lag) ||
       p.lower.brake_lag < Scalar(0))
     return Status::InvalidPlausibilityBand;
+  // The σ enter as variances: one whose square overflows (1e20 in float) would give an infinite
+  // covariance from the start (prior) or at every stop (drift, command priors).
+  const auto variance_ok = [](Scalar s) { return is_finite(s * s); };
   if (!detail::finite_positive(p.prior_std.deceleration) ||
       !detail::finite_positive(p.prior_std.dead_time) ||
       !detail::finite_positive(p.prior_std.brake_lag) ||
-      !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std))
+      !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std) ||
+      !variance_ok(p.prior_std.deceleration) || !variance_ok(p.prior_std.dead_time) ||
+      !variance_ok(p.prior_std.brake_lag) || !variance_ok(p.angle_prior_std) ||
+      !variance_ok(p.speed_prior_std))
     return Status::InvalidCovarianceBound;
   if (!detail::finite_non_negative(p.drift_std.deceleration) ||
       !detail::finite_non_negative(p.drift_std.dead_time) ||
-      !detail::finite_non_negative(p.drift_std.brake_lag))
+      !detail::finite_non_negative(p.drift_std.brake_lag) ||
+      !variance_ok(p.drift_std.deceleration) || !variance_ok(p.drift_std.dead_time) ||
+      !variance_ok(p.drift_std.brake_lag))
     return Status::InvalidProcessNoise;
   if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
     return Status::InvalidPlausibilityBand;
