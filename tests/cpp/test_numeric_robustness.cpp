@@ -532,4 +532,31 @@ TEST(NumericRobustnessFloat, BrakingLearnerRejectsSigmasWhoseVarianceOverflows) 
   EXPECT_TRUE(std::isfinite(l.std_dev().brake_lag));
 }
 
+// One stop of the default plant (44 rad/s², 20 ms, 5 ms) from 2.5 rad/s, sampled every 1 ms.
+template <class S, int C>
+Status learner_stop(predstop::BrakingLearner<S, C>& l, int samples, S spike) {
+  using L = predstop::BrakingLearner<double>;
+  const double a = 44, td = 0.02, tb = 0.005, w = 2.5, share = 0.9;
+  const double us = predstop::brake_transient_stop_time(w, share * a, a, tb);
+  EXPECT_EQ(l.begin_stop(S(0.5), S(1.0), S(w)), Status::Ok);
+  for (int k = 0; k < samples; ++k) {
+    const double s = (k + 0.3) * 1e-3;
+    const S angle = S(1.0 + L::travel(s, a, td, tb, w, share, us));
+    EXPECT_EQ(l.add_sample(S(0.5 + s), spike != S(0) && k % 10 == 5 ? spike : angle), Status::Ok);
+  }
+  return l.finish_stop(S(1.0 + L::travel(td + us + 1, a, td, tb, w, share, us)));
+}
+
+// Found by tests/fuzz: spikes of max/1e4 rad (finite) overflowed Σ r², and the Ok fit reported
+// an Inf residual_rms and noise_ratio.
+TYPED_TEST(NumericRobustness, BrakingLearnerFitIsFiniteWithHugeSpikes) {
+  using S = TypeParam;
+  predstop::BrakingLearner<S, 64> l;
+  ASSERT_EQ(l.configure({}), Status::Ok);
+  ASSERT_EQ(learner_stop(l, 60, std::numeric_limits<S>::max() / S(1e4)), Status::Ok);
+  EXPECT_TRUE(std::isfinite(l.last_fit().residual_rms));
+  EXPECT_TRUE(std::isfinite(l.last_fit().noise_ratio));
+  EXPECT_GT(l.last_fit().noise_ratio, S(1e10));  // such a stop tells nothing
+}
+
 }  // namespace

@@ -405,15 +405,24 @@ class BrakingLearner {
     }
     // Final information at the solution, and the goodness of fit: χ²/dof > 1 widens the stop.
     eval(x, use_rest, r0_);
-    Scalar chi2 = 0;
-    Scalar angle_ss = 0;
+    // Sums relative to the largest residual: a spike of 1e30 rad would overflow Σ r² (an Inf
+    // residual_rms or noise_ratio from finite samples).
+    Scalar peak = 0;
+    Scalar angle_peak = 0;
+    for (int k = 0; k < n; ++k) {
+      const Scalar m = std::abs(r0_[static_cast<std::size_t>(k)]);
+      if (m > peak) peak = m;
+      if (k < count_ && m > angle_peak) angle_peak = m;
+    }
+    Scalar chi2 = 0;      // Σ w·r²/peak
+    Scalar angle_ss = 0;  // Σ (r/angle_peak)²
     for (int k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      chi2 += huber(r0_[i]) * r0_[i] * r0_[i];
-      if (k < count_) angle_ss += r0_[i] * r0_[i];
+      if (peak > Scalar(0)) chi2 += huber(r0_[i]) * r0_[i] * (r0_[i] / peak);
+      if (k < count_ && angle_peak > Scalar(0)) angle_ss += sq(r0_[i] / angle_peak);
     }
     const int dof = n > kParams ? n - kParams : 1;
-    Scalar ratio = std::sqrt(chi2 / Scalar(dof));
+    Scalar ratio = std::sqrt(chi2 / Scalar(dof)) * std::sqrt(peak);
     if (!(ratio > Scalar(1))) ratio = Scalar(1);
     Matrix info = Matrix::Zero();  // data information in z (without the prior's identity)
     for (int j = 0; j < kParams; ++j) {
@@ -452,8 +461,8 @@ class BrakingLearner {
                                             std::sqrt(std::abs(alone_cov(2, 2)))};
     }
     fit_.iterations = iter;
-    fit_.residual_rms =
-        params_.angle_noise_std * std::sqrt(angle_ss / Scalar(count_ > 0 ? count_ : 1));
+    fit_.residual_rms = params_.angle_noise_std * angle_peak *
+                        std::sqrt(angle_ss / Scalar(count_ > 0 ? count_ : 1));
     fit_.noise_ratio = ratio;
     fit_.fitted = BrakingModel<Scalar>{x(0), x(1), x(2)};
     fit_.command_angle = command_angle_ + x(3);
