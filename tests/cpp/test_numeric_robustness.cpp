@@ -559,4 +559,17 @@ TYPED_TEST(NumericRobustness, BrakingLearnerFitIsFiniteWithHugeSpikes) {
   EXPECT_GT(l.last_fit().noise_ratio, S(1e10));  // such a stop tells nothing
 }
 
+// Found by tests/fuzz: a stop whose samples end inside the dead time says nothing about a and
+// τ_b; in float the 1e-12 regularization of that direction is below the resolution and the
+// "alone" σ were NaN. They are the regularization's 1e6 prior σ (or what double resolves).
+TEST(NumericRobustnessFloat, BrakingLearnerAloneStdOfAStopThatEndsInTheDeadTime) {
+  predstop::BrakingLearner<float, 64> l;
+  ASSERT_EQ(l.configure({}), Status::Ok);
+  ASSERT_EQ(learner_stop(l, 10, 0.0f), Status::Ok);
+  const predstop::BrakingModel<float> s = l.last_fit().alone_std;
+  EXPECT_TRUE(std::isfinite(s.deceleration) && std::isfinite(s.dead_time) &&
+              std::isfinite(s.brake_lag));
+  EXPECT_GT(s.deceleration, 1e5f);  // nothing learned about a
+}
+
 }  // namespace

@@ -456,9 +456,14 @@ class BrakingLearner {
       alone(4, 4) += Scalar(1) / p0(4, 4);
       for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
       const Matrix alone_cov = alone.inverse();
-      fit_.alone_std = BrakingModel<Scalar>{std::sqrt(std::abs(alone_cov(0, 0))),
-                                            std::sqrt(std::abs(alone_cov(1, 1))),
-                                            std::sqrt(std::abs(alone_cov(2, 2)))};
+      // A stop that says nothing about a direction (one that ends before the brake acts) leaves
+      // `alone` singular where the 1e-12 is below the resolution (float), and the inverse NaN:
+      // report the σ that regularization stands for, 1e6 prior σ.
+      const auto alone_std = [&](int a) {
+        const Scalar v = std::sqrt(std::abs(alone_cov(a, a)));
+        return is_finite(v) ? v : Scalar(1e6) * std::sqrt(p0(a, a));
+      };
+      fit_.alone_std = BrakingModel<Scalar>{alone_std(0), alone_std(1), alone_std(2)};
     }
     fit_.iterations = iter;
     fit_.residual_rms = params_.angle_noise_std * angle_peak *
