@@ -572,4 +572,18 @@ TEST(NumericRobustnessFloat, BrakingLearnerAloneStdOfAStopThatEndsInTheDeadTime)
   EXPECT_GT(s.deceleration, 1e5f);  // nothing learned about a
 }
 
+// Found by tests/fuzz: rest_angle − target of two finite angles overflowed, last_error() Inf.
+TYPED_TEST(NumericRobustness, TerminalCorrectionIgnoresAnErrorThatOverflows) {
+  using S = TypeParam;
+  predstop::TerminalCorrection<S> c;
+  ASSERT_EQ(c.configure({}), Status::Ok);
+  const S m = std::numeric_limits<S>::max();
+  EXPECT_EQ(c.update(m, -m), Status::NonFiniteSample);
+  EXPECT_EQ(c.last_error(), S(0));
+  EXPECT_EQ(c.offset(), S(0));
+  EXPECT_EQ(c.stops(), 0);
+  EXPECT_EQ(c.update(S(1.51), S(1.5)), Status::Ok);
+  EXPECT_TRUE(std::isfinite(c.offset()));
+}
+
 }  // namespace

@@ -575,11 +575,14 @@ class TerminalCorrection {
   void set_frozen(bool frozen) noexcept { frozen_ = frozen; }
   bool frozen() const noexcept { return frozen_; }
 
-  //! One finished stop: rest angle and its target [rad]. Non-finite input changes nothing.
+  //! One finished stop: rest angle and its target [rad]. Non-finite input (or an error that
+  //! overflows, e.g. +max − −max) changes nothing.
   Status update(Scalar rest_angle, Scalar target) noexcept {
     if (!configured_) return Status::NotConfigured;
     if (!is_finite(rest_angle) || !is_finite(target)) return Status::NonFiniteSample;
-    last_error_ = rest_angle - target;
+    const Scalar error = rest_angle - target;
+    if (!is_finite(error)) return Status::NonFiniteSample;  // last_error() would be Inf
+    last_error_ = error;
     if (frozen_) return Status::Ok;
     Scalar o = offset_ - params_.gain * last_error_;
     const Scalar m = params_.max_offset;
