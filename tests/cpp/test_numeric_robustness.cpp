@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "predstop/adaptation.hpp"
+#include "predstop/calibration.hpp"
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/event_time.hpp"
@@ -584,6 +585,33 @@ TYPED_TEST(NumericRobustness, TerminalCorrectionIgnoresAnErrorThatOverflows) {
   EXPECT_EQ(c.stops(), 0);
   EXPECT_EQ(c.update(S(1.51), S(1.5)), Status::Ok);
   EXPECT_TRUE(std::isfinite(c.offset()));
+}
+
+// Found by tests/fuzz (random_core seed 3): reference angles of ~1e183 rad (finite) and zero
+// field samples gave an Ok calibration whose residual Σ r² overflowed: residual_rms Inf.
+TEST(NumericRobustnessDouble, CalibrationResidualIsFiniteWithHugeReferenceAngles) {
+  constexpr int n = 120;
+  double bx[n], by[n], angle[n], time[n];
+  const double amplitude = 0x1.1b0078a4dc8d8p-4, gain = 0x1.cfbc337d002aep+0;
+  const double turns = 0x1.3718292dd28fcp+607;
+  for (int i = 0; i < n; ++i) {
+    const double th = 2 * 3.141592653589793 * turns * i / n;
+    bx[i] = i < 23 ? amplitude * std::cos(th) : 0.0;
+    by[i] = i < 22 ? gain * amplitude * std::sin(th) : 0.0;
+    angle[i] = th;
+    time[i] = i * 1e-3;
+  }
+  predstop::CalibrationSamples<double> samples;
+  samples.bx = bx;
+  samples.by = by;
+  samples.angle = angle;
+  samples.time = time;
+  samples.count = n;
+  const predstop::CalibrationFit<double> fit = predstop::calibrate(samples);
+  ASSERT_EQ(fit.status, Status::Ok);  // (a fit that rejects this reference would do too)
+  EXPECT_TRUE(std::isfinite(fit.residual_rms));
+  EXPECT_TRUE(std::isfinite(fit.residual_peak));
+  EXPECT_LE(fit.residual_rms, fit.residual_peak);
 }
 
 }  // namespace

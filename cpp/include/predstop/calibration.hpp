@@ -361,20 +361,25 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
     detail::take_harmonics<P>(p, 2, cal);
   }
 
-  // Residual of the corrected angle against the reference over the fitting samples.
-  double sum2 = 0.0;
+  // Residual of the corrected angle against the reference over the fitting samples. Σ r² is
+  // kept relative to the peak so far: reference angles of 1e183 rad (finite) overflowed it.
+  double sum2 = 0.0;  // Σ (r/peak)²
   double peak = 0.0;
   detail::Unwrapper corrected;
   for (std::size_t i = 0; i < n; ++i) {
     const detail::ElectricalAngle a = theta(i);
     const double err = detail::harmonic_error(cal, a.c, a.s);
-    const double r = with_reference ? reference_error(a, i) - err
-                                    : corrected(a.angle) - err - (line0 + line1 * tau(i));
-    sum2 += r * r;
-    peak = std::fmax(peak, std::abs(r));
+    const double r = std::abs(with_reference ? reference_error(a, i) - err
+                                             : corrected(a.angle) - err - (line0 + line1 * tau(i)));
+    if (!(r <= peak)) {  // (a NaN too, so that it still shows in the rms)
+      sum2 = sum2 * (peak / r) * (peak / r) + 1.0;
+      peak = r;
+    } else if (r > 0.0) {
+      sum2 += (r / peak) * (r / peak);
+    }
   }
   out.calibration = detail::from_double<Scalar>(cal);
-  out.residual_rms = static_cast<Scalar>(std::sqrt(sum2 / double(n)));
+  out.residual_rms = static_cast<Scalar>(peak * std::sqrt(sum2 / double(n)));
   out.residual_peak = static_cast<Scalar>(peak);
   out.status = validate(out.calibration);
   return out;
