@@ -147,10 +147,15 @@ struct Motion {
     if (r.chance(128)) acceleration = -acceleration;
   }
 
-  Estimate<S> sample(Reader& r, int k) const {
+  //! The plausible sample k (no hostile value).
+  Estimate<S> clean(int k) const {
     const double t = double(k) * ts;
-    Estimate<S> e{S(t0 + t), S(angle0 + speed0 * t + 0.5 * acceleration * t * t),
-                  S(speed0 + acceleration * t), S(acceleration)};
+    return Estimate<S>{S(t0 + t), S(angle0 + speed0 * t + 0.5 * acceleration * t * t),
+                       S(speed0 + acceleration * t), S(acceleration)};
+  }
+
+  Estimate<S> sample(Reader& r, int k) const {
+    Estimate<S> e = clean(k);
     const std::uint8_t m = r.byte();
     if (m < 200) return e;
     switch (m % 6) {
@@ -170,11 +175,13 @@ struct Motion {
 inline int steps(Reader& r) { return 1 + int(r.byte()) + (r.chance(32) ? int(r.byte()) * 8 : 0); }
 
 //! Checks shared by the brake-based controllers (predictive, reactive, ramp) and the PID.
+//! max_steps bounds the samples of a case for a controller whose step costs more.
 template <class S, class Controller>
 void check_controller(Report& rep, Reader& r, Controller& c, bool configured,
-                      bool (*faulted)(const Controller&)) {
+                      bool (*faulted)(const Controller&), int max_steps = 1 << 30) {
   Motion<S> motion(r);
-  const int n = steps(r);
+  const int drawn = steps(r);
+  const int n = drawn < max_steps ? drawn : max_steps;
   bool latched = false;
   for (int k = 0; k < n; ++k) {
     const Estimate<S> e = motion.sample(r, k);
