@@ -10,6 +10,7 @@
 //   - a filter never freezes silently: at most max_consecutive_outliers skipped samples of one
 //     kind in a row;
 //   - free functions: no NaN on their domain; event times solve their equation.
+// The drive-aware components are in drive_harness.hpp.
 // Shared by the libFuzzer target (fuzz_core.cpp) and the seeded random driver (random_core.cpp).
 #include <cmath>
 #include <cstddef>
@@ -541,11 +542,19 @@ void run_free_functions(Report& rep, Reader& r) {
             "status without a message");
 }
 
-//! Number of components a case can choose (x2 for float/double).
-inline constexpr int kComponents = 11;
+}  // namespace predstop::fuzz
+
+#include "drive_harness.hpp"  // DriveModel, DriveAwareStop, CurrentObserver
+
+namespace predstop::fuzz {
+
+//! Number of components a case can choose (x2 for float/double). The free functions come last,
+//! twice (random_core.cpp counts the last two entries as one).
+inline constexpr int kComponents = 14;
 inline const char* const kComponentNames[kComponents] = {
     "PredictiveStop", "ReactiveStop", "RampStop", "Pid", "TrackingObserver", "KalmanObserver",
-    "MagnetDecoder", "calibrate", "BrakeMonitor", "free functions", "free functions"};
+    "MagnetDecoder", "calibrate", "BrakeMonitor", "DriveAwareStop", "DriveModel",
+    "CurrentObserver", "free functions", "free functions"};
 
 template <class S>
 void run_component(int which, Report& rep, Reader& r) {
@@ -559,6 +568,9 @@ void run_component(int which, Report& rep, Reader& r) {
     case 6: run_decoder<S>(rep, r); break;
     case 7: run_calibration<S>(rep, r); break;
     case 8: run_brake_monitor<S>(rep, r); break;
+    case 9: run_drive_aware<S>(rep, r); break;
+    case 10: run_drive_model<S>(rep, r); break;
+    case 11: run_current_observer<S>(rep, r); break;
     default: run_free_functions<S>(rep, r); break;
   }
 }
