@@ -9,8 +9,10 @@
 //     Status::Fault (observers) or a NonFinite flag (decoder); a fault stays latched;
 //   - a filter never freezes silently: at most max_consecutive_outliers skipped samples of one
 //     kind in a row;
+//   - estimators (identification, adaptation): estimates and uncertainties finite and inside
+//     their plausibility band, a non-finite input rejected with no change, no lock-out;
 //   - free functions: no NaN on their domain; event times solve their equation.
-// The drive-aware components are in drive_harness.hpp.
+// The drive-aware components are in drive_harness.hpp, the estimators in estimator_harness.hpp.
 // Shared by the libFuzzer target (fuzz_core.cpp) and the seeded random driver (random_core.cpp).
 #include <cmath>
 #include <cstddef>
@@ -544,17 +546,19 @@ void run_free_functions(Report& rep, Reader& r) {
 
 }  // namespace predstop::fuzz
 
-#include "drive_harness.hpp"  // DriveModel, DriveAwareStop, CurrentObserver
+#include "drive_harness.hpp"      // DriveModel, DriveAwareStop, CurrentObserver
+#include "estimator_harness.hpp"  // RecursiveLeastSquares, DriveIdentifier, BrakingLearner, ...
 
 namespace predstop::fuzz {
 
 //! Number of components a case can choose (x2 for float/double). The free functions come last,
 //! twice (random_core.cpp counts the last two entries as one).
-inline constexpr int kComponents = 14;
+inline constexpr int kComponents = 18;
 inline const char* const kComponentNames[kComponents] = {
     "PredictiveStop", "ReactiveStop", "RampStop", "Pid", "TrackingObserver", "KalmanObserver",
     "MagnetDecoder", "calibrate", "BrakeMonitor", "DriveAwareStop", "DriveModel",
-    "CurrentObserver", "free functions", "free functions"};
+    "CurrentObserver", "RLS", "DriveIdentifier", "BrakingLearner", "TerminalCorrection",
+    "free functions", "free functions"};
 
 template <class S>
 void run_component(int which, Report& rep, Reader& r) {
@@ -571,6 +575,10 @@ void run_component(int which, Report& rep, Reader& r) {
     case 9: run_drive_aware<S>(rep, r); break;
     case 10: run_drive_model<S>(rep, r); break;
     case 11: run_current_observer<S>(rep, r); break;
+    case 12: run_rls<S>(rep, r); break;
+    case 13: run_identifier<S>(rep, r); break;
+    case 14: run_learner<S>(rep, r); break;
+    case 15: run_terminal<S>(rep, r); break;
     default: run_free_functions<S>(rep, r); break;
   }
 }

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   std::printf("random_core: %ld cases (seed %llu), %ld checks, %ld violations, %.1f s\n", cases,
               seed, report.checks, report.violations, seconds);
   for (int i = 0; i < predstop::fuzz::kComponents - 1; ++i)
-    std::printf("  %-16s %ld cases\n", predstop::fuzz::kComponentNames[i],
+    std::printf("  %-18s %ld cases\n", predstop::fuzz::kComponentNames[i],
                 per_component[i] + (i == predstop::fuzz::kComponents - 2
                                         ? per_component[predstop::fuzz::kComponents - 1]
                                         : 0));
