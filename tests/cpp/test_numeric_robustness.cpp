@@ -6,7 +6,12 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/adaptation.hpp"
+#include "predstop/calibration.hpp"
+#include "predstop/current_observer.hpp"
+#include "predstop/drive_aware_stop.hpp"
 #include "predstop/event_time.hpp"
+#include "predstop/identification.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/kinematics.hpp"
 #include "predstop/magnet_decoder.hpp"
@@ -353,6 +358,260 @@ TEST(NumericRobustnessDouble, KinematicsWithoutSpuriousOverflowOrUnderflow) {
               1e-8 * 9.35694948e304);
   EXPECT_NEAR(predstop::braking_distance_constant(1e-200, 1e-300), 5e-101, 1e-10 * 5e-101);
   EXPECT_NEAR(predstop::braking_distance_constant(1e200, 1e100), 5e299, 1e-10 * 5e299);
+}
+
+// Found by tests/fuzz (the current observer had no overflow guard): a finite but huge current
+// made the estimate infinite with Status::Ok.
+TYPED_TEST(NumericRobustness, CurrentObserverFaultsInsteadOfReturningInf) {
+  using S = TypeParam;
+  predstop::CurrentObserver<S> o;
+  ASSERT_EQ(o.configure({}), Status::Ok);
+  ASSERT_EQ(o.update(S(0), S(0), S(0.1)), Status::Ok);
+  ASSERT_EQ(o.update(S(0.001), S(0.001), S(0.1)), Status::Ok);
+  const Status s = o.update(S(0.002), S(0.002), std::numeric_limits<S>::max());
+  EXPECT_EQ(s, Status::Fault);
+  EXPECT_TRUE(o.faulted());
+  EXPECT_TRUE(finite_estimate(o.estimate()));
+  EXPECT_TRUE(std::isfinite(o.disturbance()));
+}
+
+// Found by tests/fuzz: after one forward time glitch every later sample was NonIncreasingTime,
+// for good (the Kalman observer re-initializes after max_consecutive_outliers of them).
+TYPED_TEST(NumericRobustness, CurrentObserverReacquiresAfterAForwardTimeGlitch) {
+  using S = TypeParam;
+  predstop::CurrentObserverParams<S> p;  // max_consecutive_outliers = 3
+  predstop::CurrentObserver<S> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::Ok);
+  ASSERT_EQ(o.update(S(1e6), S(0.0264), S(0)), Status::Ok);  // the glitch
+  for (int k = 11; k < 11 + p.max_consecutive_outliers; ++k)
+    EXPECT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::NonIncreasingTime) << k;
+  const int k = 11 + p.max_consecutive_outliers;
+  EXPECT_EQ(o.update(S(k * 1e-3), S(k * 2.4e-3), S(0)), Status::Ok);  // acquired afresh
+  EXPECT_EQ(o.estimate().time, S(k * 1e-3));
+  EXPECT_EQ(o.update(S((k + 1) * 1e-3), S((k + 1) * 2.4e-3), S(0)), Status::Ok);
+  EXPECT_TRUE(finite_estimate(o.estimate()));
+}
+
+// Found by tests/fuzz: a load whose acceleration T_L/J overflows, or its extrapolation over the
+// latency, was accepted and made the estimate infinite at rest already.
+TEST(NumericRobustnessFloat, CurrentObserverRejectsALoadOrLatencyThatOverflowsAtRest) {
+  predstop::CurrentObserverParams<float> p;
+  p.load_torque = -std::numeric_limits<float>::max();
+  predstop::CurrentObserver<float> o;
+  EXPECT_EQ(o.configure(p), Status::InvalidLoadTorque);
+  p.load_torque = 1e-3f;  // 2 rad/s² at rest
+  p.latency = 1e20f;
+  EXPECT_EQ(o.configure(p), Status::InvalidLatency);
+  p.latency = 1e-3f;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  EXPECT_TRUE(finite_estimate(o.estimate()));
+}
+
+// Found by tests/fuzz: the drive-aware stop had no output guard; two finite times far apart
+// (−0.9·max, then +0.9·max) made the averaged command instant Inf in a Drive command.
+TYPED_TEST(NumericRobustness, DriveAwareStopFaultsInsteadOfAnInfiniteCommandInstant) {
+  using S = TypeParam;
+  predstop::DriveAwareStopParams<S> p;
+  p.stop.target = S(0.3);
+  p.stop.fire_time_filter = S(0.06);
+  predstop::DriveAwareStop<S> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  const S m = std::numeric_limits<S>::max();
+  const predstop::DriveSignals<S> drive{S(2.4), S(0.05), S(0.1), S(0)};
+  const predstop::Command<S> first = stop.step({-m * S(0.9), S(0), S(2.4), S(0)}, drive);
+  ASSERT_TRUE(finite_command(first));
+  const predstop::Command<S> c = stop.step({m * S(0.9), S(0.0024), S(2.4), S(0)}, drive);
+  EXPECT_TRUE(finite_command(c));
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(c.status, Status::Fault);
+  EXPECT_EQ(stop.phase(), predstop::StopPhase::Fault);
+}
+
+// Found by tests/fuzz (UBSan): τ_d/Ts and horizon/Ts past INT_MAX were cast to int at
+// configure (undefined behaviour), and a step costs that many model samples.
+TYPED_TEST(NumericRobustness, DriveAwareStopBoundsItsSampleCounts) {
+  using S = TypeParam;
+  predstop::DriveAwareStopParams<S> p;
+  predstop::DriveAwareStop<S> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  p.stop.sample_period = S(1e-12);  // τ_d = 20 ms: 2e10 samples
+  EXPECT_EQ(stop.configure(p), Status::InvalidDeadTime);
+  p = predstop::DriveAwareStopParams<S>{};
+  p.horizon = S(1e4);  // 1e7 samples
+  EXPECT_EQ(stop.configure(p), Status::InvalidHorizon);
+  p.horizon = S(100);
+  EXPECT_EQ(stop.configure(p), Status::Ok);
+}
+
+// Found by tests/fuzz: a finite current whose K_t·i overflows left the identifier's current
+// filter Inf (NaN with current_filter_time = 0): every later sample was NonFiniteSample.
+TYPED_TEST(NumericRobustness, DriveIdentifierSurvivesACurrentWhoseTorqueOverflows) {
+  using S = TypeParam;
+  for (const S filter : {S(0), S(0.02)}) {
+    predstop::DriveIdentifierParams<S> p;
+    p.torque_constant = S(4);
+    p.current_filter_time = filter;
+    predstop::DriveIdentifier<S> id;
+    ASSERT_EQ(id.configure(p), Status::Ok);
+    predstop::DriveSample<S> d;
+    d.estimate = Estimate<S>{S(0), S(0), S(2.4), S(10)};
+    d.current = S((6e-4 * 10 + 3e-3) / 4);
+    for (int k = 0; k < 20; ++k) ASSERT_EQ(id.update(d), Status::Ok) << k;
+    predstop::DriveSample<S> spike = d;
+    spike.current = std::numeric_limits<S>::max() / S(2);
+    const S inertia = id.inertia();
+    EXPECT_EQ(id.update(spike), Status::NonFiniteSample);
+    EXPECT_EQ(id.inertia(), inertia);
+    EXPECT_EQ(id.update(d), Status::Ok) << double(filter);
+    EXPECT_TRUE(std::isfinite(id.inertia()) && std::isfinite(id.inertia_std()));
+  }
+}
+
+// Found by tests/fuzz: a strongly exciting regressor (α = 27768 rad/s² beside sgn ω ≈ 1, float)
+// cancelled a variance to ~0 beside a large covariance. That P is no covariance (P01² > P00·P11);
+// the trace bound does not see it, forgetting grew it until it overflowed, and every later
+// sample was NonFiniteSample.
+TEST(NumericRobustnessFloat, RlsCovarianceStaysACovarianceUnderStrongExcitation) {
+  for (const float lambda : {0.999f, 0.011f}) {
+    predstop::RlsParams<float, 2> p;
+    p.prior << 5e-4f, 2e-3f;
+    p.prior_std << 2.5e-4f, 5e-3f;
+    p.forgetting = lambda;
+    p.noise_std = 2e-4f;
+    p.max_covariance_trace = 1e22f;
+    predstop::RecursiveLeastSquares<float, 2> rls;
+    ASSERT_EQ(rls.configure(p), Status::Ok);
+    float sign = 0.0f;  // sgn ω through the identifier's low-pass, as the identifier has it
+    for (int k = 0; k < 300; ++k) {
+      sign = (0.02f * sign + 0.001f) / 0.021f;
+      const Eigen::Vector2f phi(27768.6f, sign);
+      ASSERT_EQ(rls.update(phi, 6.5e-4f * 27768.6f + 3e-3f * sign), Status::Ok)
+          << lambda << " " << k;
+      const auto& P = rls.covariance();
+      ASSERT_LE(std::abs(P(0, 1)), std::sqrt(P(0, 0)) * std::sqrt(P(1, 1)) * 1.0001f)
+          << lambda << " " << k;
+    }
+  }
+}
+
+// Found by tests/fuzz: settings that make the update overflow or divide 0/0 were accepted: a
+// forgetting factor so small that P/λ overflows, a noise σ whose square underflows to 0 (the
+// update is 0/0 once P has collapsed) or overflows. Each locked the estimator out.
+TEST(NumericRobustnessFloat, RlsRejectsSettingsThatOverflowTheUpdate) {
+  predstop::RlsParams<float, 2> p;
+  predstop::RecursiveLeastSquares<float, 2> rls;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  p.forgetting = 1e-40f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidForgetting);
+  p.forgetting = 1.0f;
+  p.noise_std = 1e-27f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidMeasurementNoise);
+  p.noise_std = 1e20f;
+  EXPECT_EQ(rls.configure(p), Status::InvalidMeasurementNoise);
+  predstop::DriveIdentifierParams<float> d;
+  d.current_noise_std = 7.5e-27f;  // K_t·σ squared underflows
+  predstop::DriveIdentifier<float> id;
+  EXPECT_EQ(id.configure(d), Status::InvalidMeasurementNoise);
+}
+
+// Found by tests/fuzz (as for the Kalman priors): a σ whose square overflows was accepted, and
+// the learner's covariance was infinite from the start (prior) or at every stop (drift, command).
+TEST(NumericRobustnessFloat, BrakingLearnerRejectsSigmasWhoseVarianceOverflows) {
+  predstop::BrakingLearner<float, 64> l;
+  predstop::BrakingLearnerParams<float> p;
+  p.prior_std.brake_lag = 7.6e32f;
+  EXPECT_EQ(l.configure(p), Status::InvalidCovarianceBound);
+  p = predstop::BrakingLearnerParams<float>{};
+  p.speed_prior_std = 1e20f;
+  EXPECT_EQ(l.configure(p), Status::InvalidCovarianceBound);
+  p = predstop::BrakingLearnerParams<float>{};
+  p.drift_std.dead_time = 1e20f;
+  EXPECT_EQ(l.configure(p), Status::InvalidProcessNoise);
+  p = predstop::BrakingLearnerParams<float>{};
+  ASSERT_EQ(l.configure(p), Status::Ok);
+  EXPECT_TRUE(std::isfinite(l.std_dev().brake_lag));
+}
+
+// One stop of the default plant (44 rad/s², 20 ms, 5 ms) from 2.5 rad/s, sampled every 1 ms.
+template <class S, int C>
+Status learner_stop(predstop::BrakingLearner<S, C>& l, int samples, S spike) {
+  using L = predstop::BrakingLearner<double>;
+  const double a = 44, td = 0.02, tb = 0.005, w = 2.5, share = 0.9;
+  const double us = predstop::brake_transient_stop_time(w, share * a, a, tb);
+  EXPECT_EQ(l.begin_stop(S(0.5), S(1.0), S(w)), Status::Ok);
+  for (int k = 0; k < samples; ++k) {
+    const double s = (k + 0.3) * 1e-3;
+    const S angle = S(1.0 + L::travel(s, a, td, tb, w, share, us));
+    EXPECT_EQ(l.add_sample(S(0.5 + s), spike != S(0) && k % 10 == 5 ? spike : angle), Status::Ok);
+  }
+  return l.finish_stop(S(1.0 + L::travel(td + us + 1, a, td, tb, w, share, us)));
+}
+
+// Found by tests/fuzz: spikes of max/1e4 rad (finite) overflowed Σ r², and the Ok fit reported
+// an Inf residual_rms and noise_ratio.
+TYPED_TEST(NumericRobustness, BrakingLearnerFitIsFiniteWithHugeSpikes) {
+  using S = TypeParam;
+  predstop::BrakingLearner<S, 64> l;
+  ASSERT_EQ(l.configure({}), Status::Ok);
+  ASSERT_EQ(learner_stop(l, 60, std::numeric_limits<S>::max() / S(1e4)), Status::Ok);
+  EXPECT_TRUE(std::isfinite(l.last_fit().residual_rms));
+  EXPECT_TRUE(std::isfinite(l.last_fit().noise_ratio));
+  EXPECT_GT(l.last_fit().noise_ratio, S(1e10));  // such a stop tells nothing
+}
+
+// Found by tests/fuzz: a stop whose samples end inside the dead time says nothing about a and
+// τ_b; in float the 1e-12 regularization of that direction is below the resolution and the
+// "alone" σ were NaN. They are the regularization's 1e6 prior σ (or what double resolves).
+TEST(NumericRobustnessFloat, BrakingLearnerAloneStdOfAStopThatEndsInTheDeadTime) {
+  predstop::BrakingLearner<float, 64> l;
+  ASSERT_EQ(l.configure({}), Status::Ok);
+  ASSERT_EQ(learner_stop(l, 10, 0.0f), Status::Ok);
+  const predstop::BrakingModel<float> s = l.last_fit().alone_std;
+  EXPECT_TRUE(std::isfinite(s.deceleration) && std::isfinite(s.dead_time) &&
+              std::isfinite(s.brake_lag));
+  EXPECT_GT(s.deceleration, 1e5f);  // nothing learned about a
+}
+
+// Found by tests/fuzz: rest_angle − target of two finite angles overflowed, last_error() Inf.
+TYPED_TEST(NumericRobustness, TerminalCorrectionIgnoresAnErrorThatOverflows) {
+  using S = TypeParam;
+  predstop::TerminalCorrection<S> c;
+  ASSERT_EQ(c.configure({}), Status::Ok);
+  const S m = std::numeric_limits<S>::max();
+  EXPECT_EQ(c.update(m, -m), Status::NonFiniteSample);
+  EXPECT_EQ(c.last_error(), S(0));
+  EXPECT_EQ(c.offset(), S(0));
+  EXPECT_EQ(c.stops(), 0);
+  EXPECT_EQ(c.update(S(1.51), S(1.5)), Status::Ok);
+  EXPECT_TRUE(std::isfinite(c.offset()));
+}
+
+// Found by tests/fuzz (random_core seed 3): reference angles of ~1e183 rad (finite) and zero
+// field samples gave an Ok calibration whose residual Σ r² overflowed: residual_rms Inf.
+TEST(NumericRobustnessDouble, CalibrationResidualIsFiniteWithHugeReferenceAngles) {
+  constexpr int n = 120;
+  double bx[n], by[n], angle[n], time[n];
+  const double amplitude = 0x1.1b0078a4dc8d8p-4, gain = 0x1.cfbc337d002aep+0;
+  const double turns = 0x1.3718292dd28fcp+607;
+  for (int i = 0; i < n; ++i) {
+    const double th = 2 * 3.141592653589793 * turns * i / n;
+    bx[i] = i < 23 ? amplitude * std::cos(th) : 0.0;
+    by[i] = i < 22 ? gain * amplitude * std::sin(th) : 0.0;
+    angle[i] = th;
+    time[i] = i * 1e-3;
+  }
+  predstop::CalibrationSamples<double> samples;
+  samples.bx = bx;
+  samples.by = by;
+  samples.angle = angle;
+  samples.time = time;
+  samples.count = n;
+  const predstop::CalibrationFit<double> fit = predstop::calibrate(samples);
+  ASSERT_EQ(fit.status, Status::Ok);  // (a fit that rejects this reference would do too)
+  EXPECT_TRUE(std::isfinite(fit.residual_rms));
+  EXPECT_TRUE(std::isfinite(fit.residual_peak));
+  EXPECT_LE(fit.residual_rms, fit.residual_peak);
 }
 
 }  // namespace

@@ -9,7 +9,10 @@
 //     Status::Fault (observers) or a NonFinite flag (decoder); a fault stays latched;
 //   - a filter never freezes silently: at most max_consecutive_outliers skipped samples of one
 //     kind in a row;
+//   - estimators (identification, adaptation): estimates and uncertainties finite and inside
+//     their plausibility band, a non-finite input rejected with no change, no lock-out;
 //   - free functions: no NaN on their domain; event times solve their equation.
+// The drive-aware components are in drive_harness.hpp, the estimators in estimator_harness.hpp.
 // Shared by the libFuzzer target (fuzz_core.cpp) and the seeded random driver (random_core.cpp).
 #include <cmath>
 #include <cstddef>
@@ -147,10 +150,15 @@ struct Motion {
     if (r.chance(128)) acceleration = -acceleration;
   }
 
-  Estimate<S> sample(Reader& r, int k) const {
+  //! The plausible sample k (no hostile value).
+  Estimate<S> clean(int k) const {
     const double t = double(k) * ts;
-    Estimate<S> e{S(t0 + t), S(angle0 + speed0 * t + 0.5 * acceleration * t * t),
-                  S(speed0 + acceleration * t), S(acceleration)};
+    return Estimate<S>{S(t0 + t), S(angle0 + speed0 * t + 0.5 * acceleration * t * t),
+                       S(speed0 + acceleration * t), S(acceleration)};
+  }
+
+  Estimate<S> sample(Reader& r, int k) const {
+    Estimate<S> e = clean(k);
     const std::uint8_t m = r.byte();
     if (m < 200) return e;
     switch (m % 6) {
@@ -170,11 +178,13 @@ struct Motion {
 inline int steps(Reader& r) { return 1 + int(r.byte()) + (r.chance(32) ? int(r.byte()) * 8 : 0); }
 
 //! Checks shared by the brake-based controllers (predictive, reactive, ramp) and the PID.
+//! max_steps bounds the samples of a case for a controller whose step costs more.
 template <class S, class Controller>
 void check_controller(Report& rep, Reader& r, Controller& c, bool configured,
-                      bool (*faulted)(const Controller&)) {
+                      bool (*faulted)(const Controller&), int max_steps = 1 << 30) {
   Motion<S> motion(r);
-  const int n = steps(r);
+  const int drawn = steps(r);
+  const int n = drawn < max_steps ? drawn : max_steps;
   bool latched = false;
   for (int k = 0; k < n; ++k) {
     const Estimate<S> e = motion.sample(r, k);
@@ -538,11 +548,21 @@ void run_free_functions(Report& rep, Reader& r) {
             "status without a message");
 }
 
-//! Number of components a case can choose (x2 for float/double).
-inline constexpr int kComponents = 11;
+}  // namespace predstop::fuzz
+
+#include "drive_harness.hpp"      // DriveModel, DriveAwareStop, CurrentObserver
+#include "estimator_harness.hpp"  // RecursiveLeastSquares, DriveIdentifier, BrakingLearner, ...
+
+namespace predstop::fuzz {
+
+//! Number of components a case can choose (x2 for float/double). The free functions come last,
+//! twice (random_core.cpp counts the last two entries as one).
+inline constexpr int kComponents = 18;
 inline const char* const kComponentNames[kComponents] = {
     "PredictiveStop", "ReactiveStop", "RampStop", "Pid", "TrackingObserver", "KalmanObserver",
-    "MagnetDecoder", "calibrate", "BrakeMonitor", "free functions", "free functions"};
+    "MagnetDecoder", "calibrate", "BrakeMonitor", "DriveAwareStop", "DriveModel",
+    "CurrentObserver", "RLS", "DriveIdentifier", "BrakingLearner", "TerminalCorrection",
+    "free functions", "free functions"};
 
 template <class S>
 void run_component(int which, Report& rep, Reader& r) {
@@ -556,6 +576,13 @@ void run_component(int which, Report& rep, Reader& r) {
     case 6: run_decoder<S>(rep, r); break;
     case 7: run_calibration<S>(rep, r); break;
     case 8: run_brake_monitor<S>(rep, r); break;
+    case 9: run_drive_aware<S>(rep, r); break;
+    case 10: run_drive_model<S>(rep, r); break;
+    case 11: run_current_observer<S>(rep, r); break;
+    case 12: run_rls<S>(rep, r); break;
+    case 13: run_identifier<S>(rep, r); break;
+    case 14: run_learner<S>(rep, r); break;
+    case 15: run_terminal<S>(rep, r); break;
     default: run_free_functions<S>(rep, r); break;
   }
 }

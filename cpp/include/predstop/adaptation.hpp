@@ -104,14 +104,22 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !in_band(p.prior.brake_lag, p.lower.brake_lag, p.upper.brake_lag) ||
       p.lower.brake_lag < Scalar(0))
     return Status::InvalidPlausibilityBand;
+  // The σ enter as variances: one whose square overflows (1e20 in float) would give an infinite
+  // covariance from the start (prior) or at every stop (drift, command priors).
+  const auto variance_ok = [](Scalar s) { return is_finite(s * s); };
   if (!detail::finite_positive(p.prior_std.deceleration) ||
       !detail::finite_positive(p.prior_std.dead_time) ||
       !detail::finite_positive(p.prior_std.brake_lag) ||
-      !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std))
+      !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std) ||
+      !variance_ok(p.prior_std.deceleration) || !variance_ok(p.prior_std.dead_time) ||
+      !variance_ok(p.prior_std.brake_lag) || !variance_ok(p.angle_prior_std) ||
+      !variance_ok(p.speed_prior_std))
     return Status::InvalidCovarianceBound;
   if (!detail::finite_non_negative(p.drift_std.deceleration) ||
       !detail::finite_non_negative(p.drift_std.dead_time) ||
-      !detail::finite_non_negative(p.drift_std.brake_lag))
+      !detail::finite_non_negative(p.drift_std.brake_lag) ||
+      !variance_ok(p.drift_std.deceleration) || !variance_ok(p.drift_std.dead_time) ||
+      !variance_ok(p.drift_std.brake_lag))
     return Status::InvalidProcessNoise;
   if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
     return Status::InvalidPlausibilityBand;
@@ -397,15 +405,24 @@ class BrakingLearner {
     }
     // Final information at the solution, and the goodness of fit: χ²/dof > 1 widens the stop.
     eval(x, use_rest, r0_);
-    Scalar chi2 = 0;
-    Scalar angle_ss = 0;
+    // Sums relative to the largest residual: a spike of 1e30 rad would overflow Σ r² (an Inf
+    // residual_rms or noise_ratio from finite samples).
+    Scalar peak = 0;
+    Scalar angle_peak = 0;
+    for (int k = 0; k < n; ++k) {
+      const Scalar m = std::abs(r0_[static_cast<std::size_t>(k)]);
+      if (m > peak) peak = m;
+      if (k < count_ && m > angle_peak) angle_peak = m;
+    }
+    Scalar chi2 = 0;      // Σ w·r²/peak
+    Scalar angle_ss = 0;  // Σ (r/angle_peak)²
     for (int k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      chi2 += huber(r0_[i]) * r0_[i] * r0_[i];
-      if (k < count_) angle_ss += r0_[i] * r0_[i];
+      if (peak > Scalar(0)) chi2 += huber(r0_[i]) * r0_[i] * (r0_[i] / peak);
+      if (k < count_ && angle_peak > Scalar(0)) angle_ss += sq(r0_[i] / angle_peak);
     }
     const int dof = n > kParams ? n - kParams : 1;
-    Scalar ratio = std::sqrt(chi2 / Scalar(dof));
+    Scalar ratio = std::sqrt(chi2 / Scalar(dof)) * std::sqrt(peak);
     if (!(ratio > Scalar(1))) ratio = Scalar(1);
     Matrix info = Matrix::Zero();  // data information in z (without the prior's identity)
     for (int j = 0; j < kParams; ++j) {
@@ -439,13 +456,18 @@ class BrakingLearner {
       alone(4, 4) += Scalar(1) / p0(4, 4);
       for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
       const Matrix alone_cov = alone.inverse();
-      fit_.alone_std = BrakingModel<Scalar>{std::sqrt(std::abs(alone_cov(0, 0))),
-                                            std::sqrt(std::abs(alone_cov(1, 1))),
-                                            std::sqrt(std::abs(alone_cov(2, 2)))};
+      // A stop that says nothing about a direction (one that ends before the brake acts) leaves
+      // `alone` singular where the 1e-12 is below the resolution (float), and the inverse NaN:
+      // report the σ that regularization stands for, 1e6 prior σ.
+      const auto alone_std = [&](int a) {
+        const Scalar v = std::sqrt(std::abs(alone_cov(a, a)));
+        return is_finite(v) ? v : Scalar(1e6) * std::sqrt(p0(a, a));
+      };
+      fit_.alone_std = BrakingModel<Scalar>{alone_std(0), alone_std(1), alone_std(2)};
     }
     fit_.iterations = iter;
-    fit_.residual_rms =
-        params_.angle_noise_std * std::sqrt(angle_ss / Scalar(count_ > 0 ? count_ : 1));
+    fit_.residual_rms = params_.angle_noise_std * angle_peak *
+                        std::sqrt(angle_ss / Scalar(count_ > 0 ? count_ : 1));
     fit_.noise_ratio = ratio;
     fit_.fitted = BrakingModel<Scalar>{x(0), x(1), x(2)};
     fit_.command_angle = command_angle_ + x(3);
@@ -553,11 +575,14 @@ class TerminalCorrection {
   void set_frozen(bool frozen) noexcept { frozen_ = frozen; }
   bool frozen() const noexcept { return frozen_; }
 
-  //! One finished stop: rest angle and its target [rad]. Non-finite input changes nothing.
+  //! One finished stop: rest angle and its target [rad]. Non-finite input (or an error that
+  //! overflows, e.g. +max − −max) changes nothing.
   Status update(Scalar rest_angle, Scalar target) noexcept {
     if (!configured_) return Status::NotConfigured;
     if (!is_finite(rest_angle) || !is_finite(target)) return Status::NonFiniteSample;
-    last_error_ = rest_angle - target;
+    const Scalar error = rest_angle - target;
+    if (!is_finite(error)) return Status::NonFiniteSample;  // last_error() would be Inf
+    last_error_ = error;
     if (frozen_) return Status::Ok;
     Scalar o = offset_ - params_.gain * last_error_;
     const Scalar m = params_.max_offset;

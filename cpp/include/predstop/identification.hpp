@@ -41,8 +41,16 @@ struct RlsParams {
 template <class Scalar, int N>
 inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
   if (!(p.forgetting > Scalar(0) && p.forgetting <= Scalar(1))) return Status::InvalidForgetting;
-  if (!detail::finite_positive(p.noise_std)) return Status::InvalidMeasurementNoise;
+  // σ² is the sample variance: one that underflows to 0 (1e-27 in float) makes the update 0/0
+  // once P has collapsed, and every later sample is rejected; one that overflows, never learns.
+  if (!detail::finite_positive(p.noise_std) || !is_finite(p.noise_std * p.noise_std) ||
+      p.noise_std * p.noise_std < std::numeric_limits<Scalar>::min())
+    return Status::InvalidMeasurementNoise;
   if (!detail::finite_positive(p.max_covariance_trace)) return Status::InvalidCovarianceBound;
+  // An update divides P (entries up to the trace bound) by λ: a λ so small that this overflows
+  // (1e-40 in float) would reject every sample once P has grown to the bound.
+  if (!is_finite(Scalar(4) * p.max_covariance_trace / p.forgetting))
+    return Status::InvalidForgetting;
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
   Scalar trace = 0;
@@ -112,6 +120,16 @@ class RecursiveLeastSquares {
     p = Scalar(0.5) * (p + p.transpose()).eval();  // keep P symmetric in finite precision
     for (int i = 0; i < N; ++i)
       if (!(p(i, i) > Scalar(0))) p(i, i) = std::numeric_limits<Scalar>::min();
+    // Rounding can leave P indefinite (a variance cancelled to ~0 beside a large covariance, e.g.
+    // after a strongly exciting sample in float): the trace bound does not see that covariance,
+    // forgetting grows it as λ⁻ᵏ until it overflows, and every later sample is rejected. A
+    // covariance has |P_ij| <= √(P_ii·P_jj): clamp to that.
+    for (int i = 0; i < N; ++i) {
+      for (int j = i + 1; j < N; ++j) {
+        const Scalar c = std::sqrt(p(i, i)) * std::sqrt(p(j, j));
+        if (p(i, j) > c || p(i, j) < -c) p(i, j) = p(j, i) = p(i, j) > Scalar(0) ? c : -c;
+      }
+    }
     const Scalar trace = p.trace();
     if (!x.allFinite() || !p.allFinite() || !is_finite(trace)) return Status::NonFiniteSample;
     if (trace > params_.max_covariance_trace) p *= params_.max_covariance_trace / trace;
@@ -251,8 +269,9 @@ class DriveIdentifier {
   void set_frozen(bool frozen) noexcept { rls_.set_frozen(frozen); }
   bool frozen() const noexcept { return rls_.frozen(); }
 
-  //! One sample while the drive drives (not while braking). Faulted or non-finite samples and
-  //! samples near rest change nothing. noexcept, allocation-free.
+  //! One sample while the drive drives (not while braking). Faulted or non-finite samples (or a
+  //! current so large that K_t·i overflows) and samples near rest change nothing. noexcept,
+  //! allocation-free.
   Status update(const DriveSample<Scalar>& s) noexcept {
     if (!configured_) return Status::NotConfigured;
     const Estimate<Scalar>& e = s.estimate;
@@ -264,13 +283,17 @@ class DriveIdentifier {
       ++spikes_;
       return Status::OutlierRejected;
     }
-    spikes_ = 0;
-    last_current_ = s.current;
     const Scalar torque = params_.torque_constant * s.current;
     const Scalar ts = params_.sample_period;
     const Scalar tf = params_.current_filter_time;
     // Both sides of eq. 1 through the same filter: LPF(K_t·i) = J·α̂ + T_resist·LPF(sign ω̂).
-    filtered_torque_ = (tf * filtered_torque_ + ts * torque) / (tf + ts);
+    const Scalar filtered_torque = (tf * filtered_torque_ + ts * torque) / (tf + ts);
+    // A finite current so large that K_t·i overflows would leave the filter Inf (NaN once
+    // multiplied by tf = 0) for good, and every later sample rejected: changes nothing instead.
+    if (!is_finite(filtered_torque)) return Status::NonFiniteSample;
+    spikes_ = 0;
+    last_current_ = s.current;
+    filtered_torque_ = filtered_torque;
     filtered_sign_ = (tf * filtered_sign_ + ts * sign(e.speed)) / (tf + ts);
     if (std::abs(e.speed) < params_.min_speed) return Status::Ok;
     typename Rls::Vector phi;
