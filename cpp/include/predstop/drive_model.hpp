@@ -112,6 +112,9 @@ class DriveModel {
   //! The state `offset` (in [0, Ts]) after `s` with v held: whole sub-steps, then cubic Hermite
   //! interpolation of θ (from θ, ω) and ω (from ω, ω̇) inside the last sub-step.
   DriveState<Scalar> state_after(DriveState<Scalar> s, Scalar v, Scalar offset) const noexcept {
+    // Nothing to propagate (also when Ts/8 underflows to 0 for a subnormal Ts, where the loop
+    // below would take substeps for a zero offset).
+    if (!(offset > Scalar(0))) return s;
     const Scalar h = params_.sample_period / Scalar(kSubsteps);
     Scalar rest = offset;
     int guard = 0;
