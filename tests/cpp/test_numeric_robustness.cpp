@@ -515,6 +515,27 @@ TEST(NumericRobustnessFloat, RlsRejectsSettingsThatOverflowTheUpdate) {
   EXPECT_EQ(id.configure(d), Status::InvalidMeasurementNoise);
 }
 
+// Found by tests/fuzz: with an extreme forgetting factor λ·σ² underflowed to 0 (the update was
+// 0/0 once P had collapsed along φ: every sample rejected), and the trace bound's rescale
+// underflowed a variance to 0 (that parameter frozen for good).
+TEST(NumericRobustnessFloat, RlsKeepsItsVariancesPositiveWithAnExtremeForgetting) {
+  predstop::RlsParams<float, 2> p;
+  p.prior_std << 2.5e-4f, 5e-3f;
+  p.noise_std = 2e-4f;
+  p.max_covariance_trace = 1e-3f;
+  p.forgetting = std::numeric_limits<float>::min();  // λ·σ² = 4.7e-46: 0
+  predstop::RecursiveLeastSquares<float, 2> rls;
+  EXPECT_EQ(rls.configure(p), Status::InvalidForgetting);
+  p.forgetting = 1e-30f;
+  p.noise_std = 1.0f;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(rls.update(Eigen::Vector2f(1.0f, 0.0f), 0.5f), Status::Ok);
+    EXPECT_GT(rls.covariance()(0, 0), 0.0f) << k;  // P(1,1)/λ is rescaled to the bound
+    EXPECT_GT(rls.covariance()(1, 1), 0.0f) << k;
+  }
+}
+
 // Found by tests/fuzz (as for the Kalman priors): a σ whose square overflows was accepted, and
 // the learner's covariance was infinite from the start (prior) or at every stop (drift, command).
 TEST(NumericRobustnessFloat, BrakingLearnerRejectsSigmasWhoseVarianceOverflows) {

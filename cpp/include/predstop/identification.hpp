@@ -47,9 +47,11 @@ inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
       p.noise_std * p.noise_std < std::numeric_limits<Scalar>::min())
     return Status::InvalidMeasurementNoise;
   if (!detail::finite_positive(p.max_covariance_trace)) return Status::InvalidCovarianceBound;
-  // An update divides P (entries up to the trace bound) by λ: a λ so small that this overflows
-  // (1e-40 in float) would reject every sample once P has grown to the bound.
-  if (!is_finite(Scalar(4) * p.max_covariance_trace / p.forgetting))
+  // An update divides P (entries up to the trace bound) by λ and adds λ·σ² to φᵀPφ: a λ so
+  // small that the one overflows (1e-40 in float) or the other underflows to 0 (0/0 once P has
+  // collapsed along φ) would reject every sample.
+  if (!is_finite(Scalar(4) * p.max_covariance_trace / p.forgetting) ||
+      p.forgetting * (p.noise_std * p.noise_std) < std::numeric_limits<Scalar>::min())
     return Status::InvalidForgetting;
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
@@ -132,7 +134,11 @@ class RecursiveLeastSquares {
     }
     const Scalar trace = p.trace();
     if (!x.allFinite() || !p.allFinite() || !is_finite(trace)) return Status::NonFiniteSample;
-    if (trace > params_.max_covariance_trace) p *= params_.max_covariance_trace / trace;
+    if (trace > params_.max_covariance_trace) {
+      p *= params_.max_covariance_trace / trace;
+      for (int i = 0; i < N; ++i)  // the scale can underflow a variance to 0: frozen for good
+        if (!(p(i, i) > Scalar(0))) p(i, i) = std::numeric_limits<Scalar>::min();
+    }
     // Parameter projection: an estimate can never leave its plausibility band.
     x_ = x.cwiseMax(params_.lower).cwiseMin(params_.upper);
     p_ = p;
