@@ -5,14 +5,18 @@
 // not a header of its own). Invariants, after a configure() that returned Ok:
 //   - estimates and uncertainties are finite and the estimates inside their plausibility band;
 //   - a non-finite (or flagged) input is rejected with its documented status and changes nothing;
-//   - hostile finite inputs never lock an estimator out: a twin fed only the plausible samples
-//     accepts them, so the estimator under test must accept them again within a few samples.
+//   - no lock-out: a twin fed only the plausible samples accepts them (at most a few rejected
+//     as non-finite in a row), and so must the estimator under test after hostile samples
+//     (unless an accepted absurd sample moved the estimate itself beyond 1e15: with no band and
+//     no gate, y = −3e38 is trusted, and then φᵀx overflows for every later sample in float).
 
 namespace predstop::fuzz {
 
 //! Consecutive plausible samples an estimator may still reject as non-finite after hostile ones
 //! while its twin (which never saw them) accepts them.
 inline constexpr int kMaxLockedOut = 8;
+//! An estimate beyond this (the plausible ones are O(1)) was put there by accepted absurd samples.
+inline constexpr double kAbsurdEstimate = 1e15;
 
 //! Bit for bit the same fixed-size Eigen matrix (an unchanged state, not just an equal one).
 template <class M>
@@ -72,6 +76,7 @@ void run_rls_n(Report& rep, Reader& r) {
   if (configured) check_rls_state(rep, rls, p, -1);
   const int n = steps(r);
   int locked = 0;
+  int twin_locked = 0;
   int rejected_run = 0;
   for (int k = 0; k < n; ++k) {
     if (r.chance(4)) rls.set_frozen(!rls.frozen());
@@ -119,10 +124,15 @@ void run_rls_n(Report& rep, Reader& r) {
     rep.check(rejected_run <= p.max_consecutive_outliers, "RLS: gate locked the estimator out", k);
     if (!hostile) {
       const Status ts = twin.update(phi, y, weight);
-      const bool lock = !rls.frozen() && st == Status::NonFiniteSample &&
+      const bool absurd = !(double(rls.estimate().cwiseAbs().maxCoeff()) < kAbsurdEstimate);
+      const bool lock = !absurd && !rls.frozen() && st == Status::NonFiniteSample &&
                         ts != Status::NonFiniteSample;
       locked = lock ? locked + 1 : 0;
       rep.check(locked <= kMaxLockedOut, "RLS: locked out by earlier hostile samples", k);
+      const bool twin_absurd =
+          !(double(twin.estimate().cwiseAbs().maxCoeff()) < kAbsurdEstimate);
+      twin_locked = !twin_absurd && ts == Status::NonFiniteSample ? twin_locked + 1 : 0;
+      rep.check(twin_locked <= kMaxLockedOut, "RLS: locked out by plausible samples", k);
     }
   }
 }
@@ -183,6 +193,7 @@ void run_identifier(Report& rep, Reader& r) {
   Motion<S> motion(r);
   const int n = steps(r);
   int locked = 0;
+  int twin_locked = 0;
   bool remembers = false;
   for (int k = 0; k < n; ++k) {
     if (r.chance(3)) id.set_frozen(!id.frozen());
@@ -225,10 +236,16 @@ void run_identifier(Report& rep, Reader& r) {
     if (hostile_current && finite(d.current) && p.current_filter_time > S(0)) remembers = true;
     if (plausible) {
       const Status ts = twin.update(d);
-      const bool lock = !remembers && !id.frozen() && st == Status::NonFiniteSample &&
-                        ts != Status::NonFiniteSample;
+      const bool absurd = !(std::abs(double(id.inertia())) < kAbsurdEstimate &&
+                            std::abs(double(id.resisting_torque())) < kAbsurdEstimate);
+      const bool lock = !remembers && !absurd && !id.frozen() &&
+                        st == Status::NonFiniteSample && ts != Status::NonFiniteSample;
       locked = lock ? locked + 1 : 0;
       rep.check(locked <= kMaxLockedOut, "identifier: locked out by earlier hostile samples", k);
+      const bool twin_absurd = !(std::abs(double(twin.inertia())) < kAbsurdEstimate &&
+                                 std::abs(double(twin.resisting_torque())) < kAbsurdEstimate);
+      twin_locked = !twin_absurd && ts == Status::NonFiniteSample ? twin_locked + 1 : 0;
+      rep.check(twin_locked <= kMaxLockedOut, "identifier: locked out by plausible samples", k);
     }
   }
   if (configured && validate(model) == Status::Ok) {
