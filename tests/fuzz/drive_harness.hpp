@@ -101,7 +101,7 @@ void run_drive_model(Report& rep, Reader& r) {
       const S offset = S(double(p.sample_period) * double(r.byte()) / 255.0);
       const DriveState<S> inside = m.state_after(s, v, offset);
       if (realistic) rep.check(finite_state(inside), "state_after not finite", k);
-      if (offset == S(0))
+      if (realistic && offset == S(0))  // (Ts/8 underflowing to 0 loops its sub-steps)
         rep.check(inside.angle == s.angle && inside.speed == s.speed &&
                       inside.current == s.current,
                   "state_after(0) is not the state", k);
