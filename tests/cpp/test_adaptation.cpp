@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -248,6 +249,19 @@ TEST(BrakingLearner, AFaultedStopNeverUpdatesTheBelief) {
   EXPECT_EQ(learner.add_sample(0.001, 0.0), Status::NotConfigured);
 }
 
+TEST(BrakingLearner, AnAbsurdSpeedWhoseRestOverflowsIsNotAnOkFit) {
+  // Found by the random driver: 1.3e154 rad/s at 0.87 rad/s² travels w²/2a past the largest
+  // double; at 1e155 rad/s any deceleration in the band does.
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(0.9)), Status::Ok);
+  const auto before = learner.model();
+  ASSERT_EQ(learner.begin_stop(0.0, 0.0, 1e155), Status::Ok);
+  for (int k = 1; k <= 48; ++k) ASSERT_EQ(learner.add_sample(1e-3 * k, 0.01 * k), Status::Ok);
+  EXPECT_EQ(learner.finish_stop(std::numeric_limits<double>::quiet_NaN()), Status::NonFiniteSample);
+  EXPECT_EQ(learner.model().deceleration, before.deceleration);
+  EXPECT_EQ(learner.stops(), 0);
+}
+
 TEST(BrakingLearner, NoisyStopsStayBoundedInsideTheBand) {
   Plant plant;
   plant.noise = 0.02;  // 1.1° rms: far more than the learner was told
@@ -347,6 +361,26 @@ TEST(BrakingLearner, ParamsRoundTripThroughThePredictiveStopModel) {
     EXPECT_EQ(predstop::validate(q), Status::Ok);
     EXPECT_NEAR(predstop::brake_share_of(q, dir), q.brake_torque / (30.0 * q.inertia), 1e-12);
   }
+}
+
+TEST(BrakingLearner, AModelTheScalarCannotCarryLeavesValidParamsValid) {
+  // Found by libFuzzer: J·a = 5e-4 · 1.3e-321 underflows to 0, an invalid brake torque.
+  predstop::PredictiveStopParams<double> p;
+  p.inertia = 5e-4;
+  p.brake_torque = 0.02;
+  for (const BrakingModel<double>& m :
+       {BrakingModel<double>{1.2648080533535912e-321, 0.02, 0.005},
+        BrakingModel<double>{std::numeric_limits<double>::infinity(), 0.02, 0.005}}) {
+    for (double dir : {1.0, -1.0}) {
+      const auto q = predstop::with_braking_model(p, m, dir);
+      EXPECT_EQ(predstop::validate(q), Status::Ok);
+      EXPECT_EQ(q.brake_torque, p.brake_torque);
+    }
+  }
+  const auto q = predstop::with_braking_model(p, BrakingModel<double>{30.0, std::nan(""), -1.0}, 1.0);
+  EXPECT_EQ(predstop::validate(q), Status::Ok);
+  EXPECT_EQ(q.dead_time, p.dead_time);
+  EXPECT_EQ(q.brake_lag, p.brake_lag);
 }
 
 TEST(TerminalCorrection, RemovesAConstantBiasAndStaysBounded) {

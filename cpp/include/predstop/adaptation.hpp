@@ -54,7 +54,9 @@ inline Scalar brake_share_of(const PredictiveStopParams<Scalar>& p, Scalar dir) 
 
 //! A predictive stop's parameters carrying a learned braking model: J, T_c, B and T_L stay (the
 //! controller's beliefs), T_b = J·a − T_c ∓ T_L so that braking_model_of() returns `m`, and τ_d, τ_b
-//! are replaced. T_b is kept above what validate() needs to hold the load.
+//! are replaced. T_b is kept above what validate() needs to hold the load. A value the scalar
+//! cannot carry (J·a under- or overflowing, a non-finite model) leaves that parameter as given, so
+//! valid parameters stay valid.
 template <class Scalar>
 inline PredictiveStopParams<Scalar> with_braking_model(PredictiveStopParams<Scalar> p,
                                                        const BrakingModel<Scalar>& m,
@@ -65,9 +67,10 @@ inline PredictiveStopParams<Scalar> with_braking_model(PredictiveStopParams<Scal
   const Scalar tiny = Scalar(1e-3) * p.inertia * m.deceleration;
   if (tb < floor) tb = floor;
   if (tb < tiny) tb = tiny;
-  p.brake_torque = tb;
-  p.dead_time = m.dead_time;
-  p.brake_lag = m.brake_lag;
+  if (detail::finite_positive(tb) && std::abs(p.load_torque) < tb + p.coulomb_torque)
+    p.brake_torque = tb;
+  if (detail::finite_non_negative(m.dead_time)) p.dead_time = m.dead_time;
+  if (detail::finite_non_negative(m.brake_lag)) p.brake_lag = m.brake_lag;
   return p;
 }
 
@@ -479,7 +482,12 @@ class BrakingLearner {
       fit_.predicted_rest = fit_.command_angle +
                             dir * travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us);
     }
-    if (!x.allFinite() || !post.allFinite()) return fit_.status = Status::NonFiniteSample;
+    // An absurd but finite stop (a speed of 1e154 rad/s travels past the largest double) fits
+    // to a non-finite rest: it says nothing and the belief stays.
+    const bool finite_fit = is_finite(fit_.predicted_rest) && is_finite(fit_.command_angle) &&
+                            is_finite(fit_.residual_rms) && is_finite(fit_.noise_ratio);
+    if (!x.allFinite() || !post.allFinite() || !finite_fit)
+      return fit_.status = Status::NonFiniteSample;
     if (!frozen_) {
       mean_ = x.template head<kModel>();
       cov_ = post.template topLeftCorner<kModel, kModel>();
