@@ -104,6 +104,10 @@ py::dict result_dict(const ps::Result& r) {
     x["adaptation_status"] = mv.adaptation_status;
     x["estimate"] = mv.estimate;
     x["estimate_std"] = mv.estimate_std;
+    x["model_inertia_kgm2"] = mv.model_inertia_kgm2;
+    x["model_load_torque_nm"] = mv.model_load_torque_nm;
+    x["identified_inertia_kgm2"] = mv.identified_inertia_kgm2;
+    x["identified_resisting_torque_nm"] = mv.identified_resisting_torque_nm;
     moves.append(x);
   }
   d["moves"] = moves;
@@ -439,7 +443,18 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("kind", &AP::kind, "AdaptationKind")
       .def_readwrite("learner", &AP::learner, "BrakingLearnerParams (band, prior σ, drift σ)")
       .def_readwrite("terminal", &AP::terminal, "TerminalCorrectionParams")
-      .def_readwrite("frozen", &AP::frozen, "fit and report, never change the belief");
+      .def_readwrite("frozen", &AP::frozen, "fit and report, never change the belief")
+      .def_readwrite("identify_drive", &AP::identify_drive,
+                     "kind = BRAKING: also identify J and T_resist while driving and give the next "
+                     "moves the identified inertia and load")
+      .def_readwrite("identifier", &AP::identifier,
+                     "DriveIdentifierParams: band and σ of J (scaled to the controller's J), band "
+                     "of T_resist; priors, K_t, Ts, noise and filter set by the engine")
+      .def_readwrite("identifier_memory_s", &AP::identifier_memory_s,
+                     "memory of the identification: λ = exp(−Ts/memory) [s]")
+      .def_readwrite("identifier_observer_bandwidth_rad_s",
+                     &AP::identifier_observer_bandwidth_rad_s,
+                     "bandwidth of the identification's tracking observer, at most 0.5/Ts [rad/s]");
 
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",

@@ -3080,6 +3080,38 @@ class AdaptationParams:
     def frozen(self, arg0: bool) -> None:
         ...
     @property
+    def identifier(self) -> DriveIdentifierParams:
+        """
+        DriveIdentifierParams: band and σ of J (scaled to the controller's J), band of T_resist; priors, K_t, Ts, noise and filter set by the engine
+        """
+    @identifier.setter
+    def identifier(self, arg0: DriveIdentifierParams) -> None:
+        ...
+    @property
+    def identifier_memory_s(self) -> float:
+        """
+        memory of the identification: λ = exp(−Ts/memory) [s]
+        """
+    @identifier_memory_s.setter
+    def identifier_memory_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def identifier_observer_bandwidth_rad_s(self) -> float:
+        """
+        bandwidth of the identification's tracking observer, at most 0.5/Ts [rad/s]
+        """
+    @identifier_observer_bandwidth_rad_s.setter
+    def identifier_observer_bandwidth_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def identify_drive(self) -> bool:
+        """
+        kind = BRAKING: also identify J and T_resist while driving and give the next moves the identified inertia and load
+        """
+    @identify_drive.setter
+    def identify_drive(self, arg0: bool) -> None:
+        ...
+    @property
     def kind(self) -> AdaptationKind:
         """
         AdaptationKind

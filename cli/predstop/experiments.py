@@ -227,6 +227,8 @@ def _configure_sequence(cfg: "_core.ExperimentConfig", s: Scenario) -> None:
     cfg.sequence = seq
     adaptation = cfg.adaptation
     adaptation.kind = getattr(_core.AdaptationKind, _ADAPTATION[s["controller.adaptation"]])
+    adaptation.identify_drive = s["controller.adaptation_identify_drive"]
+    adaptation.identifier_memory_s = s["controller.adaptation_drive_memory_s"]
     cfg.adaptation = adaptation
 
 
@@ -308,6 +310,7 @@ ENGINE_KEYS = {
     "brake_monitor.bandwidth_rad_s": "brake.monitor_bandwidth_rad_s",
     "brake_monitor.expected_deceleration": "controller.model_brake_torque_nm",
     "sequence.moves": "motion.moves",
+    "adaptation.identifier_memory_s": "controller.adaptation_drive_memory_s",
     "sequence.cruise_speeds_rad_s": "motion.speed_random_min_dps",
     "sequence.brake_fade_per_move": "brake.fade_per_move_pct",
     "sequence.load_change_nm_per_move": "load.change_per_move_nm",
@@ -537,6 +540,10 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "estimate_deceleration_std_rad_s2": float(sd.deceleration),
             "estimate_dead_time_std_s": float(sd.dead_time),
             "estimate_brake_lag_std_s": float(sd.brake_lag),
+            "model_inertia_kgm2": float(m["model_inertia_kgm2"]),
+            "model_load_torque_nm": float(m["model_load_torque_nm"]),
+            "identified_inertia_kgm2": _finite(m["identified_inertia_kgm2"]),
+            "identified_resisting_torque_nm": _finite(m["identified_resisting_torque_nm"]),
         })
     return out
 

@@ -302,6 +302,41 @@ TEST(DriveIdentifier, RecoversInertiaAndResistingTorqueFloat) {
   recovers_inertia_and_resisting_torque<float>();
 }
 
+TEST(DriveIdentifier, ACallerFilteredSignRegressorKeepsEquationOneExact) {
+  // The caller passes K_t·i, α and sgn ω through one filter of its own (a low-pass here; the
+  // engine uses a tracking observer) and hands over the filtered sign: the regression is exact,
+  // also while the filtered sign rises after the start, where sgn ω̂ itself would be 1 at once.
+  const double kt = 0.02, j = 6.5e-4, resisting = 2e-3, ts = 1e-3, tf = 0.08;
+  DriveIdentifierParams<double> p;
+  p.torque_constant = kt;
+  p.current_filter_time = 0.0;
+  p.sample_period = ts;
+  p.current_noise_std = 1e-4;
+  p.min_speed = 0.0;
+  DriveIdentifier<double> with_sign, without;
+  ASSERT_EQ(with_sign.configure(p), Status::Ok);
+  ASSERT_EQ(without.configure(p), Status::Ok);
+  double fa = 0.0, ft = 0.0, fs = 0.0, w = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * ts;
+    const double alpha = t < 0.15 ? 25.0 : 0.0;
+    w += alpha * ts;
+    const auto lpf = [&](double& y, double x) { y = (tf * y + ts * x) / (tf + ts); };
+    lpf(fa, alpha);
+    lpf(ft, j * alpha + resisting);
+    lpf(fs, 1.0);
+    DriveSample<double> s;
+    s.estimate = predstop::Estimate<double>{t, 0.0, w + 1e-3, fa};
+    s.current = ft / kt;
+    without.update(s);
+    s.sign_regressor = fs;
+    with_sign.update(s);
+  }
+  EXPECT_NEAR(with_sign.inertia(), j, 1e-3 * j);
+  EXPECT_NEAR(with_sign.resisting_torque(), resisting, 1e-3 * resisting);
+  EXPECT_GT(std::abs(without.inertia() - j), 0.05 * j);  // sgn ω̂ unfiltered: biased
+}
+
 TEST(DriveIdentifier, SpikesAndFaultsNeverPushItOff) {
   SyntheticMove<double> move;
   move.spike_probability = 0.02;

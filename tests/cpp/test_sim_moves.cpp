@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "predstop/sim/experiment.hpp"
@@ -173,6 +174,51 @@ TEST(SimMoves, AdaptationReducesTheErrorOnTheMismatchCase) {
   EXPECT_LT(b.moves.back().estimate_std.deceleration, b.moves[0].estimate_std.deceleration);
   // The belief used in move m is the estimate after move m − 1.
   EXPECT_DOUBLE_EQ(b.moves[3].belief.deceleration, b.moves[2].estimate.deceleration);
+}
+
+TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThem) {
+  ps::ExperimentConfig c = mismatch(4, ps::AdaptationKind::Braking);
+  c.sequence.cruise_speeds_rad_s = {4.5, 2.0, 4.0, 5.0};  // transients: where J matters
+  ps::Experiment e(c);
+  const ps::Result r = e.run();
+  ASSERT_EQ(r.moves.size(), 4u);
+  const double j = c.plant.inertia_kgm2;
+  EXPECT_DOUBLE_EQ(r.moves[0].model_inertia_kgm2, c.predictive.inertia);  // the nominal belief
+  for (std::size_t m = 1; m < 4; ++m) {
+    // Each move uses the identification after the one before.
+    EXPECT_DOUBLE_EQ(r.moves[m].model_inertia_kgm2, r.moves[m - 1].identified_inertia_kgm2);
+    EXPECT_NEAR(r.moves[m].identified_inertia_kgm2, j, 0.03 * j);
+  }
+  // T_resist = T_c + B·ω + T_L along the motion: the −2 mN·m load cancels the 2 mN·m friction.
+  const double resisting = c.plant.coulomb_torque_nm + c.plant.load.torque_nm +
+                           c.plant.viscous_nm_s_per_rad * c.sequence.cruise_speeds_rad_s[3];
+  EXPECT_NEAR(r.moves[3].identified_resisting_torque_nm, resisting, 5e-4);
+  EXPECT_NEAR(r.moves[3].model_load_torque_nm, c.plant.load.torque_nm, 7e-4);
+  // Without it the belief keeps the nominal mechanics and nothing is reported.
+  c.adaptation.identify_drive = false;
+  ps::Experiment plain(c);
+  const ps::Result n = plain.run();
+  EXPECT_DOUBLE_EQ(n.moves[3].model_inertia_kgm2, c.predictive.inertia);
+  EXPECT_TRUE(std::isnan(n.moves[3].identified_inertia_kgm2));
+  // The short fast moves land closer with the identified mechanics.
+  EXPECT_LT(worst_late_error(r, 2), worst_late_error(n, 2));
+}
+
+TEST(SimMoves, BadDriveIdentificationSettingsNameTheField) {
+  ps::ExperimentConfig c = mismatch(2, ps::AdaptationKind::Braking);
+  c.adaptation.identifier_memory_s = 0.0;
+  EXPECT_THROW({ ps::Experiment e(c); }, ps::ConfigError);
+  c = mismatch(2, ps::AdaptationKind::Braking);
+  c.adaptation.identifier.inertia_min = 2.0 * c.adaptation.identifier.inertia_prior;  // J₀ outside
+  try {
+    ps::Experiment e(c);
+    FAIL() << "no ConfigError";
+  } catch (const ps::ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("adaptation.identifier"), std::string::npos) << err.what();
+  }
+  c = mismatch(2, ps::AdaptationKind::Braking);
+  c.adaptation.identifier_observer_bandwidth_rad_s = -1.0;
+  EXPECT_THROW({ ps::Experiment e(c); }, ps::ConfigError);
 }
 
 TEST(SimMoves, FrozenAndResetAdaptation) {

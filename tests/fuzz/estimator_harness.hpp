@@ -195,6 +195,7 @@ void run_identifier(Report& rep, Reader& r) {
   int locked = 0;
   int twin_locked = 0;
   bool remembers = false;
+  const bool caller_sign = r.chance(4);  // DriveSample::sign_regressor given (tf should be 0)
   for (int k = 0; k < n; ++k) {
     if (r.chance(3)) id.set_frozen(!id.frozen());
     DriveSample<S> d;
@@ -207,7 +208,15 @@ void run_identifier(Report& rep, Reader& r) {
     const bool hostile_current = r.chance(16);
     if (hostile_current) d.current = r.scalar<S>();
     if (r.chance(8)) d.flags = std::uint8_t(1 + r.byte() % 255);
-    const bool plausible = d.flags == 0 && !hostile_current && std::abs(current) < 1e3 &&
+    // A caller that filters both sides itself passes the (here unfiltered) sign; sometimes garbage.
+    bool hostile_sign = false;
+    if (caller_sign) {
+      d.sign_regressor = S(w > 0 ? 1 : (w < 0 ? -1 : 0));
+      hostile_sign = r.chance(32);
+      if (hostile_sign) d.sign_regressor = r.scalar<S>();
+    }
+    const bool plausible = d.flags == 0 && !hostile_current && !hostile_sign &&
+                           std::abs(current) < 1e3 &&
                            std::memcmp(&d.estimate, &clean, sizeof clean) == 0 &&
                            finite_estimate(clean) && std::abs(double(clean.speed)) < 1e4 &&
                            std::abs(double(clean.acceleration)) < 1e5;

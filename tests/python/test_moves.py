@@ -111,6 +111,21 @@ def test_adaptation_reduces_the_error_on_the_mismatch_case():
     assert abs(terminal.moves[-1]["final_error_deg"]) < abs(terminal.moves[0]["final_error_deg"])
 
 
+def test_drive_identification_keys_and_move_fields():
+    keys = MISMATCH + ["motion.moves=3", "controller.adaptation=on"]
+    on = experiments.run(load_scenario("paper", keys))
+    assert on.moves[0]["model_inertia_kgm2"] == pytest.approx(5e-4)  # the nominal belief first
+    for before, m in zip(on.moves, on.moves[1:]):
+        assert m["model_inertia_kgm2"] == pytest.approx(before["identified_inertia_kgm2"])
+    assert on.moves[-1]["identified_inertia_kgm2"] == pytest.approx(6.5e-4, rel=0.03)
+    assert on.moves[-1]["identified_resisting_torque_nm"] == pytest.approx(0.0, abs=5e-4)
+    off = experiments.run(load_scenario("paper", keys + ["controller.adaptation_identify_drive=false"]))
+    assert off.moves[-1]["identified_inertia_kgm2"] is None
+    assert off.moves[-1]["model_inertia_kgm2"] == pytest.approx(5e-4)
+    with pytest.raises(ScenarioError, match="controller.adaptation_drive_memory_s"):
+        load_scenario("paper", ["controller.adaptation_drive_memory_s=0"])
+
+
 def test_sequence_is_deterministic(tmp_path):
     paths = [tmp_path / "a.csv", tmp_path / "b.csv"]
     for p in paths:

@@ -176,6 +176,10 @@ struct DriveSample {
   Estimate<Scalar> estimate;  //!< θ̂ [rad], ω̂ [rad/s], α̂ [rad/s²] at estimate.time [s]
   Scalar current{0};          //!< measured motor current i [A]
   std::uint8_t flags{0};      //!< != 0: a sensor/decoder/current fault; the sample is ignored
+  //! The resisting torque's regressor sgn ω through the same filter as α̂ and the current, when
+  //! the caller filters both sides itself (current_filter_time = 0); NaN: the identifier filters
+  //! sgn ω̂ with current_filter_time [1].
+  Scalar sign_regressor{std::numeric_limits<Scalar>::quiet_NaN()};
 };
 
 //! Settings of the in-move drive identification (eq. 1: K_t·i − T_resist = J·α while driving).
@@ -300,7 +304,9 @@ class DriveIdentifier {
     spikes_ = 0;
     last_current_ = s.current;
     filtered_torque_ = filtered_torque;
-    filtered_sign_ = (tf * filtered_sign_ + ts * sign(e.speed)) / (tf + ts);
+    filtered_sign_ = is_finite(s.sign_regressor)
+                         ? s.sign_regressor
+                         : (tf * filtered_sign_ + ts * sign(e.speed)) / (tf + ts);
     if (std::abs(e.speed) < params_.min_speed) return Status::Ok;
     typename Rls::Vector phi;
     phi << e.acceleration, filtered_sign_;

@@ -1,6 +1,7 @@
 // The closed-loop experiment engine; see experiment.hpp.
 #include "predstop/sim/experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -162,6 +163,42 @@ BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
   return e;
 }
 
+//! The identification's tracking observer: the configured one, wider (at most 0.5/Ts).
+TrackingObserverParams<double> identification_observer_params(const ExperimentConfig& c) noexcept {
+  TrackingObserverParams<double> o = c.observer;
+  o.bandwidth = std::min(c.adaptation.identifier_observer_bandwidth_rad_s,
+                         0.5 / c.simulation.sample_period_s);
+  return o;
+}
+
+//! The drive identification's settings: the configured band and σ of J scaled to the
+//! controller's J, its priors from the controller's model along the first move, K_t the current
+//! observer's nameplate, the current's noise from the current sensor (white and q²/12), no filter
+//! of its own (the engine passes K_t·i through the identification observer), λ from the memory.
+DriveIdentifierParams<double> drive_identifier_params(const ExperimentConfig& c) noexcept {
+  DriveIdentifierParams<double> p = c.adaptation.identifier;
+  const PredictiveStopParams<double>& m = c.predictive;
+  const double scale = p.inertia_prior > 0.0 ? m.inertia / p.inertia_prior : 1.0;
+  p.inertia_prior = m.inertia;
+  p.inertia_prior_std *= scale;
+  p.inertia_min *= scale;
+  p.inertia_max *= scale;
+  const double direction = c.target_rad < 0.0 ? -1.0 : 1.0;
+  const double resisting = m.coulomb_torque +
+                           m.viscous_coefficient * std::abs(c.drive.cruise_speed_rad_s) +
+                           direction * m.load_torque;
+  p.resisting_prior = std::clamp(resisting, p.resisting_min, p.resisting_max);
+  p.torque_constant = c.current_observer.torque_constant;
+  const CurrentSensorParams& cs = c.current_sensor;
+  const double q = cs.adc_bits > 0 ? 2.0 * cs.full_scale_a / std::ldexp(1.0, cs.adc_bits) : 0.0;
+  p.current_noise_std =
+      std::max(std::sqrt(cs.white_noise_rms_a * cs.white_noise_rms_a + q * q / 12.0), 1e-4);
+  p.current_filter_time = 0.0;  // the engine filters both sides itself (the same observer)
+  p.sample_period = c.simulation.sample_period_s;
+  p.forgetting = std::exp(-c.simulation.sample_period_s / c.adaptation.identifier_memory_s);
+  return p;
+}
+
 void validate(const ExperimentConfig& config) {
   check::finite(config.target_rad, "config", "target_rad", "rad");
   validate(config.plant, "plant");
@@ -235,6 +272,15 @@ void validate(const ExperimentConfig& config) {
       l.prior = braking_model_of(c.predictive, dir);
       if (const Status s = predstop::validate(l); s != Status::Ok) fail_core("adaptation.learner", s);
     }
+    if (c.adaptation.identify_drive) {
+      check::positive(c.adaptation.identifier_memory_s, "adaptation", "identifier_memory_s", "s");
+      check::positive(c.adaptation.identifier_observer_bandwidth_rad_s, "adaptation",
+                      "identifier_observer_bandwidth_rad_s", "rad/s");
+      if (const Status s = predstop::validate(identification_observer_params(c)); s != Status::Ok)
+        fail_core("adaptation.identifier_observer", s);
+      if (const Status s = predstop::validate(drive_identifier_params(c)); s != Status::Ok)
+        fail_core("adaptation.identifier", s);
+    }
   }
 }
 
@@ -250,6 +296,7 @@ Experiment::Experiment(const ExperimentConfig& config)
   if (config_.sensor.model == SensorModel::Ideal)
     learner.angle_noise_std = std::max(sample_angle_noise_rad(config_.sensor), 1e-6);
   learner_.configure(learner);  // validated above when adaptation uses it
+  if (identifies_drive()) drive_id_.configure(drive_identifier_params(config_));  // validated too
   terminal_.configure(config_.adaptation.terminal);
   set_adaptation_frozen(config_.adaptation.frozen);
   if (config_.sensor.model == SensorModel::Ideal) return;
@@ -263,12 +310,19 @@ Experiment::Experiment(const ExperimentConfig& config)
 
 void Experiment::reset_adaptation() noexcept {
   learner_.reset();
+  drive_id_.reset();
   terminal_.reset();
 }
 
 void Experiment::set_adaptation_frozen(bool frozen) noexcept {
   learner_.set_frozen(frozen);
+  drive_id_.set_frozen(frozen);
   terminal_.set_frozen(frozen);
+}
+
+bool Experiment::identifies_drive() const noexcept {
+  return config_.controller == ControllerKind::Predictive &&
+         config_.adaptation.kind == AdaptationKind::Braking && config_.adaptation.identify_drive;
 }
 
 Result Experiment::run() {
@@ -330,11 +384,25 @@ Experiment::Measurement Experiment::measure(double t, double theta, double omega
   return {reading.angle, reading.flags};  // the last good angle when flagged
 }
 
-void Experiment::configure_observer() noexcept {
-  // Both validated at construction; only the selected one is updated.
+void Experiment::configure_observer(const PredictiveStopParams<double>& belief) noexcept {
+  // All validated at construction; only the selected one is updated.
   observer_.configure(config_.observer);
   kalman_.configure(config_.kalman);
-  current_observer_.configure(config_.current_observer);
+  CurrentObserverParams<double> current = config_.current_observer;
+  if (identifies_drive()) {  // the identified mechanics (the belief's J and T_L)
+    current.inertia = belief.inertia;
+    current.load_torque = belief.load_torque;
+    if (predstop::validate(current) != Status::Ok) current = config_.current_observer;
+  }
+  current_observer_.configure(current);
+  const TrackingObserverParams<double> id = identification_observer_params(config_);
+  identification_observer_.configure(id);
+  TrackingObserverParams<double> linear = id;  // no gate: a filter of exact signals
+  linear.outlier_gate = 0.0;
+  torque_filter_.configure(linear);
+  sign_filter_.configure(linear);
+  torque_integral_ = DoubleIntegral{};
+  sign_integral_ = DoubleIntegral{};
 }
 
 void Experiment::update_observer(double t, double angle, double current) noexcept {
@@ -460,6 +528,11 @@ Experiment::MoveSetup Experiment::move_setup(int index, double previous_target,
                         config_.controller == ControllerKind::Predictive;
   m.aim = terminal ? terminal_.aimed_target(m.target) : m.target;
   m.predictive = config_.predictive;
+  // The identified J and T_L first: the learned braking model's T_b is J·a − T_c ∓ T_L.
+  if (identifies_drive() && drive_id_.estimator().updates() > 0) {
+    const PredictiveStopParams<double> identified = drive_id_.apply(m.predictive, m.direction);
+    if (predstop::validate(identified) == Status::Ok) m.predictive = identified;
+  }
   if (config_.adaptation.kind == AdaptationKind::Braking &&
       config_.controller == ControllerKind::Predictive && learner_.stops() > 0)
     m.predictive = learner_.apply(m.predictive, m.direction);
@@ -483,7 +556,7 @@ void Experiment::begin_move(const MoveSetup& move) {
   DriveParams drive = config_.drive;
   drive.cruise_speed_rad_s = move.cruise;
   drive_ = SpeedDrive(drive, config_.plant, ts);  // at rest: the ramp restarts from 0
-  configure_observer();  // re-initialized from the move's first measurement
+  configure_observer(move.predictive);  // re-initialized from the move's first measurement
   supervision_.reset();  // the brake monitor watches each move's own stop
   DriveAwareStopParams<double> d = drive_aware_params();
   d.stop = move.predictive;
@@ -507,6 +580,12 @@ void Experiment::begin_move(const MoveSetup& move) {
 
 void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   out.belief = braking_model_of(move.predictive, move.direction);
+  out.model_inertia_kgm2 = move.predictive.inertia;
+  out.model_load_torque_nm = move.predictive.load_torque;
+  if (identifies_drive()) {
+    out.identified_inertia_kgm2 = drive_id_.inertia();
+    out.identified_resisting_torque_nm = drive_id_.resisting_torque();
+  }
   out.aim_offset_rad = move.aim - move.target;
   out.estimate = learner_.model();
   out.estimate_std = learner_.std_dev();
@@ -556,6 +635,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   bool brake_fault_first = false;  // the brake monitor's fault is the move's first
   const bool learning = config_.adaptation.kind == AdaptationKind::Braking &&
                         config_.controller == ControllerKind::Predictive;
+  const bool identifying = identifies_drive();
 
   const PlantParams& plant = plant_.params();
   const double target = move.target;
@@ -595,6 +675,22 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current);
     const Estimate<double> est = observer_estimate();
     const bool fault = observer_faulted();
+    if (identifying && !stop_latched) {  // eq. 1 while the drive drives
+      identification_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN);
+      const Estimate<double> moving = identification_observer_.estimate();
+      const double kt = drive_id_.params().torque_constant;
+      const double sign = std::abs(moving.speed) > drive_id_.params().min_speed
+                              ? (moving.speed > 0.0 ? 1.0 : -1.0)
+                              : 0.0;
+      torque_filter_.update(t, torque_integral_.add(kt * current, ts));
+      sign_filter_.update(t, sign_integral_.add(sign, ts));
+      DriveSample<double> sample;
+      sample.estimate = moving;
+      sample.current = torque_filter_.estimate().acceleration / kt;
+      sample.sign_regressor = sign_filter_.estimate().acceleration;
+      sample.flags = identification_observer_.faulted() || meas.flags != 0 ? 1 : 0;
+      drive_id_.update(sample);
+    }
     // The stop controllers decide from the sign of ω̂; at rest that sign is noise, so they are
     // armed only once the move is under way towards the target — or by a sensor fault.
     if (!armed && (fault || direction * est.speed > config_.drive.stop_arm_speed_rad_s))

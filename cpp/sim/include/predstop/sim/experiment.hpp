@@ -61,6 +61,7 @@
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/drive_model.hpp"
+#include "predstop/identification.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/observer.hpp"
@@ -181,6 +182,21 @@ inline DriveModelParams<double> paper_drive_model() {
   return d;
 }
 
+//! The drive identification's band on `paper`: J within 0.4…2.5× and T_resist within
+//! −0.01…0.02 N·m of a small drive; prior σ half the paper's J and 5 mN·m.
+inline DriveIdentifierParams<double> paper_drive_identifier() {
+  DriveIdentifierParams<double> p;
+  p.inertia_prior = paper::inertia_kgm2;
+  p.inertia_prior_std = 0.5 * paper::inertia_kgm2;
+  p.inertia_min = 0.4 * paper::inertia_kgm2;
+  p.inertia_max = 2.5 * paper::inertia_kgm2;
+  p.resisting_prior = paper::coulomb_torque_nm;
+  p.resisting_prior_std = 5e-3;
+  p.resisting_min = -0.01;
+  p.resisting_max = 0.02;
+  return p;
+}
+
 //! The predictive controller's belief on `paper`: the true inertia, brake torque, dead time, lag,
 //! Coulomb and viscous friction, and the averaged command instant
 //! (paper::predictive_fire_time_filter_s). The acceleration term of eq. 8 stays off: after the
@@ -265,6 +281,20 @@ struct AdaptationParams {
   BrakingLearnerParams<double> learner{};         //!< band, prior σ, drift σ; prior set by the engine
   TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
   bool frozen{false};  //!< fit and report, but never change the belief
+  //! kind = Braking: also identify J and the resisting torque while the drive drives (eq. 1,
+  //! DriveIdentifier on a tracking observer's α̂ and the measured current) and give the next
+  //! moves' predictor and current observer the identified inertia and load.
+  bool identify_drive{true};
+  //! Band, prior σ and memory of that identification; priors, K_t, Ts, the current's noise and
+  //! filter time are set by the engine from the controller's model and the sensors.
+  DriveIdentifierParams<double> identifier{paper_drive_identifier()};
+  //! Memory of the identification: forgetting λ = exp(−Ts/memory) per sample [s].
+  double identifier_memory_s{10.0};
+  //! Bandwidth of the identification's tracking observers (the current and sgn ω pass through
+  //! the same filter, so it sets the noise, not a lag), at most 0.5/Ts; their acceleration filter
+  //! is the tracking observer's [rad/s]. On the mismatch plant, 300 rad/s: J −4…+11 % (the noise
+  //! in α̂); 100 rad/s: within 1 %.
+  double identifier_observer_bandwidth_rad_s{100.0};
 };
 
 struct ExperimentConfig {
@@ -331,6 +361,12 @@ struct MoveResult {
   Status adaptation_status{Status::NotConfigured};
   BrakingModel<double> estimate{};      //!< learner's belief after the move
   BrakingModel<double> estimate_std{};  //!< its standard deviation after the move
+  double model_inertia_kgm2{kNaN};      //!< J the stop and the current observer used [kg·m²]
+  double model_load_torque_nm{kNaN};    //!< T_L they used (along +θ, opposing) [N·m]
+  //! Drive identification after the move (identify_drive): Ĵ [kg·m²] and T̂_resist opposing the
+  //! motion [N·m]; NaN without
+  double identified_inertia_kgm2{kNaN};
+  double identified_resisting_torque_nm{kNaN};
 };
 
 //! One run, one row per sample (arrays of equal length), plus scalars. Times in s, angles in rad.
@@ -413,7 +449,10 @@ class Experiment {
   const BrakingLearner<double, kLearnerCapacity>& learner() const noexcept { return learner_; }
   //! The terminal correction (adaptation kind = Terminal): offset(), stops().
   const TerminalCorrection<double>& terminal_correction() const noexcept { return terminal_; }
-  //! Back to the prior belief (learner and terminal correction).
+  //! The drive identification (adaptation kind = Braking with identify_drive): inertia(),
+  //! resisting_torque() and their σ.
+  const DriveIdentifier<double>& drive_identifier() const noexcept { return drive_id_; }
+  //! Back to the prior belief (learner, drive identification and terminal correction).
   void reset_adaptation() noexcept;
   //! Freeze (fit and report, never change the belief) or release the adaptation.
   void set_adaptation_frozen(bool frozen) noexcept;
@@ -443,13 +482,16 @@ class Experiment {
   //! Between moves: the learner or the correction takes the last move's stop.
   void learn(const MoveSetup& move, MoveResult& out);
   Measurement measure(double t, double theta, double omega) noexcept;
+  //! Adaptation identifies J and T_resist (predictive controller, kind Braking, identify_drive).
+  bool identifies_drive() const noexcept;
   //! The drive-aware stop's parameters composed from the configuration.
   DriveAwareStopParams<double> drive_aware_params() const noexcept;
   Command<double> step_controller(const ControllerCallback* callback, const Estimate<double>& est,
                                   double measured_current);
   StopPhase phase_of(const Command<double>& command, bool stop_latched, double t) const noexcept;
   // The selected observer (no allocation, no virtual call).
-  void configure_observer() noexcept;
+  //! The selected observer, its motor model (current observer) from the move's belief.
+  void configure_observer(const PredictiveStopParams<double>& belief) noexcept;
   void update_observer(double t, double angle, double current) noexcept;
   Estimate<double> observer_estimate() const noexcept;
   bool observer_faulted() const noexcept;
@@ -466,6 +508,25 @@ class Experiment {
   TrackingObserver<double> observer_{};
   KalmanObserver<double> kalman_{};
   CurrentObserver<double> current_observer_{};
+  // Eq. 1 for drive_id_ with both sides through the same linear filter: one tracking observer
+  // on the measured angle (α̂ free of the motor model) and two more on the double integrals of
+  // K_t·i and of sgn ω, whose "accelerations" are K_t·i and sgn ω filtered exactly as α̂ is.
+  TrackingObserver<double> identification_observer_{};
+  TrackingObserver<double> torque_filter_{};
+  TrackingObserver<double> sign_filter_{};
+  struct DoubleIntegral {  // trapezoidal ∫∫ x dt of a sampled signal, from rest
+    double last{0}, first{0}, second{0};
+    double add(double x, double ts) noexcept {
+      const double before = first;
+      first += 0.5 * ts * (x + last);
+      second += 0.5 * ts * (first + before);
+      last = x;
+      return second;
+    }
+  };
+  DoubleIntegral torque_integral_{};
+  DoubleIntegral sign_integral_{};
+  DriveIdentifier<double> drive_id_{};
   PredictiveStop<double> predictive_{};
   DriveAwareStop<double> drive_aware_{};
   ReactiveStop<double> reactive_{};
