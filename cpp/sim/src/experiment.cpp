@@ -163,7 +163,8 @@ BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
   return e;
 }
 
-//! The identification's tracking observer: the configured one, wider (at most 0.5/Ts).
+//! The identification's tracking observer: the configured one at the identification's bandwidth
+//! (at most 0.5/Ts).
 TrackingObserverParams<double> identification_observer_params(const ExperimentConfig& c) noexcept {
   TrackingObserverParams<double> o = c.observer;
   o.bandwidth = std::min(c.adaptation.identifier_observer_bandwidth_rad_s,
