@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "predstop/detail/validate.hpp"
+#include "predstop/detail/latency.hpp"
 #include "predstop/types.hpp"
 
 namespace predstop {
@@ -142,14 +143,8 @@ class CurrentObserver {
 
   //! Estimate extrapolated over the latency to the sample instant; ε = α_u(i_k) + d̂.
   Estimate<Scalar> estimate() const noexcept {
-    const Scalar L = params_.latency;
-    const Scalar a = acceleration();
-    Estimate<Scalar> e;
-    e.time = time_;
-    e.angle = angle_ + speed_ * L + Scalar(0.5) * a * L * L;
-    e.speed = speed_ + a * L;
-    e.acceleration = a;
-    return e;
+    return detail::extrapolated_over_latency(time_, angle_, speed_, acceleration(),
+                                             params_.latency);
   }
 
   //! ε̂ at the last sample: the current's acceleration plus the disturbance [rad/s²].

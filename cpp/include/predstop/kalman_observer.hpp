@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "predstop/detail/validate.hpp"
+#include "predstop/detail/latency.hpp"
 #include "predstop/types.hpp"
 
 namespace predstop {
@@ -138,13 +139,7 @@ class KalmanObserver {
   }
 
   Estimate<Scalar> extrapolate(Scalar time, const Vector3& x) const noexcept {
-    const Scalar L = params_.latency;
-    Estimate<Scalar> e;
-    e.time = time;
-    e.angle = x(0) + x(1) * L + Scalar(0.5) * x(2) * L * L;
-    e.speed = x(1) + x(2) * L;
-    e.acceleration = x(2);
-    return e;
+    return detail::extrapolated_over_latency(time, x(0), x(1), x(2), params_.latency);
   }
 
   //! (Re-)initialize on a measurement: θ = measured, ω = speed, α = 0, the prior covariance.

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "predstop/detail/validate.hpp"
+#include "predstop/detail/latency.hpp"
 #include "predstop/types.hpp"
 
 namespace predstop {
@@ -96,13 +97,8 @@ class TrackingObserver {
 
   //! Estimate extrapolated over the latency to the sample instant (θ + ωL + ½αL², ω + αL).
   Estimate<Scalar> estimate() const noexcept {
-    const Scalar L = params_.latency;
-    Estimate<Scalar> e;
-    e.time = time_;
-    e.angle = angle_ + speed_ * L + Scalar(0.5) * acceleration_ * L * L;
-    e.speed = speed_ + acceleration_ * L;
-    e.acceleration = acceleration_;
-    return e;
+    return detail::extrapolated_over_latency(time_, angle_, speed_, acceleration_,
+                                             params_.latency);
   }
 
   bool faulted() const noexcept { return faulted_; }
