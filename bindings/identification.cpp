@@ -104,7 +104,7 @@ void bind_learner(py::module_& m) {
       .def("set_measurement_noise", &BL::set_measurement_noise, py::arg("angle_noise_std"),
            py::arg("rest_angle_std"))
       .def("begin_stop", &BL::begin_stop, py::arg("command_time"), py::arg("angle"),
-           py::arg("speed"))
+           py::arg("speed"), py::arg("acceleration") = 0.0)
       .def("add_sample", &BL::add_sample, py::arg("time"), py::arg("angle"),
            py::arg("flags") = 0)
       .def(

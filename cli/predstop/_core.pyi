@@ -1628,7 +1628,7 @@ class BrakingLearner:
         """
     def apply(self, params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
         ...
-    def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+    def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex, acceleration: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Status:
         ...
     def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
         """

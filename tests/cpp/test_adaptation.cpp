@@ -49,6 +49,7 @@ struct Plant {
   double lsb = 2 * M_PI / 4096;
   double spike_probability = 0;
   double fault_probability = 0;
+  double drive_acceleration = 0;  // rad/s² the drive keeps producing until the brake acts
 };
 
 struct Stop {
@@ -71,7 +72,7 @@ Stop simulate(const Plant& p, double speed, unsigned seed, double angle0 = 1.0) 
   double t = s.command_time;
   auto decel = [&](double tt) {
     const double uu = tt - s.command_time - p.dead_time;
-    if (uu < 0) return 0.0;
+    if (uu < 0) return -p.drive_acceleration;
     return p.a * (1 - p.share) + p.a * p.share * (1 - std::exp(-uu / p.lag));
   };
   double next_sample = std::ceil(s.command_time * 1000.0) / 1000.0;
@@ -115,8 +116,9 @@ Stop simulate(const Plant& p, double speed, unsigned seed, double angle0 = 1.0) 
 }
 
 template <class Scalar, int Cap>
-Status feed(BrakingLearner<Scalar, Cap>& l, const Stop& s) {
-  EXPECT_EQ(l.begin_stop(Scalar(s.command_time), Scalar(s.command_angle), Scalar(s.speed)),
+Status feed(BrakingLearner<Scalar, Cap>& l, const Stop& s, double drive_acceleration = 0) {
+  EXPECT_EQ(l.begin_stop(Scalar(s.command_time), Scalar(s.command_angle), Scalar(s.speed),
+                         Scalar(drive_acceleration)),
             Status::Ok);
   for (std::size_t k = 0; k < s.t.size(); ++k)
     l.add_sample(Scalar(s.t[k]), Scalar(s.theta[k]), s.flags[k]);
@@ -185,6 +187,44 @@ TEST(BrakingLearner, ExactTransientGivesBackItsParameters) {
   EXPECT_NEAR(learner.model().dead_time, td, 1e-6);
   EXPECT_NEAR(learner.model().brake_lag, tb, 1e-6);
   EXPECT_LT(learner.last_fit().residual_rms, 1e-8);
+}
+
+TEST(BrakingLearner, TheDrivesAccelerationThroughTheDeadTimeIsNotLearnedAsDeadTime) {
+  // A stop fired while the speed loop still accelerates (8 rad/s² at 5 rad/s): the shaft gains
+  // 0.2 rad/s before the brake acts. Told the acceleration, the learner finds the dead time;
+  // assuming a constant speed it explains the longer travel with a wrong τ_d.
+  Plant plant;
+  plant.drive_acceleration = 8.0;
+  double err_told = 0, err_untold = 0;
+  const int stops = 6;
+  for (int k = 0; k < stops; ++k) {
+    for (const bool told : {true, false}) {
+      BrakingLearner<double, 512> learner;
+      ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+      ASSERT_EQ(feed(learner, simulate(plant, 5.0, 40 + k), told ? plant.drive_acceleration : 0.0),
+                Status::Ok);
+      const double e = learner.model().dead_time + plant.share * learner.model().brake_lag -
+                       (plant.dead_time + plant.share * plant.lag);  // the delay a stop sees
+      (told ? err_told : err_untold) += std::abs(e) / stops;
+    }
+  }
+  EXPECT_LT(err_told, 0.8e-3);  // 0.42 ms measured; 2.6 ms untold
+  EXPECT_GT(err_untold, 2.0 * err_told);
+  EXPECT_GT(err_untold, 1.5e-3);
+  // The travel model: the drive's acceleration until τ_d, then the transient from the onset speed.
+  using L = BrakingLearner<double, 512>;
+  const double w0 = 5.0, acc = 8.0, td = 0.027, tb = 0.008, a = 26.15;
+  const double w1 = L::onset_speed(w0, td, acc);
+  EXPECT_NEAR(w1, w0 + acc * td, 1e-12);
+  const double us = predstop::brake_transient_stop_time(w1, plant.share * a, a, tb);
+  EXPECT_NEAR(L::travel(td, a, td, tb, w0, plant.share, us, acc), w0 * td + 0.5 * acc * td * td,
+              1e-12);
+  EXPECT_NEAR(L::travel(td + us + 1.0, a, td, tb, w0, plant.share, us, acc),
+              w0 * td + 0.5 * acc * td * td + predstop::brake_transient(w1, plant.share * a, a, tb,
+                                                                        us + 1.0).travel,
+              1e-12);
+  // A drive decelerating to rest before τ_d travels ω0²/(2|α|) and no further.
+  EXPECT_NEAR(L::travel(1.0, a, 1.0, tb, 1.0, plant.share, 0.0, -4.0), 1.0 / 8.0, 1e-12);
 }
 
 TEST(BrakingLearner, ReverseMotionIsTheSameBrake) {

@@ -201,18 +201,24 @@ class BrakingLearner {
   }
 
   //! Start recording a stop: the instant the brake command was issued [s] and the estimated
-  //! angle [rad] and (signed) speed [rad/s] at that instant; the sign of the speed is the
-  //! direction of the move. Non-finite input → NonFiniteSample and nothing is recorded.
-  Status begin_stop(Scalar command_time, Scalar angle, Scalar speed) noexcept {
+  //! angle [rad], (signed) speed [rad/s] and (signed) acceleration [rad/s²] at that instant; the
+  //! sign of the speed is the direction of the move. The acceleration is what the drive keeps
+  //! producing until the brake acts (a speed loop still settling): without it the extra travel
+  //! and the higher speed at the brake's onset would be learned as dead time. Non-finite input →
+  //! NonFiniteSample and nothing is recorded.
+  Status begin_stop(Scalar command_time, Scalar angle, Scalar speed,
+                    Scalar acceleration = Scalar(0)) noexcept {
     recording_ = false;
     count_ = 0;
     fit_ = BrakingFit<Scalar>{};
     if (!configured_) return fit_.status = Status::NotConfigured;
-    if (!is_finite(command_time) || !is_finite(angle) || !is_finite(speed) || speed == Scalar(0))
+    if (!is_finite(command_time) || !is_finite(angle) || !is_finite(speed) || speed == Scalar(0) ||
+        !is_finite(acceleration))
       return fit_.status = Status::NonFiniteSample;
     command_time_ = command_time;
     command_angle_ = angle;
     command_speed_ = speed;
+    command_acceleration_ = speed < Scalar(0) ? -acceleration : acceleration;  // along the motion
     recording_ = true;
     return Status::Ok;
   }
@@ -272,11 +278,28 @@ class BrakingLearner {
     return with_braking_model(p, model(), dir);
   }
 
-  //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad].
+  //! Speed magnitude when the brake acts, after the dead time τ_d at the drive's acceleration
+  //! along the motion (eq. 16 with the drive still accelerating) [rad/s].
+  static Scalar onset_speed(Scalar w0, Scalar td, Scalar drive_acceleration = Scalar(0)) noexcept {
+    const Scalar w = w0 + drive_acceleration * td;
+    return w > Scalar(0) ? w : Scalar(0);
+  }
+
+  //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad]:
+  //! the drive's motion until the brake acts (speed w0, acceleration along the motion), then the
+  //! lagged brake transient from onset_speed(); stop_time is that transient's rest instant
+  //! (brake_transient_stop_time of the onset speed).
   static Scalar travel(Scalar s, Scalar a, Scalar td, Scalar tb, Scalar w0, Scalar share,
-                       Scalar stop_time) noexcept {
-    if (s <= td) return w0 * s;  // the drive holds its speed until the brake acts (eq. 16)
-    return w0 * td + brake_transient(w0, share * a, a, tb, s - td, stop_time).travel;
+                       Scalar stop_time, Scalar drive_acceleration = Scalar(0)) noexcept {
+    const auto driven = [&](Scalar u) {  // a decelerating drive comes to rest on its own
+      if (drive_acceleration < Scalar(0) && w0 + drive_acceleration * u < Scalar(0))
+        return w0 * w0 / (Scalar(-2) * drive_acceleration);
+      return travel_during_delay(w0, drive_acceleration, u);
+    };
+    if (s <= td) return driven(s);
+    return driven(td) + brake_transient(onset_speed(w0, td, drive_acceleration), share * a, a, tb,
+                                        s - td, stop_time)
+                            .travel;
   }
 
  private:
@@ -304,17 +327,20 @@ class BrakingLearner {
   template <class Out>
   void residuals(const Point& q, bool use_rest, Out& r) const noexcept {
     const Scalar share = params_.brake_share;
-    const Scalar us = brake_transient_stop_time(q.w0, share * q.a, q.a, q.tb);
+    const Scalar acc = command_acceleration_;
+    const Scalar us =
+        brake_transient_stop_time(onset_speed(q.w0, q.td, acc), share * q.a, q.a, q.tb);
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
     const Scalar inv = Scalar(1) / params_.angle_noise_std;
     for (int k = 0; k < count_; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      const Scalar model = q.theta0 + dir * travel(times_[i], q.a, q.td, q.tb, q.w0, share, us);
+      const Scalar model =
+          q.theta0 + dir * travel(times_[i], q.a, q.td, q.tb, q.w0, share, us, acc);
       r[i] = (angles_[i] - model) * inv;
     }
     if (use_rest) {
       const Scalar rest =
-          q.theta0 + dir * travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us);
+          q.theta0 + dir * travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us, acc);
       r[static_cast<std::size_t>(count_)] = (rest_ - rest) / params_.rest_angle_std;
     }
   }
@@ -478,9 +504,12 @@ class BrakingLearner {
     fit_.command_speed = dir * x(4);
     {
       const Scalar share = params_.brake_share;
-      const Scalar us = brake_transient_stop_time(x(4), share * x(0), x(0), x(2));
-      fit_.predicted_rest = fit_.command_angle +
-                            dir * travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us);
+      const Scalar acc = command_acceleration_;
+      const Scalar us =
+          brake_transient_stop_time(onset_speed(x(4), x(1), acc), share * x(0), x(0), x(2));
+      fit_.predicted_rest =
+          fit_.command_angle +
+          dir * travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us, acc);
     }
     // An absurd but finite stop (a speed of 1e154 rad/s travels past the largest double) fits
     // to a non-finite rest: it says nothing and the belief stays.
@@ -541,6 +570,7 @@ class BrakingLearner {
   Scalar command_time_{0};
   Scalar command_angle_{0};
   Scalar command_speed_{0};
+  Scalar command_acceleration_{0};  // the drive's, along the motion, until the brake acts
   Scalar rest_{0};
   int count_{0};
   int stops_{0};

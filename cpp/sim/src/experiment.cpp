@@ -712,7 +712,9 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       if (learning)
         stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
                                              est.angle + est.speed * (r.brake_fire_time_s - t),
-                                             est.speed) == Status::Ok;
+                                             est.speed,
+                                             std::isfinite(est.acceleration) ? est.acceleration
+                                                                             : 0.0) == Status::Ok;
     }
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
     const BrakeCheck<double>& brake = supervision_.update(t, meas.flags == 0 ? meas.angle : kNaN);
