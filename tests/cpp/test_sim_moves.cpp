@@ -204,6 +204,24 @@ TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThe
   EXPECT_LT(worst_late_error(r, 2), worst_late_error(n, 2));
 }
 
+TEST(SimMoves, TheFirstMoveAlreadyIdentifiesTheInertiaDespiteTheBreakaway) {
+  // Nominal plant with its breakaway (T_s = 1.5 T_c): the friction acts from the first
+  // millimetre, before a noisy ω̂ clears any speed threshold. Regressing on the drive's direction
+  // keeps it out of J; sgn ω̂ left J at +20 % (seed 1) on the first move.
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    ps::ExperimentConfig c = sequence(2);
+    c.adaptation.kind = ps::AdaptationKind::Braking;
+    c.brake_monitor.monitor = false;
+    c.simulation.seed = seed;
+    ps::Experiment e(c);
+    const ps::Result r = e.run();
+    ASSERT_EQ(r.moves.size(), 2u);
+    const double j = c.plant.inertia_kgm2;
+    EXPECT_NEAR(r.moves[0].identified_inertia_kgm2, j, 0.04 * j) << "seed " << seed;
+    EXPECT_NEAR(r.moves[1].identified_inertia_kgm2, j, 0.02 * j) << "seed " << seed;
+  }
+}
+
 TEST(SimMoves, BadDriveIdentificationSettingsNameTheField) {
   ps::ExperimentConfig c = mismatch(2, ps::AdaptationKind::Braking);
   c.adaptation.identifier_memory_s = 0.0;

@@ -77,6 +77,9 @@ int move_count(const MoveSequenceParams& q) noexcept {
 }
 
 constexpr int kMaxMoves = 100000;
+// The drive identification uses a sample once the filtered sign of the motion has reached this
+// share of its final ±1: the filters have then mostly forgotten the stick phase [1].
+constexpr double kIdentificationSettledSign = 0.3;
 
 void validate_sequence(const MoveSequenceParams& q, const SimulationParams& sim) {
   const std::string p = "sequence";
@@ -680,9 +683,11 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       identification_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN);
       const Estimate<double> moving = identification_observer_.estimate();
       const double kt = drive_id_.params().torque_constant;
-      const double sign = std::abs(moving.speed) > drive_id_.params().min_speed
-                              ? (moving.speed > 0.0 ? 1.0 : -1.0)
-                              : 0.0;
+      // T_resist opposes the direction the drive drives the move in (its speed reference's sign), known
+      // from the first sample: sgn ω̂ would switch on only once the noisy ω̂ clears min_speed, some
+      // ms after the breakaway, and the friction of those ms would be learned as inertia (J +4 %
+      // noise-free, ±20 % on a first move under sensor noise).
+      const double sign = direction;
       torque_filter_.update(t, torque_integral_.add(kt * current, ts));
       sign_filter_.update(t, sign_integral_.add(sign, ts));
       DriveSample<double> sample;
@@ -690,7 +695,10 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       sample.current = torque_filter_.estimate().acceleration / kt;
       sample.sign_regressor = sign_filter_.estimate().acceleration;
       sample.flags = identification_observer_.faulted() || meas.flags != 0 ? 1 : 0;
-      drive_id_.update(sample);
+      // While stuck, the friction equals the applied torque, not T_resist: the filters carry that
+      // into the next samples until the filtered sign has risen (a wide prior would otherwise fit
+      // it and the outlier gate then lock the estimate out).
+      if (std::abs(sample.sign_regressor) >= kIdentificationSettledSign) drive_id_.update(sample);
     }
     // The stop controllers decide from the sign of ω̂; at rest that sign is noise, so they are
     // armed only once the move is under way towards the target — or by a sensor fault.
