@@ -68,6 +68,10 @@ void bind_learner(py::module_& m) {
       .def_readwrite("lower", &BLP::lower, "plausibility band min")
       .def_readwrite("upper", &BLP::upper, "plausibility band max")
       .def_readwrite("drift_std", &BLP::drift_std, "random-walk σ added before each stop")
+      .def_readwrite("trend_prior_std", &BLP::trend_prior_std,
+                     "σ of the trend of a before the first stop (0: no trend) [rad/s² per stop]")
+      .def_readwrite("trend_drift_std", &BLP::trend_drift_std,
+                     "random walk of the trend per stop [rad/s² per stop]")
       .def_readwrite("brake_share", &BLP::brake_share, "a_b/a [1]")
       .def_readwrite("angle_noise_std", &BLP::angle_noise_std, "[rad]")
       .def_readwrite("angle_prior_std", &BLP::angle_prior_std, "[rad]")
@@ -105,6 +109,10 @@ void bind_learner(py::module_& m) {
            py::arg("rest_angle_std"))
       .def("begin_stop", &BL::begin_stop, py::arg("command_time"), py::arg("angle"),
            py::arg("speed"), py::arg("acceleration") = 0.0)
+      .def("observe_dead_time", &BL::observe_dead_time, py::arg("dead_time"), py::arg("std"),
+           "a direct measurement of this stop's dead time and its σ [s]")
+      .def_property_readonly("trend", &BL::trend, "learned trend of a [rad/s² per stop]")
+      .def_property_readonly("trend_std", &BL::trend_std, "[rad/s² per stop]")
       .def("add_sample", &BL::add_sample, py::arg("time"), py::arg("angle"),
            py::arg("flags") = 0)
       .def(

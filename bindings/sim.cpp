@@ -104,6 +104,7 @@ py::dict result_dict(const ps::Result& r) {
     x["adaptation_status"] = mv.adaptation_status;
     x["estimate"] = mv.estimate;
     x["estimate_std"] = mv.estimate_std;
+    x["estimate_trend"] = mv.estimate_trend;
     x["model_inertia_kgm2"] = mv.model_inertia_kgm2;
     x["model_load_torque_nm"] = mv.model_load_torque_nm;
     x["identified_inertia_kgm2"] = mv.identified_inertia_kgm2;
@@ -454,7 +455,10 @@ void bind_experiment(py::module_& m) {
                      "memory of the identification: λ = exp(−Ts/memory) [s]")
       .def_readwrite("identifier_observer_bandwidth_rad_s",
                      &AP::identifier_observer_bandwidth_rad_s,
-                     "bandwidth of the identification's tracking observer, at most 0.5/Ts [rad/s]");
+                     "bandwidth of the identification's tracking observer, at most 0.5/Ts [rad/s]")
+      .def_readwrite("bridge_cutoff", &AP::bridge_cutoff,
+                     "date each stop's actuation by the bridge's cut-off in the measured current "
+                     "and give it to the learner as a measurement of the dead time");
 
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
@@ -530,7 +534,7 @@ void bind_experiment(py::module_& m) {
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, estimate_trend, "
           "adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,

@@ -1555,6 +1555,22 @@ class BrakingLearnerParams:
     def speed_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def trend_drift_std(self) -> float:
+        """
+        random walk of the trend per stop [rad/s² per stop]
+        """
+    @trend_drift_std.setter
+    def trend_drift_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trend_prior_std(self) -> float:
+        """
+        σ of the trend of a before the first stop (0: no trend) [rad/s² per stop]
+        """
+    @trend_prior_std.setter
+    def trend_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def upper(self) -> BrakingModel:
         """
         plausibility band max
@@ -1640,6 +1656,10 @@ class BrakingLearner:
         ...
     def model(self) -> BrakingModel:
         ...
+    def observe_dead_time(self, dead_time: typing.SupportsFloat | typing.SupportsIndex, std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        a direct measurement of this stop's dead time and its σ [s]
+        """
     def reset(self) -> None:
         ...
     def set_brake_share(self, share: typing.SupportsFloat | typing.SupportsIndex) -> Status:
@@ -1656,6 +1676,16 @@ class BrakingLearner:
     @property
     def stops(self) -> int:
         ...
+    @property
+    def trend(self) -> float:
+        """
+        learned trend of a [rad/s² per stop]
+        """
+    @property
+    def trend_std(self) -> float:
+        """
+        [rad/s² per stop]
+        """
 class TerminalCorrectionParams:
     def __init__(self) -> None:
         ...
@@ -3072,6 +3102,14 @@ class AdaptationParams:
     def __init__(self) -> None:
         ...
     @property
+    def bridge_cutoff(self) -> bool:
+        """
+        date each stop's actuation by the bridge's cut-off in the measured current and give it to the learner as a measurement of the dead time
+        """
+    @bridge_cutoff.setter
+    def bridge_cutoff(self, arg0: bool) -> None:
+        ...
+    @property
     def frozen(self) -> bool:
         """
         fit and report, never change the belief
@@ -3302,7 +3340,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """

@@ -540,6 +540,7 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "estimate_deceleration_std_rad_s2": float(sd.deceleration),
             "estimate_dead_time_std_s": float(sd.dead_time),
             "estimate_brake_lag_std_s": float(sd.brake_lag),
+            "estimate_deceleration_trend_rad_s2_per_stop": float(m["estimate_trend"]),
             "model_inertia_kgm2": float(m["model_inertia_kgm2"]),
             "model_load_torque_nm": float(m["model_load_torque_nm"]),
             "identified_inertia_kgm2": _finite(m["identified_inertia_kgm2"]),

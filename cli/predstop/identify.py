@@ -271,6 +271,8 @@ def _learner_params(prior: "_core.BrakingModel", share: float) -> "_core.Braking
     p.upper = _core.BrakingModel(20.0 * prior.deceleration, max(0.2, 2 * prior.dead_time),
                                  max(0.1, 2 * prior.brake_lag))
     p.drift_std = _core.BrakingModel(0.0, 0.0, 0.0)  # one plant over the whole log
+    p.trend_prior_std = 0.0
+    p.trend_drift_std = 0.0
     p.brake_share = min(max(share, 0.0), 1.0)
     return p
 

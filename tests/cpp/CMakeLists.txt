@@ -19,6 +19,7 @@ predstop_add_gtest(test_pid test_pid.cpp)
 predstop_add_gtest(test_drive_aware_stop test_drive_aware_stop.cpp)
 predstop_add_gtest(test_identification test_identification.cpp)
 predstop_add_gtest(test_adaptation test_adaptation.cpp)
+predstop_add_gtest(test_bridge_cutoff test_bridge_cutoff.cpp)
 # A suite that replaces malloc to count allocations. Under PREDSTOP_SANITIZE it cannot run (the
 # sanitizer must own malloc; even listing its tests crashes), so it is built and registered as
 # one ctest named after the binary, which .ci/test excludes by that name (ctest -E).

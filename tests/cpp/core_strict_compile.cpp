@@ -54,7 +54,10 @@ int exercise() {
   if (learner.configure(BrakingLearnerParams<Scalar>{}) != Status::Ok) return 1;
   TerminalCorrection<Scalar> correction;
   if (correction.configure(TerminalCorrectionParams<Scalar>{}) != Status::Ok) return 1;
-  (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4));
+  BridgeCutoff<Scalar> cutoff;
+  if (cutoff.configure(BridgeCutoffParams<Scalar>{}) != Status::Ok) return 1;
+  cutoff.arm(Scalar(0));
+  (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4), Scalar(0.5));
   for (int k = 0; k < 60; ++k) {
     const Scalar t = Scalar(k) * Scalar(1e-3);
     DriveSample<Scalar> ds;
@@ -62,7 +65,10 @@ int exercise() {
     ds.current = Scalar(0.2);
     (void)drive_id.update(ds);
     (void)learner.add_sample(t, Scalar(2.4) * t - Scalar(20) * t * t);
+    cutoff.update(t, k < 20 ? Scalar(0.2) : Scalar(0));
   }
+  if (!cutoff.detected()) return 1;
+  (void)learner.observe_dead_time(cutoff.cutoff_time(), cutoff.cutoff_std());
   (void)learner.finish_stop(Scalar(0.07));
   (void)correction.update(Scalar(1.5), Scalar(1.49));
   if (!(learner.model().deceleration > Scalar(0)) || !(drive_id.inertia() > Scalar(0))) return 1;

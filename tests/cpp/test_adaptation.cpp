@@ -129,7 +129,9 @@ template <class Scalar>
 BrakingLearnerParams<Scalar> nominal_params(double share) {
   BrakingLearnerParams<Scalar> p;  // the nominal belief: 44 rad/s², 20 ms, 5 ms
   p.brake_share = Scalar(share);
-  p.drift_std = BrakingModel<Scalar>{Scalar(0), Scalar(0), Scalar(0)};
+  p.drift_std = BrakingModel<Scalar>{Scalar(0), Scalar(0), Scalar(0)};  // a constant plant
+  p.trend_prior_std = Scalar(0);
+  p.trend_drift_std = Scalar(0);
   return p;
 }
 
@@ -356,6 +358,37 @@ TEST(BrakingLearner, TracksBrakeFade) {
       EXPECT_NEAR(learner.model().deceleration, plant.a, 0.03 * plant.a) << k;
     }
   }
+}
+
+TEST(BrakingLearner, TheTrendFollowsAFadeCloserThanTheRandomWalkAlone) {
+  // −2 % per stop: the random walk alone lags a stop behind; the trend carries the fade forward.
+  double lag_walk = 0, lag_trend = 0;
+  for (const bool trend : {false, true}) {
+    Plant plant;
+    plant.a = 44.0;
+    BrakingLearner<double, 512> learner;
+    auto p = nominal_params<double>(plant.share);
+    p.drift_std = BrakingModel<double>{0.1, 2e-4, 2e-4};  // the defaults
+    if (trend) {
+      p.trend_prior_std = BrakingLearnerParams<double>{}.trend_prior_std;
+      p.trend_drift_std = BrakingLearnerParams<double>{}.trend_drift_std;
+    }
+    ASSERT_EQ(learner.configure(p), Status::Ok);
+    for (unsigned k = 0; k < 20; ++k) {
+      plant.a *= 0.98;
+      ASSERT_EQ(feed(learner, simulate(plant, 2.4, 70 + k)), Status::Ok);
+      // What the next stop uses against what it meets.
+      if (k >= 8) (trend ? lag_trend : lag_walk) += std::abs(learner.model().deceleration + learner.trend() - plant.a * 0.98) / 12.0;
+    }
+    if (trend) {
+      EXPECT_LT(learner.trend(), -0.3);  // ≈ −2 % of ~30 rad/s² per stop
+      EXPECT_GT(learner.trend(), -1.2);
+      EXPECT_GT(learner.trend_std(), 0.0);
+    } else {
+      EXPECT_EQ(learner.trend(), 0.0);
+    }
+  }
+  EXPECT_LT(lag_trend, 0.5 * lag_walk);
 }
 
 TEST(BrakingLearner, FreezeResetAndValidation) {

@@ -107,6 +107,8 @@ void run_all_steps() {
   ASSERT_EQ(drive_id.configure(DriveIdentifierParams<Scalar>{}), Status::Ok);
   BrakingLearner<Scalar, 128> learner;
   ASSERT_EQ(learner.configure(BrakingLearnerParams<Scalar>{}), Status::Ok);
+  BridgeCutoff<Scalar> cutoff;
+  ASSERT_EQ(cutoff.configure(BridgeCutoffParams<Scalar>{}), Status::Ok);
   TerminalCorrection<Scalar> correction;
   ASSERT_EQ(correction.configure(TerminalCorrectionParams<Scalar>{}), Status::Ok);
   BrakeMonitor<Scalar> monitor;
@@ -148,8 +150,16 @@ void run_all_steps() {
       // Between moves: a 100-sample braking phase, then the fit (every 1000 calls).
       const int phase = k % 1000;
       const Scalar u = Scalar(phase) * Scalar(1e-3);
-      if (phase == 0) (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4));
-      if (phase < 100) (void)learner.add_sample(u, Scalar(2.4) * u - Scalar(15) * u * u);
+      if (phase == 0) {
+        (void)learner.begin_stop(Scalar(0), Scalar(0), Scalar(2.4), Scalar(1));
+        cutoff.arm(Scalar(0));
+      }
+      if (phase < 100) {
+        (void)learner.add_sample(u, Scalar(2.4) * u - Scalar(15) * u * u);
+        cutoff.update(u, phase < 20 ? Scalar(0.1) : Scalar(0));
+        if (phase == 30 && cutoff.detected())
+          (void)learner.observe_dead_time(cutoff.cutoff_time(), cutoff.cutoff_std());
+      }
       if (phase == 100) {
         (void)learner.finish_stop(Scalar(0.1));
         sink += learner.model().deceleration;

@@ -172,8 +172,10 @@ TEST(SimMoves, AdaptationReducesTheErrorOnTheMismatchCase) {
   EXPECT_NEAR(b.moves.back().estimate.deceleration, truth, 0.08 * truth);
   EXPECT_GT(b.moves.back().estimate_std.deceleration, 0.0);
   EXPECT_LT(b.moves.back().estimate_std.deceleration, b.moves[0].estimate_std.deceleration);
-  // The belief used in move m is the estimate after move m − 1.
-  EXPECT_DOUBLE_EQ(b.moves[3].belief.deceleration, b.moves[2].estimate.deceleration);
+  // The belief used in move m is the estimate after move m − 1 with its trend carried forward.
+  EXPECT_NEAR(b.moves[3].belief.deceleration,
+              b.moves[2].estimate.deceleration + b.moves[2].estimate_trend, 1e-9);
+  EXPECT_DOUBLE_EQ(b.moves[3].belief.dead_time, b.moves[2].estimate.dead_time);
 }
 
 TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThem) {
@@ -222,6 +224,26 @@ TEST(SimMoves, TheFirstMoveAlreadyIdentifiesTheInertiaDespiteTheBreakaway) {
   }
 }
 
+TEST(SimMoves, TheBridgeCutOffInTheCurrentPinsTheDeadTime) {
+  // Nominal plant but a 27 ms dead time: the current's collapse dates each actuation, so the
+  // learner's τ_d is exact after one stop; from the angle alone τ_d and τ_b trade off (±2 ms).
+  ps::ExperimentConfig c = sequence(3);
+  c.adaptation.kind = ps::AdaptationKind::Braking;
+  c.brake_monitor.monitor = false;
+  c.drive.dead_time_s = 0.027;
+  ps::Experiment with(c);
+  const ps::Result r = with.run();
+  ASSERT_EQ(r.moves.size(), 3u);
+  for (const ps::MoveResult& m : r.moves) {
+    EXPECT_NEAR(m.estimate.dead_time, 0.027, 0.4e-3);
+    EXPECT_LT(m.estimate_std.dead_time, 0.4e-3);
+  }
+  c.adaptation.bridge_cutoff = false;
+  ps::Experiment without(c);
+  const ps::Result n = without.run();
+  EXPECT_GT(n.moves[0].estimate_std.dead_time, 1e-3);
+}
+
 TEST(SimMoves, BadDriveIdentificationSettingsNameTheField) {
   ps::ExperimentConfig c = mismatch(2, ps::AdaptationKind::Braking);
   c.adaptation.identifier_memory_s = 0.0;
@@ -245,7 +267,8 @@ TEST(SimMoves, FrozenAndResetAdaptation) {
   EXPECT_EQ(e.learner().stops(), 3);
   // The belief carries over into the next run, as a drive's would.
   const ps::Result second = e.run();
-  EXPECT_DOUBLE_EQ(second.moves[0].belief.deceleration, first.moves[2].estimate.deceleration);
+  EXPECT_NEAR(second.moves[0].belief.deceleration,
+              first.moves[2].estimate.deceleration + first.moves[2].estimate_trend, 1e-9);
   e.reset_adaptation();
   EXPECT_EQ(e.learner().stops(), 0);
   e.set_adaptation_frozen(true);

@@ -82,8 +82,14 @@ struct BrakingLearnerParams {
   BrakingModel<Scalar> prior_std{Scalar(15), Scalar(0.008), Scalar(0.004)};
   BrakingModel<Scalar> lower{Scalar(5), Scalar(0), Scalar(0)};  //!< plausibility band min
   BrakingModel<Scalar> upper{Scalar(400), Scalar(0.1), Scalar(0.05)};  //!< plausibility band max
-  //! Random-walk σ added before each stop (0: a constant plant; e.g. 2 % of a per stop: fade).
-  BrakingModel<Scalar> drift_std{Scalar(0.5), Scalar(2e-4), Scalar(2e-4)};
+  //! Random-walk σ added before each stop (0: a constant plant). 0.1 rad/s² beside the trend
+  //! below: wider lets a slow stop's noisy a undo what fast stops pinned.
+  BrakingModel<Scalar> drift_std{Scalar(0.1), Scalar(2e-4), Scalar(2e-4)};
+  //! A trend of a per stop (a brake that fades, a load that creeps): σ of the trend before the
+  //! first stop (0: no trend, the random walk alone) and its own random walk per stop
+  //! [rad/s² per stop]. The trend carries a forward between stops: a_next = a + ȧ.
+  Scalar trend_prior_std{Scalar(0.3)};
+  Scalar trend_drift_std{Scalar(0.02)};
   Scalar brake_share{Scalar(0.9)};         //!< a_b/a, the part that lags (brake_share_of) [1]
   Scalar angle_noise_std{Scalar(1e-3)};    //!< σ of one angle sample [rad]
   Scalar angle_prior_std{Scalar(0.02)};    //!< σ of the angle given at the command [rad]
@@ -123,6 +129,10 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.drift_std.brake_lag) ||
       !variance_ok(p.drift_std.deceleration) || !variance_ok(p.drift_std.dead_time) ||
       !variance_ok(p.drift_std.brake_lag))
+    return Status::InvalidProcessNoise;
+  if (!detail::finite_non_negative(p.trend_prior_std) ||
+      !detail::finite_non_negative(p.trend_drift_std) || !variance_ok(p.trend_prior_std) ||
+      !variance_ok(p.trend_drift_std))
     return Status::InvalidProcessNoise;
   if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
     return Status::InvalidPlausibilityBand;
@@ -173,6 +183,9 @@ class BrakingLearner {
     cov_.setZero();
     cov_.diagonal() << sq(params_.prior_std.deceleration), sq(params_.prior_std.dead_time),
         sq(params_.prior_std.brake_lag);
+    trend_ = Scalar(0);
+    trend_var_ = sq(params_.trend_prior_std);
+    trend_cov_.setZero();
     stops_ = 0;
     recording_ = false;
     count_ = 0;
@@ -219,7 +232,21 @@ class BrakingLearner {
     command_angle_ = angle;
     command_speed_ = speed;
     command_acceleration_ = speed < Scalar(0) ? -acceleration : acceleration;  // along the motion
+    observed_dead_time_std_ = Scalar(0);
     recording_ = true;
+    return Status::Ok;
+  }
+
+  //! A direct measurement of this stop's dead time [s] with its σ [s], e.g. the instant the
+  //! drive's current collapsed when its bridge switched off (bridge and brake on one dead time):
+  //! one more residual of the fit, so the angle samples are left to separate τ_b and a. Between
+  //! begin_stop() and finish_stop(); non-finite, negative or σ <= 0 → InvalidMeasurementNoise.
+  Status observe_dead_time(Scalar dead_time, Scalar std) noexcept {
+    if (!recording_) return Status::NotConfigured;
+    if (!detail::finite_non_negative(dead_time) || !detail::finite_positive(std))
+      return Status::InvalidMeasurementNoise;
+    observed_dead_time_ = dead_time;
+    observed_dead_time_std_ = std;
     return Status::Ok;
   }
 
@@ -265,6 +292,9 @@ class BrakingLearner {
     return BrakingModel<Scalar>{std::sqrt(cov_(0, 0)), std::sqrt(cov_(1, 1)),
                                 std::sqrt(cov_(2, 2))};
   }
+  //! The learned trend of a per stop [rad/s² per stop] and its σ (0 without a trend prior).
+  Scalar trend() const noexcept { return trend_; }
+  Scalar trend_std() const noexcept { return std::sqrt(trend_var_); }
   //! Covariance of (a [rad/s²], τ_d [s], τ_b [s]).
   const ModelMatrix& covariance() const noexcept { return cov_; }
   //! Stops that updated the belief.
@@ -272,10 +302,22 @@ class BrakingLearner {
   const BrakingFit<Scalar>& last_fit() const noexcept { return fit_; }
   const BrakingLearnerParams<Scalar>& params() const noexcept { return params_; }
 
-  //! The controller's parameters with the learned braking model (see with_braking_model()).
+  //! The belief for the next stop: model() with the trend carried forward, a + ȧ (in the band).
+  BrakingModel<Scalar> predicted_model() const noexcept {
+    BrakingModel<Scalar> m = model();
+    if (!frozen_) {
+      const Scalar a = m.deceleration + trend_;
+      const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
+      m.deceleration = a < lo ? lo : (a > hi ? hi : a);
+    }
+    return m;
+  }
+
+  //! The controller's parameters with the belief for the next stop (predicted_model(), see
+  //! with_braking_model()).
   PredictiveStopParams<Scalar> apply(const PredictiveStopParams<Scalar>& p,
                                      Scalar dir) const noexcept {
-    return with_braking_model(p, model(), dir);
+    return with_braking_model(p, predicted_model(), dir);
   }
 
   //! Speed magnitude when the brake acts, after the dead time τ_d at the drive's acceleration
@@ -343,6 +385,9 @@ class BrakingLearner {
           q.theta0 + dir * travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us, acc);
       r[static_cast<std::size_t>(count_)] = (rest_ - rest) / params_.rest_angle_std;
     }
+    if (observed_dead_time_std_ > Scalar(0))
+      r[static_cast<std::size_t>(count_ + (use_rest ? 1 : 0))] =
+          (observed_dead_time_ - q.td) / observed_dead_time_std_;
   }
 
   //! Robust (Huber) weight of a normalized residual.
@@ -355,7 +400,19 @@ class BrakingLearner {
   Status fit(bool use_rest) noexcept {
     // Predict: the plant may have drifted since the last stop (random walk), bounded by the prior.
     ModelMatrix prior_cov = cov_;
+    ModelVector prior_mean = mean_;
+    ModelVector trend_cov = trend_cov_;  // cov(ȧ, model) after the prediction
+    Scalar trend_var = trend_var_;
     if (!frozen_) {
+      // The trend: a ← a + ȧ (F = [I e₀; 0 1]), then its own random walk.
+      prior_mean(0) += trend_;
+      prior_cov.col(0) += trend_cov_;
+      prior_cov.row(0) += trend_cov_.transpose();
+      prior_cov(0, 0) += trend_var_;
+      trend_cov(0) += trend_var_;
+      trend_var += sq(params_.trend_drift_std);
+      const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
+      prior_mean(0) = prior_mean(0) < lo ? lo : (prior_mean(0) > hi ? hi : prior_mean(0));
       prior_cov(0, 0) += sq(params_.drift_std.deceleration);
       prior_cov(1, 1) += sq(params_.drift_std.dead_time);
       prior_cov(2, 2) += sq(params_.drift_std.brake_lag);
@@ -366,12 +423,12 @@ class BrakingLearner {
     p0(3, 3) = sq(params_.angle_prior_std);
     p0(4, 4) = sq(params_.speed_prior_std);
     Vector m0;
-    m0 << mean_(0), mean_(1), mean_(2), Scalar(0), std::abs(command_speed_);
+    m0 << prior_mean(0), prior_mean(1), prior_mean(2), Scalar(0), std::abs(command_speed_);
     // Whitening x = m0 + L z with L Lᵀ = P₀: the prior term is |z|² and the steps well scaled.
     const Eigen::LLT<Matrix> llt(p0);
     if (llt.info() != Eigen::Success) return fit_.status = Status::InvalidCovarianceBound;
     const Matrix l = llt.matrixL();
-    const int n = count_ + (use_rest ? 1 : 0);
+    const int n = count_ + (use_rest ? 1 : 0) + (observed_dead_time_std_ > Scalar(0) ? 1 : 0);
     Vector z = Vector::Zero();
     Vector x = m0;
     Scalar cost = objective(z, x, use_rest, n);
@@ -521,6 +578,21 @@ class BrakingLearner {
       mean_ = x.template head<kModel>();
       cov_ = post.template topLeftCorner<kModel, kModel>();
       bound(cov_);
+      if (trend_var > Scalar(0)) {  // the trend from the model's change (Gaussian conditioning)
+        const Eigen::LDLT<ModelMatrix> prior_ldlt(prior_cov);
+        const ModelVector gain = prior_ldlt.solve(trend_cov);  // Kᵀ = P_mm⁻¹ c
+        const ModelVector innovation = mean_ - prior_mean;
+        const Scalar t = trend_ + gain.dot(innovation);
+        Scalar v = trend_var - gain.dot((prior_cov - cov_) * gain);
+        const Scalar ceiling = sq(params_.trend_prior_std) + sq(params_.trend_drift_std);
+        if (!(v > Scalar(0))) v = std::numeric_limits<Scalar>::min();
+        if (v > ceiling) v = ceiling;
+        if (is_finite(t) && gain.allFinite()) {
+          trend_ = t;
+          trend_var_ = v;
+          trend_cov_ = cov_ * gain;
+        }
+      }
       ++stops_;
     }
     return fit_.status = Status::Ok;
@@ -560,17 +632,23 @@ class BrakingLearner {
   BrakingLearnerParams<Scalar> params_{};
   ModelVector mean_{ModelVector::Zero()};
   ModelMatrix cov_{ModelMatrix::Identity()};
+  Scalar trend_{0};                                 // ȧ per stop
+  Scalar trend_var_{0};
+  ModelVector trend_cov_{ModelVector::Zero()};      // cov(ȧ, model)
   std::array<Scalar, Capacity> times_{};
   std::array<Scalar, Capacity> angles_{};
-  std::array<Scalar, Capacity + 1> r0_{};
-  std::array<Scalar, Capacity + 1> rp_{};
-  std::array<Scalar, Capacity + 1> rm_{};
-  std::array<std::array<Scalar, kParams>, Capacity + 1> jac_{};
+  // Residuals: the samples, the rest angle, the observed dead time.
+  std::array<Scalar, Capacity + 2> r0_{};
+  std::array<Scalar, Capacity + 2> rp_{};
+  std::array<Scalar, Capacity + 2> rm_{};
+  std::array<std::array<Scalar, kParams>, Capacity + 2> jac_{};
   BrakingFit<Scalar> fit_{};
   Scalar command_time_{0};
   Scalar command_angle_{0};
   Scalar command_speed_{0};
   Scalar command_acceleration_{0};  // the drive's, along the motion, until the brake acts
+  Scalar observed_dead_time_{0};
+  Scalar observed_dead_time_std_{0};  // 0: no observation this stop
   Scalar rest_{0};
   int count_{0};
   int stops_{0};

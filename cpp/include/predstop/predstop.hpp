@@ -19,3 +19,4 @@
 #include "predstop/calibration.hpp"
 #include "predstop/identification.hpp"
 #include "predstop/adaptation.hpp"
+#include "predstop/bridge_cutoff.hpp"

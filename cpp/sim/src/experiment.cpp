@@ -175,6 +175,23 @@ TrackingObserverParams<double> identification_observer_params(const ExperimentCo
   return o;
 }
 
+//! σ of one measured current sample: white noise and quantization (q²/12), at least 0.1 mA [A].
+double current_sample_noise_a(const CurrentSensorParams& cs) noexcept {
+  const double q = cs.adc_bits > 0 ? 2.0 * cs.full_scale_a / std::ldexp(1.0, cs.adc_bits) : 0.0;
+  return std::max(std::sqrt(cs.white_noise_rms_a * cs.white_noise_rms_a + q * q / 12.0), 1e-4);
+}
+
+//! The bridge cut-off detector's settings: τ_e = L/R of the drive model, the current sensor's
+//! noise and offset, Ts.
+BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& c) noexcept {
+  BridgeCutoffParams<double> p;
+  p.electrical_time_constant = c.drive_model.inductance / c.drive_model.resistance;
+  p.current_noise_std = current_sample_noise_a(c.current_sensor);
+  p.current_offset = std::abs(c.current_sensor.offset_a);
+  p.sample_period = c.simulation.sample_period_s;
+  return p;
+}
+
 //! The drive identification's settings: the configured band and σ of J scaled to the
 //! controller's J, its priors from the controller's model along the first move, K_t the current
 //! observer's nameplate, the current's noise from the current sensor (white and q²/12), no filter
@@ -193,10 +210,7 @@ DriveIdentifierParams<double> drive_identifier_params(const ExperimentConfig& c)
                            direction * m.load_torque;
   p.resisting_prior = std::clamp(resisting, p.resisting_min, p.resisting_max);
   p.torque_constant = c.current_observer.torque_constant;
-  const CurrentSensorParams& cs = c.current_sensor;
-  const double q = cs.adc_bits > 0 ? 2.0 * cs.full_scale_a / std::ldexp(1.0, cs.adc_bits) : 0.0;
-  p.current_noise_std =
-      std::max(std::sqrt(cs.white_noise_rms_a * cs.white_noise_rms_a + q * q / 12.0), 1e-4);
+  p.current_noise_std = current_sample_noise_a(c.current_sensor);
   p.current_filter_time = 0.0;  // the engine filters both sides itself (the same observer)
   p.sample_period = c.simulation.sample_period_s;
   p.forgetting = std::exp(-c.simulation.sample_period_s / c.adaptation.identifier_memory_s);
@@ -285,6 +299,9 @@ void validate(const ExperimentConfig& config) {
       if (const Status s = predstop::validate(drive_identifier_params(c)); s != Status::Ok)
         fail_core("adaptation.identifier", s);
     }
+    if (c.adaptation.bridge_cutoff)
+      if (const Status s = predstop::validate(bridge_cutoff_params(c)); s != Status::Ok)
+        fail_core("adaptation.bridge_cutoff", s);
   }
 }
 
@@ -302,6 +319,7 @@ Experiment::Experiment(const ExperimentConfig& config)
   learner_.configure(learner);  // validated above when adaptation uses it
   if (identifies_drive()) drive_id_.configure(drive_identifier_params(config_));  // validated too
   terminal_.configure(config_.adaptation.terminal);
+  cutoff_.configure(bridge_cutoff_params(config_));  // validated with the adaptation settings
   set_adaptation_frozen(config_.adaptation.frozen);
   if (config_.sensor.model == SensorModel::Ideal) return;
   const double ts = config_.simulation.sample_period_s;
@@ -593,6 +611,7 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   out.aim_offset_rad = move.aim - move.target;
   out.estimate = learner_.model();
   out.estimate_std = learner_.std_dev();
+  out.estimate_trend = learner_.trend();
   if (config_.controller != ControllerKind::Predictive ||
       config_.adaptation.kind == AdaptationKind::Off)
     return;
@@ -618,6 +637,7 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   out.adaptation_status = learner_.finish_stop(rest);
   out.estimate = learner_.model();
   out.estimate_std = learner_.std_dev();
+  out.estimate_trend = learner_.trend();
 }
 
 void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& move, double t0,
@@ -717,6 +737,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       r.actuation_time_s = r.brake_fire_time_s + config_.drive.dead_time_s;
       if (r.actuation_time_s <= t) actuate();
       // The learner's braking phase: from the command instant, on the measured angle.
+      cutoff_.arm(r.brake_fire_time_s);
       if (learning)
         stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
                                              est.angle + est.speed * (r.brake_fire_time_s - t),
@@ -734,8 +755,17 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
         brake_fault_first = true;
       }
     }
-    if (stop_recorded_ && t >= r.brake_fire_time_s)
+    if (stop_recorded_ && t >= r.brake_fire_time_s) {
       learner_.add_sample(t, meas.angle, meas.flags != 0 || fault ? 1 : 0);
+      // The bridge's cut-off in the measured current dates the actuation (one dead time for
+      // bridge and brake): the learner's τ_d from it, its angle samples for τ_b and a.
+      if (config_.adaptation.bridge_cutoff && !cutoff_.detected()) {
+        cutoff_.update(t, current);
+        if (cutoff_.detected())
+          learner_.observe_dead_time(std::max(cutoff_.cutoff_time() - r.brake_fire_time_s, 0.0),
+                                     cutoff_.cutoff_std());
+      }
+    }
     double voltage = plant.back_emf_v_s_per_rad * omega;  // disabled bridge
     double reference = kNaN;
     if (!actuated) {

@@ -57,6 +57,7 @@
 #include <vector>
 
 #include "predstop/adaptation.hpp"
+#include "predstop/bridge_cutoff.hpp"
 #include "predstop/calibration.hpp"
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
@@ -295,6 +296,9 @@ struct AdaptationParams {
   //! is the tracking observer's [rad/s]. On the mismatch plant, 300 rad/s: J −4…+11 % (the noise
   //! in α̂); 100 rad/s: within 1 %.
   double identifier_observer_bandwidth_rad_s{100.0};
+  //! Date each stop's actuation by the bridge's cut-off in the measured current (bridge and
+  //! brake share the dead time) and give it to the learner as a measurement of τ_d.
+  bool bridge_cutoff{true};
 };
 
 struct ExperimentConfig {
@@ -361,6 +365,8 @@ struct MoveResult {
   Status adaptation_status{Status::NotConfigured};
   BrakingModel<double> estimate{};      //!< learner's belief after the move
   BrakingModel<double> estimate_std{};  //!< its standard deviation after the move
+  //! learner's trend of a after the move [rad/s² per stop]: the next belief is estimate + trend
+  double estimate_trend{0.0};
   double model_inertia_kgm2{kNaN};      //!< J the stop and the current observer used [kg·m²]
   double model_load_torque_nm{kNaN};    //!< T_L they used (along +θ, opposing) [N·m]
   //! Drive identification after the move (identify_drive): Ĵ [kg·m²] and T̂_resist opposing the
@@ -534,6 +540,7 @@ class Experiment {
   Pid<double> pid_{};
   BrakeSupervision supervision_{};  // deceleration monitoring + motor braking (SS1)
   BrakingLearner<double, kLearnerCapacity> learner_{};
+  BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
   TerminalCorrection<double> terminal_{};
   // The last move's braking phase as a drive sees it (measured angle), for learn().
   bool stop_recorded_{false};

@@ -1,0 +1,125 @@
+// The bridge's cut-off in the measured current: a synthetic driven current (offset, white noise,
+// 12-bit quantization) switched off at a known instant between samples and decaying with τ_e;
+// the detector must date it within its own σ, and never on a noise spike, a slow zero crossing
+// or a drive that runs on almost no current.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "predstop/bridge_cutoff.hpp"
+
+namespace {
+
+using predstop::BridgeCutoff;
+using predstop::BridgeCutoffParams;
+using predstop::Status;
+
+constexpr double kTs = 1e-3;
+constexpr double kTau = 2.5e-4;
+
+// Measured current at sample k: `driven(t)` until the cut at t_cut, then its decay.
+template <class Driven>
+double measured(const Driven& driven, double t, double t_cut, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 5e-3);
+  const double i = t < t_cut ? driven(t) : driven(t_cut) * std::exp(-(t - t_cut) / kTau);
+  const double q = 5.0 / 4096.0;  // ±2.5 A, 12 bit
+  return std::round((i + 5e-4 + g(rng)) / q) * q;
+}
+
+template <class Driven>
+BridgeCutoff<double> run(const Driven& driven, double t_cut, unsigned seed, double command = 0.5) {
+  BridgeCutoff<double> d;
+  EXPECT_EQ(d.configure(BridgeCutoffParams<double>{}), Status::Ok);
+  d.arm(command);
+  std::mt19937 rng(seed);
+  for (int k = 400; k < 700; ++k) {
+    const double t = k * kTs;
+    d.update(t, measured(driven, t, t_cut, rng));
+  }
+  return d;
+}
+
+TEST(BridgeCutoff, DatesTheCutWithinItsSigmaAtAnyPhaseAndSign) {
+  int detected = 0;
+  double worst_z = 0.0;
+  for (double level : {0.1, -0.06, 0.05}) {
+    for (int phase = 0; phase < 10; ++phase) {
+      const double t_cut = 0.527 + 0.1e-3 * phase;  // all positions inside the sample
+      const auto driven = [level](double t) { return level * (1.0 + 0.2 * std::sin(30.0 * t)); };
+      const BridgeCutoff<double> d = run(driven, t_cut, 7 + phase);
+      if (!d.detected()) continue;
+      ++detected;
+      EXPECT_GT(d.cutoff_std(), 0.0);
+      EXPECT_LT(d.cutoff_std(), 0.4 * kTs);
+      worst_z = std::max(worst_z, std::abs(d.cutoff_time() - t_cut) / d.cutoff_std());
+      EXPECT_NEAR(d.cutoff_time(), t_cut, 0.5 * kTs) << level << " " << phase;
+    }
+  }
+  EXPECT_GE(detected, 26);  // of 30: a cut just before a sample may be passed over
+  EXPECT_LT(worst_z, 4.0);
+}
+
+TEST(BridgeCutoff, NoCutOnASpikeASlowZeroCrossingOrANearZeroCurrent) {
+  // One noise spike above the threshold, then nothing (the drive cruises on 2 mA).
+  const auto spike = [](double t) { return std::abs(t - 0.55) < 0.5e-3 ? 0.08 : 0.002; };
+  EXPECT_FALSE(run(spike, 10.0, 3).detected());
+  // The driven current crossing zero in 20 ms (a speed loop's overshoot), never cut.
+  const auto crossing = [](double t) { return 0.08 - 4.0 * (t - 0.5); };
+  for (unsigned seed = 1; seed <= 20; ++seed) EXPECT_FALSE(run(crossing, 10.0, seed).detected());
+  // Almost no current before the cut: nothing to see.
+  const auto idle = [](double) { return 0.01; };
+  EXPECT_FALSE(run(idle, 0.527, 5).detected());
+  // A cut before the command is not this stop's.
+  const auto on = [](double) { return 0.1; };
+  EXPECT_FALSE(run(on, 0.45, 5, 0.5).detected());
+}
+
+TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
+  BridgeCutoffParams<double> p;
+  p.electrical_time_constant = 0.0;
+  BridgeCutoff<double> d;
+  EXPECT_EQ(d.configure(p), Status::InvalidElectricalTimeConstant);
+  p = BridgeCutoffParams<double>{};
+  p.current_noise_std = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(d.configure(p), Status::InvalidMeasurementNoise);
+  p = BridgeCutoffParams<double>{};
+  p.sample_period = -1e-3;
+  EXPECT_EQ(d.configure(p), Status::InvalidSamplePeriod);
+  p = BridgeCutoffParams<double>{};
+  p.confirm_samples = 0;
+  EXPECT_EQ(d.configure(p), Status::InvalidOutlierGate);
+  // Unconfigured: never detects.
+  d.arm(0.0);
+  for (int k = 0; k < 50; ++k) d.update(k * kTs, k < 20 ? 0.1 : 0.0);
+  EXPECT_FALSE(d.detected());
+  EXPECT_TRUE(std::isnan(d.cutoff_time()));
+  // Configured, with NaN samples in between: still dated right.
+  ASSERT_EQ(d.configure(BridgeCutoffParams<double>{}), Status::Ok);
+  d.arm(0.0);
+  for (int k = 0; k < 50; ++k) {
+    d.update(k * kTs + 0.5e-3, std::numeric_limits<double>::quiet_NaN());
+    d.update(k * kTs, k < 20 ? 0.1 : 0.0);
+  }
+  ASSERT_TRUE(d.detected());
+  EXPECT_GT(d.cutoff_time(), 19e-3);
+  EXPECT_LT(d.cutoff_time(), 20e-3);
+}
+
+TEST(BridgeCutoff, FloatFindsTheSameCut) {
+  BridgeCutoff<float> f;
+  ASSERT_EQ(f.configure(BridgeCutoffParams<float>{}), Status::Ok);
+  f.arm(0.0f);
+  const double t_cut = 20.4e-3;
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * kTs;
+    const double i = t < t_cut ? 0.1 : 0.1 * std::exp(-(t - t_cut) / kTau);
+    f.update(static_cast<float>(t), static_cast<float>(i));
+  }
+  ASSERT_TRUE(f.detected());
+  EXPECT_NEAR(f.cutoff_time(), t_cut, 3.0 * f.cutoff_std());
+  EXPECT_LT(f.cutoff_std(), 0.2 * kTs);
+}
+
+}  // namespace
