@@ -302,6 +302,8 @@ void run_learner(Report& rep, Reader& r) {
   p.lower = {r.around<S>(5), r.around<S>(0), r.around<S>(0)};
   p.upper = {r.around<S>(400), r.around<S>(0.1), r.around<S>(0.05)};
   p.drift_std = {r.around<S>(0.5), r.around<S>(2e-4), r.around<S>(2e-4)};
+  p.trend_prior_std = r.around<S>(0.3);
+  p.trend_drift_std = r.around<S>(0.02);
   p.brake_share = r.around<S>(0.9);
   p.angle_noise_std = r.around<S>(1e-3);
   p.angle_prior_std = r.around<S>(0.02);
@@ -350,9 +352,10 @@ void run_learner(Report& rep, Reader& r) {
     const S ct = r.chance(8) ? r.scalar<S>() : S(t_c);
     const S ca = r.chance(8) ? r.scalar<S>() : S(angle0);
     const S cw = r.chance(8) ? r.scalar<S>() : S(w0);
-    const Status bs = l.begin_stop(ct, ca, cw);
+    const S cacc = r.chance(8) ? r.scalar<S>() : S(0);  // the drive's acceleration through τ_d
+    const Status bs = l.begin_stop(ct, ca, cw, cacc);
     if (!configured) rep.check(bs == Status::NotConfigured, "learner: unconfigured begin_stop");
-    else if (!finite(ct) || !finite(ca) || !finite(cw) || cw == S(0))
+    else if (!finite(ct) || !finite(ca) || !finite(cw) || cw == S(0) || !finite(cacc))
       rep.check(bs == Status::NonFiniteSample, "learner: non-finite begin_stop accepted");
     else rep.check(bs == Status::Ok, "learner: valid begin_stop refused");
     const int n = 1 + int(r.byte()) % 96;
@@ -377,6 +380,14 @@ void run_learner(Report& rep, Reader& r) {
         rep.check(as == Status::NonFiniteSample, "learner: non-finite sample accepted");
       else rep.check(as == Status::Ok, "learner: valid sample refused");
     }
+    if (r.chance(4)) {  // a dated actuation (the bridge's cut-off)
+      const S od = r.chance(8) ? r.scalar<S>() : S(td);
+      const S os = r.chance(8) ? r.scalar<S>() : S(2e-4);
+      const Status st = l.observe_dead_time(od, os);
+      if (bs != Status::Ok) rep.check(st == Status::NotConfigured, "learner: observation while idle");
+      else rep.check((st == Status::Ok) == (finite(od) && od >= S(0) && finite(os) && os > S(0)),
+                     "learner: observe_dead_time status");
+    }
     const BrakingModel<S> m0 = l.model();
     const typename BrakingLearner<S, kLearnerCapacity>::ModelMatrix c0 = l.covariance();
     const int stops0 = l.stops();
@@ -399,8 +410,13 @@ void run_learner(Report& rep, Reader& r) {
       const BrakingFit<S>& f = l.last_fit();
       rep.check(finite_model(f.fitted) && finite_model(f.alone_std) && finite(f.residual_rms) &&
                     finite(f.noise_ratio) && finite(f.command_angle) &&
-                    finite(f.command_speed) && finite(f.predicted_rest),
+                    finite(f.command_speed) && finite(f.predicted_rest) && finite(l.trend()) &&
+                    finite(l.trend_std()),
                 "learner: Ok fit with a non-finite field");
+      const BrakingModel<S> next = l.predicted_model();
+      rep.check(next.deceleration >= p.lower.deceleration &&
+                    next.deceleration <= p.upper.deceleration,
+                "learner: the next stop's belief left the band");
     }
   }
   if (configured) {
