@@ -534,8 +534,8 @@ void bind_experiment(py::module_& m) {
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, estimate_trend, "
-          "adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
+          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,
                              "the configuration as used (target and Ts copied in)")

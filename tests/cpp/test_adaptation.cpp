@@ -378,7 +378,10 @@ TEST(BrakingLearner, TheTrendFollowsAFadeCloserThanTheRandomWalkAlone) {
       plant.a *= 0.98;
       ASSERT_EQ(feed(learner, simulate(plant, 2.4, 70 + k)), Status::Ok);
       // What the next stop uses against what it meets.
-      if (k >= 8) (trend ? lag_trend : lag_walk) += std::abs(learner.model().deceleration + learner.trend() - plant.a * 0.98) / 12.0;
+      if (k >= 8) {
+        const double next = learner.model().deceleration + learner.trend();
+        (trend ? lag_trend : lag_walk) += std::abs(next - plant.a * 0.98) / 12.0;
+      }
     }
     if (trend) {
       EXPECT_LT(learner.trend(), -0.3);  // ≈ −2 % of ~30 rad/s² per stop

@@ -384,7 +384,8 @@ void run_learner(Report& rep, Reader& r) {
       const S od = r.chance(8) ? r.scalar<S>() : S(td);
       const S os = r.chance(8) ? r.scalar<S>() : S(2e-4);
       const Status st = l.observe_dead_time(od, os);
-      if (bs != Status::Ok) rep.check(st == Status::NotConfigured, "learner: observation while idle");
+      if (bs != Status::Ok)
+        rep.check(st == Status::NotConfigured, "learner: observation while idle");
       else rep.check((st == Status::Ok) == (finite(od) && od >= S(0) && finite(os) && os > S(0)),
                      "learner: observe_dead_time status");
     }

@@ -37,7 +37,8 @@ template <class Scalar>
 inline Status validate(const BridgeCutoffParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.electrical_time_constant))
     return Status::InvalidElectricalTimeConstant;
-  if (!detail::finite_positive(p.current_noise_std) || !detail::finite_non_negative(p.current_offset))
+  if (!detail::finite_positive(p.current_noise_std) ||
+      !detail::finite_non_negative(p.current_offset))
     return Status::InvalidMeasurementNoise;
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
   if (!(p.on_sigmas > Scalar(3)) || !is_finite(p.on_sigmas) || p.confirm_samples < 1 ||
@@ -82,12 +83,13 @@ class BridgeCutoff {
     }
     const bool same_sign = (current > Scalar(0)) == (on_current_ > Scalar(0));
     // Right after a run of samples above `high` (the drive on), after the command.
-    const bool next = is_finite(on_time_) && time - on_time_ < Scalar(1.5) * params_.sample_period &&
+    const bool next = is_finite(on_time_) &&
+                      time - on_time_ < Scalar(1.5) * params_.sample_period &&
                       on_run_ >= params_.on_samples && time > command_time_;
     // A drop beyond the noise of two samples: the decay (a cut just before a sample leaves it
     // above `high`).
-    const bool dropped =
-        !same_sign || std::abs(on_current_) - mag >= Scalar(4 * 1.41421356) * noise;
+    const Scalar two_samples_noise = std::sqrt(Scalar(2)) * noise;
+    const bool dropped = !same_sign || std::abs(on_current_) - mag >= Scalar(4) * two_samples_noise;
     if (mag >= high && !(next && dropped)) {
       on_run_ = is_finite(on_time_) && same_sign ? on_run_ + 1 : 1;
       on_time_ = time;

@@ -609,9 +609,12 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
     out.identified_resisting_torque_nm = drive_id_.resisting_torque();
   }
   out.aim_offset_rad = move.aim - move.target;
-  out.estimate = learner_.model();
-  out.estimate_std = learner_.std_dev();
-  out.estimate_trend = learner_.trend();
+  const auto report_belief = [&] {  // the learner as it stands after this move
+    out.estimate = learner_.model();
+    out.estimate_std = learner_.std_dev();
+    out.estimate_trend = learner_.trend();
+  };
+  report_belief();
   if (config_.controller != ControllerKind::Predictive ||
       config_.adaptation.kind == AdaptationKind::Off)
     return;
@@ -635,9 +638,7 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   learner_.set_measurement_noise(lp.angle_noise_std,
                                  lp.angle_noise_std / std::sqrt(static_cast<double>(rest_angle_count_)));
   out.adaptation_status = learner_.finish_stop(rest);
-  out.estimate = learner_.model();
-  out.estimate_std = learner_.std_dev();
-  out.estimate_trend = learner_.trend();
+  report_belief();
 }
 
 void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& move, double t0,
@@ -703,10 +704,10 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       identification_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN);
       const Estimate<double> moving = identification_observer_.estimate();
       const double kt = drive_id_.params().torque_constant;
-      // T_resist opposes the direction the drive drives the move in (its speed reference's sign), known
-      // from the first sample: sgn ω̂ would switch on only once the noisy ω̂ clears min_speed, some
-      // ms after the breakaway, and the friction of those ms would be learned as inertia (J +4 %
-      // noise-free, ±20 % on a first move under sensor noise).
+      // T_resist opposes the direction the drive drives the move in (its speed reference's
+      // sign), known from the first sample: sgn ω̂ would switch on only once the noisy ω̂ clears
+      // min_speed, some ms after the breakaway, and the friction of those ms would be learned as
+      // inertia (J +4 % noise-free, ±20 % on a first move under sensor noise).
       const double sign = direction;
       torque_filter_.update(t, torque_integral_.add(kt * current, ts));
       sign_filter_.update(t, sign_integral_.add(sign, ts));
