@@ -9,6 +9,9 @@ move sequences through predstop.experiments, each case over seeded runs:
   nominal    paper, 10-move sequences over --nominal-runs seeds, adaptation on vs off: p99
              |final error| of moves 6–10 and of all moves (one move alone is the same either way:
              the learner acts only between moves)
+  blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
+             and ramp mode: p99 |final error| and the mean stop duration (command → rest and
+             move start → rest); blend vs brake on the nominal plant over --nominal-runs seeds
 
 Usage: python bench/adaptation_acceptance.py [--seeds 20] [--nominal-runs 200] [--jobs 2] [--json]
 """
@@ -30,15 +33,22 @@ MISMATCH = ["brake.monitor=off", "plant.inertia_kgm2=6.5e-4", "brake.torque_nm=0
 SPEEDS = ["motion.speed_random_min_dps=60", "motion.speed_random_max_dps=300"]
 
 
-def _moves(args: tuple[list[str], int]) -> list[dict]:
-    keys, seed = args
-    r = experiments.run(load_scenario("paper", keys, seed=seed))
+def _moves(args: tuple[list[str], int, str | None]) -> list[dict]:
+    keys, seed, mode = args
+    r = experiments.run(load_scenario("paper", keys, seed=seed), mode=mode)
     return [dict(m) for m in r.moves] if r.moves else [{"move": 1, "final_error_deg": r.metrics.final_error_deg,
+                                                        "command_time_s": r.metrics.command_time_s,
                                                         "stop_time_s": r.metrics.stop_time_s}]
 
 
-def _all(pool: ProcessPoolExecutor, keys: list[str], seeds: range) -> list[list[dict]]:
-    return list(pool.map(_moves, [(keys, s) for s in seeds]))
+def _all(pool: ProcessPoolExecutor, keys: list[str], seeds: range, mode: str | None = None) -> list[list[dict]]:
+    return list(pool.map(_moves, [(keys, s, mode) for s in seeds]))
+
+
+def _mean(values: list[float | None]) -> float:
+    if any(v is None or not math.isfinite(v) for v in values):
+        return math.inf
+    return float(np.mean(values))
 
 
 def _p99(values: list[float | None]) -> float:
@@ -78,6 +88,21 @@ def main() -> None:
             runs = _all(pool, ["motion.moves=10", f"controller.adaptation={kind}"], nominal)
             out[f"nominal_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
             out[f"nominal_{kind}_all_moves_p99_deg"] = _p99(_errors(runs, 1, 10))
+        for mode in ("brake", "blend", "ramp"):
+            runs = _all(pool, MISMATCH, seeds, mode)
+            out[f"blend_mismatch_{mode}_first_move_p99_deg"] = _p99(_errors(runs, 1, 1))
+            starts = [run[0]["stop_time_s"] for run in runs]
+            out[f"blend_mismatch_{mode}_start_to_rest_mean_s"] = _mean(starts)
+            if mode != "ramp":  # ramp mode issues no brake command
+                out[f"blend_mismatch_{mode}_command_to_rest_mean_s"] = _mean(
+                    [run[0]["stop_time_s"] - run[0]["command_time_s"] for run in runs])
+        out["blend_mismatch_stop_time_ratio_blend_to_brake"] = (
+            out["blend_mismatch_blend_command_to_rest_mean_s"] / out["blend_mismatch_brake_command_to_rest_mean_s"])
+        for mode in ("brake", "blend"):
+            runs = _all(pool, [], nominal, mode)
+            out[f"blend_nominal_{mode}_p99_deg"] = _p99(_errors(runs, 1, 1))
+            out[f"blend_nominal_{mode}_command_to_rest_mean_s"] = _mean(
+                [run[0]["stop_time_s"] - run[0]["command_time_s"] for run in runs])
     if a.json:
         print(json.dumps(out, indent=2, sort_keys=True))
     else:

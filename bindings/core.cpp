@@ -75,7 +75,10 @@ void bind_enums(py::module_& m) {
       .value("INVALID_COAST_DECELERATION", Status::InvalidCoastDeceleration)
       .value("INVALID_MONITOR_HISTORY", Status::InvalidMonitorHistory)
       .value("INVALID_ANGLE_NOISE", Status::InvalidAngleNoise)
-      .value("INVALID_CRUISE_BANDWIDTH", Status::InvalidCruiseBandwidth);
+      .value("INVALID_CRUISE_BANDWIDTH", Status::InvalidCruiseBandwidth)
+      .value("INVALID_TORQUE_LIMIT", Status::InvalidTorqueLimit)
+      .value("INVALID_TAPER_SPEED", Status::InvalidTaperSpeed)
+      .value("INVALID_LANDING_FILTER_TIME", Status::InvalidLandingFilterTime);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 
@@ -258,6 +261,54 @@ void bind_controllers(py::module_& m) {
   ms.def_property_readonly("phase", &RampStop<double>::phase)
       .def_property_readonly("fault_reason", &RampStop<double>::fault_reason)
       .def_property_readonly("ramp_start_speed", &RampStop<double>::ramp_start_speed);
+
+  using BP = BlendLandingParams<double>;
+  py::class_<BP>(m, "BlendLandingParams", "closed-loop landing of predictive mode blend")
+      .def(py::init<>())
+      .def_readwrite("target", &BP::target, "θ_ref [rad]")
+      .def_readwrite("inertia", &BP::inertia, "J of the model [kg·m²]")
+      .def_readwrite("brake_torque", &BP::brake_torque, "T_b of the model [N·m]")
+      .def_readwrite("coulomb_torque", &BP::coulomb_torque, "T_c of the model [N·m]")
+      .def_readwrite("brake_lag", &BP::brake_lag, "τ_b of the model [s]")
+      .def_readwrite("torque_limit", &BP::torque_limit, "|T_m| the motor may apply [N·m]")
+      .def_readwrite("final_band", &BP::final_band,
+                     "remaining distance below which the required deceleration is held [rad]")
+      .def_readwrite("taper_speed", &BP::taper_speed,
+                     "the trim fades out below this speed towards the target [rad/s]")
+      .def_readwrite("rest_speed", &BP::rest_speed, "the landing ends at or below it [rad/s]")
+      .def_readwrite("filter_time", &BP::filter_time,
+                     "low-pass time constant of the disturbance d̂ in the trim; 0 = none [s]");
+  py::class_<BlendLanding<double>> bl(m, "BlendLanding",
+                                      "the motor's trim of a brake stop onto the target");
+  bl.def(py::init([](const BP& p) {
+           BlendLanding<double> b;
+           raise_if_error(b.configure(p), "BlendLandingParams");
+           return b;
+         }),
+         py::arg("params"))
+      .def(
+          "configure",
+          [](BlendLanding<double>& self, const BP& p) {
+            raise_if_error(self.configure(p), "BlendLandingParams");
+          },
+          py::arg("params"))
+      .def("reset", &BlendLanding<double>::reset)
+      .def("set_target", &BlendLanding<double>::set_target, py::arg("target"))
+      .def("start", &BlendLanding<double>::start, py::arg("actuation_time"), py::arg("direction"),
+           "the brake acts from actuation_time [s]; the move goes in direction (±1)")
+      .def("step", &BlendLanding<double>::step, py::arg("estimate"), py::arg("disturbance") = 0.0,
+           "TORQUE_REFERENCE while landing, HOLD at rest, BRAKE when idle or faulted; "
+           "disturbance: the acceleration along +θ the model does not explain [rad/s²]")
+      .def("brake_torque_at", &BlendLanding<double>::brake_torque_at, py::arg("time"),
+           "the model's lagged brake torque against the motion while landing [N·m]")
+      .def_property_readonly("landing", &BlendLanding<double>::landing)
+      .def_property_readonly("at_rest", &BlendLanding<double>::at_rest)
+      .def_property_readonly("faulted", &BlendLanding<double>::faulted)
+      .def_property_readonly("fault_reason", &BlendLanding<double>::fault_reason)
+      .def_property_readonly("required_deceleration", &BlendLanding<double>::required_deceleration,
+                             "a_req of the last sample [rad/s²]")
+      .def_property_readonly("torque", &BlendLanding<double>::torque,
+                             "T_m of the last sample [N·m]");
 
   using IP = PidParams<double>;
   py::class_<IP>(m, "PidParams")

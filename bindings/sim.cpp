@@ -460,6 +460,18 @@ void bind_experiment(py::module_& m) {
                      "date each stop's actuation by the bridge's cut-off in the measured current "
                      "and give it to the learner as a measurement of the dead time");
 
+  using BLP = ps::BlendParams;
+  py::class_<BLP>(m, "BlendParams",
+                  "predictive mode blend: the brake fires as in brake mode, the motor trims the "
+                  "landing from the actuation on (controller = PREDICTIVE)")
+      .def(py::init<>())
+      .def_readwrite("enabled", &BLP::enabled)
+      .def_readwrite("landing", &BLP::landing,
+                     "BlendLandingParams: torque_limit, final_band, taper_speed, rest_speed; the "
+                     "model and target are the move's belief")
+      .def_readwrite("observer_bandwidth_rad_s", &BLP::observer_bandwidth_rad_s,
+                     "bandwidth of the landing's current-input observer (the model's brake an input), at most 0.5/Ts [rad/s]");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -495,7 +507,8 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("simulation", &EC::simulation)
       .def_readwrite("brake_monitor", &EC::brake_monitor, "BrakeSupervisionParams")
       .def_readwrite("sequence", &EC::sequence, "MoveSequenceParams (one move by default)")
-      .def_readwrite("adaptation", &EC::adaptation, "AdaptationParams (off by default)");
+      .def_readwrite("adaptation", &EC::adaptation, "AdaptationParams (off by default)")
+      .def_readwrite("blend", &EC::blend, "BlendParams (off by default: brake mode)");
 
   py::class_<ps::Experiment>(m, "Experiment",
                              "closed loop of DESIGN.md §2, entirely in C++; run() releases the "

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -130,6 +130,12 @@ class Status:
       INVALID_ANGLE_NOISE
     
       INVALID_CRUISE_BANDWIDTH
+    
+      INVALID_TORQUE_LIMIT
+    
+      INVALID_TAPER_SPEED
+    
+      INVALID_LANDING_FILTER_TIME
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -162,6 +168,7 @@ class Status:
     INVALID_INDUCTANCE: typing.ClassVar[Status]
     INVALID_INERTIA: typing.ClassVar[Status]
     INVALID_INITIAL_UNCERTAINTY: typing.ClassVar[Status]
+    INVALID_LANDING_FILTER_TIME: typing.ClassVar[Status]
     INVALID_LATENCY: typing.ClassVar[Status]
     INVALID_LOAD_TORQUE: typing.ClassVar[Status]
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
@@ -178,8 +185,10 @@ class Status:
     INVALID_SPEED_GAINS: typing.ClassVar[Status]
     INVALID_START_ACCELERATION: typing.ClassVar[Status]
     INVALID_SUPPLY_VOLTAGE: typing.ClassVar[Status]
+    INVALID_TAPER_SPEED: typing.ClassVar[Status]
     INVALID_TARGET: typing.ClassVar[Status]
     INVALID_TORQUE_CONSTANT: typing.ClassVar[Status]
+    INVALID_TORQUE_LIMIT: typing.ClassVar[Status]
     NON_FINITE_DRIVE_SIGNAL: typing.ClassVar[Status]
     NON_FINITE_MEASUREMENT: typing.ClassVar[Status]
     NON_FINITE_SAMPLE: typing.ClassVar[Status]
@@ -658,6 +667,138 @@ class RampStop:
     @property
     def ramp_start_speed(self) -> float:
         ...
+class BlendLandingParams:
+    """
+    closed-loop landing of predictive mode blend
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def brake_lag(self) -> float:
+        """
+        τ_b of the model [s]
+        """
+    @brake_lag.setter
+    def brake_lag(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_torque(self) -> float:
+        """
+        T_b of the model [N·m]
+        """
+    @brake_torque.setter
+    def brake_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coulomb_torque(self) -> float:
+        """
+        T_c of the model [N·m]
+        """
+    @coulomb_torque.setter
+    def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_time(self) -> float:
+        """
+        low-pass time constant of the disturbance d̂ in the trim; 0 = none [s]
+        """
+    @filter_time.setter
+    def filter_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def final_band(self) -> float:
+        """
+        remaining distance below which the required deceleration is held [rad]
+        """
+    @final_band.setter
+    def final_band(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia(self) -> float:
+        """
+        J of the model [kg·m²]
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_speed(self) -> float:
+        """
+        the landing ends at or below it [rad/s]
+        """
+    @rest_speed.setter
+    def rest_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def taper_speed(self) -> float:
+        """
+        the trim fades out below this speed towards the target [rad/s]
+        """
+    @taper_speed.setter
+    def taper_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def target(self) -> float:
+        """
+        θ_ref [rad]
+        """
+    @target.setter
+    def target(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_limit(self) -> float:
+        """
+        |T_m| the motor may apply [N·m]
+        """
+    @torque_limit.setter
+    def torque_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class BlendLanding:
+    """
+    the motor's trim of a brake stop onto the target
+    """
+    def __init__(self, params: BlendLandingParams) -> None:
+        ...
+    def brake_torque_at(self, time: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        the model's lagged brake torque against the motion while landing [N·m]
+        """
+    def configure(self, params: BlendLandingParams) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def set_target(self, target: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def start(self, actuation_time: typing.SupportsFloat | typing.SupportsIndex, direction: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        the brake acts from actuation_time [s]; the move goes in direction (±1)
+        """
+    def step(self, estimate: Estimate, disturbance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Command:
+        """
+        TORQUE_REFERENCE while landing, HOLD at rest, BRAKE when idle or faulted; disturbance: the acceleration along +θ the model does not explain [rad/s²]
+        """
+    @property
+    def at_rest(self) -> bool:
+        ...
+    @property
+    def fault_reason(self) -> Status:
+        ...
+    @property
+    def faulted(self) -> bool:
+        ...
+    @property
+    def landing(self) -> bool:
+        ...
+    @property
+    def required_deceleration(self) -> float:
+        """
+        a_req of the last sample [rad/s²]
+        """
+    @property
+    def torque(self) -> float:
+        """
+        T_m of the last sample [N·m]
+        """
 class PidParams:
     def __init__(self) -> None:
         ...
@@ -3173,6 +3314,29 @@ class AdaptationParams:
     @terminal.setter
     def terminal(self, arg0: TerminalCorrectionParams) -> None:
         ...
+class BlendParams:
+    """
+    predictive mode blend: the brake fires as in brake mode, the motor trims the landing from the actuation on (controller = PREDICTIVE)
+    """
+    enabled: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def landing(self) -> BlendLandingParams:
+        """
+        BlendLandingParams: torque_limit, final_band, taper_speed, rest_speed; the model and target are the move's belief
+        """
+    @landing.setter
+    def landing(self, arg0: BlendLandingParams) -> None:
+        ...
+    @property
+    def observer_bandwidth_rad_s(self) -> float:
+        """
+        bandwidth of the landing's current-input observer (the model's brake an input), at most 0.5/Ts [rad/s]
+        """
+    @observer_bandwidth_rad_s.setter
+    def observer_bandwidth_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -3189,6 +3353,14 @@ class ExperimentConfig:
         """
     @adaptation.setter
     def adaptation(self, arg0: AdaptationParams) -> None:
+        ...
+    @property
+    def blend(self) -> BlendParams:
+        """
+        BlendParams (off by default: brake mode)
+        """
+    @blend.setter
+    def blend(self, arg0: BlendParams) -> None:
         ...
     @property
     def brake_monitor(self) -> BrakeSupervisionParams:

@@ -187,6 +187,16 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cfg.brake_monitor = monitor
     _configure_sequence(cfg, s)
 
+    blend = cfg.blend
+    blend.enabled = controller == "predictive" and mode == "blend"
+    blend.landing.torque_limit = s["controller.blend_torque_limit_nm"]
+    blend.landing.final_band = s["controller.blend_final_band_deg"] * RAD
+    blend.landing.taper_speed = s["controller.blend_taper_speed_dps"] * RAD
+    blend.landing.filter_time = s["controller.blend_filter_s"]
+    blend.landing.rest_speed = cfg.predictive.rest_speed
+    blend.observer_bandwidth_rad_s = s["controller.blend_observer_bandwidth_rad_s"]
+    cfg.blend = blend
+
     if controller == "predictive" and mode == "ramp":
         cfg.controller = _core.ControllerKind.RAMP
     else:
@@ -306,6 +316,12 @@ ENGINE_KEYS = {
     "pid.output_limit": "motion.speed_dps",
     "ramp.deceleration": "controller.ramp_deceleration_dps2",
     "ramp.final_band": "controller.ramp_final_band_deg",
+    "blend.torque_limit": "controller.blend_torque_limit_nm",
+    "blend.final_band": "controller.blend_final_band_deg",
+    "blend.taper_speed": "controller.blend_taper_speed_dps",
+    "blend.filter_time": "controller.blend_filter_s",
+    "blend.observer_bandwidth_rad_s": "controller.blend_observer_bandwidth_rad_s",
+    "blend.observer.bandwidth": "controller.blend_observer_bandwidth_rad_s",
     "simulation.sample_period_s": "simulation.sample_rate_hz",
     "brake_monitor.bandwidth_rad_s": "brake.monitor_bandwidth_rad_s",
     "brake_monitor.expected_deceleration": "controller.model_brake_torque_nm",

@@ -21,7 +21,7 @@ from predstop.errors import ScenarioError
 
 DEFAULT_SCENARIO = "paper"
 CONTROLLERS: tuple[str, ...] = ("reactive", "predictive", "pid", "mpc")
-MODES: tuple[str, ...] = ("brake", "ramp")
+MODES: tuple[str, ...] = ("brake", "ramp", "blend")
 OBSERVERS: tuple[str, ...] = ("tracking", "kalman", "current")
 PREDICTORS: tuple[str, ...] = ("drive", "constant_speed")
 AUTO = "auto"  # a key declared with auto=True takes this string: predstop derives the value
@@ -202,7 +202,8 @@ SCHEMA: tuple[Key, ...] = (
     _k("observer", "kalman_jerk_psd_rad2_s5", float, "rad²/s⁵", "kalman: white-jerk spectral density q", **POS),
     _k("observer", "kalman_noise_deg_rms", float, "deg", "kalman: measurement noise σ (r = σ² in rad²)", **POS),
     _k("controller", "kind", str, "", "controller of `predstop run`", choices=CONTROLLERS),
-    _k("controller", "mode", str, "", "predictive stop: open-loop brake or closed-loop ramp", choices=MODES),
+    _k("controller", "mode", str, "", "predictive stop: open-loop brake, closed-loop ramp, or blend (brake + the motor's trim of the landing)",
+       choices=MODES),
     _k("controller", "predictor", str, "",
        "predictive stop: drive (the drive's own loop through the dead time) or constant_speed (eq. 15–16)",
        choices=PREDICTORS),
@@ -216,6 +217,13 @@ SCHEMA: tuple[Key, ...] = (
     _k("controller", "model_viscous_nms_per_rad", float, "N·m·s/rad", "controller's belief of B", **NONNEG),
     _k("controller", "ramp_deceleration_dps2", float, "deg/s²", "ramp mode: deceleration of the speed reference", **POS),
     _k("controller", "ramp_final_band_deg", float, "deg", "ramp mode: linear final approach within this distance", **POS),
+    _k("controller", "blend_torque_limit_nm", float, "N·m", "blend mode: |motor torque| the landing's trim may apply", **POS),
+    _k("controller", "blend_final_band_deg", float, "deg",
+       "blend mode: remaining distance below which the required deceleration is held", **POS),
+    _k("controller", "blend_taper_speed_dps", float, "deg/s", "blend mode: the trim fades out below this speed", **POS),
+    _k("controller", "blend_filter_s", float, "s", "blend mode: low-pass time constant of the observed disturbance in the trim (0 = none)", **NONNEG),
+    _k("controller", "blend_observer_bandwidth_rad_s", float, "rad/s",
+       "blend mode: bandwidth of the landing's own current-input observer (at most 0.5 × sample rate)", **POS),
     _k("controller", "use_acceleration", bool, "", "predict with the estimated acceleration (eq. 8)"),
     _k("controller", "fire_time_filter_s", float, "s",
        "time constant of the averaged predicted command instant (0 = off)", **NONNEG),

@@ -19,6 +19,9 @@ int exercise() {
   if (reactive.configure(rp) != Status::Ok) return 1;
   RampStop<Scalar> ramp;
   if (ramp.configure(RampStopParams<Scalar>{}) != Status::Ok) return 1;
+  BlendLanding<Scalar> blend;
+  if (blend.configure(BlendLandingParams<Scalar>{}) != Status::Ok) return 1;
+  blend.start(Scalar(0), Scalar(1));
   Pid<Scalar> pid;
   if (pid.configure(PidParams<Scalar>{}) != Status::Ok) return 1;
   TrackingObserver<Scalar> observer;
@@ -41,6 +44,7 @@ int exercise() {
     brakes += reactive.step(est).kind == CommandKind::Brake;
     (void)pid.step(observer.estimate());
     (void)ramp.step(est);
+    brakes += blend.step(est).kind == CommandKind::Hold;
     current_observer.update(t, Scalar(2.5) * t, Scalar(0.1));
     const DriveSignals<Scalar> drive{Scalar(2.4), Scalar(0), current_observer.estimate().speed,
                                      Scalar(0)};

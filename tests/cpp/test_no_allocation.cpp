@@ -89,6 +89,9 @@ void run_all_steps() {
   RampStop<Scalar> ramp;
   RampStopParams<Scalar> mp;
   mp.target = Scalar(3);
+  BlendLanding<Scalar> blend;
+  BlendLandingParams<Scalar> bp;
+  bp.target = Scalar(1e6);
   TrackingObserver<Scalar> observer;
   TrackingObserverParams<Scalar> op;
   op.outlier_gate = Scalar(0.1);
@@ -118,6 +121,8 @@ void run_all_steps() {
   ASSERT_EQ(reactive.configure(rp), Status::Ok);
   ASSERT_EQ(pid.configure(ip), Status::Ok);
   ASSERT_EQ(ramp.configure(mp), Status::Ok);
+  ASSERT_EQ(blend.configure(bp), Status::Ok);
+  blend.start(Scalar(0), Scalar(1));
   ASSERT_EQ(observer.configure(op), Status::Ok);
   ASSERT_EQ(kalman.configure(kp), Status::Ok);
   ASSERT_EQ(decoder.configure(MagnetDecoderParams<Scalar>{}), Status::Ok);
@@ -134,6 +139,7 @@ void run_all_steps() {
       sink += reactive.step(est).fire_time;
       sink += pid.step(est).speed_reference;
       sink += ramp.step(est).speed_reference;
+      sink += blend.step(est).torque_reference + blend.brake_torque_at(t);
       observer.update(t, est.angle);
       sink += observer.estimate().speed;
       kalman.update(t, est.angle);

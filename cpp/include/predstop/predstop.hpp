@@ -10,6 +10,7 @@
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/reactive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
+#include "predstop/blend_landing.hpp"
 #include "predstop/pid.hpp"
 #include "predstop/brake_monitor.hpp"
 #include "predstop/observer.hpp"

@@ -77,6 +77,9 @@ enum class Status : std::uint8_t {
   InvalidMonitorHistory,   //!< brake monitor history must be finite and >= 0
   InvalidAngleNoise,       //!< brake monitor angle_noise must be finite and >= 0
   InvalidCruiseBandwidth,  //!< current observer cruise_bandwidth in [0, bandwidth], T_n > 0
+  InvalidTorqueLimit,      //!< blend landing torque_limit must be finite and > 0
+  InvalidTaperSpeed,       //!< blend landing taper_speed must be finite and > 0
+  InvalidLandingFilterTime,  //!< blend landing filter_time must be finite and >= 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -166,6 +169,9 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidCruiseBandwidth:
       return "cruise_bandwidth: must be finite, >= 0 and <= bandwidth, with narrowing_time "
              "finite and > 0 when it is > 0 [rad/s]";
+    case Status::InvalidTorqueLimit: return "torque_limit: must be finite and > 0 [N*m]";
+    case Status::InvalidTaperSpeed: return "taper_speed: must be finite and > 0 [rad/s]";
+    case Status::InvalidLandingFilterTime: return "filter_time: must be finite and >= 0 [s]";
   }
   return "unknown status";
 }
@@ -217,6 +223,9 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidMonitorHistory: return "history";
     case Status::InvalidAngleNoise: return "angle_noise";
     case Status::InvalidCruiseBandwidth: return "cruise_bandwidth";
+    case Status::InvalidTorqueLimit: return "torque_limit";
+    case Status::InvalidTaperSpeed: return "taper_speed";
+    case Status::InvalidLandingFilterTime: return "filter_time";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

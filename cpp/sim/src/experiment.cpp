@@ -175,6 +175,35 @@ TrackingObserverParams<double> identification_observer_params(const ExperimentCo
   return o;
 }
 
+//! The blend landing's observer: the controller's current-input observer (eq. 1) at the
+//! landing's bandwidth (at most 0.5/Ts, no narrowing) on the move's belief of J and T_L. The
+//! engine gives it the measured current less the landing model's brake (T_b(t)/K_t along the
+//! motion), so that the brake's torque is an input and not a lag, as it is for a tracking loop.
+CurrentObserverParams<double> landing_observer_params(const ExperimentConfig& c,
+                                                      const PredictiveStopParams<double>& belief) noexcept {
+  CurrentObserverParams<double> o = c.current_observer;
+  o.sample_period = c.simulation.sample_period_s;
+  o.bandwidth = std::min(c.blend.observer_bandwidth_rad_s, 0.5 / c.simulation.sample_period_s);
+  o.cruise_bandwidth = 0.0;
+  o.inertia = belief.inertia;
+  o.load_torque = belief.load_torque;
+  return o;
+}
+
+//! The blend landing's settings for a move: the configured limits, the move's belief (J, T_b,
+//! T_c, τ_b; eq. 12) and its aim.
+BlendLandingParams<double> blend_landing_params(const ExperimentConfig& c,
+                                                const PredictiveStopParams<double>& belief,
+                                                double aim) noexcept {
+  BlendLandingParams<double> p = c.blend.landing;
+  p.target = aim;
+  p.inertia = belief.inertia;
+  p.brake_torque = belief.brake_torque;
+  p.coulomb_torque = belief.coulomb_torque;
+  p.brake_lag = belief.brake_lag;
+  return p;
+}
+
 //! σ of one measured current sample: white noise and quantization (q²/12), at least 0.1 mA [A].
 double current_sample_noise_a(const CurrentSensorParams& cs) noexcept {
   const double q = cs.adc_bits > 0 ? 2.0 * cs.full_scale_a / std::ldexp(1.0, cs.adc_bits) : 0.0;
@@ -284,6 +313,14 @@ void validate(const ExperimentConfig& config) {
       throw ConfigError("controller: unknown controller kind");
   }
   validate(c.brake_monitor, brake_expectation(c));
+  if (c.controller == ControllerKind::Predictive && c.blend.enabled) {
+    if (const Status s = predstop::validate(blend_landing_params(c, c.predictive, c.target_rad));
+        s != Status::Ok)
+      fail_core("blend", s);
+    check::positive(c.blend.observer_bandwidth_rad_s, "blend", "observer_bandwidth_rad_s", "rad/s");
+    if (const Status s = predstop::validate(landing_observer_params(c, c.predictive)); s != Status::Ok)
+      fail_core("blend.observer", s);
+  }
   if (c.controller == ControllerKind::Predictive && c.adaptation.kind == AdaptationKind::Braking) {
     for (const double dir : {1.0, -1.0}) {  // the prior (the belief) inside the learner's band
       BrakingLearnerParams<double> l = c.adaptation.learner;
@@ -591,6 +628,8 @@ void Experiment::begin_move(const MoveSetup& move) {
   RampStopParams<double> ramp = config_.ramp;
   ramp.target = move.aim;
   ramp_.configure(ramp);
+  blend_.configure(blend_landing_params(config_, move.predictive, move.aim));
+  landing_observer_.configure(landing_observer_params(config_, move.predictive));
   PidParams<double> pid = config_.pid;
   pid.target = move.aim;
   pid_.configure(pid);
@@ -658,8 +697,11 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   const double fault_before = r.fault_time_s;
   r.fault_time_s = kNaN;
   bool brake_fault_first = false;  // the brake monitor's fault is the move's first
+  const bool blending = config_.blend.enabled && config_.controller == ControllerKind::Predictive;
+  // A blended stop's deceleration is the brake's and the motor's: the learner's model is the
+  // brake alone, so it learns from brake-mode stops only.
   const bool learning = config_.adaptation.kind == AdaptationKind::Braking &&
-                        config_.controller == ControllerKind::Predictive;
+                        config_.controller == ControllerKind::Predictive && !blending;
   const bool identifying = identifies_drive();
 
   const PlantParams& plant = plant_.params();
@@ -672,6 +714,17 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   bool stop_latched = false;
   bool actuated = false;
   bool moved = false;
+  // The blend trim's own travel (its torque over the model's J, held over each sample): the
+  // brake monitor judges the brake on the measured angle less it, i.e. on the motion the brake
+  // alone would give, so that the motor's share never makes a healthy brake look weak.
+  struct {
+    double angle{0}, speed{0}, acceleration{0};
+    void advance(double ts) noexcept {
+      angle += speed * ts + 0.5 * acceleration * ts * ts;
+      speed += acceleration * ts;
+      acceleration = 0.0;
+    }
+  } trim_travel;
   double rest_since = kNaN;
   double overshoot = 0.0;
 
@@ -682,6 +735,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     plant_.set_brake_command(plant.brake_torque_nm);
     actuated = true;
     supervision_.arm(r.actuation_time_s);
+    if (blending) blend_.start(r.actuation_time_s, direction);
   };
 
   // --- the sampled loop ------------------------------------------------------------------------
@@ -689,8 +743,11 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     const double t = t0 + static_cast<double>(k) * ts;
     if (stop_latched && !actuated && r.actuation_time_s <= t) actuate();
     // While the drive runs, its voltage changes at every sample; afterwards the inputs stay.
-    plant_.advance_to(t, actuated && !supervision_.motor_braking() ? Landing::Interpolated
-                                                                   : Landing::Exact);
+    const bool trimming = blending && blend_.landing();  // the motor's trim in effect
+    if (trimming) trim_travel.advance(ts);
+    plant_.advance_to(t, actuated && !supervision_.motor_braking() && !trimming
+                             ? Landing::Interpolated
+                             : Landing::Exact);
     const double theta = plant_.y(kAngle);
     const double omega = plant_.y(kSpeed);
 
@@ -700,6 +757,11 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current);
     const Estimate<double> est = observer_estimate();
     const bool fault = observer_faulted();
+    if (blending) {  // the landing's observer: the model's brake as an input (eq. 12)
+      const double kt = config_.current_observer.torque_constant;
+      landing_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN,
+                               current - direction * blend_.brake_torque_at(t) / kt);
+    }
     if (identifying && !stop_latched) {  // eq. 1 while the drive drives
       identification_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN);
       const Estimate<double> moving = identification_observer_.estimate();
@@ -747,7 +809,8 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
                                                                              : 0.0) == Status::Ok;
     }
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
-    const BrakeCheck<double>& brake = supervision_.update(t, meas.flags == 0 ? meas.angle : kNaN);
+    const BrakeCheck<double>& brake =
+        supervision_.update(t, meas.flags == 0 ? meas.angle - trim_travel.angle : kNaN);
     if (brake.status == Status::BrakeFault && std::isnan(r.brake_fault_time_s)) {
       r.brake_fault_time_s = t;  // the detecting sample (the monitor dates it by the latency)
       if (std::isnan(r.fault_time_s)) {
@@ -782,8 +845,25 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       plant_.set_voltage(out.voltage_v);
       voltage = out.voltage_v;
       if (std::isnan(r.motor_braking_time_s)) r.motor_braking_time_s = t;
+    } else if (blending && blend_.landing()) {  // the motor trims the landing
+      Estimate<double> landing = landing_observer_.estimate();
+      if (landing_observer_.faulted() || meas.flags != 0)
+        landing.angle = landing.speed = landing.acceleration = kNaN;
+      // d̂: what the model (its brake an input) does not explain, e.g. a weaker brake, a larger J.
+      const Command<double> trim = blend_.step(landing, landing_observer_.faulted()
+                                                            ? kNaN
+                                                            : landing_observer_.disturbance());
+
+      if (trim.kind == CommandKind::TorqueReference) {
+        const DriveOutput out = drive_.update(trim, landing.speed);
+        plant_.set_voltage(out.voltage_v);
+        voltage = out.voltage_v;
+        trim_travel.acceleration = trim.torque_reference / blend_.params().inertia;
+      } else {
+        plant_.disable_drive();  // at rest (the brake holds) or a fault: the bridge off
+      }
     } else if (plant_.inputs().drive_enabled) {
-      plant_.disable_drive();  // motor braking ended: at rest
+      plant_.disable_drive();  // motor braking or the landing ended: at rest
     }
 
     r.t_s.push_back(t);
@@ -844,6 +924,8 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     case ControllerKind::Callback:
     default: break;
   }
+  if (blending && blend_.faulted() && r.fault_status == Status::Ok)
+    r.fault_status = blend_.fault_reason();
   if (brake_fault_first) r.fault_status = Status::BrakeFault;
   if (supervision_.check().required_deceleration > 0.0) {
     r.brake_measured_deceleration_rad_s2 = supervision_.check().measured_deceleration;

@@ -57,6 +57,7 @@
 #include <vector>
 
 #include "predstop/adaptation.hpp"
+#include "predstop/blend_landing.hpp"
 #include "predstop/bridge_cutoff.hpp"
 #include "predstop/calibration.hpp"
 #include "predstop/current_observer.hpp"
@@ -242,6 +243,30 @@ inline RampStopParams<double> paper_ramp() {
   return p;
 }
 
+//! The blend landing's limits on `paper`: the core's defaults (0.1 N·m of the motor's 0.12, a_req
+//! held within ±0.05°, trim fading out below 0.2 rad/s), rest as for the other controllers.
+inline BlendLandingParams<double> paper_blend_landing() {
+  BlendLandingParams<double> p;
+  p.target = paper::target_rad;
+  p.rest_speed = paper::controller_rest_speed_rad_s;
+  return p;
+}
+
+//! Predictive mode "blend" (blend_landing.hpp): the brake fires at the predicted instant as in
+//! brake mode; from the actuation (fire time + the drive's dead time: the drive knows when it
+//! executed the stop) the bridge stays on in torque mode and the motor trims the landing onto the
+//! target. The landing's model (J, T_b, T_c, τ_b) and target are the move's predictive belief;
+//! it reads an observer of its own: a current-input observer that also takes the model's brake
+//! torque as an input (the controller's observer does not know the brake). Blended stops are not learned from (the learner's
+//! model is the brake alone).
+struct BlendParams {
+  bool enabled{false};  //!< controller = Predictive only
+  //! torque_limit, final_band, taper_speed, rest_speed; the rest is set by the engine per move
+  BlendLandingParams<double> landing{paper_blend_landing()};
+  //! bw of the landing's current-input observer, at most 0.5/Ts [rad/s]
+  double observer_bandwidth_rad_s{150.0};
+};
+
 //! Braking samples the engine's learner keeps per stop (as the Python binding's BrakingLearner).
 inline constexpr int kLearnerCapacity = 4096;
 
@@ -328,6 +353,7 @@ struct ExperimentConfig {
   BrakeSupervisionParams brake_monitor{};
   MoveSequenceParams sequence{};  //!< one move by default
   AdaptationParams adaptation{};  //!< off by default
+  BlendParams blend{};            //!< off by default (brake mode)
 };
 
 //! What the drive's brake monitor expects of a stop (brake_supervision.hpp): a_e = (T_b + T_c +
@@ -537,6 +563,8 @@ class Experiment {
   DriveAwareStop<double> drive_aware_{};
   ReactiveStop<double> reactive_{};
   RampStop<double> ramp_{};
+  BlendLanding<double> blend_{};
+  CurrentObserver<double> landing_observer_{};  // the blend landing's θ̂, ω̂ during braking
   Pid<double> pid_{};
   BrakeSupervision supervision_{};  // deceleration monitoring + motor braking (SS1)
   BrakingLearner<double, kLearnerCapacity> learner_{};

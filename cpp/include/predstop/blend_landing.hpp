@@ -1,0 +1,235 @@
+#pragma once
+//! \file blend_landing.hpp
+//! Closed-loop landing (predictive mode "blend"): the brake fires at the predicted instant as in
+//! brake mode (eq. 15–16); from the actuation on, the motor trims the deceleration so that the
+//! shaft comes to rest on θ_ref whatever the brake and the inertia really are.
+//!
+//! Guidance, re-planned every sample from the remaining distance e = d·(θ_ref − θ̂) and the speed
+//! towards the target v = d·ω̂ (d the direction of the move):
+//!   a_req = v²/(2(e − v·δ))                  (eq. 5 solved for the deceleration)
+//!   T_m   = d·(T_b + T_c − J·(a_req + d·d̂))·min(1, v/v_taper), clamped to ±torque_limit
+//! (d̂ low-passed over filter_time)
+//! where d̂ is the acceleration along +θ the model does not explain (the drive's observer's
+//! disturbance state, 0 if unknown), δ = τ_b·r·T_b/(T_b + T_c) is the delay the brake's lag still owes (r = e^{−(t − t_a)/τ_b},
+//! the model's brake T_b(t) = T_b·(1 − r) since the actuation t_a, eq. 12): on the model's own
+//! plant a_req is the model's deceleration and the trim is zero. The disturbance term gives the
+//! motor what the observer already sees of a brake or an inertia that differs from the model;
+//! the guidance corrects the rest: a shaft faster than planned for its distance raises a_req,
+//! a slower one lowers it. Within ±final_band of the target the last a_req is held (a constant
+//! deceleration lands where it was planned; v²/e is noise there); further past it the motor
+//! brakes at its limit. Without d̂ the guidance alone cannot push harder than the model's brake, so a brake
+//! far stronger than the model still stops short.
+//! Below v_taper the trim fades out, so that at rest the motor never outweighs the brake's hold.
+//! At rest (v <= rest_speed) the bridge turns off and the brake holds the shaft (Hold).
+
+#include <cmath>
+
+#include "predstop/detail/validate.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop {
+
+template <class Scalar>
+struct BlendLandingParams {
+  Scalar target{0};                   //!< θ_ref [rad]
+  Scalar inertia{Scalar(5e-4)};       //!< J of the model [kg·m²]
+  Scalar brake_torque{Scalar(0.02)};  //!< T_b of the model [N·m]
+  Scalar coulomb_torque{Scalar(2e-3)};  //!< T_c of the model [N·m]
+  Scalar brake_lag{Scalar(5e-3)};     //!< τ_b of the model [s]
+  Scalar torque_limit{Scalar(0.1)};   //!< |T_m| the motor may apply [N·m]
+  Scalar final_band{Scalar(8.726646259971648e-4)};  //!< ±distance to θ_ref where a_req is held (0.05°) [rad]
+  Scalar taper_speed{Scalar(0.2)};    //!< v_taper: the trim fades out below this speed [rad/s]
+  //! T_f of a first-order low-pass on d̂ (its sample noise; a_req's correction stays
+  //! unfiltered); 0 = none [s]
+  Scalar filter_time{Scalar(0.006)};
+  Scalar rest_speed{Scalar(0.02)};    //!< |ω̂| at or below which the landing ends [rad/s]
+};
+
+template <class Scalar>
+inline Status validate(const BlendLandingParams<Scalar>& p) noexcept {
+  if (!is_finite(p.target)) return Status::InvalidTarget;
+  if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
+  if (!detail::finite_positive(p.brake_torque)) return Status::InvalidBrakeTorque;
+  if (!detail::finite_non_negative(p.coulomb_torque)) return Status::InvalidFriction;
+  if (!detail::finite_non_negative(p.brake_lag)) return Status::InvalidBrakeLag;
+  if (!detail::finite_positive(p.torque_limit)) return Status::InvalidTorqueLimit;
+  if (!detail::finite_positive(p.final_band)) return Status::InvalidBand;
+  if (!detail::finite_positive(p.taper_speed)) return Status::InvalidTaperSpeed;
+  if (!detail::finite_non_negative(p.filter_time)) return Status::InvalidLandingFilterTime;
+  if (!detail::finite_non_negative(p.rest_speed)) return Status::InvalidRestSpeed;
+  return Status::Ok;
+}
+
+template <class Scalar>
+class BlendLanding {
+ public:
+  Status configure(const BlendLandingParams<Scalar>& params) noexcept {
+    const Status s = validate(params);
+    configured_ = s == Status::Ok;
+    if (configured_) params_ = params;
+    reset();
+    return s;
+  }
+
+  //! Idle: no landing started.
+  void reset() noexcept {
+    phase_ = Phase::Idle;
+    fault_reason_ = configured_ ? Status::Ok : Status::NotConfigured;
+    direction_ = Scalar(0);
+    actuation_time_ = Scalar(0);
+    required_deceleration_ = Scalar(0);
+    trim_ = Scalar(0);
+    last_time_ = Scalar(0);
+    torque_ = Scalar(0);
+  }
+
+  //! A new target (between moves): the landing goes back to Idle. NaN or Inf: faulted.
+  void set_target(Scalar target) noexcept {
+    reset();
+    if (!is_finite(target)) {
+      phase_ = Phase::Fault;
+      fault_reason_ = Status::InvalidTarget;
+      return;
+    }
+    params_.target = target;
+  }
+
+  //! The brake acts from `actuation_time` [s]; the move goes in `direction` (±1). A direction
+  //! that is not ±1, or a time that is not finite, latches the fault.
+  void start(Scalar actuation_time, Scalar direction) noexcept {
+    if (phase_ == Phase::Fault) return;
+    if (!configured_ || !is_finite(actuation_time) ||
+        (direction != Scalar(1) && direction != Scalar(-1))) {
+      fault(configured_ ? Status::NonFiniteMeasurement : Status::NotConfigured);
+      return;
+    }
+    phase_ = Phase::Landing;
+    direction_ = direction;
+    actuation_time_ = actuation_time;
+    required_deceleration_ = Scalar(0);
+    trim_ = Scalar(0);
+    last_time_ = actuation_time;
+    filtering_ = false;
+  }
+
+  //! One sample of the landing: TorqueReference (the motor's trim) while it lands, Hold once
+  //! at rest; Brake (no motor torque, the bridge off) when idle or faulted. Never NaN or Inf.
+  //! `disturbance`: the acceleration along +θ that the model does not explain, d̂ (e.g.
+  //! CurrentObserver::disturbance() of an observer given the model's brake as an input); 0 when
+  //! none is known [rad/s²]. Not finite: the landing faults.
+  Command<Scalar> step(const Estimate<Scalar>& est, Scalar disturbance = Scalar(0)) noexcept {
+    Command<Scalar> out;
+    out.kind = CommandKind::Brake;
+    if (phase_ == Phase::Idle || phase_ == Phase::Fault) {
+      out.status = phase_ == Phase::Fault ? Status::Fault : Status::Ok;
+      return out;
+    }
+    if (!is_finite(est.time) || !is_finite(est.angle) || !is_finite(est.speed) ||
+        !is_finite(disturbance)) {
+      fault(Status::NonFiniteMeasurement);
+      out.status = Status::Fault;
+      return out;
+    }
+    out.predicted_stop_angle = params_.target;
+    if (phase_ == Phase::Rest) {
+      out.kind = CommandKind::Hold;
+      return out;
+    }
+    const Scalar d = direction_;
+    const Scalar e = d * (params_.target - est.angle);  // remaining distance [rad]
+    const Scalar v = d * est.speed;                      // speed towards the target [rad/s]
+    if (v <= params_.rest_speed) {
+      phase_ = Phase::Rest;
+      torque_ = Scalar(0);
+      out.kind = CommandKind::Hold;
+      return out;
+    }
+    const Scalar J = params_.inertia;
+    const Scalar a_max = (params_.torque_limit + params_.brake_torque + params_.coulomb_torque) / J;
+    // The brake's torque still missing (eq. 12) delays the stop by δ = τ_b·r·T_b/(T_b + T_c), r
+    // the share of the lag still ahead: the model's own stop needs exactly a_req = a_model
+    // over the distance left after v·δ, so the trim is zero on the model's plant.
+    const Scalar brake = params_.brake_torque;
+    const Scalar resist = brake + params_.coulomb_torque;
+    const Scalar missing = brake > Scalar(0) ? Scalar(1) - brake_torque_at(est.time) / brake : Scalar(0);
+    const Scalar delay = params_.brake_lag * missing * brake / resist;
+    const Scalar ahead = e - v * delay;  // the distance the constant deceleration has [rad]
+    if (e < -params_.final_band || (e > params_.final_band && ahead <= Scalar(0))) {
+      required_deceleration_ = a_max;  // past the target: brake as hard as the motor can
+    } else if (e > params_.final_band) {
+      const Scalar a = v * v / (Scalar(2) * ahead);  // eq. 5: the deceleration that rests on θ_ref
+      required_deceleration_ = a < a_max ? a : a_max;
+    }  // within ±final_band of the target the last a_req holds (v²/e is noise there)
+    const Scalar taper = v < params_.taper_speed ? v / params_.taper_speed : Scalar(1);
+    // What the model does not explain already decelerates by −d·d̂: the motor supplies the rest.
+    Scalar extra = -d * disturbance;
+    extra = extra > a_max ? a_max : (extra < -a_max ? -a_max : extra);
+    // d̂ low-passed over T_f (the first sample passes as it is): its sample noise, not a_req's
+    // correction, is what the trim should not follow.
+    const Scalar dt = est.time > last_time_ ? est.time - last_time_ : Scalar(0);
+    const Scalar k = filtering_ && params_.filter_time > Scalar(0)
+                         ? dt / (params_.filter_time + dt)
+                         : Scalar(1);
+    trim_ += k * (extra - trim_);
+    filtering_ = true;
+    last_time_ = est.time;
+    Scalar t = d * (resist - J * (required_deceleration_ - trim_)) * taper;
+    const Scalar lim = params_.torque_limit;
+    t = t > lim ? lim : (t < -lim ? -lim : t);
+    if (!is_finite(t)) {
+      fault(Status::NonFiniteMeasurement);
+      out.kind = CommandKind::Brake;
+      out.status = Status::Fault;
+      return out;
+    }
+    torque_ = t;
+    out.kind = CommandKind::TorqueReference;
+    out.torque_reference = t;
+    return out;
+  }
+
+  //! The model's brake torque at `time` while landing, T_b·(1 − e^{−(t − t_a)/τ_b}) (eq. 12),
+  //! against the motion; 0 before the actuation and when not landing [N·m].
+  Scalar brake_torque_at(Scalar time) const noexcept {
+    if (phase_ != Phase::Landing || !is_finite(time)) return Scalar(0);
+    const Scalar since = time - actuation_time_;
+    if (since <= Scalar(0)) return Scalar(0);
+    if (params_.brake_lag <= Scalar(0) || since >= Scalar(50) * params_.brake_lag)
+      return params_.brake_torque;
+    return params_.brake_torque * (Scalar(1) - std::exp(-since / params_.brake_lag));
+  }
+
+  const BlendLandingParams<Scalar>& params() const noexcept { return params_; }
+  bool configured() const noexcept { return configured_; }
+  bool landing() const noexcept { return phase_ == Phase::Landing; }
+  bool at_rest() const noexcept { return phase_ == Phase::Rest; }
+  bool faulted() const noexcept { return phase_ == Phase::Fault; }
+  Status fault_reason() const noexcept { return fault_reason_; }
+  //! a_req of the last landing sample [rad/s²]
+  Scalar required_deceleration() const noexcept { return required_deceleration_; }
+  //! T_m of the last landing sample [N·m]
+  Scalar torque() const noexcept { return torque_; }
+
+ private:
+  enum class Phase : unsigned char { Idle, Landing, Rest, Fault };
+
+  void fault(Status reason) noexcept {
+    phase_ = Phase::Fault;
+    fault_reason_ = reason;
+    torque_ = Scalar(0);
+  }
+
+  BlendLandingParams<Scalar> params_{};
+  bool configured_{false};
+  Phase phase_{Phase::Idle};
+  Status fault_reason_{Status::NotConfigured};
+  Scalar direction_{0};
+  Scalar actuation_time_{0};
+  Scalar required_deceleration_{0};
+  Scalar trim_{0};       // low-passed deceleration the motor adds [rad/s²]
+  Scalar last_time_{0};  // instant of the last landing sample [s]
+  bool filtering_{false};
+  Scalar torque_{0};
+};
+
+}  // namespace predstop

@@ -1,0 +1,109 @@
+"""Predictive mode blend (closed-loop landing): the brake fires at the predicted instant, the motor
+trims the landing. From the CLI and the API: on the issue's mismatch plant the first stop lands
+within 0.2° where brake mode misses by over 4°; the defaults equal the C++ ones; bad settings
+name their key or field."""
+
+import json
+import math
+
+import pytest
+from click.testing import CliRunner
+
+import predstop
+from predstop import _core
+from predstop.cli import main
+from predstop.experiments import build_config
+from predstop.scenario import load_scenario
+
+MISMATCH = ["brake.monitor=off", "plant.inertia_kgm2=6.5e-4", "brake.torque_nm=0.015", "brake.dead_time_s=0.027",
+            "load.torque_nm=-0.002"]
+
+
+def _run(mode, keys):
+    args = ["run", "--mode", mode, "--json"]
+    for k in keys:
+        args += ["--set", k]
+    result = CliRunner().invoke(main, args, catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return json.loads(result.output)
+
+
+def test_blend_lands_the_first_stop_on_an_unknown_plant():
+    brake, blend = _run("brake", MISMATCH), _run("blend", MISMATCH)
+    assert blend["mode"] == "blend"
+    assert blend["status"] == "stopped"
+    assert brake["final_error_deg"] > 4.0
+    assert abs(blend["final_error_deg"]) <= 0.2
+    # The same command instant, an earlier rest than the brake alone gives.
+    assert blend["command_time_s"] == pytest.approx(brake["command_time_s"], abs=1e-12)
+    assert blend["stop_time_s"] < brake["stop_time_s"]
+
+
+def test_blend_on_the_nominal_plant_stays_exact():
+    assert abs(_run("blend", [])["final_error_deg"]) <= 0.12
+
+
+def test_blend_is_deterministic():
+    a = CliRunner().invoke(main, ["run", "--mode", "blend", "--json"], catch_exceptions=False).output
+    b = CliRunner().invoke(main, ["run", "--mode", "blend", "--json"], catch_exceptions=False).output
+    assert a == b
+
+
+def test_blend_scenario_defaults_equal_the_cpp_defaults():
+    cfg = build_config(load_scenario("paper"), "predictive", "blend")
+    assert cfg.blend.enabled
+    default = _core.ExperimentConfig().blend
+    assert not default.enabled
+    assert cfg.blend.observer_bandwidth_rad_s == pytest.approx(default.observer_bandwidth_rad_s)
+    for name in ("torque_limit", "final_band", "taper_speed", "rest_speed", "filter_time"):
+        assert getattr(cfg.blend.landing, name) == pytest.approx(getattr(default.landing, name), rel=1e-12), name
+    assert not build_config(load_scenario("paper"), "predictive", "brake").blend.enabled
+    assert not build_config(load_scenario("paper"), "reactive", "blend").blend.enabled
+
+
+@pytest.mark.parametrize("key", ["controller.blend_torque_limit_nm=0", "controller.blend_taper_speed_dps=-1",
+                                 "controller.blend_final_band_deg=nan"])
+def test_bad_blend_settings_are_one_line_exit_2(key):
+    result = CliRunner().invoke(main, ["run", "--mode", "blend", "--set", key])
+    assert result.exit_code == 2, result.output
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and key.split("=")[0] in lines[0], result.output
+
+
+def test_an_observer_bandwidth_beyond_the_sample_rate_is_limited():
+    s = load_scenario("paper", ["controller.blend_observer_bandwidth_rad_s=2000"])
+    # Limited to 0.5/Ts like the other observers' bandwidths: the run still works.
+    r = predstop.experiments.run(s, mode="blend")
+    assert r.status == "stopped"
+
+
+def test_core_blend_landing_from_python():
+    p = _core.BlendLandingParams()
+    p.target = 1.0
+    landing = _core.BlendLanding(p)
+    landing.start(0.0, 1.0)
+    cmd = landing.step(_core.Estimate(0.01, 0.9, 2.0, 0.0), 0.0)
+    assert cmd.kind == _core.CommandKind.TORQUE_REFERENCE
+    assert abs(cmd.torque_reference) <= p.torque_limit
+    assert landing.required_deceleration == pytest.approx(2.0**2 / (2 * (0.1 - 2.0 * landing_delay(p, 0.01))), rel=1e-9)
+    assert landing.step(_core.Estimate(0.02, 0.95, math.nan, 0.0)).kind == _core.CommandKind.BRAKE
+    assert landing.faulted and landing.fault_reason == _core.Status.NON_FINITE_MEASUREMENT
+    p.torque_limit = 0.0
+    with pytest.raises(predstop.ParameterError, match="torque_limit"):
+        _core.BlendLanding(p)
+
+
+def landing_delay(p, since):
+    """δ = τ_b·r·T_b/(T_b + T_c): the delay the brake's lag still owes at `since` after the actuation [s]."""
+    r = math.exp(-since / p.brake_lag)
+    return p.brake_lag * r * p.brake_torque / (p.brake_torque + p.coulomb_torque)
+
+
+def test_a_healthy_brake_passes_the_monitor_in_blend_mode():
+    # Seed 2 put a trim profile into the monitor's fit that read as 29.1 of the required 29.9 rad/s²
+    # while the brake alone gave 43: the monitor now judges the angle less the trim's own travel.
+    for seed in (1, 2, 3):
+        r = predstop.experiments.run(load_scenario("paper", seed=seed), mode="blend")
+        assert r.status == "stopped", (seed, r.status)
+    weak = predstop.experiments.run(load_scenario("paper", ["brake.delivered_pct=30"], seed=2), mode="blend")
+    assert weak.status == "brake_fault"
