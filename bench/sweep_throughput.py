@@ -34,6 +34,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 from predstop import __version__  # noqa: E402
+from results_section import write_section  # noqa: E402  (bench/ is the script's directory)
 
 BEGIN = "<!-- sweep:begin (python bench/sweep_throughput.py writes this section) -->"
 END = "<!-- sweep:end -->"
@@ -117,17 +118,6 @@ def render(r: dict) -> str:
     ])
 
 
-def write_section(text: str) -> None:
-    path = HERE / "RESULTS.md"
-    old = path.read_text() if path.exists() else ""
-    begin, end = old.find(BEGIN), old.find(END)
-    if 0 <= begin < end:
-        new = old[:begin] + text + old[end + len(END) + 1:]
-    else:
-        new = old.rstrip("\n") + "\n\n" + text
-    path.write_text(new)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10_000)
@@ -153,7 +143,7 @@ def main() -> None:
     result["target_met"] = pipeline <= result["target_s"]
     result["projected_target_met"] = result["projected_1e4_idle_s"] <= TARGET_S
     (HERE / "sweep_throughput.json").write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
-    write_section(render(result))
+    write_section(BEGIN, END, render(result))
     print(json.dumps(result, indent=2, sort_keys=True))
 
 

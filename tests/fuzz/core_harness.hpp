@@ -255,6 +255,56 @@ void run_ramp(Report& rep, Reader& r) {
                       +[](const RampStop<S>& x) { return x.phase() == StopPhase::Fault; });
 }
 
+//! The blend landing: never a non-finite or over-limit torque; Brake + Fault, and no torque, on a
+//! non-finite sample or disturbance, unconfigured, or once faulted; Hold stays Hold.
+template <class S>
+void run_blend(Report& rep, Reader& r) {
+  BlendLandingParams<S> p;
+  p.target = r.around<S>(0.07);
+  p.inertia = r.around<S>(5e-4);
+  p.brake_torque = r.around<S>(0.02);
+  p.coulomb_torque = r.around<S>(2e-3);
+  p.brake_lag = r.around<S>(5e-3);
+  p.torque_limit = r.around<S>(0.1);
+  p.final_band = r.around<S>(1e-3);
+  p.taper_speed = r.around<S>(0.2);
+  p.rest_speed = r.around<S>(0.02);
+  p.filter_time = r.around<S>(6e-3);
+  BlendLanding<S> c;
+  const Status s = c.configure(p);
+  rep.check(std::strcmp(status_message(s), "unknown status") != 0, "configure status unknown");
+  const bool configured = s == Status::Ok;
+  if (r.chance(20)) c.set_target(r.scalar<S>());
+  const S start = r.chance(20) ? r.scalar<S>() : S(0);
+  const S direction = r.chance(20) ? r.scalar<S>() : (r.chance(128) ? S(-1) : S(1));
+  c.start(start, direction);
+  const bool started = c.landing();
+  rep.check(!started || configured, "landing without a configuration");
+  Motion<S> motion(r);
+  const int n = steps(r);
+  bool held = false;
+  for (int k = 0; k < n; ++k) {
+    const Estimate<S> e = motion.sample(r, k);
+    const S disturbance = r.chance(16) ? r.scalar<S>() : r.around<S>(0.0);
+    const bool was_faulted = c.faulted();
+    const Command<S> out = c.step(e, disturbance);
+    rep.check(finite_command(out), "non-finite command", k);
+    rep.check(std::abs(double(out.torque_reference)) <= double(c.params().torque_limit) * (1 + 1e-6),
+              "torque beyond the limit", k);
+    const bool bad = !is_finite(e.time) || !is_finite(e.angle) || !is_finite(e.speed) ||
+                     !is_finite(disturbance);
+    if (was_faulted || (started && !held && bad)) {
+      rep.check(out.kind == CommandKind::Brake && out.status == Status::Fault &&
+                    out.torque_reference == S(0) && c.faulted(),
+                "bad sample or latched fault without Brake + Fault and zero torque", k);
+    }
+    if (held) rep.check(out.kind == CommandKind::Hold || c.faulted(), "Hold did not stay", k);
+    if (out.kind == CommandKind::Hold) held = true;
+    if (out.kind != CommandKind::TorqueReference)
+      rep.check(out.torque_reference == S(0), "torque without TorqueReference", k);
+  }
+}
+
 template <class S>
 void run_pid(Report& rep, Reader& r) {
   PidParams<S> p;
@@ -557,12 +607,12 @@ namespace predstop::fuzz {
 
 //! Number of components a case can choose (x2 for float/double). The free functions come last,
 //! twice (random_core.cpp counts the last two entries as one).
-inline constexpr int kComponents = 18;
+inline constexpr int kComponents = 19;
 inline const char* const kComponentNames[kComponents] = {
     "PredictiveStop", "ReactiveStop", "RampStop", "Pid", "TrackingObserver", "KalmanObserver",
     "MagnetDecoder", "calibrate", "BrakeMonitor", "DriveAwareStop", "DriveModel",
     "CurrentObserver", "RLS", "DriveIdentifier", "BrakingLearner", "TerminalCorrection",
-    "free functions", "free functions"};
+    "BlendLanding", "free functions", "free functions"};
 
 template <class S>
 void run_component(int which, Report& rep, Reader& r) {
@@ -583,6 +633,7 @@ void run_component(int which, Report& rep, Reader& r) {
     case 13: run_identifier<S>(rep, r); break;
     case 14: run_learner<S>(rep, r); break;
     case 15: run_terminal<S>(rep, r); break;
+    case 16: run_blend<S>(rep, r); break;
     default: run_free_functions<S>(rep, r); break;
   }
 }
