@@ -11,7 +11,8 @@ move sequences through predstop.experiments, each case over seeded runs:
              the learner acts only between moves)
   blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
              and ramp mode: p99 |final error| and the mean stop duration (command → rest and
-             move start → rest); blend vs brake on the nominal plant over --nominal-runs seeds
+             move start → rest); the same plant at a random speed, distance and direction per
+             seed, brake vs blend; blend vs brake on the nominal plant over --nominal-runs seeds
 
 Usage: python bench/adaptation_acceptance.py [--seeds 20] [--nominal-runs 200] [--jobs 2] [--json] [--results]
 (--results also writes the "Unknown plants" section of bench/RESULTS.md between its markers)
@@ -106,6 +107,16 @@ def main() -> None:
             if mode != "ramp":  # ramp mode issues no brake command
                 out[f"blend_mismatch_{mode}_command_to_rest_mean_s"] = _mean(
                     [run[0]["stop_time_s"] - run[0]["command_time_s"] for run in runs])
+        # The same plant across the envelope: speed 60–300 °/s, 30–360°, alternating directions.
+        rng = np.random.default_rng(5)
+        envelope = []
+        for seed in seeds:
+            sign = 1 if seed % 2 else -1
+            envelope.append(MISMATCH + [f"motion.speed_dps={sign * rng.uniform(60, 300)}",
+                                        f"motion.target_deg={sign * rng.uniform(30, 360)}"])
+        for mode in ("brake", "blend"):
+            runs = list(pool.map(_moves, [(keys, seed, mode) for keys, seed in zip(envelope, seeds)]))
+            out[f"blend_mismatch_envelope_{mode}_p99_deg"] = _p99(_errors(runs, 1, 1))
         out["blend_mismatch_stop_time_ratio_blend_to_brake"] = (
             out["blend_mismatch_blend_command_to_rest_mean_s"] / out["blend_mismatch_brake_command_to_rest_mean_s"])
         for mode in ("brake", "blend"):
@@ -159,6 +170,10 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
                      f"{'—' if command is None else f'{command:.3f}'} | "
                      f"{out[f'blend_mismatch_{mode}_start_to_rest_mean_s']:.3f} |")
     lines += [
+        "",
+        "Across the envelope (the same plant, 60–300 °/s, 30–360°, alternating directions, one seed "
+        f"each): brake {deg('blend_mismatch_envelope_brake_p99_deg')}, blend "
+        f"{deg('blend_mismatch_envelope_blend_p99_deg')}.",
         "",
         f"Blend ÷ brake stop time (command → rest): {out['blend_mismatch_stop_time_ratio_blend_to_brake']:.2f} "
         "(target ≤ 1.3). Nominal plant, one move: brake p99 "

@@ -39,6 +39,13 @@ def test_blend_lands_the_first_stop_on_an_unknown_plant():
     assert blend["stop_time_s"] < brake["stop_time_s"]
 
 
+@pytest.mark.parametrize(("speed", "target"), [(-200.0, -120.0), (280.0, 45.0), (70.0, 300.0)])
+def test_blend_lands_across_speeds_distances_and_directions(speed, target):
+    keys = MISMATCH + [f"motion.speed_dps={speed}", f"motion.target_deg={target}"]
+    assert abs(_run("brake", keys)["final_error_deg"]) > 1.0
+    assert abs(_run("blend", keys)["final_error_deg"]) <= 0.2
+
+
 def test_blend_on_the_nominal_plant_stays_exact():
     assert abs(_run("blend", [])["final_error_deg"]) <= 0.12
 
