@@ -92,7 +92,9 @@ def test_core_blend_landing_from_python():
     cmd = landing.step(_core.Estimate(0.01, 0.9, 2.0, 0.0), 0.0)
     assert cmd.kind == _core.CommandKind.TORQUE_REFERENCE
     assert abs(cmd.torque_reference) <= p.torque_limit
-    assert landing.required_deceleration == pytest.approx(2.0**2 / (2 * (0.1 - 2.0 * landing_delay(p, 0.01))), rel=1e-9)
+    carried = lag_carry(p, 0.01)
+    assert landing.required_deceleration == pytest.approx((2.0 + carried) ** 2 / (2 * (0.1 + carried * p.brake_lag)),
+                                                          rel=1e-9)
     assert landing.step(_core.Estimate(0.02, 0.95, math.nan, 0.0)).kind == _core.CommandKind.BRAKE
     assert landing.faulted and landing.fault_reason == _core.Status.NON_FINITE_MEASUREMENT
     p.torque_limit = 0.0
@@ -100,10 +102,9 @@ def test_core_blend_landing_from_python():
         _core.BlendLanding(p)
 
 
-def landing_delay(p, since):
-    """δ = τ_b·r·T_b/(T_b + T_c): the delay the brake's lag still owes at `since` after the actuation [s]."""
-    r = math.exp(-since / p.brake_lag)
-    return p.brake_lag * r * p.brake_torque / (p.brake_torque + p.coulomb_torque)
+def lag_carry(p, since):
+    """a_l = r·τ_b·T_b/J: the speed the brake's lag still lets the shaft carry at `since` after the actuation [rad/s]."""
+    return math.exp(-since / p.brake_lag) * p.brake_lag * p.brake_torque / p.inertia
 
 
 def test_a_healthy_brake_passes_the_monitor_in_blend_mode():

@@ -6,13 +6,14 @@
 //!
 //! Guidance, re-planned every sample from the remaining distance e = d·(θ_ref − θ̂) and the speed
 //! towards the target v = d·ω̂ (d the direction of the move):
-//!   a_req = v²/(2(e − v·δ))                  (eq. 5 solved for the deceleration)
+//!   a_req = (v + a_l)²/(2(e + a_l·τ_b))      (eq. 5 solved for the deceleration)
 //!   T_m   = d·(T_b + T_c − J·(a_req + d·d̂))·min(1, v/v_taper), clamped to ±torque_limit
 //! (d̂ low-passed over filter_time)
 //! where d̂ is the acceleration along +θ the model does not explain (the drive's observer's
-//! disturbance state, 0 if unknown), δ = τ_b·r·T_b/(T_b + T_c) is the delay the brake's lag still owes (r = e^{−(t − t_a)/τ_b},
-//! the model's brake T_b(t) = T_b·(1 − r) since the actuation t_a, eq. 12): on the model's own
-//! plant a_req is the model's deceleration and the trim is zero. The disturbance term gives the
+//! disturbance state, 0 if unknown) and a_l = r·τ_b·T_b/J the speed the brake's lag still lets
+//! the shaft carry (r = e^{−(t − t_a)/τ_b}, the model's brake T_b(t) = T_b·(1 − r) since the
+//! actuation t_a, eq. 12): on the model's own plant a_req is the model's deceleration and the
+//! trim is zero. The disturbance term gives the
 //! motor what the observer already sees of a brake or an inertia that differs from the model;
 //! the guidance corrects the rest: a shaft faster than planned for its distance raises a_req,
 //! a slower one lowers it. Within ±final_band of the target the last a_req is held (a constant
@@ -146,18 +147,20 @@ class BlendLanding {
     }
     const Scalar J = params_.inertia;
     const Scalar a_max = (params_.torque_limit + params_.brake_torque + params_.coulomb_torque) / J;
-    // The brake's torque still missing (eq. 12) delays the stop by δ = τ_b·r·T_b/(T_b + T_c), r
-    // the share of the lag still ahead: the model's own stop needs exactly a_req = a_model
-    // over the distance left after v·δ, so the trim is zero on the model's plant.
+    // The brake's torque still missing (eq. 12: a share r of its lag ahead) lets the shaft
+    // carry a_l = r·τ_b·T_b/J more speed: a constant deceleration a over the rest of the stop
+    // travels (v + a_l)²/(2a) − a_l·τ_b, so the one that rests on θ_ref is
+    // a_req = (v + a_l)²/(2(e + a_l·τ_b)), the model's own deceleration on the model's own plant.
     const Scalar brake = params_.brake_torque;
     const Scalar resist = brake + params_.coulomb_torque;
-    const Scalar missing = brake > Scalar(0) ? Scalar(1) - brake_torque_at(est.time) / brake : Scalar(0);
-    const Scalar delay = params_.brake_lag * missing * brake / resist;
-    const Scalar ahead = e - v * delay;  // the distance the constant deceleration has [rad]
-    if (e < -params_.final_band || (e > params_.final_band && ahead <= Scalar(0))) {
+    const Scalar missing = Scalar(1) - brake_torque_at(est.time) / brake;  // r
+    const Scalar carried = missing * params_.brake_lag * brake / J;         // a_l [rad/s]
+    const Scalar ahead = e + carried * params_.brake_lag;  // the distance it has [rad]
+    const Scalar reach = v + carried;                       // the speed it sheds [rad/s]
+    if (e < -params_.final_band) {
       required_deceleration_ = a_max;  // past the target: brake as hard as the motor can
     } else if (e > params_.final_band) {
-      const Scalar a = v * v / (Scalar(2) * ahead);  // eq. 5: the deceleration that rests on θ_ref
+      const Scalar a = reach * reach / (Scalar(2) * ahead);  // eq. 5 with the lag's carry
       required_deceleration_ = a < a_max ? a : a_max;
     }  // within ±final_band of the target the last a_req holds (v²/e is noise there)
     const Scalar taper = v < params_.taper_speed ? v / params_.taper_speed : Scalar(1);
