@@ -65,9 +65,7 @@ template <class Scalar>
 class BlendLanding {
  public:
   Status configure(const BlendLandingParams<Scalar>& params) noexcept {
-    const Status s = validate(params);
-    configured_ = s == Status::Ok;
-    if (configured_) params_ = params;
+    const Status s = detail::adopt_params(params, params_, configured_);
     reset();
     return s;
   }
