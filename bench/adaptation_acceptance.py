@@ -117,6 +117,11 @@ def main() -> None:
         for mode in ("brake", "blend"):
             runs = list(pool.map(_moves, [(keys, seed, mode) for keys, seed in zip(envelope, seeds)]))
             out[f"blend_mismatch_envelope_{mode}_p99_deg"] = _p99(_errors(runs, 1, 1))
+        # Blend over 10-move sequences: the drive identification still gives the next moves J and
+        # the load (the braking learner skips blended stops).
+        for kind in ("off", "on"):
+            runs = _all(pool, MISMATCH + ["motion.moves=10", f"controller.adaptation={kind}"], seeds, "blend")
+            out[f"blend_mismatch_adaptation_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
         out["blend_mismatch_stop_time_ratio_blend_to_brake"] = (
             out["blend_mismatch_blend_command_to_rest_mean_s"] / out["blend_mismatch_brake_command_to_rest_mean_s"])
         for mode in ("brake", "blend"):
@@ -174,6 +179,11 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
         "Across the envelope (the same plant, 60–300 °/s, 30–360°, alternating directions, one seed "
         f"each): brake {deg('blend_mismatch_envelope_brake_p99_deg')}, blend "
         f"{deg('blend_mismatch_envelope_blend_p99_deg')}.",
+        "",
+        "Blend over 10-move sequences on the mismatch plant, moves 6–10: adaptation off "
+        f"{deg('blend_mismatch_adaptation_off_moves6_10_p99_deg')}, on "
+        f"{deg('blend_mismatch_adaptation_on_moves6_10_p99_deg')} (the drive identification's J and load reach "
+        "the landing's model; the braking learner skips blended stops).",
         "",
         f"Blend ÷ brake stop time (command → rest): {out['blend_mismatch_stop_time_ratio_blend_to_brake']:.2f} "
         "(target ≤ 1.3). Nominal plant, one move: brake p99 "
