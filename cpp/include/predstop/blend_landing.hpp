@@ -79,6 +79,7 @@ class BlendLanding {
     required_deceleration_ = Scalar(0);
     trim_ = Scalar(0);
     last_time_ = Scalar(0);
+    filtering_ = false;
     torque_ = Scalar(0);
   }
 
@@ -148,7 +149,8 @@ class BlendLanding {
     // The brake's torque still missing (eq. 12: a share r of its lag ahead) lets the shaft
     // carry a_l = r·τ_b·T_b/J more speed: a constant deceleration a over the rest of the stop
     // travels (v + a_l)²/(2a) − a_l·τ_b, so the one that rests on θ_ref is
-    // a_req = (v + a_l)²/(2(e + a_l·τ_b)), the model's own deceleration on the model's own plant.
+    // a_req = (v + a_l)²/(2(e + a_l·τ_b)), the model's own deceleration on the model's own plant
+    // (the rest travel of travel_during_brake_lag in kinematics.hpp, solved for a).
     const Scalar brake = params_.brake_torque;
     const Scalar resist = brake + params_.coulomb_torque;
     const Scalar missing = Scalar(1) - brake_torque_at(est.time) / brake;  // r

@@ -853,7 +853,6 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       const Command<double> trim = blend_.step(landing, landing_observer_.faulted()
                                                             ? kNaN
                                                             : landing_observer_.disturbance());
-
       if (trim.kind == CommandKind::TorqueReference) {
         const DriveOutput out = drive_.update(trim, landing.speed);
         plant_.set_voltage(out.voltage_v);
