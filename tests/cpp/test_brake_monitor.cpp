@@ -198,7 +198,8 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAH
   double latest = 0;
   double sum = 0, sum2 = 0, std_sum = 0;
   int n = 0;
-  for (unsigned seed = 1; seed <= 200; ++seed) {
+  int healthy_runs = 0;
+  for (unsigned seed = 1; seed <= 2000; ++seed) {
     for (double accel : {0.0, 25.0}) {
       SyntheticStop healthy;
       healthy.drive_accel = accel;
@@ -206,6 +207,8 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAH
       BrakeMonitor<S> h;
       ASSERT_EQ(h.configure(p), Status::Ok);
       false_trips += run(h, healthy, noise, seed, true).status != Status::Ok;
+      ++healthy_runs;
+      if (seed > 200) continue;
       SyntheticStop weak = healthy;
       weak.share = 0.3;
       BrakeMonitor<S> w;
@@ -223,9 +226,11 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAH
   const double mean = sum / n;
   const double sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
   // The first judgement scatters by ≈ 4.4 rad/s² rms, 3.1 of them from the threshold on either
-  // side: a trip or a late detection (at the next sample or two) is a ~0.1 % event.
-  EXPECT_LE(false_trips, 1);
-  EXPECT_LE(late, 2);
+  // side. A trip needs kBrakeMonitorFaultMargin = 1 σ more: a healthy stop is 4.2 σ from it
+  // (1e-5; the threshold alone tripped ~0.1 %, 4 in these 4000), a 30 % brake 2.2 σ past it
+  // (≈ 1.5 % are caught a sample or three after the deadline).
+  EXPECT_EQ(false_trips, 0);
+  EXPECT_LE(late, 8);
   EXPECT_LE(latest, kDeadline - kCommand + 3 * kTs);
   EXPECT_NEAR(mean, 4.0 + 0.3 * kDecel, 3.0 * sd / std::sqrt(double(n)) + 0.2);
   // The fit's own σ_b (from angle_noise) is the scatter the judgements show.
@@ -234,7 +239,7 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAH
               "the deadline (%.1f ms), latest %.1f ms after the command; %d of %d healthy stops "
               "tripped\n",
               mean, sd, 4.0 + 0.3 * kDecel, late, n, 1e3 * (kDeadline - kCommand), 1e3 * latest,
-              false_trips, n);
+              false_trips, healthy_runs);
 }
 
 TYPED_TEST(BrakeMonitorTest, FrictionCountsAndAStopBeforeTheFirstJudgementPasses) {

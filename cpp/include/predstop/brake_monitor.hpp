@@ -16,7 +16,8 @@
 //! white angle noise, far less noisy than differences of a speed estimate — and from
 //! t_c + τ_d + τ_b + T_w on (and, given the angle noise, once the fit is precise enough)
 //! requires the measured deceleration a_c + b̂ to be at least fraction × a_e, the expected
-//! one; otherwise it latches Status::BrakeFault and, if configured,
+//! one (with angle_noise > 0: not below it by more than kBrakeMonitorFaultMargin·σ_b, so that
+//! only a fit that is sure of a weak brake trips); otherwise it latches Status::BrakeFault and, if configured,
 //! asks the drive for motor braking torque. Judging ends (phase Stopped, the stop passed) when
 //! the fitted speed says the shaft is within two samples of rest, or the estimated speed is at
 //! rest: samples of a shaft at rest do not fit the model. A stop that ends before the first
@@ -58,8 +59,14 @@ struct BrakeMonitorParams {
 //! Samples kept from before the command for the fit (history / Ts, capped here).
 inline constexpr std::size_t kBrakeMonitorHistory = 64;
 //! Standard deviations of the fit between a healthy brake and the threshold before a judgement
-//! (with angle_noise > 0): a healthy brake trips at most ~0.6 % of its first judgements.
+//! (with angle_noise > 0).
 inline constexpr double kBrakeMonitorConfidence = 2.5;
+//! Standard deviations by which a judged deceleration must fall below the threshold to trip
+//! (with angle_noise > 0). A healthy brake's fit is then ≥ 2.5 + 1 σ from tripping at its first
+//! judgement (≤ 2e-4; on `paper`, σ ≈ 4.4 rad/s², 4.2 σ: 1e-5), where the threshold alone
+//! (0 here) tripped 12 healthy stops in 10⁴; a 30 % brake is ~2.2 σ past it then, and the next
+//! samples' narrower fit catches the rest.
+inline constexpr double kBrakeMonitorFaultMargin = 1.0;
 
 template <class Scalar>
 inline Status validate(const BrakeMonitorParams<Scalar>& p) noexcept {
@@ -182,7 +189,7 @@ class BrakeMonitor {
     const Scalar margin = params_.expected_deceleration - check_.required_deceleration;
     if (Scalar(kBrakeMonitorConfidence) * deviation > margin) return check_;
     check_.phase = BrakeMonitorPhase::Checking;
-    if (decel < check_.required_deceleration) {
+    if (decel + Scalar(kBrakeMonitorFaultMargin) * deviation < check_.required_deceleration) {
       latch(Status::BrakeFault, est.time);
       check_.motor_braking = params_.motor_braking;
     }
