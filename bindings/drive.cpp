@@ -36,7 +36,10 @@ void bind_drive(py::module_& m) {
   py::class_<CP>(m, "CurrentObserverParams",
                  "observer on (θ, ω, d) driven by the measured motor current (SI units)")
       .def(py::init<>())
-      .def_readwrite("bandwidth", &CP::bandwidth, "triple error pole at e^(−bw·Ts) [rad/s]")
+      .def_readwrite("bandwidth", &CP::bandwidth,
+                     "angle/speed error poles at e^(−bw·Ts) (and d's, unless disturbance_bandwidth) [rad/s]")
+      .def_readwrite("disturbance_bandwidth", &CP::disturbance_bandwidth,
+                     "the disturbance state's own error pole at e^(−bw_d·Ts) [rad/s]; 0 = bandwidth")
       .def_readwrite("cruise_bandwidth", &CP::cruise_bandwidth,
                      "bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off")
       .def_readwrite("narrowing_time", &CP::narrowing_time,
@@ -47,6 +50,9 @@ void bind_drive(py::module_& m) {
       .def_readwrite("torque_constant", &CP::torque_constant, "K_t [N·m/A]")
       .def_readwrite("coulomb_torque", &CP::coulomb_torque, "T_c [N·m]")
       .def_readwrite("viscous_coefficient", &CP::viscous_coefficient, "B [N·m·s/rad]")
+      .def_readwrite("static_torque", &CP::static_torque,
+                     "T_s, breakaway torque of the Stribeck curve [N·m]; 0 = Coulomb only")
+      .def_readwrite("stribeck_speed", &CP::stribeck_speed, "ω_s of the Stribeck curve [rad/s]")
       .def_readwrite("load_torque", &CP::load_torque, "T_L along +θ [N·m]")
       .def_readwrite("stick_speed", &CP::stick_speed, "|ω̂| below which it may stick [rad/s]")
       .def_readwrite("electrical_time_constant", &CP::electrical_time_constant,

@@ -235,10 +235,39 @@ void bind_drive_identifier(py::module_& m) {
 
 }  // namespace
 
+void bind_bridge_cutoff(py::module_& m) {
+  using CP = BridgeCutoffParams<double>;
+  using C = BridgeCutoff<double>;
+  py::class_<CP>(m, "BridgeCutoffParams", "settings of the bridge cut-off detector (SI units)")
+      .def(py::init<>())
+      .def_readwrite("electrical_time_constant", &CP::electrical_time_constant, "τ_e = L/R [s]")
+      .def_readwrite("current_noise_std", &CP::current_noise_std,
+                     "σ of one current sample (noise, quantization) [A]")
+      .def_readwrite("current_offset", &CP::current_offset, "bound of the current's offset [A]")
+      .def_readwrite("sample_period", &CP::sample_period, "Ts [s]")
+      .def_readwrite("on_sigmas", &CP::on_sigmas, "the driven current exceeds offset + this many σ")
+      .def_readwrite("on_samples", &CP::on_samples, "samples on in a row before the cut")
+      .def_readwrite("confirm_samples", &CP::confirm_samples, "samples near zero that confirm it");
+  py::class_<C>(m, "BridgeCutoff",
+                "the instant the drive's bridge switched off, from its measured current")
+      .def(py::init([](const CP& p) {
+             auto c = std::make_unique<C>();
+             raise_if_error(c->configure(p), "BridgeCutoff");
+             return c;
+           }),
+           py::arg("params"))
+      .def("arm", &C::arm, py::arg("command_time"), "look for the cut after this instant [s]")
+      .def("update", &C::update, py::arg("time"), py::arg("current"), "one current sample [s, A]")
+      .def_property_readonly("detected", &C::detected)
+      .def_property_readonly("cutoff_time", &C::cutoff_time, "[s]; NaN until detected")
+      .def_property_readonly("cutoff_std", &C::cutoff_std, "σ of the cut-off instant [s]");
+}
+
 void bind_identification(py::module_& m) {
   bind_models(m);
   bind_learner(m);
   bind_drive_identifier(m);
+  bind_bridge_cutoff(m);
 }
 
 }  // namespace predstop::bindings

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -136,6 +136,10 @@ class Status:
       INVALID_TAPER_SPEED
     
       INVALID_LANDING_FILTER_TIME
+    
+      INVALID_DISTURBANCE_BANDWIDTH
+    
+      INVALID_STATIC_FRICTION
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -157,6 +161,7 @@ class Status:
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
+    INVALID_DISTURBANCE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_ELECTRICAL_TIME_CONSTANT: typing.ClassVar[Status]
     INVALID_FIELD_BAND: typing.ClassVar[Status]
     INVALID_FILTER_TIME: typing.ClassVar[Status]
@@ -184,6 +189,7 @@ class Status:
     INVALID_SINGLE_CHANNEL_RANGE: typing.ClassVar[Status]
     INVALID_SPEED_GAINS: typing.ClassVar[Status]
     INVALID_START_ACCELERATION: typing.ClassVar[Status]
+    INVALID_STATIC_FRICTION: typing.ClassVar[Status]
     INVALID_SUPPLY_VOLTAGE: typing.ClassVar[Status]
     INVALID_TAPER_SPEED: typing.ClassVar[Status]
     INVALID_TARGET: typing.ClassVar[Status]
@@ -1448,7 +1454,7 @@ class CurrentObserverParams:
     @property
     def bandwidth(self) -> float:
         """
-        triple error pole at e^(−bw·Ts) [rad/s]
+        angle/speed error poles at e^(−bw·Ts) (and d's, unless disturbance_bandwidth) [rad/s]
         """
     @bandwidth.setter
     def bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1468,6 +1474,14 @@ class CurrentObserverParams:
         """
     @cruise_bandwidth.setter
     def cruise_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def disturbance_bandwidth(self) -> float:
+        """
+        the disturbance state's own error pole at e^(−bw_d·Ts) [rad/s]; 0 = bandwidth
+        """
+    @disturbance_bandwidth.setter
+    def disturbance_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def electrical_time_constant(self) -> float:
@@ -1532,12 +1546,28 @@ class CurrentObserverParams:
     def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def static_torque(self) -> float:
+        """
+        T_s, breakaway torque of the Stribeck curve [N·m]; 0 = Coulomb only
+        """
+    @static_torque.setter
+    def static_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def stick_speed(self) -> float:
         """
         |ω̂| below which it may stick [rad/s]
         """
     @stick_speed.setter
     def stick_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stribeck_speed(self) -> float:
+        """
+        ω_s of the Stribeck curve [rad/s]
+        """
+    @stribeck_speed.setter
+    def stribeck_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def torque_constant(self) -> float:
@@ -2052,6 +2082,95 @@ class DriveIdentifier:
         """
     @property
     def updates(self) -> int:
+        ...
+class BridgeCutoffParams:
+    """
+    settings of the bridge cut-off detector (SI units)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def confirm_samples(self) -> int:
+        """
+        samples near zero that confirm it
+        """
+    @confirm_samples.setter
+    def confirm_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def current_noise_std(self) -> float:
+        """
+        σ of one current sample (noise, quantization) [A]
+        """
+    @current_noise_std.setter
+    def current_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def current_offset(self) -> float:
+        """
+        bound of the current's offset [A]
+        """
+    @current_offset.setter
+    def current_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def electrical_time_constant(self) -> float:
+        """
+        τ_e = L/R [s]
+        """
+    @electrical_time_constant.setter
+    def electrical_time_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def on_samples(self) -> int:
+        """
+        samples on in a row before the cut
+        """
+    @on_samples.setter
+    def on_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def on_sigmas(self) -> float:
+        """
+        the driven current exceeds offset + this many σ
+        """
+    @on_sigmas.setter
+    def on_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period(self) -> float:
+        """
+        Ts [s]
+        """
+    @sample_period.setter
+    def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class BridgeCutoff:
+    """
+    the instant the drive's bridge switched off, from its measured current
+    """
+    def __init__(self, params: BridgeCutoffParams) -> None:
+        ...
+    def arm(self, command_time: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        look for the cut after this instant [s]
+        """
+    def update(self, time: typing.SupportsFloat | typing.SupportsIndex, current: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        one current sample [s, A]
+        """
+    @property
+    def cutoff_std(self) -> float:
+        """
+        σ of the cut-off instant [s]
+        """
+    @property
+    def cutoff_time(self) -> float:
+        """
+        [s]; NaN until detected
+        """
+    @property
+    def detected(self) -> bool:
         ...
 class LoadKind:
     """

@@ -115,12 +115,15 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.bandwidth = s["observer.current_bandwidth_rad_s"]
     cur.cruise_bandwidth = s["observer.current_cruise_bandwidth_rad_s"]
     cur.narrowing_time = s["observer.current_narrowing_time_s"]
+    cur.disturbance_bandwidth = s["observer.current_disturbance_bandwidth_rad_s"]
     cur.latency = s["sensor.latency_s"]
     cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
     cur.inertia = s["controller.model_inertia_kgm2"]
     cur.torque_constant = s["motor.torque_constant_nm_per_a"]
     cur.coulomb_torque = s["controller.model_coulomb_torque_nm"]
     cur.viscous_coefficient = s["controller.model_viscous_nms_per_rad"]
+    cur.static_torque = s["controller.model_static_torque_nm"]
+    cur.stribeck_speed = s["controller.model_stribeck_speed_dps"] * RAD
     cur.electrical_time_constant = s["motor.inductance_h"] / s["motor.resistance_ohm"]  # nameplate L/R
     cfg.current_observer = cur
     cfg.observer_kind = {
@@ -305,6 +308,8 @@ ENGINE_KEYS = {
     "kalman.latency": "sensor.latency_s",
     "current_observer.bandwidth": "observer.current_bandwidth_rad_s",
     "current_observer.cruise_bandwidth": "observer.current_cruise_bandwidth_rad_s",
+    "current_observer.disturbance_bandwidth": "observer.current_disturbance_bandwidth_rad_s",
+    "current_observer.static_torque": "controller.model_static_torque_nm",
     "current_observer.latency": "sensor.latency_s",
     "current_observer.outlier_gate": "observer.outlier_gate_deg",
     "drive_model.horizon": "controller.prediction_horizon_s",

@@ -4,7 +4,9 @@
 A log is a CSV with ``time_s``, an angle column (``angle_meas_deg``, the measured angle of
 ``predstop run --csv``; else ``angle_deg``), the ``command`` column (CommandKind codes; a stop
 starts where it turns to BRAKE or HOLD) and optionally ``command_time_s`` (the exact command
-instant between samples) and ``current_a``. Each stop's braking phase goes through the core's
+instant between samples) and ``current_a`` (the bridge's cut-off in the measured current,
+``current_meas_a`` in predstop's own logs, dates each stop's dead time, as the engine's learner
+does with BridgeCutoff). Each stop's braking phase goes through the core's
 BrakingLearner (the lagged-brake transient of kinematics.hpp, fitted by robust Gauss–Newton), the
 stops one after the other from the base scenario's belief, so the physics is the core's. With a
 current column the cruise current gives the resisting torque (Coulomb + load, and viscous when the
@@ -34,6 +36,7 @@ Z95 = 1.959963984540054  # two-sided 95 % quantile of the normal distribution
 _STOP_KINDS = (int(_core.CommandKind.BRAKE), int(_core.CommandKind.HOLD))
 _CRUISE_WINDOW_S = 0.06  # s of samples before the command that fix the cruise speed and noise
 _REST_SAMPLES = 50       # samples at the end of a stop averaged into its rest angle
+_CUTOFF_LEAD_SAMPLES = 10  # current samples before the command: the driven current the cut ends
 # s: half window of the zero-phase smoothing of θ and i for α. α is θ differentiated twice: its
 # noise (errors in the regressor) biases Ĵ low by 1/(1 + σ_α²/var α); at ±40 ms σ_α ≈ 0.4 rad/s²
 # on `paper` (±15 ms: 4 rad/s², Ĵ −25 %).
@@ -75,6 +78,9 @@ class StopLog:
     start_time_s: np.ndarray | None = None  # the move before the command, for the inertia
     start_angle_rad: np.ndarray | None = None
     start_current_a: np.ndarray | None = None
+    # The measured current around the command, for the bridge's cut-off (the dead time).
+    cutoff_time_s: np.ndarray | None = None
+    cutoff_current_a: np.ndarray | None = None
 
     @property
     def direction(self) -> float:
@@ -92,6 +98,7 @@ class StopFit:
     noise_ratio: float
     alone_std: dict[str, float]  # σ of a, τ_d, τ_b from this stop alone
     rest_error_deg: float        # measured − fitted rest angle
+    cutoff_dead_time_s: float = math.nan  # τ_d seen in the bridge's cut-off (NaN: not seen)
 
 
 @dataclass(frozen=True)
@@ -123,7 +130,8 @@ class Identification:
             "stops": [
                 {"source": s.source, "speed_dps": s.speed_dps, "samples": s.samples,
                  "residual_rms_deg": s.residual_rms_deg, "noise_ratio": s.noise_ratio,
-                 "alone_std": s.alone_std, "rest_error_deg": s.rest_error_deg}
+                 "alone_std": s.alone_std, "rest_error_deg": s.rest_error_deg,
+                 "cutoff_dead_time_s": None if math.isnan(s.cutoff_dead_time_s) else s.cutoff_dead_time_s}
                 for s in self.stops
             ],
             "model_keys": {f"controller.{k}": v for k, v in self.model_keys.items()},
@@ -198,6 +206,10 @@ def read_stops(path: Path) -> list[StopLog]:
     command = numeric_column(columns, "command", path)
     command_time = numeric_column(columns, "command_time_s", path) if "command_time_s" in columns else None
     current = numeric_column(columns, "current_a", path) if "current_a" in columns else None
+    # The cut-off is read in the drive's measured current (predstop's own logs have it apart from
+    # the plant's current_a); a drive's log names its measured current current_a.
+    cut_name = "current_meas_a" if "current_meas_a" in columns else "current_a"
+    cut_current = numeric_column(columns, cut_name, path) if cut_name in columns else None
     if not np.all(np.isfinite(time)) or np.any(np.diff(time) <= 0.0):
         raise InputError(f"{path}: column 'time_s' must be finite and increasing")
     if not np.all(np.isfinite(command)):
@@ -253,11 +265,17 @@ def read_stops(path: Path) -> list[StopLog]:
             move = slice(begin, k)
             if np.all(np.isfinite(current[move])) and np.all(np.isfinite(angle[move])):
                 start_t, start_a, start_i = time[move], angle[move], current[move]
+        cut_t = cut_i = None
+        if cut_current is not None:
+            around = slice(max(begin, k - _CUTOFF_LEAD_SAMPLES), end)
+            ok = np.isfinite(cut_current[around])
+            cut_t, cut_i = time[around][ok], cut_current[around][ok]
         stops.append(StopLog(
             source=str(path), command_time_s=tc, command_angle_rad=float(intercept),
             command_speed_rad_s=float(slope), noise_rad=noise, time_s=bt, angle_rad=ba,
             rest_angle_rad=rest, rest_samples=rest_n, cruise_current_a=cruise_current,
             start_time_s=start_t, start_angle_rad=start_a, start_current_a=start_i,
+            cutoff_time_s=cut_t, cutoff_current_a=cut_i,
         ))
     return stops
 
@@ -277,7 +295,34 @@ def _learner_params(prior: "_core.BrakingModel", share: float) -> "_core.Braking
     return p
 
 
-def _fit_braking(stops: Sequence[StopLog], prior: "_core.BrakingModel", share: float) -> tuple[Any, list[StopFit]]:
+def _cutoff_params(scenario: Scenario, stops: Sequence[StopLog]) -> "_core.BridgeCutoffParams | None":
+    """The cut-off detector for these logs: τ_e = L/R and the current sensor's noise and offset of
+    the base scenario, Ts from the logs; None when a log has no current."""
+    if any(s.cutoff_time_s is None or len(s.cutoff_time_s) < 2 for s in stops):
+        return None
+    p = _core.BridgeCutoffParams()
+    p.electrical_time_constant = scenario["motor.inductance_h"] / scenario["motor.resistance_ohm"]
+    bits = scenario["sensor.current_adc_bits"]
+    q = 2.0 * scenario["sensor.current_full_scale_a"] / 2.0**bits if bits > 0 else 0.0
+    p.current_noise_std = max(math.hypot(scenario["sensor.current_noise_rms_a"], q / math.sqrt(12.0)), 1e-4)
+    p.current_offset = abs(scenario["sensor.current_offset_a"])
+    p.sample_period = float(np.median(np.concatenate([np.diff(s.cutoff_time_s) for s in stops])))
+    return p
+
+
+def _observed_dead_time(stop: StopLog, params: "_core.BridgeCutoffParams") -> tuple[float, float] | None:
+    """τ_d and its σ from the instant the bridge switched off in the stop's current, if seen."""
+    cutoff = _core.BridgeCutoff(params)
+    cutoff.arm(stop.command_time_s)
+    for t, i in zip(stop.cutoff_time_s, stop.cutoff_current_a):
+        cutoff.update(float(t), float(i))
+        if cutoff.detected:
+            return max(cutoff.cutoff_time - stop.command_time_s, 0.0), cutoff.cutoff_std
+    return None
+
+
+def _fit_braking(stops: Sequence[StopLog], prior: "_core.BrakingModel", share: float,
+                 cutoff: "_core.BridgeCutoffParams | None" = None) -> tuple[Any, list[StopFit]]:
     p = _learner_params(prior, share)
     # The angle and speed at the command are fitted too; their priors only need to be generous.
     p.angle_prior_std = 0.01 + 10 * max(s.noise_rad for s in stops)
@@ -291,6 +336,11 @@ def _fit_braking(stops: Sequence[StopLog], prior: "_core.BrakingModel", share: f
         status = learner.begin_stop(stop.command_time_s, stop.command_angle_rad, stop.command_speed_rad_s)
         if status != _core.Status.OK:
             raise InputError(f"{stop.source}: stop at t = {stop.command_time_s:.4f} s: {_core.status_message(status)}")
+        # One dead time for bridge and brake (eq. 16): the cut dates the actuation, so the angle
+        # samples are left to the lag and the deceleration (as the engine's learner does).
+        observed = _observed_dead_time(stop, cutoff) if cutoff is not None else None
+        if observed is not None:
+            learner.observe_dead_time(*observed)
         learner.add_samples(stop.time_s, stop.angle_rad)
         status = learner.finish_stop(stop.rest_angle_rad)
         if status != _core.Status.OK:
@@ -303,6 +353,7 @@ def _fit_braking(stops: Sequence[StopLog], prior: "_core.BrakingModel", share: f
             alone_std={"deceleration_rad_s2": f.alone_std.deceleration, "dead_time_s": f.alone_std.dead_time,
                        "brake_lag_s": f.alone_std.brake_lag},
             rest_error_deg=(stop.rest_angle_rad - f.predicted_rest) * DEG if stop.rest_samples else math.nan,
+            cutoff_dead_time_s=observed[0] if observed is not None else math.nan,
         ))
     return learner, fits
 
@@ -413,7 +464,8 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
     have_current = all(s.cruise_current_a is not None for s in stops)
     inertia = resist = viscous = None
     share = _core.brake_share_of(pred, dir0)
-    learner, fits = _fit_braking(stops, prior, share)
+    cutoff = _cutoff_params(scenario, stops)
+    learner, fits = _fit_braking(stops, prior, share, cutoff)
     if have_current:
         inertia, resist, viscous, drive_notes = _identify_drive(stops, scenario, pred)
         notes += drive_notes
@@ -424,10 +476,14 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
         tb = inertia.value * a - resist.value - b * mean_speed
         if tb > 0.0:
             share = tb / (inertia.value * a)
-            learner, fits = _fit_braking(stops, prior, share)
+            learner, fits = _fit_braking(stops, prior, share, cutoff)
     else:
         notes.append("no current_a column: inertia, Coulomb and viscous kept from the base "
                      "(only their ratio to the brake torque matters for the stop)")
+    seen = sum(not math.isnan(f.cutoff_dead_time_s) for f in fits)
+    if cutoff is not None:
+        notes.append(f"dead time dated by the bridge's cut-off in the measured current in {seen} of "
+                     f"{len(fits)} stop(s)")
     if len(directions) > 1:
         notes.append("stops in both directions: one model for both (a load along θ is folded into T_c)")
     model = learner.model()

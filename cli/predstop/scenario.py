@@ -187,12 +187,16 @@ SCHEMA: tuple[Key, ...] = (
     _k("observer", "kind", str, "", "velocity observer: type-II tracking loop, Kalman filter on (θ, ω, α), or "
        "current-input observer on (θ, ω, d) driven by the measured motor current", choices=OBSERVERS),
     _k("observer", "current_bandwidth_rad_s", float, "rad/s",
-       "current observer: triple error pole at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
+       "current observer: angle/speed error poles (and the disturbance's, unless "
+       "current_disturbance_bandwidth_rad_s) at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
     _k("observer", "current_cruise_bandwidth_rad_s", float, "rad/s",
        "current observer: the pole narrows to this while the shaft keeps moving, "
        "bw_c + (bw − bw_c)·e^(−t/current_narrowing_time_s) (0 = off; <= current_bandwidth_rad_s)", **NONNEG),
     _k("observer", "current_narrowing_time_s", float, "s",
        "current observer: time constant of that narrowing, from the start of the motion", **NONNEG),
+    _k("observer", "current_disturbance_bandwidth_rad_s", float, "rad/s",
+       "current observer: the disturbance state's own error pole at e^(−bw_d·Ts), fixed while the "
+       "angle/speed pole narrows (0 = the triple pole at current_bandwidth_rad_s; bw_d·Ts <= 0.5)", **NONNEG),
     _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
     _k("observer", "outlier_gate_deg", float, "deg",
        "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "
@@ -214,6 +218,10 @@ SCHEMA: tuple[Key, ...] = (
     _k("controller", "model_dead_time_s", float, "s", "controller's belief of τ_d", **NONNEG),
     _k("controller", "model_brake_lag_s", float, "s", "controller's belief of τ_b", **NONNEG),
     _k("controller", "model_coulomb_torque_nm", float, "N·m", "controller's belief of T_c", **NONNEG),
+    _k("controller", "model_static_torque_nm", float, "N·m",
+       "controller's belief of the breakaway torque T_s (current observer's Stribeck curve; <= T_c: Coulomb only)", **NONNEG),
+    _k("controller", "model_stribeck_speed_dps", float, "deg/s",
+       "controller's belief of the Stribeck speed ω_s (current observer)", **POS),
     _k("controller", "model_viscous_nms_per_rad", float, "N·m·s/rad", "controller's belief of B", **NONNEG),
     _k("controller", "ramp_deceleration_dps2", float, "deg/s²", "ramp mode: deceleration of the speed reference", **POS),
     _k("controller", "ramp_final_band_deg", float, "deg", "ramp mode: linear final approach within this distance", **POS),

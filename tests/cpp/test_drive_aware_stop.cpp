@@ -1,8 +1,10 @@
 // The drive model, the current-input observer and the drive-aware stop (core only).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
@@ -252,6 +254,112 @@ TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
               return q;
             }()),
             Status::InvalidBandwidth);
+}
+
+// With a disturbance pole of its own the error still obeys the third-order recurrence of the
+// placed poles p, p, p_d exactly: e_{k+3} = s1·e_{k+2} − s2·e_{k+1} + s3·e_k.
+TEST(CurrentObserver, ADisturbancePoleOfItsOwnIsPlacedExactly) {
+  CurrentObserverParams<double> p;
+  p.bandwidth = 30.0;
+  p.disturbance_bandwidth = 2.0;
+  p.coulomb_torque = 0.0;  // α_u = 0: the error dynamics are linear
+  CurrentObserver<double> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  const double ts = p.sample_period, w = 3.0;
+  const double q = std::exp(-30.0 * ts), qd = std::exp(-2.0 * ts);
+  const double s1 = 2 * q + qd, s2 = q * q + 2 * q * qd, s3 = q * q * qd;
+  std::vector<double> e;
+  for (int k = 0; k <= 60; ++k) {
+    o.update(k * ts, w * k * ts, 0.0);  // initialized at rest: a speed error of −w
+    if (k >= 1) e.push_back(o.estimate().speed - w);
+  }
+  for (std::size_t k = 0; k + 3 < e.size(); ++k)
+    EXPECT_NEAR(e[k + 3], s1 * e[k + 2] - s2 * e[k + 1] + s3 * e[k], 1e-12 * w) << k;
+}
+
+// A slow d pole passes less angle noise into ω̂ (the gain k3 feeds ω through d̂) and still finds
+// a load the model does not know, at its own pace.
+TEST(CurrentObserver, ASlowDisturbancePolePassesLessNoiseAndStillFindsTheLoad) {
+  CurrentObserverParams<double> triple;
+  triple.bandwidth = 30.0;
+  triple.coulomb_torque = 0.0;
+  CurrentObserverParams<double> slow = triple;
+  slow.disturbance_bandwidth = 2.0;
+  CurrentObserver<double> a, b;
+  ASSERT_EQ(a.configure(triple), Status::Ok);
+  ASSERT_EQ(b.configure(slow), Status::Ok);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1e-3);  // ≈ 0.057°: the paper's sensor
+  double sum_a = 0, sum_b = 0;
+  int n = 0;
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = k * 1e-3, w = 2.0, m = w * t + noise(rng);
+    a.update(t, m, 0.0);
+    b.update(t, m, 0.0);
+    if (k >= 3000) {
+      sum_a += std::pow(a.estimate().speed - w, 2);
+      sum_b += std::pow(b.estimate().speed - w, 2);
+      ++n;
+    }
+  }
+  const double rms_a = std::sqrt(sum_a / n), rms_b = std::sqrt(sum_b / n);
+  EXPECT_LT(rms_b, 0.6 * rms_a) << rms_a << " " << rms_b;  // ≈ 0.19/0.42 in the closed loop
+  // A load of −2 rad/s² that the model lacks: after 3 s (6 time constants of 1/bw_d) d̂ has it.
+  CurrentObserver<double> c;
+  ASSERT_EQ(c.configure(slow), Status::Ok);
+  double th = 0, w = 2.0;
+  for (int k = 0; k <= 3000; ++k) {
+    c.update(k * 1e-3, th, 0.0);
+    th += w * 1e-3 - 0.5 * 2.0 * 1e-6;
+    w -= 2.0 * 1e-3;
+  }
+  EXPECT_NEAR(c.disturbance(), -2.0, 0.02);
+  EXPECT_NEAR(c.estimate().speed, w + 2.0 * 1e-3, 2e-3);
+  CurrentObserverParams<double> bad = slow;
+  bad.disturbance_bandwidth = 600.0;  // bw_d·Ts > 0.5
+  EXPECT_EQ(c.configure(bad), Status::InvalidDisturbanceBandwidth);
+  bad.disturbance_bandwidth = -1.0;
+  EXPECT_EQ(c.configure(bad), Status::InvalidDisturbanceBandwidth);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidDisturbanceBandwidth), "disturbance_bandwidth");
+}
+
+// With the breakaway torque T_s the observer keeps a shaft whose motor torque lies between T_c
+// and T_s at rest, as the plant's static friction does; at speed the Stribeck curve is T_c.
+TEST(CurrentObserver, TheStribeckCurveHoldsTheShaftUntilTheBreakaway) {
+  CurrentObserverParams<double> coulomb;
+  coulomb.coulomb_torque = 2e-3;
+  CurrentObserverParams<double> stribeck = coulomb;
+  stribeck.static_torque = 3e-3;
+  stribeck.stribeck_speed = 0.1;
+  const double current = 2.5e-3 / coulomb.torque_constant;  // T_c < K_t·i < T_s
+  CurrentObserver<double> a, b;
+  ASSERT_EQ(a.configure(coulomb), Status::Ok);
+  ASSERT_EQ(b.configure(stribeck), Status::Ok);
+  double drift_a = 0, drift_b = 0;
+  for (int k = 0; k <= 100; ++k) {
+    a.update(k * 1e-3, 0.0, current);
+    b.update(k * 1e-3, 0.0, current);
+    drift_a = std::max(drift_a, std::abs(a.estimate().speed));
+    drift_b = std::max(drift_b, std::abs(b.estimate().speed));
+  }
+  EXPECT_GT(drift_a, 1e-4);  // Coulomb only: the model pushes a shaft that does not move
+  EXPECT_EQ(drift_b, 0.0);
+  // At 2 rad/s = 20 ω_s the curve is T_c: a current that balances T_c leaves nothing for d̂.
+  CurrentObserver<double> c;
+  ASSERT_EQ(c.configure(stribeck), Status::Ok);
+  const double cruise = coulomb.coulomb_torque / coulomb.torque_constant;
+  for (int k = 0; k <= 4000; ++k) c.update(k * 1e-3, 2.0 * k * 1e-3, k == 0 ? 0.0 : cruise);
+  EXPECT_NEAR(c.disturbance(), 0.0, 1e-3);
+  EXPECT_NEAR(c.estimate().speed, 2.0, 1e-5);
+  CurrentObserverParams<double> bad = stribeck;
+  bad.stribeck_speed = 0.0;
+  EXPECT_EQ(a.configure(bad), Status::InvalidStaticFriction);
+  bad = stribeck;
+  bad.static_torque = -1e-3;
+  EXPECT_EQ(a.configure(bad), Status::InvalidStaticFriction);
+  bad.static_torque = 1e-3;  // below T_c: Coulomb only, valid
+  EXPECT_EQ(a.configure(bad), Status::Ok);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidStaticFriction), "static_torque");
 }
 
 // The pole narrows from bw to bw_c while the shaft keeps moving: the cruise estimate passes less

@@ -236,6 +236,11 @@ void run_current_observer(Report& rep, Reader& r) {
     p.cruise_bandwidth = r.around<S>(15);
     p.narrowing_time = r.around<S>(0.3);
   }
+  if (r.chance(128)) p.disturbance_bandwidth = r.around<S>(5);  // a slower disturbance pole
+  if (r.chance(128)) {  // the breakaway of the Stribeck curve
+    p.static_torque = r.around<S>(3e-3);
+    p.stribeck_speed = r.around<S>(0.1);
+  }
   p.outlier_gate = r.around<S>(0);
   p.max_consecutive_outliers = 1 + int(r.byte() % 8);
   CurrentObserverUnderTest<S> o{rep, r, r.around<S>(0.1)};

@@ -75,6 +75,12 @@ def test_observer_bandwidth_error_names_the_scenario_key(runner):
                    "observer.acceleration_filter_s")
     one_line_error(runner.invoke(main, ["run", "--set", "observer.current_bandwidth_rad_s=600"]),
                    "observer.current_bandwidth_rad_s", "simulation.sample_rate_hz")
+    one_line_error(runner.invoke(main, ["run", "--set", "observer.current_disturbance_bandwidth_rad_s=600"]),
+                   "observer.current_disturbance_bandwidth_rad_s")
+    one_line_error(runner.invoke(main, ["run", "--set", "controller.model_stribeck_speed_dps=0"]),
+                   "controller.model_stribeck_speed_dps")
+    one_line_error(runner.invoke(main, ["run", "--set", "controller.model_static_torque_nm=-1"]),
+                   "controller.model_static_torque_nm")
 
 
 # --- scenario files --------------------------------------------------------------------------

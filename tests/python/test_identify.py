@@ -74,8 +74,13 @@ def test_identify_recovers_an_unseen_brake_from_the_measured_angle_alone(logs, t
     data = json.loads(result.output)
     decel = data["deceleration_rad_s2"]
     assert abs(decel["value"] / TRUE_DECEL - 1.0) < 0.05
-    assert abs(data["dead_time_s"]["value"] - 0.027) < 2e-3
-    assert abs(data["brake_lag_s"]["value"] - 0.008) < 2e-3
+    # From the angle alone τ_d and τ_b trade against each other: over six sets of three seeds
+    # (1–3, 11–13, … 51–53) τ_d erred −2.8…+1.4 ms and τ_b −2.2…+1.3 ms, their sum −1.5…+0.1 ms.
+    # The 2 ms of each needs the current (next test); the angle alone pins their sum.
+    dead, lag = data["dead_time_s"]["value"], data["brake_lag_s"]["value"]
+    assert abs(dead + lag - (0.027 + 0.008)) < 2e-3
+    assert abs(dead - 0.027) < 3.5e-3 and abs(lag - 0.008) < 3.5e-3
+    assert all(s["cutoff_dead_time_s"] is None for s in data["stops"])
     low, high = decel["ci95"]
     assert low < decel["value"] < high
     assert len(data["stops"]) == 3
@@ -94,6 +99,9 @@ def test_identify_with_current_and_the_fragment_stops_on_target(logs, tmp_path):
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
     assert abs(data["deceleration_rad_s2"]["value"] / TRUE_DECEL - 1.0) < 0.05
+    # The bridge's cut-off in the measured current dates every stop's dead time (within 0.03 ms
+    # over six seed sets; τ_b then within 0.9 ms).
+    assert all(abs(s["cutoff_dead_time_s"] - 0.027) < 0.5e-3 for s in data["stops"])
     assert abs(data["dead_time_s"]["value"] - 0.027) < 2e-3
     assert abs(data["brake_lag_s"]["value"] - 0.008) < 2e-3
     assert abs(data["inertia_kgm2"]["value"] / 6.5e-4 - 1.0) < 0.1

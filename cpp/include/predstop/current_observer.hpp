@@ -1,20 +1,29 @@
 #pragma once
 //! \file current_observer.hpp
 //! Observer that uses the drive's input: the acceleration comes from the measured motor current
-//! through the motor model, α_u = (K_t i − B ω̂ − T_c sgn ω̂ − T_L)/J (eq. 1), plus a slow
+//! through the motor model, α_u = (K_t i − B ω̂ − T_f(ω̂) sgn ω̂ − T_L)/J (eq. 1) with the Stribeck
+//! curve T_f(ω) = T_c + (T_s − T_c)·e^{−(ω/ω_s)²} (T_s <= T_c: Coulomb only), plus a slow
 //! disturbance state d that absorbs what the model misses (load, friction and inertia errors,
 //! current offset). A speed-loop transient therefore no longer biases ω̂, as it does in a
 //! tracking loop that must infer the acceleration from its own innovations.
 //! State x = (θ, ω, d), per sample:
 //!   predict θ ← θ + ω Ts + ½(α_u(i_θ) + d) Ts², ω ← ω + (α_u(i_ω) + d) Ts
 //!   correct e = θ_m − θ: θ += k1 e, ω += k2 e, d += k3 e
-//! with the gains that place the three error poles at z = e^{−bw·Ts} exactly (deadbeat-free
-//! α-β-γ form): k1 = 1 − p³, k2 = 3(1 − p)²(1 + p)/(2Ts), k3 = (1 − p)³/Ts². Between samples the
+//! with the gains that place the error poles at z = p, p, p_d (p = e^{−bw·Ts}, p_d = e^{−bw_d·Ts};
+//! deadbeat-free α-β-γ form). For poles r1..r3 with elementary sums s1, s2, s3 the error matrix
+//! (I − K·[1 0 0])·F has z³ − (3 − k1 − Ts k2 − Ts² k3/2) z² + … , so
+//!   k1 = 1 − s3,  k2 = (3 − s1 − s2 + 3 s3)/(2Ts),  k3 = (1 − r1)(1 − r2)(1 − r3)/Ts²,
+//! which for a triple pole is k1 = 1 − p³, k2 = 3(1 − p)²(1 + p)/(2Ts), k3 = (1 − p)³/Ts².
+//! A disturbance pole slower than the angle/speed pair (bw_d < bw) passes less angle noise into
+//! ω̂ through d̂ (at bw = 30, 1 kHz, 0.057° white noise: 0.46 °/s rms with bw_d = bw, 0.24 with
+//! bw_d = 5 rad/s), at the price of a slower answer to a load the model misses. Between samples the
 //! drive holds its voltage, so the current moves from i_k−1 towards its settled value i_∞ with
 //! the electrical time constant τ_e = L/R: i(s) = i_∞ + (i_k−1 − i_∞)e^{−s/τ_e}, i_∞ from the
 //! measured i_k. i_ω and i_θ are that current's averages weighted as the speed and the angle
 //! integrate it (exact for any Ts; τ_e = 0 is the quasi-static limit i_ω = i_θ = i_k). While the shaft
-//! sticks (|ω̂| below stick_speed and the motor torque within the Coulomb band) α_u = 0.
+//! sticks (|ω̂| below stick_speed and the motor torque within the breakaway band, T_s or T_c)
+//! α_u = 0. Without the breakaway a start through static friction reads as a shaft that moves
+//! early: ω̂ ran +0.95 °/s ahead 30 ms into a `paper` start (T_s = 1.5 T_c).
 //! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp); a time
 //! that does not increase is skipped and re-acquired after a few, as in the Kalman observer.
 //! Optionally the pole narrows while the shaft keeps moving (cruise_bandwidth, narrowing_time):
@@ -36,12 +45,19 @@ struct CurrentObserverParams {
   //! 0 = bw throughout
   Scalar cruise_bandwidth{0};
   Scalar narrowing_time{0};            //!< T_n of that narrowing [s]
+  //! bw_d [rad/s]: the disturbance state's own error pole e^{−bw_d·Ts}, fixed while bw narrows;
+  //! 0 = the triple pole at bw
+  Scalar disturbance_bandwidth{0};
   Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
   Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
   Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
   Scalar torque_constant{Scalar(0.02)};  //!< K_t [N·m/A]
   Scalar coulomb_torque{0};            //!< T_c [N·m]
   Scalar viscous_coefficient{0};       //!< B [N·m·s/rad]
+  //! T_s, breakaway torque [N·m]; at or below T_c (e.g. 0) the friction is Coulomb only, so an
+  //! identified T_c above the configured T_s needs no second change
+  Scalar static_torque{0};
+  Scalar stribeck_speed{Scalar(0.1)};  //!< ω_s of the Stribeck curve [rad/s]
   Scalar load_torque{0};               //!< T_L along +θ [N·m]
   Scalar stick_speed{Scalar(0.02)};    //!< |ω̂| below which the shaft may be stuck [rad/s]
   Scalar electrical_time_constant{0};  //!< τ_e = L/R of the motor [s]; 0 = quasi-static
@@ -57,6 +73,9 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.cruise_bandwidth) || p.cruise_bandwidth > p.bandwidth ||
       (p.cruise_bandwidth > Scalar(0) && !detail::finite_positive(p.narrowing_time)))
     return Status::InvalidCruiseBandwidth;
+  if (!detail::finite_non_negative(p.disturbance_bandwidth) ||
+      p.disturbance_bandwidth * p.sample_period > Scalar(0.5))
+    return Status::InvalidDisturbanceBandwidth;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
   if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
@@ -64,12 +83,16 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.viscous_coefficient) ||
       !detail::finite_non_negative(p.stick_speed))
     return Status::InvalidFriction;
+  if (!detail::finite_non_negative(p.static_torque) || !detail::finite_positive(p.stribeck_speed) ||
+      !is_finite(p.static_torque / p.inertia))
+    return Status::InvalidStaticFriction;
   if (!is_finite(p.load_torque)) return Status::InvalidLoadTorque;
   // The friction and load accelerations must be numbers, and so must their extrapolation over
   // the latency: (|T_L| + T_c)/J or its ·L² overflowing (T_L = −3e38 in float, L = 1e23 s) would
   // make every estimate infinite, at rest already.
   if (!is_finite(p.coulomb_torque / p.inertia)) return Status::InvalidFriction;
-  const Scalar rest_acceleration = (std::abs(p.load_torque) + p.coulomb_torque) / p.inertia;
+  const Scalar breakaway = p.static_torque > p.coulomb_torque ? p.static_torque : p.coulomb_torque;
+  const Scalar rest_acceleration = (std::abs(p.load_torque) + breakaway) / p.inertia;
   if (!is_finite(rest_acceleration)) return Status::InvalidLoadTorque;
   if (!is_finite(rest_acceleration * p.latency * p.latency)) return Status::InvalidLatency;
   if (!detail::finite_non_negative(p.electrical_time_constant))
@@ -107,7 +130,7 @@ class CurrentObserver {
     stale_ = 0;
     moving_ = false;
     moving_since_ = Scalar(0);
-    if (configured_) gains(params_.bandwidth);  // the wide pole until the shaft moves
+    if (configured_) gains(params_.bandwidth, params_.disturbance_bandwidth);  // until it moves
     faulted_ = false;
   }
 
@@ -213,32 +236,46 @@ class CurrentObserver {
     return Status::Ok;
   }
 
-  //! α_u = (K_t i − B ω − T_c sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
+  //! α_u = (K_t i − B ω − T_f(ω) sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
   Scalar input_acceleration(Scalar current, Scalar speed) const noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     const Scalar drive = p.torque_constant * current - p.load_torque;
-    if (std::abs(speed) < p.stick_speed && std::abs(drive) <= p.coulomb_torque) return Scalar(0);
+    const bool stribeck = p.static_torque > p.coulomb_torque;
+    const Scalar breakaway = stribeck ? p.static_torque : p.coulomb_torque;
+    if (std::abs(speed) < p.stick_speed && std::abs(drive) <= breakaway) return Scalar(0);
     const Scalar friction_sign = speed != Scalar(0) ? sign(speed) : sign(drive);
-    return (drive - p.viscous_coefficient * speed - p.coulomb_torque * friction_sign) / p.inertia;
+    Scalar friction = p.coulomb_torque;
+    if (stribeck) {
+      const Scalar r = speed / p.stribeck_speed;
+      friction += (p.static_torque - p.coulomb_torque) * std::exp(-r * r);
+    }
+    return (drive - p.viscous_coefficient * speed - friction * friction_sign) / p.inertia;
   }
 
-  //! The gains that place the triple error pole at p = e^{−bw·Ts}.
-  void gains(Scalar bw) noexcept {
+  //! The gains that place the error poles at p, p, p_d (p = e^{−bw·Ts}, p_d = e^{−bw_d·Ts}; bw_d
+  //! = 0: p_d = p; see the file comment).
+  void gains(Scalar bw, Scalar bw_d) noexcept {
     const Scalar ts = params_.sample_period;
     const Scalar p = std::exp(-bw * ts);
+    const Scalar pd = bw_d > Scalar(0) ? std::exp(-bw_d * ts) : p;
+    const Scalar s1 = Scalar(2) * p + pd;
+    const Scalar s2 = p * p + Scalar(2) * p * pd;
+    const Scalar s3 = p * p * pd;
     const Scalar q = Scalar(1) - p;
-    k1_ = Scalar(1) - p * p * p;
-    k2_ = Scalar(3) * q * q * (Scalar(1) + p) / (Scalar(2) * ts);
-    k3_ = q * q * q / (ts * ts);
+    k1_ = Scalar(1) - s3;
+    k2_ = (Scalar(3) - s1 - s2 + Scalar(3) * s3) / (Scalar(2) * ts);
+    k3_ = q * q * (Scalar(1) - pd) / (ts * ts);
   }
 
   //! bw(τ) while the shaft moves (see cruise_bandwidth); back to bw when it sticks. The start
-  //! (breakaway, the speed loop's transient) needs the wide pole, the cruise the narrow one.
+  //! (breakaway, the speed loop's transient) needs the wide pole, the cruise the narrow one. The
+  //! d pole stays at disturbance_bandwidth (narrowing it from bw as well, over 0.1 s, was worse
+  //! on every acceptance sweep of the envelope: p99 0.069–0.117° → 0.082–0.154°).
   void narrow(Scalar time) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     if (!(p.cruise_bandwidth > Scalar(0))) return;
     if (std::abs(speed_) < p.stick_speed) {
-      if (moving_) gains(p.bandwidth);
+      if (moving_) gains(p.bandwidth, p.disturbance_bandwidth);
       moving_ = false;
       return;
     }
@@ -248,7 +285,8 @@ class CurrentObserver {
     }
     const Scalar tau = time - moving_since_;
     gains(p.cruise_bandwidth +
-          (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time));
+              (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time),
+          p.disturbance_bandwidth);
   }
 
   CurrentObserverParams<Scalar> params_{};

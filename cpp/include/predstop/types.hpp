@@ -80,6 +80,8 @@ enum class Status : std::uint8_t {
   InvalidTorqueLimit,      //!< blend landing torque_limit must be finite and > 0
   InvalidTaperSpeed,       //!< blend landing taper_speed must be finite and > 0
   InvalidLandingFilterTime,  //!< blend landing filter_time must be finite and >= 0
+  InvalidDisturbanceBandwidth,  //!< current observer disturbance_bandwidth >= 0, bw_d·Ts <= 0.5
+  InvalidStaticFriction,   //!< current observer static_torque >= 0, stribeck_speed > 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -172,6 +174,12 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidTorqueLimit: return "torque_limit: must be finite and > 0 [N*m]";
     case Status::InvalidTaperSpeed: return "taper_speed: must be finite and > 0 [rad/s]";
     case Status::InvalidLandingFilterTime: return "filter_time: must be finite and >= 0 [s]";
+    case Status::InvalidDisturbanceBandwidth:
+      return "disturbance_bandwidth: must be finite and >= 0 with "
+             "disturbance_bandwidth*sample_period <= 0.5 [rad/s]";
+    case Status::InvalidStaticFriction:
+      return "static_torque/stribeck_speed: static_torque finite and >= 0 [N*m], "
+             "stribeck_speed finite and > 0 [rad/s]";
   }
   return "unknown status";
 }
@@ -226,6 +234,8 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidTorqueLimit: return "torque_limit";
     case Status::InvalidTaperSpeed: return "taper_speed";
     case Status::InvalidLandingFilterTime: return "filter_time";
+    case Status::InvalidDisturbanceBandwidth: return "disturbance_bandwidth";
+    case Status::InvalidStaticFriction: return "static_torque";
     case Status::TooFewSamples:
     case Status::NonFiniteSample:
     case Status::DegenerateEllipse:

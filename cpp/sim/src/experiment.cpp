@@ -185,6 +185,7 @@ CurrentObserverParams<double> landing_observer_params(const ExperimentConfig& c,
   o.sample_period = c.simulation.sample_period_s;
   o.bandwidth = std::min(c.blend.observer_bandwidth_rad_s, 0.5 / c.simulation.sample_period_s);
   o.cruise_bandwidth = 0.0;
+  o.disturbance_bandwidth = 0.0;  // the trim needs d̂ at the landing's own pace
   o.inertia = belief.inertia;
   o.load_torque = belief.load_torque;
   return o;

@@ -161,12 +161,15 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.bandwidth = paper::current_observer_bandwidth_rad_s;
   o.cruise_bandwidth = paper::current_observer_cruise_bandwidth_rad_s;
   o.narrowing_time = paper::current_observer_narrowing_time_s;
+  o.disturbance_bandwidth = paper::current_observer_disturbance_bandwidth_rad_s;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
   o.inertia = paper::inertia_kgm2;
   o.torque_constant = paper::torque_constant_nm_per_a;
   o.coulomb_torque = paper::coulomb_torque_nm;
   o.viscous_coefficient = paper::viscous_nm_s_per_rad;
+  o.static_torque = paper::static_torque_nm;
+  o.stribeck_speed = paper::stribeck_speed_rad_s;
   o.load_torque = paper::load_torque_nm;
   o.electrical_time_constant = paper::inductance_h / paper::resistance_ohm;
   return o;

@@ -151,6 +151,13 @@ inline constexpr double current_observer_bandwidth_rad_s = 30.0;
 //! a well-identified drive can turn it on (README, observer).
 inline constexpr double current_observer_cruise_bandwidth_rad_s = 0.0;
 inline constexpr double current_observer_narrowing_time_s = 0.3;
+//! Current observer: the disturbance state's own pole [rad/s]; 0 = a triple pole at the bandwidth.
+//! With the plant's model known the unexplained acceleration is slow, and a d pole at 2 instead
+//! of 30 rad/s halves the angle noise in ω̂ (0.42 → 0.19 °/s rms at 1 kHz): the envelope sweeps
+//! (`predstop sweep --runs 300 --vary motion.speed_dps=30:400 --vary motion.target_deg=5:720`,
+//! seeds 1/3/7) went from p99 0.105/0.125/0.099° to 0.069/0.070/0.071° with the breakaway below.
+//! The price is an unknown load's slower answer (time constant ~0.5 s instead of ~0.1 s).
+inline constexpr double current_observer_disturbance_bandwidth_rad_s = 2.0;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
