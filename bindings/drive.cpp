@@ -40,6 +40,8 @@ void bind_drive(py::module_& m) {
                      "angle/speed error poles at e^(−bw·Ts) (and d's, unless disturbance_bandwidth) [rad/s]")
       .def_readwrite("disturbance_bandwidth", &CP::disturbance_bandwidth,
                      "the disturbance state's own error pole at e^(−bw_d·Ts) [rad/s]; 0 = bandwidth")
+      .def_readwrite("disturbance_gate", &CP::disturbance_gate,
+                     "σ of the innovations' mean beyond which the d pole widens towards bandwidth; 0 = off")
       .def_readwrite("cruise_bandwidth", &CP::cruise_bandwidth,
                      "bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off")
       .def_readwrite("narrowing_time", &CP::narrowing_time,

@@ -1484,6 +1484,14 @@ class CurrentObserverParams:
     def disturbance_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def disturbance_gate(self) -> float:
+        """
+        σ of the innovations' mean beyond which the d pole widens towards bandwidth; 0 = off
+        """
+    @disturbance_gate.setter
+    def disturbance_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def electrical_time_constant(self) -> float:
         """
         τ_e = L/R [s]; 0 = quasi-static current

@@ -116,6 +116,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.cruise_bandwidth = s["observer.current_cruise_bandwidth_rad_s"]
     cur.narrowing_time = s["observer.current_narrowing_time_s"]
     cur.disturbance_bandwidth = s["observer.current_disturbance_bandwidth_rad_s"]
+    cur.disturbance_gate = s["observer.current_disturbance_gate_sigma"]
     cur.latency = s["sensor.latency_s"]
     cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
     cur.inertia = s["controller.model_inertia_kgm2"]

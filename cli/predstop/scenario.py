@@ -197,6 +197,10 @@ SCHEMA: tuple[Key, ...] = (
     _k("observer", "current_disturbance_bandwidth_rad_s", float, "rad/s",
        "current observer: the disturbance state's own error pole at e^(−bw_d·Ts), fixed while the "
        "angle/speed pole narrows (0 = the triple pole at current_bandwidth_rad_s; bw_d·Ts <= 0.5)", **NONNEG),
+    _k("observer", "current_disturbance_gate_sigma", float, "1",
+       "current observer: the disturbance pole widens towards current_bandwidth_rad_s while the innovations' "
+       "mean stands more than this many of its σ from zero (a load or inertia the model misses), fully at "
+       "twice it (0 = never)", **NONNEG),
     _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
     _k("observer", "outlier_gate_deg", float, "deg",
        "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "

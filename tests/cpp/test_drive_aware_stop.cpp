@@ -323,6 +323,49 @@ TEST(CurrentObserver, ASlowDisturbancePolePassesLessNoiseAndStillFindsTheLoad) {
   EXPECT_STREQ(predstop::status_field(Status::InvalidDisturbanceBandwidth), "disturbance_bandwidth");
 }
 
+// The gate widens the slow d pole while the innovations are biased: a load step the model does
+// not know is found about as fast as by the triple pole, and the noise stays that of the slow one.
+TEST(CurrentObserver, TheGateWidensTheDisturbancePoleForALoadStepOnly) {
+  CurrentObserverParams<double> triple;
+  triple.bandwidth = 30.0;
+  triple.coulomb_torque = 0.0;
+  CurrentObserverParams<double> slow = triple;
+  slow.disturbance_bandwidth = 2.0;
+  CurrentObserverParams<double> gated = slow;
+  gated.disturbance_gate = 4.5;
+  CurrentObserver<double> o[3];
+  ASSERT_EQ(o[0].configure(triple), Status::Ok);
+  ASSERT_EQ(o[1].configure(slow), Status::Ok);
+  ASSERT_EQ(o[2].configure(gated), Status::Ok);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  double th = 0, w = 2.0, sum[3] = {0, 0, 0}, worst[3] = {0, 0, 0};
+  int n = 0;
+  for (int k = 0; k <= 5000; ++k) {
+    const double t = k * 1e-3, a = t >= 3.0 ? -3.0 : 0.0;  // −3 rad/s² from 3 s on
+    const double m = th + noise(rng);
+    for (int j = 0; j < 3; ++j) {
+      o[j].update(t, m, 0.0);
+      const double e = o[j].estimate().speed - w;
+      if (k >= 1500 && k < 3000) sum[j] += e * e;
+      if (k >= 3300) worst[j] = std::max(worst[j], std::abs(e));  // 0.3 s after the step on
+    }
+    n += k >= 1500 && k < 3000;
+    th += w * 1e-3 + 0.5 * a * 1e-6;
+    w += a * 1e-3;
+  }
+  const double rms_triple = std::sqrt(sum[0] / n), rms_slow = std::sqrt(sum[1] / n),
+               rms_gated = std::sqrt(sum[2] / n);
+  EXPECT_LT(rms_gated, 1.1 * rms_slow) << rms_gated << " " << rms_slow;
+  EXPECT_LT(rms_gated, 0.6 * rms_triple) << rms_gated << " " << rms_triple;
+  // The slow pole alone still carries the step 0.3 s on; the gated one has let it go.
+  EXPECT_GT(worst[1], 3.0 * worst[2]) << worst[1] << " " << worst[2];
+  EXPECT_LT(worst[2], 2.0 * worst[0] + 0.01) << worst[2] << " " << worst[0];
+  CurrentObserverParams<double> bad = gated;
+  bad.disturbance_gate = -1.0;
+  EXPECT_EQ(o[0].configure(bad), Status::InvalidDisturbanceBandwidth);
+}
+
 // With the breakaway torque T_s the observer keeps a shaft whose motor torque lies between T_c
 // and T_s at rest, as the plant's static friction does; at speed the Stribeck curve is T_c.
 TEST(CurrentObserver, TheStribeckCurveHoldsTheShaftUntilTheBreakaway) {

@@ -25,6 +25,10 @@ ps::ExperimentConfig quiet(double speed_dps, double target_deg) {
   c.current_sensor.offset_a = 0.0;
   c.current_sensor.adc_bits = 0;
   c.simulation.duration_s = 8.0;
+  // Without noise the gate's yardstick (the innovations' own spread) is ~0, so every small
+  // model error (the start's presliding) widens the d pole in bursts: 0.09° on the first case.
+  // The gate is a matter of noisy estimates; these tests measure the prediction.
+  c.current_observer.disturbance_gate = 0.0;
   return c;
 }
 

@@ -236,7 +236,10 @@ void run_current_observer(Report& rep, Reader& r) {
     p.cruise_bandwidth = r.around<S>(15);
     p.narrowing_time = r.around<S>(0.3);
   }
-  if (r.chance(128)) p.disturbance_bandwidth = r.around<S>(5);  // a slower disturbance pole
+  if (r.chance(128)) {  // a slower disturbance pole, widened by biased innovations
+    p.disturbance_bandwidth = r.around<S>(5);
+    p.disturbance_gate = r.chance(128) ? r.around<S>(4.5) : S(0);
+  }
   if (r.chance(128)) {  // the breakaway of the Stribeck curve
     p.static_torque = r.around<S>(3e-3);
     p.stribeck_speed = r.around<S>(0.1);

@@ -48,6 +48,10 @@ struct CurrentObserverParams {
   //! bw_d [rad/s]: the disturbance state's own error pole e^{−bw_d·Ts}, fixed while bw narrows;
   //! 0 = the triple pole at bw
   Scalar disturbance_bandwidth{0};
+  //! g [σ]: with bw_d > 0, the d pole widens towards bw while the innovations' mean (over
+  //! kInnovationWindow) stands more than g of its own σ from zero (an acceleration the model
+  //! misses: a load step, an inertia error during a ramp), fully at 2g; 0 = bw_d always
+  Scalar disturbance_gate{0};
   Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
   Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
   Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
@@ -74,7 +78,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
       (p.cruise_bandwidth > Scalar(0) && !detail::finite_positive(p.narrowing_time)))
     return Status::InvalidCruiseBandwidth;
   if (!detail::finite_non_negative(p.disturbance_bandwidth) ||
-      p.disturbance_bandwidth * p.sample_period > Scalar(0.5))
+      p.disturbance_bandwidth * p.sample_period > Scalar(0.5) ||
+      !detail::finite_non_negative(p.disturbance_gate))
     return Status::InvalidDisturbanceBandwidth;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
@@ -101,6 +106,12 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
     return Status::InvalidOutlierGate;
   return Status::Ok;
 }
+
+//! Averaging time of the innovations' mean and mean square for disturbance_gate [s]. Over 1/bw
+//! (33 ms) instead, the start's unmodeled presliding and the colored angle noise widened the
+//! pole often enough to cost the envelope p99 0.070 → 0.102°; over 0.1 s a `load-step` stop is as
+//! exact as with the triple pole (p99 0.94° against 0.92°; 5.2° with the slow pole alone).
+inline constexpr double kInnovationWindow = 0.1;
 
 template <class Scalar>
 class CurrentObserver {
@@ -130,6 +141,8 @@ class CurrentObserver {
     stale_ = 0;
     moving_ = false;
     moving_since_ = Scalar(0);
+    pair_bandwidth_ = configured_ ? params_.bandwidth : Scalar(0);
+    innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
     if (configured_) gains(params_.bandwidth, params_.disturbance_bandwidth);  // until it moves
     faulted_ = false;
   }
@@ -230,6 +243,7 @@ class CurrentObserver {
       return Status::Ok;
     }
     narrow(time);
+    widen(innovation);
     angle_ += k1_ * innovation;
     speed_ += k2_ * innovation;
     disturbance_ += k3_ * innovation;
@@ -275,7 +289,10 @@ class CurrentObserver {
     const CurrentObserverParams<Scalar>& p = params_;
     if (!(p.cruise_bandwidth > Scalar(0))) return;
     if (std::abs(speed_) < p.stick_speed) {
-      if (moving_) gains(p.bandwidth, p.disturbance_bandwidth);
+      if (moving_) {
+        pair_bandwidth_ = p.bandwidth;
+        gains(pair_bandwidth_, p.disturbance_bandwidth);
+      }
       moving_ = false;
       return;
     }
@@ -284,14 +301,41 @@ class CurrentObserver {
       moving_since_ = time;
     }
     const Scalar tau = time - moving_since_;
-    gains(p.cruise_bandwidth +
-              (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time),
-          p.disturbance_bandwidth);
+    pair_bandwidth_ =
+        p.cruise_bandwidth + (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time);
+    gains(pair_bandwidth_, p.disturbance_bandwidth);
+  }
+
+  //! The d pole while the innovations are biased (see disturbance_gate): their mean m and mean
+  //! square ⟨e²⟩, both over kInnovationWindow (β = Ts/T), give z = |m|/σ_m with
+  //! σ_m² = ⟨e²⟩·β/(2 − β), the variance of that mean for white innovations;
+  //! bw_d(z) = bw_d + (bw − bw_d)·clamp(z/g − 1, 0, 1).
+  void widen(Scalar innovation) noexcept {
+    const CurrentObserverParams<Scalar>& p = params_;
+    if (!(p.disturbance_gate > Scalar(0)) || !(p.disturbance_bandwidth > Scalar(0))) return;
+    const Scalar beta = std::min(Scalar(1), p.sample_period / Scalar(kInnovationWindow));
+    innovation_mean_ += beta * (innovation - innovation_mean_);
+    innovation_power_ += beta * (innovation * innovation - innovation_power_);
+    innovation_weight_ += beta * (Scalar(1) - innovation_weight_);  // 1 − (1 − β)^k
+    // ⟨e²⟩ unbiased for its start from 0, so that the first samples of a move are judged too.
+    const Scalar power = innovation_power_ / innovation_weight_;
+    const Scalar spread = std::sqrt(power * beta / (Scalar(2) - beta));
+    Scalar share = Scalar(1);
+    if (spread > Scalar(0)) {
+      const Scalar z = std::abs(innovation_mean_) / spread;
+      share = std::min(Scalar(1), std::max(Scalar(0), z / p.disturbance_gate - Scalar(1)));
+    }
+    gains(pair_bandwidth_, p.disturbance_bandwidth +
+                               (pair_bandwidth_ - p.disturbance_bandwidth) * share);
   }
 
   CurrentObserverParams<Scalar> params_{};
   Scalar k1_{0}, k2_{0}, k3_{0};
   Scalar moving_since_{0};  // instant |ω̂| last rose to stick_speed [s]
+  Scalar pair_bandwidth_{0};      // bw(τ) of the angle/speed pair now [rad/s]
+  Scalar innovation_mean_{0};     // m, the innovations' mean over 1/bw [rad]
+  Scalar innovation_power_{0};    // ⟨e²⟩ over 0.1 s [rad²]
+  Scalar innovation_weight_{0};   // 1 − (1 − β)^k, the weight ⟨e²⟩ has gathered
   bool moving_{false};
   Scalar settle_{0};              // e^{−Ts/τ_e}
   Scalar start_weight_speed_{0};  // (τ_e/Ts)(1 − e^{−Ts/τ_e})

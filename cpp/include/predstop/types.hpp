@@ -80,7 +80,7 @@ enum class Status : std::uint8_t {
   InvalidTorqueLimit,      //!< blend landing torque_limit must be finite and > 0
   InvalidTaperSpeed,       //!< blend landing taper_speed must be finite and > 0
   InvalidLandingFilterTime,  //!< blend landing filter_time must be finite and >= 0
-  InvalidDisturbanceBandwidth,  //!< current observer disturbance_bandwidth >= 0, bw_d·Ts <= 0.5
+  InvalidDisturbanceBandwidth,  //!< current observer bw_d >= 0, bw_d·Ts <= 0.5, gate >= 0
   InvalidStaticFriction,   //!< current observer static_torque >= 0, stribeck_speed > 0
 };
 
@@ -176,7 +176,7 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidLandingFilterTime: return "filter_time: must be finite and >= 0 [s]";
     case Status::InvalidDisturbanceBandwidth:
       return "disturbance_bandwidth: must be finite and >= 0 with "
-             "disturbance_bandwidth*sample_period <= 0.5 [rad/s]";
+             "disturbance_bandwidth*sample_period <= 0.5 [rad/s], disturbance_gate finite and >= 0";
     case Status::InvalidStaticFriction:
       return "static_torque/stribeck_speed: static_torque finite and >= 0 [N*m], "
              "stribeck_speed finite and > 0 [rad/s]";

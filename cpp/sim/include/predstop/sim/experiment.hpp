@@ -162,6 +162,7 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.cruise_bandwidth = paper::current_observer_cruise_bandwidth_rad_s;
   o.narrowing_time = paper::current_observer_narrowing_time_s;
   o.disturbance_bandwidth = paper::current_observer_disturbance_bandwidth_rad_s;
+  o.disturbance_gate = paper::current_observer_disturbance_gate;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
   o.inertia = paper::inertia_kgm2;

@@ -158,6 +158,8 @@ inline constexpr double current_observer_narrowing_time_s = 0.3;
 //! seeds 1/3/7) went from p99 0.105/0.125/0.099° to 0.069/0.070/0.071° with the breakaway below.
 //! The price is an unknown load's slower answer (time constant ~0.5 s instead of ~0.1 s).
 inline constexpr double current_observer_disturbance_bandwidth_rad_s = 2.0;
+//! Current observer: innovations' mean (in its σ) beyond which the d pole widens [1].
+inline constexpr double current_observer_disturbance_gate = 4.5;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
