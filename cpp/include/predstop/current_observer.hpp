@@ -317,6 +317,11 @@ class CurrentObserver {
     innovation_mean_ += beta * (innovation - innovation_mean_);
     innovation_power_ += beta * (innovation * innovation - innovation_power_);
     innovation_weight_ += beta * (Scalar(1) - innovation_weight_);  // 1 − (1 − β)^k
+    if (!is_finite(innovation_power_)) {  // an absurd (finite) innovation overflowed e²
+      innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
+      gains(pair_bandwidth_, pair_bandwidth_);  // judged afresh; wide meanwhile
+      return;
+    }
     // ⟨e²⟩ unbiased for its start from 0, so that the first samples of a move are judged too.
     const Scalar power = innovation_power_ / innovation_weight_;
     const Scalar spread = std::sqrt(power * beta / (Scalar(2) - beta));
@@ -333,8 +338,8 @@ class CurrentObserver {
   Scalar k1_{0}, k2_{0}, k3_{0};
   Scalar moving_since_{0};  // instant |ω̂| last rose to stick_speed [s]
   Scalar pair_bandwidth_{0};      // bw(τ) of the angle/speed pair now [rad/s]
-  Scalar innovation_mean_{0};     // m, the innovations' mean over 1/bw [rad]
-  Scalar innovation_power_{0};    // ⟨e²⟩ over 0.1 s [rad²]
+  Scalar innovation_mean_{0};     // m, the innovations' mean over kInnovationWindow [rad]
+  Scalar innovation_power_{0};    // ⟨e²⟩ over kInnovationWindow [rad²]
   Scalar innovation_weight_{0};   // 1 − (1 − β)^k, the weight ⟨e²⟩ has gathered
   bool moving_{false};
   Scalar settle_{0};              // e^{−Ts/τ_e}
