@@ -562,6 +562,9 @@ void bind_experiment(py::module_& m) {
       .def_property_readonly("calibration", &ps::Experiment::calibration,
                              "CalibrationFit of the magnet decoder in use (residuals 0 unless "
                              "calibration_source = FIT)");
+  m.def("bridge_cutoff_params", &ps::bridge_cutoff_params, py::arg("config"),
+        "the bridge cut-off detector's settings the engine's learner uses for `config` "
+        "(L/R of the drive model, the current sensor's noise and offset, Ts)");
 }
 
 }  // namespace

@@ -295,17 +295,13 @@ def _learner_params(prior: "_core.BrakingModel", share: float) -> "_core.Braking
     return p
 
 
-def _cutoff_params(scenario: Scenario, stops: Sequence[StopLog]) -> "_core.BridgeCutoffParams | None":
-    """The cut-off detector for these logs: τ_e = L/R and the current sensor's noise and offset of
-    the base scenario, Ts from the logs; None when a log has no current."""
+def _cutoff_params(config: "_core.ExperimentConfig", stops: Sequence[StopLog]) -> "_core.BridgeCutoffParams | None":
+    """The cut-off detector for these logs: the engine's learner's settings for the base scenario
+    (τ_e = L/R, the current sensor's noise and offset), Ts from the logs; None when a log has no
+    current."""
     if any(s.cutoff_time_s is None or len(s.cutoff_time_s) < 2 for s in stops):
         return None
-    p = _core.BridgeCutoffParams()
-    p.electrical_time_constant = scenario["motor.inductance_h"] / scenario["motor.resistance_ohm"]
-    bits = scenario["sensor.current_adc_bits"]
-    q = 2.0 * scenario["sensor.current_full_scale_a"] / 2.0**bits if bits > 0 else 0.0
-    p.current_noise_std = max(math.hypot(scenario["sensor.current_noise_rms_a"], q / math.sqrt(12.0)), 1e-4)
-    p.current_offset = abs(scenario["sensor.current_offset_a"])
+    p = _core.bridge_cutoff_params(config)
     p.sample_period = float(np.median(np.concatenate([np.diff(s.cutoff_time_s) for s in stops])))
     return p
 
@@ -453,7 +449,8 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
     if not inputs:
         raise InputError("identify: no input log given")
     scenario = load_scenario(base)
-    pred = build_config(scenario, "predictive", "brake").predictive
+    config = build_config(scenario, "predictive", "brake")
+    pred = config.predictive
     stops: list[StopLog] = []
     for path in inputs:
         stops.extend(read_stops(Path(path)))
@@ -464,7 +461,7 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
     have_current = all(s.cruise_current_a is not None for s in stops)
     inertia = resist = viscous = None
     share = _core.brake_share_of(pred, dir0)
-    cutoff = _cutoff_params(scenario, stops)
+    cutoff = _cutoff_params(config, stops)
     learner, fits = _fit_braking(stops, prior, share, cutoff)
     if have_current:
         inertia, resist, viscous, drive_notes = _identify_drive(stops, scenario, pred)

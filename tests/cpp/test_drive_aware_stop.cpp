@@ -256,13 +256,21 @@ TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
             Status::InvalidBandwidth);
 }
 
+// A frictionless current observer at bw = 30 rad/s (α_u = 0 with no current: the error dynamics
+// are linear) with the disturbance pole bw_d (0: the triple pole) and the gate g.
+CurrentObserverParams<double> frictionless_observer(double bw_d = 0.0, double gate = 0.0) {
+  CurrentObserverParams<double> p;
+  p.bandwidth = 30.0;
+  p.coulomb_torque = 0.0;
+  p.disturbance_bandwidth = bw_d;
+  p.disturbance_gate = gate;
+  return p;
+}
+
 // With a disturbance pole of its own the error still obeys the third-order recurrence of the
 // placed poles p, p, p_d exactly: e_{k+3} = s1·e_{k+2} − s2·e_{k+1} + s3·e_k.
 TEST(CurrentObserver, ADisturbancePoleOfItsOwnIsPlacedExactly) {
-  CurrentObserverParams<double> p;
-  p.bandwidth = 30.0;
-  p.disturbance_bandwidth = 2.0;
-  p.coulomb_torque = 0.0;  // α_u = 0: the error dynamics are linear
+  const CurrentObserverParams<double> p = frictionless_observer(2.0);
   CurrentObserver<double> o;
   ASSERT_EQ(o.configure(p), Status::Ok);
   const double ts = p.sample_period, w = 3.0;
@@ -280,11 +288,8 @@ TEST(CurrentObserver, ADisturbancePoleOfItsOwnIsPlacedExactly) {
 // A slow d pole passes less angle noise into ω̂ (the gain k3 feeds ω through d̂) and still finds
 // a load the model does not know, at its own pace.
 TEST(CurrentObserver, ASlowDisturbancePolePassesLessNoiseAndStillFindsTheLoad) {
-  CurrentObserverParams<double> triple;
-  triple.bandwidth = 30.0;
-  triple.coulomb_torque = 0.0;
-  CurrentObserverParams<double> slow = triple;
-  slow.disturbance_bandwidth = 2.0;
+  const CurrentObserverParams<double> triple = frictionless_observer();
+  const CurrentObserverParams<double> slow = frictionless_observer(2.0);
   CurrentObserver<double> a, b;
   ASSERT_EQ(a.configure(triple), Status::Ok);
   ASSERT_EQ(b.configure(slow), Status::Ok);
@@ -326,13 +331,9 @@ TEST(CurrentObserver, ASlowDisturbancePolePassesLessNoiseAndStillFindsTheLoad) {
 // The gate widens the slow d pole while the innovations are biased: a load step the model does
 // not know is found about as fast as by the triple pole, and the noise stays that of the slow one.
 TEST(CurrentObserver, TheGateWidensTheDisturbancePoleForALoadStepOnly) {
-  CurrentObserverParams<double> triple;
-  triple.bandwidth = 30.0;
-  triple.coulomb_torque = 0.0;
-  CurrentObserverParams<double> slow = triple;
-  slow.disturbance_bandwidth = 2.0;
-  CurrentObserverParams<double> gated = slow;
-  gated.disturbance_gate = 4.5;
+  const CurrentObserverParams<double> triple = frictionless_observer();
+  const CurrentObserverParams<double> slow = frictionless_observer(2.0);
+  const CurrentObserverParams<double> gated = frictionless_observer(2.0, 4.5);
   CurrentObserver<double> o[3];
   ASSERT_EQ(o[0].configure(triple), Status::Ok);
   ASSERT_EQ(o[1].configure(slow), Status::Ok);

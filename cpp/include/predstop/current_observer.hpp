@@ -69,6 +69,12 @@ struct CurrentObserverParams {
   int max_consecutive_outliers{3};     //!< after this many skipped samples, re-lock on the data
 };
 
+//! The torque the motor must exceed to move a shaft at rest: T_s when above T_c, else T_c [N·m].
+template <class Scalar>
+inline Scalar breakaway_torque(const CurrentObserverParams<Scalar>& p) noexcept {
+  return p.static_torque > p.coulomb_torque ? p.static_torque : p.coulomb_torque;
+}
+
 template <class Scalar>
 inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
@@ -96,8 +102,7 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   // the latency: (|T_L| + T_c)/J or its ·L² overflowing (T_L = −3e38 in float, L = 1e23 s) would
   // make every estimate infinite, at rest already.
   if (!is_finite(p.coulomb_torque / p.inertia)) return Status::InvalidFriction;
-  const Scalar breakaway = p.static_torque > p.coulomb_torque ? p.static_torque : p.coulomb_torque;
-  const Scalar rest_acceleration = (std::abs(p.load_torque) + breakaway) / p.inertia;
+  const Scalar rest_acceleration = (std::abs(p.load_torque) + breakaway_torque(p)) / p.inertia;
   if (!is_finite(rest_acceleration)) return Status::InvalidLoadTorque;
   if (!is_finite(rest_acceleration * p.latency * p.latency)) return Status::InvalidLatency;
   if (!detail::finite_non_negative(p.electrical_time_constant))
@@ -254,12 +259,10 @@ class CurrentObserver {
   Scalar input_acceleration(Scalar current, Scalar speed) const noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     const Scalar drive = p.torque_constant * current - p.load_torque;
-    const bool stribeck = p.static_torque > p.coulomb_torque;
-    const Scalar breakaway = stribeck ? p.static_torque : p.coulomb_torque;
-    if (std::abs(speed) < p.stick_speed && std::abs(drive) <= breakaway) return Scalar(0);
+    if (std::abs(speed) < p.stick_speed && std::abs(drive) <= breakaway_torque(p)) return Scalar(0);
     const Scalar friction_sign = speed != Scalar(0) ? sign(speed) : sign(drive);
     Scalar friction = p.coulomb_torque;
-    if (stribeck) {
+    if (p.static_torque > p.coulomb_torque) {  // the Stribeck curve
       const Scalar r = speed / p.stribeck_speed;
       friction += (p.static_torque - p.coulomb_torque) * std::exp(-r * r);
     }

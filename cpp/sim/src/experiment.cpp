@@ -211,8 +211,6 @@ double current_sample_noise_a(const CurrentSensorParams& cs) noexcept {
   return std::max(std::sqrt(cs.white_noise_rms_a * cs.white_noise_rms_a + q * q / 12.0), 1e-4);
 }
 
-//! The bridge cut-off detector's settings: τ_e = L/R of the drive model, the current sensor's
-//! noise and offset, Ts.
 BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& c) noexcept {
   BridgeCutoffParams<double> p;
   p.electrical_time_constant = c.drive_model.inductance / c.drive_model.resistance;

@@ -365,6 +365,10 @@ struct ExperimentConfig {
 //! d the direction of the move; Ts, and the measurement latency of `observer`.
 BrakeExpectation brake_expectation(const ExperimentConfig& config) noexcept;
 
+//! The bridge cut-off detector's settings the engine's learner uses: τ_e = L/R of the drive
+//! model, the current sensor's noise (white and quantization) and offset, Ts.
+BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& config) noexcept;
+
 //! Throws ConfigError naming the first bad field, e.g. "plant.inertia_kgm2: must be finite and > 0
 //! [kg*m^2]". Only the selected controller's and observer's parameters are checked.
 void validate(const ExperimentConfig& config);
