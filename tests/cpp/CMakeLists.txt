@@ -21,41 +21,36 @@ predstop_add_gtest(test_drive_aware_stop test_drive_aware_stop.cpp)
 predstop_add_gtest(test_identification test_identification.cpp)
 predstop_add_gtest(test_adaptation test_adaptation.cpp)
 predstop_add_gtest(test_bridge_cutoff test_bridge_cutoff.cpp)
-# A suite that replaces malloc to count allocations. Under PREDSTOP_SANITIZE it cannot run (the
-# sanitizer must own malloc; even listing its tests crashes), so it is built and registered as
-# one ctest named after the binary, which .ci/test excludes by that name (ctest -E).
+# A suite that replaces malloc to count allocations. A sanitizer must own malloc (its allocator
+# detects the memory errors), so such a suite is built only without PREDSTOP_SANITIZE.
 function(predstop_add_malloc_counting_gtest name)
   if(NOT PREDSTOP_SANITIZE)
     predstop_add_gtest(${ARGV})
-    return()
   endif()
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE predstop::predstop predstop_warnings GTest::gtest_main
-                        ${ARG_LIBS})
-  # Its operator new forwards to malloc on purpose; GCC flags that only in this build.
-  target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)
-  add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
 predstop_add_malloc_counting_gtest(test_no_allocation test_no_allocation.cpp)
 
-# The core must build for drives without exceptions or RTTI, warnings as errors.
-add_executable(core_strict_compile core_strict_compile.cpp)
-target_link_libraries(core_strict_compile PRIVATE predstop::predstop)
-target_compile_options(core_strict_compile PRIVATE
-  -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
-add_test(NAME core_strict_compile COMMAND core_strict_compile)
+# Build and packaging checks: they test the compiler flags a drive uses and the installed
+# package, not memory safety, so a sanitizer build (PREDSTOP_SANITIZE) leaves them to the plain one.
+if(NOT PREDSTOP_SANITIZE)
+  # The core must build for drives without exceptions or RTTI, warnings as errors.
+  add_executable(core_strict_compile core_strict_compile.cpp)
+  target_link_libraries(core_strict_compile PRIVATE predstop::predstop)
+  target_compile_options(core_strict_compile PRIVATE
+    -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
+  add_test(NAME core_strict_compile COMMAND core_strict_compile)
 
-# Install predstop into a temporary prefix and build examples/consumer against it.
-add_test(NAME installed_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DPREDSTOP_BINARY_DIR=${PROJECT_BINARY_DIR}
-    -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_consumer
-    -DCMAKE_GENERATOR=${CMAKE_GENERATOR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_consumer.cmake)
-set_tests_properties(installed_consumer PROPERTIES TIMEOUT 600)
+  # Install predstop into a temporary prefix and build examples/consumer against it.
+  add_test(NAME installed_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DPREDSTOP_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_consumer
+      -DCMAKE_GENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_consumer.cmake)
+  set_tests_properties(installed_consumer PROPERTIES TIMEOUT 600)
+endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/magnet_tests.cmake OPTIONAL)

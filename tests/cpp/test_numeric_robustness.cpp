@@ -583,7 +583,8 @@ TYPED_TEST(NumericRobustness, BrakingLearnerFitIsFiniteWithHugeSpikes) {
 
 // Found by tests/fuzz: a stop whose samples end inside the dead time says nothing about a and
 // τ_b; in float the 1e-12 regularization of that direction is below the resolution and the
-// "alone" σ were NaN. They are the regularization's 1e6 prior σ (or what double resolves).
+// "alone" σ were NaN. They are finite and far above the prior's: the rest angle from the given
+// command state is one equation in a, τ_d, τ_b, which float resolves no better than that.
 TEST(NumericRobustnessFloat, BrakingLearnerAloneStdOfAStopThatEndsInTheDeadTime) {
   predstop::BrakingLearner<float, 64> l;
   ASSERT_EQ(l.configure({}), Status::Ok);
@@ -591,7 +592,8 @@ TEST(NumericRobustnessFloat, BrakingLearnerAloneStdOfAStopThatEndsInTheDeadTime)
   const predstop::BrakingModel<float> s = l.last_fit().alone_std;
   EXPECT_TRUE(std::isfinite(s.deceleration) && std::isfinite(s.dead_time) &&
               std::isfinite(s.brake_lag));
-  EXPECT_GT(s.deceleration, 1e5f);  // nothing learned about a
+  // This stop alone does not pin a: σ beyond 10 prior σ (15 rad/s²).
+  EXPECT_GT(s.deceleration, 10.0f * l.params().prior_std.deceleration);
 }
 
 // Found by tests/fuzz: rest_angle − target of two finite angles overflowed, last_error() Inf.

@@ -88,12 +88,18 @@ struct BrakingLearnerParams {
   //! A trend of a per stop (a brake that fades, a load that creeps): σ of the trend before the
   //! first stop (0: no trend, the random walk alone) and its own random walk per stop
   //! [rad/s² per stop]. The trend carries a forward between stops: a_next = a + ȧ.
-  Scalar trend_prior_std{Scalar(0.3)};
+  //! 0.1 (not wider): a trend still unsure after a few stops, carried forward, is noise on a
+  //! constant plant.
+  Scalar trend_prior_std{Scalar(0.1)};
   Scalar trend_drift_std{Scalar(0.02)};
   Scalar brake_share{Scalar(0.9)};         //!< a_b/a, the part that lags (brake_share_of) [1]
   Scalar angle_noise_std{Scalar(1e-3)};    //!< σ of one angle sample [rad]
-  Scalar angle_prior_std{Scalar(0.02)};    //!< σ of the angle given at the command [rad]
-  Scalar speed_prior_std{Scalar(0.3)};     //!< σ of the speed given at the command [rad/s]
+  //! σ of the angle and speed given at the command (the observer's θ̂, ω̂ the stop was predicted
+  //! from) [rad], [rad/s]. About the observer's own error (a current observer: ω̂ ≈ 0.003 rad/s
+  //! rms at 1 kHz): the fit then explains the stop from the state the predictor used, instead of
+  //! trading a, τ_d, τ_b against a speed the predictor never saw.
+  Scalar angle_prior_std{Scalar(1e-3)};
+  Scalar speed_prior_std{Scalar(0.01)};
   Scalar rest_angle_std{Scalar(5e-4)};     //!< σ of the final rest angle given (0: not used) [rad]
   Scalar robust_threshold{Scalar(3)};      //!< Huber threshold in σ: spikes are down-weighted [1]
   int iterations{30};                      //!< Levenberg–Marquardt iterations per stop
