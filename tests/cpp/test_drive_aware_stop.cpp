@@ -177,6 +177,40 @@ TEST(DriveAwareStop, FloatAgreesWithDouble) {
   }
 }
 
+// The learner across stops takes the drive's acceleration through the dead time from here: in
+// the start ramp (accelerating, the PI still settling) the onset speed is the truth's one dead
+// time later, not ω̂ + α̂·τ_d (the ramp ends inside the dead time).
+TEST(DriveAwareStop, OnsetSpeedIsTheDrivesSpeedOneDeadTimeLater) {
+  DriveAwareStopParams<double> p;
+  p.stop.target = 50.0;  // far: no command during this test
+  p.stop.coulomb_torque = 2e-3;
+  p.drive.cruise_speed = 4.0;
+  DriveAwareStop<double> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  EXPECT_TRUE(std::isnan(stop.onset_speed()));
+  DriveModel<double> truth;
+  ASSERT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+  const int dead_samples = static_cast<int>(std::lround(p.stop.dead_time / p.stop.sample_period));
+  DriveState<double> s{};
+  double worst_tangent = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * p.stop.sample_period;
+    const double alpha = truth.acceleration(s);
+    ASSERT_EQ(stop.step({t, s.angle, s.speed, alpha}, {s.reference, s.integral, s.current, 0.0}).kind,
+              CommandKind::Drive);
+    DriveState<double> ahead = s;
+    for (int j = 0; j < dead_samples; ++j) truth.propagate_sample(ahead, truth.drive_update(ahead));
+    if (s.speed > 0.0) {
+      EXPECT_NEAR(stop.onset_speed(), ahead.speed, 1e-9) << t;
+      worst_tangent = std::max(worst_tangent, std::abs(s.speed + alpha * p.stop.dead_time - ahead.speed));
+    }
+    truth.propagate_sample(s, truth.drive_update(s));
+  }
+  EXPECT_GT(worst_tangent, 0.05);  // the tangent misses it by > 0.05 rad/s somewhere in the ramp
+  stop.reset();
+  EXPECT_TRUE(std::isnan(stop.onset_speed()));
+}
+
 TEST(DriveAwareStop, TooCloseBrakesAtOnceAndReportsTheOvershoot) {
   DriveAwareStopParams<double> p;
   p.stop.target = 0.05;

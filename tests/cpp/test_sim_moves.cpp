@@ -178,6 +178,21 @@ TEST(SimMoves, AdaptationReducesTheErrorOnTheMismatchCase) {
   EXPECT_DOUBLE_EQ(b.moves[3].belief.dead_time, b.moves[2].estimate.dead_time);
 }
 
+// At 300 °/s a 90° move fires as its start ramp ends: the drive's acceleration through the dead
+// time is the drive-aware stop's closed loop, not the observer's α̂ at the command. Given α̂, the
+// learner fitted a model that the stop then used to land +0.5° on every late move.
+TEST(SimMoves, TheLearnerTakesTheDrivesAccelerationThroughTheDeadTimeFromTheStop) {
+  ps::ExperimentConfig c = mismatch(10, ps::AdaptationKind::Braking);
+  c.drive.cruise_speed_rad_s = 300.0 * kDeg;
+  ps::Experiment e(c);
+  const ps::Result r = e.run();
+  ASSERT_EQ(r.moves.size(), 10u);
+  double mean = 0.0;
+  for (std::size_t m = 5; m < 10; ++m) mean += r.moves[m].final_error_rad / 5.0;
+  EXPECT_LT(std::abs(mean), 0.2 * kDeg);
+  EXPECT_LT(worst_late_error(r, 5), 0.35 * kDeg);
+}
+
 TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThem) {
   ps::ExperimentConfig c = mismatch(4, ps::AdaptationKind::Braking);
   c.sequence.cruise_speeds_rad_s = {4.5, 2.0, 4.0, 5.0};  // transients: where J matters

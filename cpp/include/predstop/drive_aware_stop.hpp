@@ -106,6 +106,7 @@ class DriveAwareStop {
   void reset() noexcept {
     life_.reset();
     average_.reset();
+    onset_speed_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -160,6 +161,7 @@ class DriveAwareStop {
     };
 
     const Scalar late = miss(Scalar(0));
+    onset_speed_ = model_.state_after(first, v_first, dead_time_phase_).speed;
     // Finite but absurd signals (e.g. a current of 1e30 A) can overflow the model: fault, brake.
     if (!is_finite(late)) return life_.numeric_fault();
     const Scalar stop_now = target + dir * late;
@@ -167,7 +169,7 @@ class DriveAwareStop {
     if (late >= Scalar(0)) {
       if (!smoothing) return life_.checked(life_.schedule(t, t, stop_now, late));  // brake now
       // The command instant was passed about late/|ω| ago: average that instant.
-      const Scalar w = std::abs(model_.state_after(first, v_first, dead_time_phase_).speed);
+      const Scalar w = std::abs(onset_speed_);
       const Scalar passed = w > Scalar(0) ? late / w : Scalar(0);
       return decide(t, t - passed, stop_now, late);
     }
@@ -194,6 +196,10 @@ class DriveAwareStop {
 
   StopPhase phase() const noexcept { return life_.phase; }
   Status fault_reason() const noexcept { return life_.fault_reason; }
+  //! Speed the drive's loop reaches one dead time after the last driving sample, the brake fired
+  //! then (signed) [rad/s]: (onset_speed() − ω̂)/τ_d is the acceleration the stop predicts through
+  //! the dead time. NaN before the first prediction.
+  Scalar onset_speed() const noexcept { return onset_speed_; }
   const DriveAwareStopParams<Scalar>& params() const noexcept { return params_; }
   const DriveModel<Scalar>& model() const noexcept { return model_; }
 
@@ -278,6 +284,7 @@ class DriveAwareStop {
   Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
   int horizon_samples_{0};
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
+  Scalar onset_speed_{std::numeric_limits<Scalar>::quiet_NaN()};  // see onset_speed()
   bool configured_{false};
 };
 

@@ -800,12 +800,21 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       if (r.actuation_time_s <= t) actuate();
       // The learner's braking phase: from the command instant, on the measured angle.
       cutoff_.arm(r.brake_fire_time_s);
-      if (learning)
+      if (learning) {
+        // The drive's acceleration through the dead time as the stop predicted it: the drive-aware
+        // stop's chord to its onset speed (its closed loop, so that the learner fits the model
+        // the stop uses), else the observer's α̂ at the command.
+        const double td = move.predictive.dead_time;
+        const double onset = drive_aware_.onset_speed();
+        const double chord = (onset - est.speed) / td;
+        const double acceleration =
+            config_.predictor == PredictorKind::DriveModel && td > 0.0 && std::isfinite(chord)
+                ? chord
+                : (std::isfinite(est.acceleration) ? est.acceleration : 0.0);
         stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
                                              est.angle + est.speed * (r.brake_fire_time_s - t),
-                                             est.speed,
-                                             std::isfinite(est.acceleration) ? est.acceleration
-                                                                             : 0.0) == Status::Ok;
+                                             est.speed, acceleration) == Status::Ok;
+      }
     }
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
     const BrakeCheck<double>& brake =
