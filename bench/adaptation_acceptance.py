@@ -5,7 +5,8 @@ move sequences through predstop.experiments, each case over seeded runs:
              nominal; 10 moves; p99 |final error| of moves 6–10 and first move |error|, with and
              without adaptation (and the terminal-correction baseline)
   speeds     the same plant, each move's cruise speed drawn from 60–300 °/s; moves 6–10 p99
-  fade       brake torque −2 % per move over 20 moves (nominal model): worst |error| after move 5
+  fade       brake torque −2 % per move over 20 moves (nominal model, brake monitor off): worst
+             |error| after move 5; with the monitor on, the sequences that end in a BrakeFault
   nominal    paper, 10-move sequences over --nominal-runs seeds, adaptation on vs off: p99
              |final error| of moves 6–10 and of all moves (one move alone is the same either way:
              the learner acts only between moves)
@@ -89,11 +90,21 @@ def main() -> None:
         for kind in ("on", "off"):
             runs = _all(pool, MISMATCH + SPEEDS + ["motion.moves=10", f"controller.adaptation={kind}"], seeds)
             out[f"speeds_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
-            runs = _all(pool, ["motion.moves=20", "brake.fade_per_move_pct=2", f"controller.adaptation={kind}"], seeds)
+            # The learner's case: the monitor off, so that every sequence runs its 20 moves (with it
+            # on, a sequence ends at its first BrakeFault; counted below).
+            runs = _all(pool, ["motion.moves=20", "brake.fade_per_move_pct=2", "brake.monitor=off",
+                               f"controller.adaptation={kind}"], seeds)
+            out[f"fade_{kind}_moves_run"] = sum(len(run) for run in runs)
             errors = _errors(runs, 6, 20)
             out[f"fade_{kind}_moves6_20_max_deg"] = (max(abs(e) for e in errors)
                                                      if all(e is not None for e in errors) else math.inf)
             out[f"fade_{kind}_moves6_20_p99_deg"] = _p99(errors)
+        # The same fade with the brake monitor on (as `paper`): sequences that end in a BrakeFault
+        # before move 20, and the plant's brake torque (share of nominal) in their last move.
+        runs = _all(pool, ["motion.moves=20", "brake.fade_per_move_pct=2", "controller.adaptation=on"], seeds)
+        ended = [run for run in runs if len(run) < 20]
+        out["fade_monitor_on_sequences_ended"] = len(ended)
+        out["fade_monitor_on_ended_at_moves"] = sorted(run[-1]["move"] for run in ended)
         nominal = range(1, a.nominal_runs + 1)
         for kind in ("on", "off"):
             runs = _all(pool, ["motion.moves=10", f"controller.adaptation={kind}"], nominal)
@@ -135,7 +146,7 @@ def main() -> None:
         print(json.dumps(out, indent=2, sort_keys=True))
     else:
         for k, v in out.items():
-            print(f"{k:<44}{v:10.4f}")
+            print(f"{k:<44}{v:10.4f}" if isinstance(v, (int, float)) else f"{k:<44}{v}")
 
 
 def render(out: dict[str, float], a: argparse.Namespace) -> str:
@@ -162,6 +173,12 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
         "|---|---|---|---|",
         *(f"| {name} | {deg(off)} | {deg(on)} | {target} |" for name, off, on, target in rows),
         f"| mismatch, terminal-correction baseline, moves 6–10 | | {deg('mismatch_terminal_moves6_10_p99_deg')} | |",
+        "",
+        f"The fade case runs with the brake monitor off ({out['fade_on_moves_run']} of {20 * a.seeds} moves "
+        f"run). With it on (as in `paper`), {out['fade_monitor_on_sequences_ended']} of {a.seeds} sequences "
+        "end in a BrakeFault before move 20, at move (brake torque there, % of nominal) "
+        + ", ".join(f"{m} ({100 * 0.98 ** (m - 1):.1f} %)" for m in out["fade_monitor_on_ended_at_moves"])
+        + "; the monitor's threshold, 68 % of the nominal (T_b + T_c)/J, is a brake at about 65 %.",
         "",
         "First stop on the mismatch plant, one move, by predictive mode (blend: p99 ≤ 0.2°, stop time "
         "within 1.3× of brake mode):",
