@@ -260,6 +260,8 @@ void bind_bridge_cutoff(py::module_& m) {
       .def("update", &C::update, py::arg("time"), py::arg("current"), "one current sample [s, A]")
       .def_property_readonly("detected", &C::detected)
       .def_property_readonly("cutoff_time", &C::cutoff_time, "[s]; NaN until detected")
+      .def_property_readonly("dead_time", &C::dead_time,
+                             "cutoff_time − the armed command instant [s]; NaN until detected")
       .def_property_readonly("cutoff_std", &C::cutoff_std, "σ of the cut-off instant [s]");
 }
 

@@ -2178,6 +2178,11 @@ class BridgeCutoff:
         [s]; NaN until detected
         """
     @property
+    def dead_time(self) -> float:
+        """
+        cutoff_time − the armed command instant [s]; NaN until detected
+        """
+    @property
     def detected(self) -> bool:
         ...
 class LoadKind:

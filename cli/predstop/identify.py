@@ -313,7 +313,7 @@ def _observed_dead_time(stop: StopLog, params: "_core.BridgeCutoffParams") -> tu
     for t, i in zip(stop.cutoff_time_s, stop.cutoff_current_a):
         cutoff.update(float(t), float(i))
         if cutoff.detected:
-            return max(cutoff.cutoff_time - stop.command_time_s, 0.0), cutoff.cutoff_std
+            return cutoff.dead_time, cutoff.cutoff_std
     return None
 
 

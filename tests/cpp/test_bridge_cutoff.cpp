@@ -55,6 +55,7 @@ TEST(BridgeCutoff, DatesTheCutWithinItsSigmaAtAnyPhaseAndSign) {
       EXPECT_LT(d.cutoff_std(), 0.4 * kTs);
       worst_z = std::max(worst_z, std::abs(d.cutoff_time() - t_cut) / d.cutoff_std());
       EXPECT_NEAR(d.cutoff_time(), t_cut, 0.5 * kTs) << level << " " << phase;
+      EXPECT_DOUBLE_EQ(d.dead_time(), d.cutoff_time() - 0.5);  // armed at the command, 0.5 s
     }
   }
   EXPECT_GE(detected, 26);  // of 30: a cut just before a sample may be passed over
@@ -95,6 +96,7 @@ TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
   for (int k = 0; k < 50; ++k) d.update(k * kTs, k < 20 ? 0.1 : 0.0);
   EXPECT_FALSE(d.detected());
   EXPECT_TRUE(std::isnan(d.cutoff_time()));
+  EXPECT_TRUE(std::isnan(d.dead_time()));
   // Configured, with NaN samples in between: still dated right.
   ASSERT_EQ(d.configure(BridgeCutoffParams<double>{}), Status::Ok);
   d.arm(0.0);

@@ -127,6 +127,9 @@ class BridgeCutoff {
   bool detected() const noexcept { return detected_; }
   //! The cut-off instant [s] (NaN until detected()).
   Scalar cutoff_time() const noexcept { return detected_ ? candidate_ : nan(); }
+  //! The dead time the cut-off shows: cutoff_time() − the armed command instant (>= 0, the cut
+  //! is never dated before it) [s]; NaN until detected(). One dead time for bridge and brake.
+  Scalar dead_time() const noexcept { return detected_ ? candidate_ - command_time_ : nan(); }
   //! σ of the cut-off instant [s] (NaN until detected()).
   Scalar cutoff_std() const noexcept { return detected_ ? candidate_std_ : nan(); }
   const BridgeCutoffParams<Scalar>& params() const noexcept { return params_; }

@@ -247,8 +247,9 @@ class CurrentObserver {
       angle_ = measured_angle;  // re-lock: the jump persisted, it is real
       return Status::Ok;
     }
-    narrow(time);
-    widen(innovation);
+    // The poles of this sample: the pair's (narrowing) and the disturbance's (gated).
+    const bool narrowing = narrow(time);
+    if (narrowing || gated()) gains(pair_bandwidth_, disturbance_pole(innovation));
     angle_ += k1_ * innovation;
     speed_ += k2_ * innovation;
     disturbance_ += k3_ * innovation;
@@ -284,20 +285,20 @@ class CurrentObserver {
     k3_ = q * q * (Scalar(1) - pd) / (ts * ts);
   }
 
-  //! bw(τ) while the shaft moves (see cruise_bandwidth); back to bw when it sticks. The start
-  //! (breakaway, the speed loop's transient) needs the wide pole, the cruise the narrow one. The
-  //! d pole stays at disturbance_bandwidth (narrowing it from bw as well, over 0.1 s, was worse
-  //! on every acceptance sweep of the envelope: p99 0.069–0.117° → 0.082–0.154°).
-  void narrow(Scalar time) noexcept {
+  //! bw(τ) of the angle/speed pair while the shaft moves (see cruise_bandwidth), into
+  //! pair_bandwidth_; back to bw when it sticks. The start (breakaway, the speed loop's
+  //! transient) needs the wide pole, the cruise the narrow one. The d pole stays at
+  //! disturbance_bandwidth (narrowing it from bw as well, over 0.1 s, was worse on every
+  //! acceptance sweep of the envelope: p99 0.069–0.117° → 0.082–0.154°). Returns whether the
+  //! gains must follow (narrowing configured, and the pair's pole moved or came back).
+  bool narrow(Scalar time) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
-    if (!(p.cruise_bandwidth > Scalar(0))) return;
+    if (!(p.cruise_bandwidth > Scalar(0))) return false;
     if (std::abs(speed_) < p.stick_speed) {
-      if (moving_) {
-        pair_bandwidth_ = p.bandwidth;
-        gains(pair_bandwidth_, p.disturbance_bandwidth);
-      }
+      const bool was_moving = moving_;
+      pair_bandwidth_ = p.bandwidth;
       moving_ = false;
-      return;
+      return was_moving;
     }
     if (!moving_) {
       moving_ = true;
@@ -306,24 +307,28 @@ class CurrentObserver {
     const Scalar tau = time - moving_since_;
     pair_bandwidth_ =
         p.cruise_bandwidth + (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time);
-    gains(pair_bandwidth_, p.disturbance_bandwidth);
+    return true;
   }
 
-  //! The d pole while the innovations are biased (see disturbance_gate): their mean m and mean
-  //! square ⟨e²⟩, both over kInnovationWindow (β = Ts/T), give z = |m|/σ_m with
+  //! A slow d pole with its gate (disturbance_gate and disturbance_bandwidth > 0).
+  bool gated() const noexcept {
+    return params_.disturbance_gate > Scalar(0) && params_.disturbance_bandwidth > Scalar(0);
+  }
+
+  //! bw_d of this sample while the innovations are biased (see disturbance_gate): their mean m
+  //! and mean square ⟨e²⟩, both over kInnovationWindow (β = Ts/T), give z = |m|/σ_m with
   //! σ_m² = ⟨e²⟩·β/(2 − β), the variance of that mean for white innovations;
-  //! bw_d(z) = bw_d + (bw − bw_d)·clamp(z/g − 1, 0, 1).
-  void widen(Scalar innovation) noexcept {
+  //! bw_d(z) = bw_d + (bw − bw_d)·clamp(z/g − 1, 0, 1). Without the gate: bw_d.
+  Scalar disturbance_pole(Scalar innovation) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
-    if (!(p.disturbance_gate > Scalar(0)) || !(p.disturbance_bandwidth > Scalar(0))) return;
+    if (!gated()) return p.disturbance_bandwidth;
     const Scalar beta = std::min(Scalar(1), p.sample_period / Scalar(kInnovationWindow));
     innovation_mean_ += beta * (innovation - innovation_mean_);
     innovation_power_ += beta * (innovation * innovation - innovation_power_);
     innovation_weight_ += beta * (Scalar(1) - innovation_weight_);  // 1 − (1 − β)^k
     if (!is_finite(innovation_power_)) {  // an absurd (finite) innovation overflowed e²
       innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
-      gains(pair_bandwidth_, pair_bandwidth_);  // judged afresh; wide meanwhile
-      return;
+      return pair_bandwidth_;  // judged afresh; wide meanwhile
     }
     // ⟨e²⟩ unbiased for its start from 0, so that the first samples of a move are judged too.
     const Scalar power = innovation_power_ / innovation_weight_;
@@ -333,8 +338,7 @@ class CurrentObserver {
       const Scalar z = std::abs(innovation_mean_) / spread;
       share = std::min(Scalar(1), std::max(Scalar(0), z / p.disturbance_gate - Scalar(1)));
     }
-    gains(pair_bandwidth_, p.disturbance_bandwidth +
-                               (pair_bandwidth_ - p.disturbance_bandwidth) * share);
+    return p.disturbance_bandwidth + (pair_bandwidth_ - p.disturbance_bandwidth) * share;
   }
 
   CurrentObserverParams<Scalar> params_{};

@@ -834,8 +834,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       if (config_.adaptation.bridge_cutoff && !cutoff_.detected()) {
         cutoff_.update(t, current);
         if (cutoff_.detected())
-          learner_.observe_dead_time(std::max(cutoff_.cutoff_time() - r.brake_fire_time_s, 0.0),
-                                     cutoff_.cutoff_std());
+          learner_.observe_dead_time(cutoff_.dead_time(), cutoff_.cutoff_std());
       }
     }
     double voltage = plant.back_emf_v_s_per_rad * omega;  // disabled bridge
