@@ -805,12 +805,12 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
         // stop's chord to its onset speed (its closed loop, so that the learner fits the model
         // the stop uses), else the observer's α̂ at the command.
         const double td = move.predictive.dead_time;
-        const double onset = drive_aware_.onset_speed();
-        const double chord = (onset - est.speed) / td;
-        const double acceleration =
-            config_.predictor == PredictorKind::DriveModel && td > 0.0 && std::isfinite(chord)
-                ? chord
-                : (std::isfinite(est.acceleration) ? est.acceleration : 0.0);
+        const double chord = config_.predictor == PredictorKind::DriveModel && td > 0.0
+                                 ? (drive_aware_.onset_speed() - est.speed) / td
+                                 : kNaN;
+        const double acceleration = std::isfinite(chord) ? chord
+                                    : std::isfinite(est.acceleration) ? est.acceleration
+                                                                      : 0.0;
         stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
                                              est.angle + est.speed * (r.brake_fire_time_s - t),
                                              est.speed, acceleration) == Status::Ok;
