@@ -172,9 +172,12 @@ TEST(SimMoves, AdaptationReducesTheErrorOnTheMismatchCase) {
   EXPECT_NEAR(b.moves.back().estimate.deceleration, truth, 0.08 * truth);
   EXPECT_GT(b.moves.back().estimate_std.deceleration, 0.0);
   EXPECT_LT(b.moves.back().estimate_std.deceleration, b.moves[0].estimate_std.deceleration);
-  // The belief used in move m is the estimate after move m − 1 with its trend carried forward.
-  EXPECT_NEAR(b.moves[3].belief.deceleration,
-              b.moves[2].estimate.deceleration + b.moves[2].estimate_trend, 1e-9);
+  // The belief used in move m is the estimate after move m − 1 with (a share of) its trend
+  // carried forward: between the estimate and the estimate plus the whole trend.
+  const double carried = b.moves[3].belief.deceleration - b.moves[2].estimate.deceleration;
+  const double trend = b.moves[2].estimate_trend;
+  EXPECT_GE(carried * (trend < 0.0 ? -1.0 : 1.0), -1e-9);
+  EXPECT_LE(std::abs(carried), std::abs(trend) + 1e-9);
   EXPECT_DOUBLE_EQ(b.moves[3].belief.dead_time, b.moves[2].estimate.dead_time);
 }
 
@@ -281,9 +284,10 @@ TEST(SimMoves, FrozenAndResetAdaptation) {
   const ps::Result first = e.run();
   EXPECT_EQ(e.learner().stops(), 3);
   // The belief carries over into the next run, as a drive's would.
+  const double next = e.learner().predicted_model().deceleration;
+  EXPECT_NE(next, predstop::braking_model_of(e.config().predictive, 1.0).deceleration);
   const ps::Result second = e.run();
-  EXPECT_NEAR(second.moves[0].belief.deceleration,
-              first.moves[2].estimate.deceleration + first.moves[2].estimate_trend, 1e-9);
+  EXPECT_NEAR(second.moves[0].belief.deceleration, next, 1e-9);
   e.reset_adaptation();
   EXPECT_EQ(e.learner().stops(), 0);
   e.set_adaptation_frozen(true);

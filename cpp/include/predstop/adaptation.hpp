@@ -150,6 +150,13 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
   return Status::Ok;
 }
 
+//! The learned trend of a is carried forward only where it stands out of its own σ: none within
+//! kTrendGate σ, all beyond 2·kTrendGate σ (BrakingLearner::carried_trend). At 1 or 2 σ the trend's
+//! noise still reached a constant plant (nominal moves 6–10 p99 0.071° against 0.052° off);
+//! at 3: 0.071° (0.070° against 0.055° on seeds 201–400), mismatch 0.079–0.096° on four seed
+//! sets, a 2 %/move fade still followed (0.134°).
+inline constexpr double kTrendGate = 3.0;
+
 //! What the last stop told the learner (inspection).
 template <class Scalar>
 struct BrakingFit {
@@ -312,7 +319,7 @@ class BrakingLearner {
   BrakingModel<Scalar> predicted_model() const noexcept {
     BrakingModel<Scalar> m = model();
     if (!frozen_) {
-      const Scalar a = m.deceleration + trend_;
+      const Scalar a = m.deceleration + carried_trend();
       const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
       m.deceleration = a < lo ? lo : (a > hi ? hi : a);
     }
@@ -331,6 +338,18 @@ class BrakingLearner {
   static Scalar onset_speed(Scalar w0, Scalar td, Scalar drive_acceleration = Scalar(0)) noexcept {
     const Scalar w = w0 + drive_acceleration * td;
     return w > Scalar(0) ? w : Scalar(0);
+  }
+
+  //! The trend carried into the next stop: ȧ where it stands out of its σ, shrunk towards 0
+  //! where it does not (z = |ȧ|/σ_ȧ: none at z <= kTrendGate, all from 2·kTrendGate on). A trend
+  //! still within its noise, carried forward, is noise on a constant plant.
+  Scalar carried_trend() const noexcept {
+    const Scalar sd = std::sqrt(trend_var_);
+    if (!(sd > Scalar(0))) return trend_;
+    const Scalar z = std::abs(trend_) / sd;
+    const Scalar g = Scalar(kTrendGate);
+    const Scalar share = z <= g ? Scalar(0) : (z >= Scalar(2) * g ? Scalar(1) : z / g - Scalar(1));
+    return share * trend_;
   }
 
   //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad]:
@@ -411,7 +430,7 @@ class BrakingLearner {
     Scalar trend_var = trend_var_;
     if (!frozen_) {
       // The trend: a ← a + ȧ (F = [I e₀; 0 1]), then its own random walk.
-      prior_mean(0) += trend_;
+      prior_mean(0) += carried_trend();
       prior_cov.col(0) += trend_cov_;
       prior_cov.row(0) += trend_cov_.transpose();
       prior_cov(0, 0) += trend_var_;
