@@ -130,6 +130,10 @@ void bind_learner(py::module_& m) {
           py::arg("time"), py::arg("angle"), "add_sample over arrays → samples accepted")
       .def("finish_stop", &BL::finish_stop, py::arg("rest_angle"))
       .def("model", &BL::model)
+      .def("carried_model", &BL::carried_model,
+           "the prior plus the learned change where it stands out of its σ (kModelGate)")
+      .def("predicted_model", &BL::predicted_model,
+           "the belief for the next stop: carried_model() with the carried trend of a")
       .def("std_dev", &BL::std_dev)
       .def("covariance",
            [](const BL& self) {
@@ -177,6 +181,8 @@ void bind_drive_identifier(py::module_& m) {
       .def_readwrite("resisting_min", &DIP::resisting_min, "[N·m]")
       .def_readwrite("resisting_max", &DIP::resisting_max, "[N·m]")
       .def_readwrite("current_noise_std", &DIP::current_noise_std, "[A]")
+      .def_readwrite("acceleration_noise_std", &DIP::acceleration_noise_std,
+                     "σ of the noise on α̂ [rad/s²] (0: α̂ exact)")
       .def_readwrite("forgetting", &DIP::forgetting, "λ per sample")
       .def_readwrite("current_filter_time", &DIP::current_filter_time, "[s]")
       .def_readwrite("sample_period", &DIP::sample_period, "[s]")
@@ -230,6 +236,14 @@ void bind_drive_identifier(py::module_& m) {
       .def_property_readonly("resisting_torque_std", &DI::resisting_torque_std, "[N·m]")
       .def_property_readonly("last_speed", &DI::last_speed, "[rad/s]")
       .def_property_readonly("updates", [](const DI& d) { return d.estimator().updates(); })
+      .def(
+          "carried_estimate",
+          [](const DI& d) {
+            const auto x = d.carried_estimate();
+            return py::make_tuple(x(0), x(1));
+          },
+          "(J [kg·m²], T_resist [N·m]) that apply() uses: the priors plus the identified change "
+          "where it stands out of its covariance")
       .def("apply", &DI::apply, py::arg("params"), py::arg("direction"));
 }
 

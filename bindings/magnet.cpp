@@ -68,6 +68,8 @@ void bind_tracking_observer(py::module_& m) {
                      "[s]; needs (tf + Ts)·bw >= 2")
       .def_readwrite("outlier_gate", &OP::outlier_gate, "[rad], 0 = off")
       .def_readwrite("max_consecutive_outliers", &OP::max_consecutive_outliers);
+  m.def("acceleration_noise_gain", &acceleration_noise_gain<double>, py::arg("params"),
+        "σ of α̂ per unit σ of white angle noise [rad/s² per rad]");
   py::class_<TO>(m, "TrackingObserver")
       .def(py::init([](const OP& p) {
              TO o;

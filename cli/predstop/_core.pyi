@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -1825,6 +1825,10 @@ class BrakingLearner:
         ...
     def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex, acceleration: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Status:
         ...
+    def carried_model(self) -> BrakingModel:
+        """
+        the prior plus the learned change where it stands out of its σ (kModelGate)
+        """
     def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         covariance of (a [rad/s²], τ_d [s], τ_b [s])
@@ -1838,6 +1842,10 @@ class BrakingLearner:
     def observe_dead_time(self, dead_time: typing.SupportsFloat | typing.SupportsIndex, std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
         a direct measurement of this stop's dead time and its σ [s]
+        """
+    def predicted_model(self) -> BrakingModel:
+        """
+        the belief for the next stop: carried_model() with the carried trend of a
         """
     def reset(self) -> None:
         ...
@@ -1916,6 +1924,14 @@ class DriveIdentifierParams:
     in-move identification of J and T_resist
     """
     def __init__(self) -> None:
+        ...
+    @property
+    def acceleration_noise_std(self) -> float:
+        """
+        σ of the noise on α̂ [rad/s²] (0: α̂ exact)
+        """
+    @acceleration_noise_std.setter
+    def acceleration_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def current_filter_time(self) -> float:
@@ -2053,6 +2069,10 @@ class DriveIdentifier:
         ...
     def apply(self, params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
         ...
+    def carried_estimate(self) -> tuple[float, float]:
+        """
+        (J [kg·m²], T_resist [N·m]) that apply() uses: the priors plus the identified change where it stands out of its covariance
+        """
     def reset(self) -> None:
         ...
     def set_frozen(self, frozen: bool) -> None:
@@ -3670,6 +3690,10 @@ class Experiment:
         """
         the terminal correction's state
         """
+def acceleration_noise_gain(params: TrackingObserverParams) -> float:
+    """
+    σ of α̂ per unit σ of white angle noise [rad/s² per rad]
+    """
 def brake_share_of(params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     a_b/a = T_b/(T_b + T_c ± T_L) [1]

@@ -20,6 +20,7 @@ predstop_add_gtest(test_pid test_pid.cpp)
 predstop_add_gtest(test_drive_aware_stop test_drive_aware_stop.cpp)
 predstop_add_gtest(test_identification test_identification.cpp)
 predstop_add_gtest(test_adaptation test_adaptation.cpp)
+predstop_add_gtest(test_significance_gate test_significance_gate.cpp)
 predstop_add_gtest(test_bridge_cutoff test_bridge_cutoff.cpp)
 # A suite that replaces malloc to count allocations. A sanitizer must own malloc (its allocator
 # detects the memory errors), so such a suite is built only without PREDSTOP_SANITIZE.

@@ -341,12 +341,18 @@ TEST(BrakingLearner, APlantOutsideTheBandStopsAtItsEdge) {
   EXPECT_NEAR(learner.model().deceleration, 80.0, 1e-9);
 }
 
+// The plant the learner's default prior describes (44 rad/s², 20 ms, 5 ms).
+Plant commissioned_plant(double share) {
+  Plant p;
+  p.a = 44.0;
+  p.share = share;
+  p.dead_time = 0.02;
+  p.lag = 0.005;
+  return p;
+}
+
 TEST(BrakingLearner, TracksBrakeFade) {
-  Plant plant;
-  plant.a = 44.0;
-  plant.share = 0.91;
-  plant.dead_time = 0.02;
-  plant.lag = 0.005;
+  Plant plant = commissioned_plant(0.91);
   BrakingLearner<double, 512> learner;
   auto p = nominal_params<double>(plant.share);
   p.drift_std = BrakingModel<double>{0.02 * 44.0, 2e-4, 2e-4};
@@ -392,6 +398,36 @@ TEST(BrakingLearner, TheTrendFollowsAFadeCloserThanTheRandomWalkAlone) {
     }
   }
   EXPECT_LT(lag_trend, 0.5 * lag_walk);
+}
+
+TEST(BrakingLearner, OnThePlantItWasCommissionedForTheStopKeepsThePrior) {
+  // The plant is the prior (44 rad/s², 20 ms, 5 ms): what the stops tell stays within the
+  // belief's σ, so the next stop is predicted with the commissioned model, not with the belief's
+  // noise (carried_model, kModelGate). A plant far from it (26 rad/s², 27 ms, 8 ms) is carried
+  // whole.
+  const Plant same = commissioned_plant(0.9);
+  int kept = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    BrakingLearner<double, 512> learner;
+    const auto p = nominal_params<double>(same.share);
+    ASSERT_EQ(learner.configure(p), Status::Ok);
+    for (unsigned k = 0; k < 5; ++k)
+      ASSERT_EQ(feed(learner, simulate(same, 2.0 + 0.5 * k, 100 * seed + k)), Status::Ok);
+    EXPECT_NE(learner.model().deceleration, p.prior.deceleration);  // it did learn something
+    const BrakingModel<double> next = learner.predicted_model();
+    // Never further from the prior than the belief, and on the segment between them.
+    EXPECT_LE(std::abs(next.deceleration - 44.0), std::abs(learner.model().deceleration - 44.0));
+    EXPECT_LE(std::abs(next.dead_time - 0.02), std::abs(learner.model().dead_time - 0.02));
+    if (next.deceleration == 44.0 && next.dead_time == 0.02 && next.brake_lag == 0.005) ++kept;
+  }
+  EXPECT_GE(kept, 8);  // z <= 3 in 3 dimensions: 97 % of the time for an honest σ
+  Plant far;
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(far.share)), Status::Ok);
+  for (unsigned k = 0; k < 3; ++k) ASSERT_EQ(feed(learner, simulate(far, 3.0, 40 + k)), Status::Ok);
+  EXPECT_EQ(learner.predicted_model().deceleration, learner.model().deceleration);
+  EXPECT_EQ(learner.predicted_model().dead_time, learner.model().dead_time);
+  EXPECT_EQ(learner.predicted_model().brake_lag, learner.model().brake_lag);
 }
 
 TEST(BrakingLearner, FreezeResetAndValidation) {

@@ -189,6 +189,41 @@ TEST(Rls, EstimateNeverLeavesThePlausibilityBand) {
   EXPECT_LT(rls.estimate()(1), -0.5);
 }
 
+TEST(Rls, AnEstimateThatTouchesTheBandOnTheWayIsNotBiasedByIt) {
+  // J and T of eq. 1 from a ramp (α = 25 rad/s², its noise 2 rad/s²) then a cruise: during the
+  // ramp only 25·J + T is known and Ĵ runs to the band's lower edge; at the end the batch
+  // solution (J 6.3e-4, inside the band) is what counts. Had the recursion's own state been
+  // projected onto the band, it would end at 8.8e-4.
+  RlsParams<double, 2> p;
+  p.prior << 5e-4, 2e-3;
+  p.prior_std << 2.5e-4, 5e-3;
+  p.lower << 2.5e-4, -0.01;
+  p.upper << 1e-3, 0.02;
+  p.noise_std = 1e-3;
+  p.max_covariance_trace = 1.0;
+  RecursiveLeastSquares<double, 2> rls;
+  ASSERT_EQ(rls.configure(p), Status::Ok);
+  Eigen::Matrix2d a = p.prior_std.cwiseAbs2().cwiseInverse().asDiagonal();
+  Eigen::Vector2d b = a * p.prior;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  bool touched = false;
+  for (int k = 0; k < 200; ++k) {
+    const double alpha = k < 100 ? 25.0 : 0.0;
+    const Eigen::Vector2d phi(alpha + 2.0 * g(rng), 1.0);
+    const double y = 6.5e-4 * alpha + 3e-3;
+    ASSERT_EQ(rls.update(phi, y), Status::Ok);
+    a += phi * phi.transpose() / 1e-6;
+    b += phi * y / 1e-6;
+    touched = touched || rls.estimate()(0) == p.lower(0);
+  }
+  EXPECT_TRUE(touched);
+  const Eigen::Vector2d batch = a.ldlt().solve(b);
+  ASSERT_GT(batch(0), p.lower(0));
+  EXPECT_NEAR(rls.estimate()(0), batch(0), 1e-6 * batch(0));
+  EXPECT_NEAR(rls.estimate()(1), batch(1), 1e-6 * std::abs(batch(1)));
+}
+
 TEST(Rls, FreezeAndResetAndValidation) {
   RecursiveLeastSquares<double, 3> rls;
   EXPECT_EQ(rls.update(Eigen::Vector3d(1, 0, 0), 1.0), Status::NotConfigured);
@@ -401,6 +436,72 @@ TEST(DriveIdentifier, AppliesToThePredictiveStopModel) {
   EXPECT_EQ(predstop::validate(adapted), Status::Ok);
   const auto reverse = id.apply(model, -1.0);
   EXPECT_EQ(reverse.load_torque, -adapted.load_torque);
+}
+
+TEST(DriveIdentifier, OnTheDriveItWasCommissionedForTheModelKeepsThePriors) {
+  // J and T_resist equal the priors: the identified change stays within the estimate's σ and
+  // the model keeps the priors exactly (carried_estimate, kIdentificationGate); J +30 % stands
+  // out and is carried whole.
+  SyntheticMove<double> same;
+  same.inertia = 5e-4;
+  same.resisting = 2e-3;
+  DriveIdentifier<double> id;
+  ASSERT_EQ(id.configure(same.params()), Status::Ok);
+  same.run(id, 400, 7);
+  EXPECT_NE(id.inertia(), 5e-4);
+  EXPECT_EQ(id.carried_estimate()(0), 5e-4);
+  EXPECT_EQ(id.carried_estimate()(1), 2e-3);
+  predstop::PredictiveStopParams<double> model;
+  model.coulomb_torque = 2e-3;
+  model.viscous_coefficient = 0.0;
+  EXPECT_EQ(id.apply(model, 1.0).inertia, 5e-4);
+  EXPECT_EQ(id.apply(model, 1.0).load_torque, 0.0);
+  SyntheticMove<double> heavier;  // 6.5e-4 kg·m², 3e-3 N·m
+  ASSERT_EQ(id.configure(heavier.params()), Status::Ok);
+  heavier.run(id, 400, 7);
+  EXPECT_EQ(id.carried_estimate(), id.estimator().estimate());
+}
+
+TEST(DriveIdentifier, NoisyAccelerationIsTheRegressorsOwnError) {
+  // The same move, α̂ with white noise of 2 rad/s²: told only of the current's noise, its outlier
+  // gate rejects the noisy samples in bursts and its σ claims far less than its error; told of
+  // α̂'s noise too (J₀·σ_α on the torque), it weighs them as they are.
+  SyntheticMove<double> move;
+  double worst_blind = 0.0, worst_told = 0.0, worst_told_error = 0.0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    DriveIdentifier<double> blind, told;
+    DriveIdentifierParams<double> p = move.params();
+    p.current_filter_time = 0.0;  // α̂ below is α itself plus noise, not filtered
+    ASSERT_EQ(blind.configure(p), Status::Ok);
+    p.acceleration_noise_std = 2.0;
+    ASSERT_EQ(told.configure(p), Status::Ok);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    double w = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const double t = k * move.ts;
+      const double alpha = t < 0.1 ? 25.0 : 0.0;
+      w += alpha * move.ts;
+      DriveSample<double> s;
+      s.estimate = predstop::Estimate<double>{t, 0.0, w + 0.1, alpha + 2.0 * g(rng)};
+      s.current = (move.inertia * alpha + move.resisting) / move.kt;
+      s.sign_regressor = 1.0;
+      blind.update(s);
+      told.update(s);
+    }
+    worst_blind = std::max(worst_blind, std::abs(blind.inertia() - move.inertia) / blind.inertia_std());
+    worst_told = std::max(worst_told, std::abs(told.inertia() - move.inertia) / told.inertia_std());
+    worst_told_error = std::max(worst_told_error, std::abs(told.inertia() - move.inertia) / move.inertia);
+  }
+  EXPECT_GT(worst_blind, 20.0);  // its σ is no measure of its error (−8 % at σ 0.14 %)
+  // Told: within 5 % (what is left is α̂'s noise attenuating the regression, −2…−4 %), and its σ
+  // within a factor 6 of the error.
+  EXPECT_LT(worst_told_error, 0.05);
+  EXPECT_LT(worst_told, 6.0);
+  DriveIdentifierParams<double> bad;
+  bad.acceleration_noise_std = -1.0;
+  DriveIdentifier<double> id;
+  EXPECT_EQ(id.configure(bad), Status::InvalidMeasurementNoise);
 }
 
 TEST(DriveIdentifier, ValidationNamesTheField) {

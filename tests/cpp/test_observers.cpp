@@ -385,3 +385,34 @@ TYPED_TEST(ObserverParamsTest, TrackingRejectsInvalidParameters) {
 }
 
 }  // namespace
+
+TEST(TrackingObserver, AccelerationNoiseGainIsTheNoiseOnAlphaOfWhiteAngleNoise) {
+  // The 250 Hz identification observer (bw 100 rad/s, tf 10 ms) and the 1 kHz one: α̂'s σ over
+  // 200 000 samples of white angle noise against the gain × σ_θ.
+  for (const double ts : {4e-3, 1e-3}) {
+    TrackingObserverParams<double> p;
+    p.bandwidth = 100.0;
+    p.sample_period = ts;
+    p.acceleration_filter_time = 0.02;
+    const double gain = predstop::acceleration_noise_gain(p);
+    TrackingObserver<double> o;
+    ASSERT_EQ(o.configure(p), Status::Ok);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 1e-3);
+    double sum = 0.0, sum2 = 0.0;
+    const int n = 200000, settle = 2000;
+    for (int k = 0; k < n; ++k) {
+      o.update(k * ts, noise(rng));
+      if (k < settle) continue;
+      const double a = o.estimate().acceleration;
+      sum += a;
+      sum2 += a * a;
+    }
+    const double m = sum / (n - settle);
+    const double sd = std::sqrt(sum2 / (n - settle) - m * m);
+    EXPECT_NEAR(sd, gain * 1e-3, 0.03 * gain * 1e-3) << "Ts " << ts;
+  }
+  TrackingObserverParams<double> bad;
+  bad.bandwidth = -1.0;
+  EXPECT_EQ(predstop::acceleration_noise_gain(bad), 0.0);
+}

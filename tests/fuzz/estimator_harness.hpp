@@ -146,6 +146,12 @@ void run_rls(Report& rep, Reader& r) {
   }
 }
 
+//! v on the segment between lo and hi (either order).
+template <class S>
+bool between(S v, S lo, S hi) {
+  return v >= std::min(lo, hi) && v <= std::max(lo, hi);
+}
+
 template <class S>
 void check_identifier_state(Report& rep, const DriveIdentifier<S>& id,
                             const DriveIdentifierParams<S>& p, int k) {
@@ -156,6 +162,11 @@ void check_identifier_state(Report& rep, const DriveIdentifier<S>& id,
   rep.check(finite(id.inertia_std()) && finite(id.resisting_torque_std()),
             "identification std not finite", k);
   rep.check(finite(id.last_speed()) && id.last_speed() >= S(0), "last_speed not finite", k);
+  // What apply() uses: on the segment from the prior to the estimate, so inside the band too.
+  const auto c = id.carried_estimate();
+  rep.check(between(c(0), p.inertia_prior, id.inertia()) &&
+                between(c(1), p.resisting_prior, id.resisting_torque()),
+            "identification: carried estimate not between the prior and the estimate", k);
 }
 
 template <class S>
@@ -171,6 +182,7 @@ void run_identifier(Report& rep, Reader& r) {
   p.resisting_min = r.around<S>(-0.01);
   p.resisting_max = r.around<S>(0.02);
   p.current_noise_std = r.around<S>(0.01);
+  p.acceleration_noise_std = r.chance(128) ? S(0) : r.around<S>(0.5);
   p.forgetting = r.chance(60) ? S(1) : r.around<S>(0.999);
   p.current_filter_time = r.chance(128) ? S(0) : r.around<S>(0.02);
   p.sample_period = r.around<S>(1e-3);
@@ -414,6 +426,12 @@ void run_learner(Report& rep, Reader& r) {
                     finite(f.command_speed) && finite(f.predicted_rest) && finite(l.trend()) &&
                     finite(l.trend_std()),
                 "learner: Ok fit with a non-finite field");
+      const BrakingModel<S> carried = l.carried_model();
+      const BrakingModel<S> now = l.model();
+      rep.check(between(carried.deceleration, p.prior.deceleration, now.deceleration) &&
+                    between(carried.dead_time, p.prior.dead_time, now.dead_time) &&
+                    between(carried.brake_lag, p.prior.brake_lag, now.brake_lag),
+                "learner: the carried model is not between the prior and the belief");
       const BrakingModel<S> next = l.predicted_model();
       rep.check(next.deceleration >= p.lower.deceleration &&
                     next.deceleration <= p.upper.deceleration,

@@ -239,3 +239,27 @@ def test_in_move_identification_through_the_observer(logs):
         assert ident.inertia == pytest.approx(6.5e-4, rel=0.08)
         assert ident.resisting_torque == pytest.approx(0.003, rel=0.15)
         assert p.inertia_min <= ident.inertia <= p.inertia_max
+
+
+def test_the_bound_gates_carry_a_change_only_where_it_stands_out():
+    """predicted_model()/carried_model() of the learner and carried_estimate() of the drive
+    identification, bound: before any data both are the priors; acceleration_noise_gain is the
+    core's (σ of α̂ per unit σ of white angle noise, positive for a valid observer)."""
+    p = _core.BrakingLearnerParams()
+    learner = _core.BrakingLearner(p)
+    carried = learner.carried_model()
+    assert (carried.deceleration, carried.dead_time, carried.brake_lag) == (
+        p.prior.deceleration, p.prior.dead_time, p.prior.brake_lag)
+    assert learner.predicted_model().deceleration == p.prior.deceleration
+    dp = _core.DriveIdentifierParams()
+    dp.acceleration_noise_std = 0.5
+    ident = _core.DriveIdentifier(dp)
+    assert ident.carried_estimate() == (dp.inertia_prior, dp.resisting_prior)
+    dp.acceleration_noise_std = -1.0
+    with pytest.raises(_core.ParameterError, match="noise"):
+        _core.DriveIdentifier(dp)
+    op = _core.TrackingObserverParams()
+    op.bandwidth, op.sample_period, op.acceleration_filter_time = 100.0, 1e-3, 0.02
+    assert _core.acceleration_noise_gain(op) > 0.0
+    op.bandwidth = -1.0
+    assert _core.acceleration_noise_gain(op) == 0.0

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "predstop/detail/significance_gate.hpp"
 #include "predstop/detail/validate.hpp"
 #include "predstop/kinematics.hpp"
 #include "predstop/predictive_stop.hpp"
@@ -156,6 +157,10 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
 //! at 3: 0.071° (0.070° against 0.055° on seeds 201–400), mismatch 0.079–0.096° on four seed
 //! sets, a 2 %/move fade still followed (0.134°).
 inline constexpr double kTrendGate = 3.0;
+
+//! The same gate on the learned model's change from its prior (BrakingLearner::carried_model),
+//! in Mahalanobis σ.
+inline constexpr double kModelGate = 3.0;
 
 //! What the last stop told the learner (inspection).
 template <class Scalar>
@@ -317,7 +322,7 @@ class BrakingLearner {
 
   //! The belief for the next stop: model() with the trend carried forward, a + ȧ (in the band).
   BrakingModel<Scalar> predicted_model() const noexcept {
-    BrakingModel<Scalar> m = model();
+    BrakingModel<Scalar> m = carried_model();
     if (!frozen_) {
       const Scalar a = m.deceleration + carried_trend();
       const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
@@ -346,10 +351,19 @@ class BrakingLearner {
   Scalar carried_trend() const noexcept {
     const Scalar sd = std::sqrt(trend_var_);
     if (!(sd > Scalar(0))) return trend_;
-    const Scalar z = std::abs(trend_) / sd;
-    const Scalar g = Scalar(kTrendGate);
-    const Scalar share = z <= g ? Scalar(0) : (z >= Scalar(2) * g ? Scalar(1) : z / g - Scalar(1));
-    return share * trend_;
+    return detail::gated_share(std::abs(trend_) / sd, Scalar(kTrendGate)) * trend_;
+  }
+
+  //! The learned model carried into the next stop: the prior plus the learned change, where that
+  //! change stands out of the belief's own uncertainty (z = Mahalanobis distance of model() from
+  //! the prior under covariance(); gated_share with kModelGate). On a plant that equals the
+  //! commissioned model, the belief's noise then stays out of the stop.
+  BrakingModel<Scalar> carried_model() const noexcept {
+    const ModelVector prior(params_.prior.deceleration, params_.prior.dead_time,
+                            params_.prior.brake_lag);
+    const ModelVector m =
+        detail::gated_estimate<Scalar, kModel>(prior, mean_, cov_, Scalar(kModelGate));
+    return BrakingModel<Scalar>{m(0), m(1), m(2)};
   }
 
   //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad]:

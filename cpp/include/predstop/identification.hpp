@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "predstop/detail/significance_gate.hpp"
 #include "predstop/detail/validate.hpp"
 #include "predstop/predictive_stop.hpp"
 #include "predstop/types.hpp"
@@ -68,7 +69,11 @@ inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
 }
 
 //! Recursive least squares with exponential forgetting (min Σ λ^{n−k}(y_k − φ_kᵀx)²/σ² plus the
-//! prior weighted λⁿ), a bounded covariance and parameter projection onto the plausibility band.
+//! prior weighted λⁿ), a bounded covariance and an estimate reported inside the plausibility band.
+//! The recursion itself runs on an estimate bounded only by the band widened by its width on each
+//! side: projecting the recursion's own state onto the band would leave it inconsistent with P (a
+//! collinear early ramp that swings Ĵ to the band's edge then biases it for good: +35 % on a ramp
+//! + cruise the batch solution gets within 3 %).
 template <class Scalar, int N>
 class RecursiveLeastSquares {
  public:
@@ -85,6 +90,7 @@ class RecursiveLeastSquares {
   //! Back to the prior (x₀, P₀ = diag(σ₀²)); the settings stay.
   void reset() noexcept {
     x_ = params_.prior;
+    state_ = params_.prior;
     p_ = params_.prior_std.cwiseAbs2().asDiagonal();
     updates_ = 0;
     rejected_ = 0;
@@ -106,7 +112,7 @@ class RecursiveLeastSquares {
     const Scalar r = params_.noise_std * params_.noise_std / weight;  // sample variance
     const Vector pphi = p_ * phi;
     const Scalar s = phi.dot(pphi);  // φᵀPφ: variance of the prediction
-    const Scalar e = y - phi.dot(x_);
+    const Scalar e = y - phi.dot(state_);
     if (!is_finite(s) || !is_finite(e)) return Status::NonFiniteSample;
     const Scalar gate = params_.outlier_gate;
     if (gate > Scalar(0) && e * e > gate * gate * (s + r) &&
@@ -117,7 +123,7 @@ class RecursiveLeastSquares {
     }
     const Scalar lambda = params_.forgetting;
     const Vector k = pphi / (lambda * r + s);
-    Vector x = x_ + k * e;
+    Vector x = state_ + k * e;
     Matrix p = (p_ - k * pphi.transpose()) / lambda;
     p = Scalar(0.5) * (p + p.transpose()).eval();  // keep P symmetric in finite precision
     for (int i = 0; i < N; ++i)
@@ -139,8 +145,11 @@ class RecursiveLeastSquares {
       for (int i = 0; i < N; ++i)  // the scale can underflow a variance to 0: frozen for good
         if (!(p(i, i) > Scalar(0))) p(i, i) = std::numeric_limits<Scalar>::min();
     }
-    // Parameter projection: an estimate can never leave its plausibility band.
-    x_ = x.cwiseMax(params_.lower).cwiseMin(params_.upper);
+    // The recursion's state within the widened band (absurd data cannot run it away); the
+    // estimate never leaves the plausibility band.
+    const Vector width = params_.upper - params_.lower;
+    state_ = x.cwiseMax(params_.lower - width).cwiseMin(params_.upper + width);
+    x_ = state_.cwiseMax(params_.lower).cwiseMin(params_.upper);
     p_ = p;
     last_innovation_ = e;
     rejected_ = 0;
@@ -161,7 +170,8 @@ class RecursiveLeastSquares {
 
  private:
   RlsParams<Scalar, N> params_{};
-  Vector x_{Vector::Zero()};
+  Vector x_{Vector::Zero()};      // the estimate, inside the band
+  Vector state_{Vector::Zero()};  // the recursion's own, inside the widened band
   Matrix p_{Matrix::Identity()};
   Scalar last_innovation_{0};
   std::uint32_t updates_{0};
@@ -195,6 +205,11 @@ struct DriveIdentifierParams {
   Scalar resisting_min{Scalar(-0.01)};      //!< plausibility band of T_resist [N·m]
   Scalar resisting_max{Scalar(0.02)};
   Scalar current_noise_std{Scalar(0.01)};   //!< noise on the (filtered) current [A]
+  //! σ of the noise on α̂ [rad/s²] (e.g. acceleration_noise_gain × σ of the angle samples): the
+  //! regressor's own error, J₀·σ_α on the torque beside K_t·σ_i (0: α̂ exact). Without it the
+  //! estimator trusts each sample as if only the current were noisy: a few noisy α̂ of the early
+  //! ramp (250 Hz) throw Ĵ to the band's edge and the outlier gate holds it there.
+  Scalar acceleration_noise_std{0};
   Scalar forgetting{Scalar(0.999)};         //!< λ per sample (0.999 at 1 kHz: ~1 s memory)
   //! Low-pass time constant applied to K_t·i before the regression [s]: set it to the observer's
   //! acceleration filter time so both sides of eq. 1 see the same delay (0 = unfiltered). Like
@@ -223,7 +238,9 @@ inline Status validate(const DriveIdentifierParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.inertia_prior_std) ||
       !detail::finite_positive(p.resisting_prior_std))
     return Status::InvalidCovarianceBound;
-  if (!detail::finite_positive(p.current_noise_std)) return Status::InvalidMeasurementNoise;
+  if (!detail::finite_positive(p.current_noise_std) ||
+      !detail::finite_non_negative(p.acceleration_noise_std))
+    return Status::InvalidMeasurementNoise;
   if (!(p.forgetting > Scalar(0) && p.forgetting <= Scalar(1))) return Status::InvalidForgetting;
   if (!detail::finite_non_negative(p.current_filter_time)) return Status::InvalidFilterTime;
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
@@ -233,6 +250,10 @@ inline Status validate(const DriveIdentifierParams<Scalar>& p) noexcept {
     return Status::InvalidOutlierGate;
   return Status::Ok;
 }
+
+//! A change of the identified J and T_resist from their priors reaches the model only where it
+//! stands out of the estimate's covariance: none within 3 σ (Mahalanobis), all beyond 6 σ.
+inline constexpr double kIdentificationGate = 3.0;
 
 //! In-move identification of J and T_resist: RLS on y = K_t·ī, φ = [α̂, sgn̄ ω̂] (eq. 1 with
 //! T_m = K_t·i, T_resist = T_L + T_f opposing the motion), ī and sgn̄ ω̂ through the same low-pass
@@ -252,7 +273,8 @@ class DriveIdentifier {
     rp.lower << params.inertia_min, params.resisting_min;
     rp.upper << params.inertia_max, params.resisting_max;
     rp.forgetting = params.forgetting;
-    rp.noise_std = params.torque_constant * params.current_noise_std;
+    rp.noise_std = std::hypot(params.torque_constant * params.current_noise_std,
+                              params.inertia_prior * params.acceleration_noise_std);
     const Scalar w = params.inertia_max - params.inertia_min;
     const Scalar r = params.resisting_max - params.resisting_min;
     rp.max_covariance_trace = w * w + r * r;  // never wider than the band itself
@@ -324,14 +346,24 @@ class DriveIdentifier {
   const Rls& estimator() const noexcept { return rls_; }
   const DriveIdentifierParams<Scalar>& params() const noexcept { return params_; }
 
-  //! The controller's model with the identified J and T_resist: inertia ← Ĵ, and the part of
+  //! The estimate carried into the controller's model: the priors plus the identified change,
+  //! where that change stands out of the estimate's own covariance (Mahalanobis distance,
+  //! detail::gated_share with kIdentificationGate); within it, the priors. On a drive that equals
+  //! its commissioned model, the regression's noise then stays out of the stop.
+  typename Rls::Vector carried_estimate() const noexcept {
+    return detail::gated_estimate<Scalar, 2>(rls_.params().prior, rls_.estimate(), rls_.covariance(),
+                                             Scalar(kIdentificationGate));
+  }
+
+  //! The controller's model with the identified J and T_resist (carried_estimate()): inertia ← Ĵ, and the part of
   //! T̂_resist its friction belief (T_c + B·|ω|) does not explain becomes load_torque along the
   //! direction `dir` of the move. Brake torque, dead time and lag stay (adaptation.hpp learns them).
   PredictiveStopParams<Scalar> apply(PredictiveStopParams<Scalar> model,
                                      Scalar dir) const noexcept {
-    model.inertia = inertia();
+    const typename Rls::Vector carried = carried_estimate();
+    model.inertia = carried(0);
     const Scalar friction = model.coulomb_torque + model.viscous_coefficient * last_speed_;
-    Scalar load = resisting_torque() - friction;
+    Scalar load = carried(1) - friction;
     const Scalar hold = Scalar(0.95) * (model.brake_torque + model.coulomb_torque);
     if (load > hold) load = hold;   // validate(): the brake must hold the load
     if (load < -hold) load = -hold;

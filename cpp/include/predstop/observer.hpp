@@ -159,4 +159,28 @@ class TrackingObserver {
   bool configured_{false};
 };
 
+//! σ of the observer's α̂ per unit σ of white noise on the angle samples [rad/s² per rad]:
+//! √Σ h_k², h the response of α̂ to one angle sample (the loop is linear between its gates).
+//! E.g. the errors in the regressor of a drive identification fed by α̂. Not real-time (about
+//! 40·(1/(bw·Ts) + tf/Ts) steps); 0 for parameters that do not validate.
+template <class Scalar>
+inline Scalar acceleration_noise_gain(TrackingObserverParams<Scalar> p) noexcept {
+  p.outlier_gate = Scalar(0);
+  p.latency = Scalar(0);
+  TrackingObserver<Scalar> o;
+  if (o.configure(p) != Status::Ok) return Scalar(0);
+  const Scalar ts = p.sample_period;
+  const Scalar settle = Scalar(1) / (p.bandwidth * ts) + p.acceleration_filter_time / ts;
+  const Scalar limit = Scalar(40) * settle;
+  const long steps = limit < Scalar(1e6) ? static_cast<long>(limit) + 8 : 1000000L;
+  o.update(Scalar(0), Scalar(0));  // initialized at rest
+  Scalar sum = 0;
+  for (long k = 1; k <= steps; ++k) {
+    o.update(static_cast<Scalar>(k) * ts, k == 1 ? Scalar(1) : Scalar(0));
+    const Scalar h = o.estimate().acceleration;
+    sum += h * h;
+  }
+  return std::sqrt(sum);
+}
+
 }  // namespace predstop
