@@ -9,7 +9,7 @@ move sequences through predstop.experiments, each case over seeded runs:
              |error| after move 5; with the monitor on, the sequences that end in a BrakeFault
   nominal    paper, 10-move sequences over --nominal-runs seeds, adaptation on vs off: p99
              |final error| of moves 6–10 and of all moves (one move alone is the same either way:
-             the learner acts only between moves)
+             the learner acts only between moves); the same reversed, at 250 Hz and at 4 kHz
   blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
              and ramp mode: p99 |final error| and the mean stop duration (command → rest and
              move start → rest); the same plant at a random speed, distance and direction per
@@ -42,6 +42,13 @@ END = "<!-- adaptation:end -->"
 MISMATCH = ["brake.monitor=off", "plant.inertia_kgm2=6.5e-4", "brake.torque_nm=0.015", "brake.dead_time_s=0.027",
             "load.torque_nm=-0.002"]
 SPEEDS = ["motion.speed_random_min_dps=60", "motion.speed_random_max_dps=300"]
+# "Never worse at nominal" beyond `paper` itself: reverse, and the slowest and fastest loop rates.
+NOMINAL_VARIANTS = {
+    "nominal": [],
+    "nominal_reverse": ["motion.speed_dps=-137.50987083139756", "motion.target_deg=-90"],
+    "nominal_250hz": ["simulation.sample_rate_hz=250"],
+    "nominal_4khz": ["simulation.sample_rate_hz=4000"],
+}
 
 
 def _moves(args: tuple[list[str], int, str | None]) -> list[dict]:
@@ -106,10 +113,11 @@ def main() -> None:
         out["fade_monitor_on_sequences_ended"] = len(ended)
         out["fade_monitor_on_ended_at_moves"] = sorted(run[-1]["move"] for run in ended)
         nominal = range(1, a.nominal_runs + 1)
-        for kind in ("on", "off"):
-            runs = _all(pool, ["motion.moves=10", f"controller.adaptation={kind}"], nominal)
-            out[f"nominal_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
-            out[f"nominal_{kind}_all_moves_p99_deg"] = _p99(_errors(runs, 1, 10))
+        for variant, keys in NOMINAL_VARIANTS.items():
+            for kind in ("on", "off"):
+                runs = _all(pool, keys + ["motion.moves=10", f"controller.adaptation={kind}"], nominal)
+                out[f"{variant}_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
+                out[f"{variant}_{kind}_all_moves_p99_deg"] = _p99(_errors(runs, 1, 10))
         for mode in ("brake", "blend", "ramp"):
             runs = _all(pool, MISMATCH, seeds, mode)
             out[f"blend_mismatch_{mode}_first_move_p99_deg"] = _p99(_errors(runs, 1, 1))
@@ -159,6 +167,12 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
         ("random speeds 60–300 °/s, moves 6–10", "speeds_off_moves6_10_p99_deg", "speeds_on_moves6_10_p99_deg", "≤ 0.2"),
         ("brake fade 2 %/move, moves 6–20 (max)", "fade_off_moves6_20_max_deg", "fade_on_moves6_20_max_deg", "≤ 0.2"),
         ("nominal, moves 6–10", "nominal_off_moves6_10_p99_deg", "nominal_on_moves6_10_p99_deg", "on within 0.02 of off"),
+        ("nominal reversed, moves 6–10", "nominal_reverse_off_moves6_10_p99_deg",
+         "nominal_reverse_on_moves6_10_p99_deg", "on within 0.02 of off"),
+        ("nominal at 250 Hz, moves 6–10", "nominal_250hz_off_moves6_10_p99_deg",
+         "nominal_250hz_on_moves6_10_p99_deg", "on within 0.02 of off"),
+        ("nominal at 4 kHz, moves 6–10", "nominal_4khz_off_moves6_10_p99_deg",
+         "nominal_4khz_on_moves6_10_p99_deg", "on within 0.02 of off"),
     ]
     lines = [
         BEGIN,

@@ -109,6 +109,8 @@ py::dict result_dict(const ps::Result& r) {
     x["model_load_torque_nm"] = mv.model_load_torque_nm;
     x["identified_inertia_kgm2"] = mv.identified_inertia_kgm2;
     x["identified_resisting_torque_nm"] = mv.identified_resisting_torque_nm;
+    x["identified_inertia_std_kgm2"] = mv.identified_inertia_std_kgm2;
+    x["identified_resisting_torque_std_nm"] = mv.identified_resisting_torque_std_nm;
     moves.append(x);
   }
   d["moves"] = moves;

@@ -567,6 +567,8 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "model_load_torque_nm": float(m["model_load_torque_nm"]),
             "identified_inertia_kgm2": _finite(m["identified_inertia_kgm2"]),
             "identified_resisting_torque_nm": _finite(m["identified_resisting_torque_nm"]),
+            "identified_inertia_std_kgm2": _finite(m["identified_inertia_std_kgm2"]),
+            "identified_resisting_torque_std_nm": _finite(m["identified_resisting_torque_std_nm"]),
         })
     return out
 

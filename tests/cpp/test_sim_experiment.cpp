@@ -173,12 +173,23 @@ TEST(PaperScenario, SameSeedIdenticalOtherSeedDifferent) {
 }
 
 TEST(Engine, RunTwiceGivesTheSameResult) {
+  // What one Experiment learned carries over to its next run() (as a drive's would): the same
+  // result again once the learning is reset, or without learning.
   ps::ExperimentConfig c;
   ps::Experiment e(c);
   const ps::Result first = e.run();
+  const ps::Result learned = e.run();
+  EXPECT_NE(first.theta_rad, learned.theta_rad);
+  e.reset_adaptation();
   const ps::Result second = e.run();
   EXPECT_EQ(first.theta_rad, second.theta_rad);
   EXPECT_EQ(first.cvode.steps, second.cvode.steps);
+  c.adaptation.kind = ps::AdaptationKind::Off;
+  ps::Experiment off(c);
+  const ps::Result a = off.run();
+  const ps::Result b = off.run();
+  EXPECT_EQ(a.theta_rad, b.theta_rad);
+  EXPECT_EQ(a.cvode.steps, b.cvode.steps);
 }
 
 // A callback wrapping the core's reactive stop reproduces the built-in reactive run (noise-free

@@ -51,7 +51,12 @@ TEST(SimMoves, OneMoveIsTheSingleRunOfBefore) {
   EXPECT_DOUBLE_EQ(m.command_time_s, r.brake_fire_time_s);
   EXPECT_DOUBLE_EQ(m.stop_time_s, r.stop_time_s);
   EXPECT_TRUE(m.at_rest);
-  EXPECT_EQ(m.adaptation_status, predstop::Status::NotConfigured);
+  EXPECT_EQ(m.adaptation_status, predstop::Status::Ok);  // learning is on by default
+  // Learning acts only between moves: one move alone is the same without it.
+  c.adaptation.kind = ps::AdaptationKind::Off;
+  const ps::Result off = ps::Experiment(c).run();
+  EXPECT_EQ(off.theta_rad, r.theta_rad);
+  EXPECT_EQ(off.moves[0].adaptation_status, predstop::Status::NotConfigured);
 }
 
 TEST(SimMoves, StateCarriesOverAndTimeContinues) {
@@ -98,6 +103,7 @@ TEST(SimMoves, TargetsListAndReverseMovesLand) {
 
 TEST(SimMoves, DriftReachesThePlant) {
   ps::ExperimentConfig c = sequence(5);
+  c.adaptation.kind = ps::AdaptationKind::Off;  // the drift itself, unlearned
   c.sequence.brake_fade_per_move = 0.02;
   c.sequence.load_change_nm_per_move = -0.0005;  // T_L along +θ: a load pushing the move on
   ps::Experiment e(c);

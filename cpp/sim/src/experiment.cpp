@@ -239,6 +239,8 @@ DriveIdentifierParams<double> drive_identifier_params(const ExperimentConfig& c)
   p.resisting_prior = std::clamp(resisting, p.resisting_min, p.resisting_max);
   p.torque_constant = c.current_observer.torque_constant;
   p.current_noise_std = current_sample_noise_a(c.current_sensor);
+  p.acceleration_noise_std =
+      acceleration_noise_gain(identification_observer_params(c)) * sample_angle_noise_rad(c.sensor);
   p.current_filter_time = 0.0;  // the engine filters both sides itself (the same observer)
   p.sample_period = c.simulation.sample_period_s;
   p.forgetting = std::exp(-c.simulation.sample_period_s / c.adaptation.identifier_memory_s);
@@ -645,6 +647,8 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   if (identifies_drive()) {
     out.identified_inertia_kgm2 = drive_id_.inertia();
     out.identified_resisting_torque_nm = drive_id_.resisting_torque();
+    out.identified_inertia_std_kgm2 = drive_id_.inertia_std();
+    out.identified_resisting_torque_std_nm = drive_id_.resisting_torque_std();
   }
   out.aim_offset_rad = move.aim - move.target;
   const auto report_belief = [&] {  // the learner as it stands after this move

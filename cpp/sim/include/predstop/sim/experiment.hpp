@@ -307,7 +307,9 @@ const char* adaptation_name(AdaptationKind kind) noexcept;
 //! is the sensor's (white, colored and quantization) unless the sensor is a magnet path, where
 //! the learner's own angle_noise_std is kept.
 struct AdaptationParams {
-  AdaptationKind kind{AdaptationKind::Off};
+  //! Braking by default: learning across stops is never worse than none on a plant that equals
+  //! the model (README, Adaptation), and a single move is the same either way.
+  AdaptationKind kind{AdaptationKind::Braking};
   BrakingLearnerParams<double> learner{};         //!< band, prior σ, drift σ; prior set by the engine
   TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
   bool frozen{false};  //!< fit and report, but never change the belief
@@ -407,6 +409,8 @@ struct MoveResult {
   //! motion [N·m]; NaN without
   double identified_inertia_kgm2{kNaN};
   double identified_resisting_torque_nm{kNaN};
+  double identified_inertia_std_kgm2{kNaN};          //!< σ(Ĵ) the identification claims [kg·m²]
+  double identified_resisting_torque_std_nm{kNaN};   //!< σ(T̂_resist) it claims [N·m]
 };
 
 //! One run, one row per sample (arrays of equal length), plus scalars. Times in s, angles in rad.
