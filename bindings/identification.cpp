@@ -88,6 +88,8 @@ void bind_learner(py::module_& m) {
       .def_readonly("iterations", &BF::iterations)
       .def_readonly("residual_rms", &BF::residual_rms, "[rad]")
       .def_readonly("noise_ratio", &BF::noise_ratio, "√(χ²/dof) [1]")
+      .def_readonly("residual_correlation", &BF::residual_correlation,
+                    "lag-1 autocorrelation ρ of the angle residuals, in [0, 0.9] [1]")
       .def_readonly("fitted", &BF::fitted)
       .def_readonly("alone_std", &BF::alone_std, "σ from this stop alone")
       .def_readonly("command_angle", &BF::command_angle, "[rad]")

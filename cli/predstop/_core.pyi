@@ -1799,6 +1799,11 @@ class BrakingFit:
         [rad]
         """
     @property
+    def residual_correlation(self) -> float:
+        """
+        lag-1 autocorrelation ρ of the angle residuals, in [0, 0.9] [1]
+        """
+    @property
     def residual_rms(self) -> float:
         """
         [rad]

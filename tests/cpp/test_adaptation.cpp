@@ -430,6 +430,36 @@ TEST(BrakingLearner, OnThePlantItWasCommissionedForTheStopKeepsThePrior) {
   EXPECT_EQ(learner.predicted_model().brake_lag, learner.model().brake_lag);
 }
 
+TEST(BrakingLearner, CorrelatedResidualsCountAsFewerSamples) {
+  // The same stop, once with white angle noise and once with the same σ as an AR(1) process
+  // (φ = 0.95 per sample, a sensor's slow drift): the coloured stop's residuals are correlated,
+  // so they count as (1 − ρ)/(1 + ρ) as many samples and the stop claims less (without that
+  // factor it claimed σ(a) 0.50 against the white stop's 0.72 rad/s²).
+  Plant white = commissioned_plant(0.9);
+  white.lsb = 1e-9;  // no quantization: the noise alone
+  const Stop stop = simulate(white, 3.0, 21);
+  Stop coloured = simulate(white, 3.0, 21);
+  Plant exact = white;
+  exact.noise = 0.0;
+  const Stop clean = simulate(exact, 3.0, 21);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double ar = 0.0;
+  const double phi = 0.95;
+  for (std::size_t k = 0; k < coloured.theta.size(); ++k) {
+    ar = phi * ar + std::sqrt(1 - phi * phi) * white.noise * g(rng);
+    coloured.theta[k] = clean.theta[k] + ar;
+  }
+  BrakingLearner<double, 512> a, b;
+  ASSERT_EQ(a.configure(nominal_params<double>(white.share)), Status::Ok);
+  ASSERT_EQ(b.configure(nominal_params<double>(white.share)), Status::Ok);
+  ASSERT_EQ(feed(a, stop), Status::Ok);
+  ASSERT_EQ(feed(b, coloured), Status::Ok);
+  EXPECT_LT(a.last_fit().residual_correlation, 0.3);
+  EXPECT_GT(b.last_fit().residual_correlation, 0.6);
+  EXPECT_GT(b.last_fit().alone_std.deceleration, 2.0 * a.last_fit().alone_std.deceleration);
+}
+
 TEST(BrakingLearner, FreezeResetAndValidation) {
   Plant plant;
   BrakingLearner<double, 512> learner;

@@ -172,6 +172,8 @@ struct BrakingFit {
   int iterations{0};              //!< Levenberg–Marquardt iterations run
   Scalar residual_rms{0};         //!< rms of the angle residuals after the fit [rad]
   Scalar noise_ratio{1};          //!< √(χ²/dof): > 1 widens this stop's uncertainty [1]
+  //! lag-1 autocorrelation ρ of the angle residuals (in [0, 0.9]): (1+ρ)/(1−ρ) widens it too [1]
+  Scalar residual_correlation{0};
   BrakingModel<Scalar> fitted{};  //!< the posterior mean after this stop (before band clamp)
   BrakingModel<Scalar> alone_std{};  //!< σ this stop alone would give (no prior): what it tells
   Scalar command_angle{0};        //!< fitted angle at the command [rad]
@@ -569,7 +571,24 @@ class BrakingLearner {
         for (int b = 0; b < kParams; ++b)
           info(a, b) += w * jac_[i][static_cast<std::size_t>(a)] * jac_[i][static_cast<std::size_t>(b)];
     }
-    info /= ratio * ratio;
+    // Serially correlated residuals (coloured sensor noise, quantization along a smooth path)
+    // carry fewer independent samples than they count: the AR(1) variance factor (1+ρ)/(1−ρ)
+    // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
+    Scalar lag1 = 0;
+    Scalar lag0 = 0;
+    if (angle_peak > Scalar(0)) {
+      for (int k = 0; k < count_; ++k) {
+        const Scalar rk = r0_[static_cast<std::size_t>(k)] / angle_peak;
+        lag0 += rk * rk;
+        if (k + 1 < count_) lag1 += rk * (r0_[static_cast<std::size_t>(k + 1)] / angle_peak);
+      }
+    }
+    Scalar rho = lag0 > Scalar(0) ? lag1 / lag0 : Scalar(0);
+    if (!(rho > Scalar(0))) rho = Scalar(0);
+    if (rho > Scalar(0.9)) rho = Scalar(0.9);
+    const Scalar correlation = (Scalar(1) + rho) / (Scalar(1) - rho);
+    fit_.residual_correlation = rho;
+    info /= ratio * ratio * correlation;
     const Matrix post_z = (info + Matrix::Identity()).inverse();
     Matrix post = l * post_z * l.transpose();
     post = Scalar(0.5) * (post + post.transpose()).eval();
