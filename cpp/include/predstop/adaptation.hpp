@@ -322,7 +322,7 @@ class BrakingLearner {
   const BrakingFit<Scalar>& last_fit() const noexcept { return fit_; }
   const BrakingLearnerParams<Scalar>& params() const noexcept { return params_; }
 
-  //! The belief for the next stop: model() with the trend carried forward, a + ȧ (in the band).
+  //! The belief for the next stop: carried_model() with the carried trend, a + ȧ (in the band).
   BrakingModel<Scalar> predicted_model() const noexcept {
     BrakingModel<Scalar> m = carried_model();
     if (!frozen_) {

@@ -351,13 +351,14 @@ class DriveIdentifier {
   //! detail::gated_share with kIdentificationGate); within it, the priors. On a drive that equals
   //! its commissioned model, the regression's noise then stays out of the stop.
   typename Rls::Vector carried_estimate() const noexcept {
-    return detail::gated_estimate<Scalar, 2>(rls_.params().prior, rls_.estimate(), rls_.covariance(),
-                                             Scalar(kIdentificationGate));
+    return detail::gated_estimate<Scalar, 2>(rls_.params().prior, rls_.estimate(),
+                                             rls_.covariance(), Scalar(kIdentificationGate));
   }
 
-  //! The controller's model with the identified J and T_resist (carried_estimate()): inertia ← Ĵ, and the part of
-  //! T̂_resist its friction belief (T_c + B·|ω|) does not explain becomes load_torque along the
-  //! direction `dir` of the move. Brake torque, dead time and lag stay (adaptation.hpp learns them).
+  //! The controller's model with the identified J and T_resist as carried_estimate() gives them:
+  //! inertia ← Ĵ, and the part of T̂_resist its friction belief (T_c + B·|ω|) does not explain
+  //! becomes load_torque along the direction `dir` of the move. Brake torque, dead time and lag
+  //! stay (adaptation.hpp learns them).
   PredictiveStopParams<Scalar> apply(PredictiveStopParams<Scalar> model,
                                      Scalar dir) const noexcept {
     const typename Rls::Vector carried = carried_estimate();
