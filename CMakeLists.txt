@@ -36,8 +36,10 @@ target_compile_options(predstop_warnings INTERFACE
 
 # --- sanitized build (opt-in, its own build dir: .ci/test uses build/asan) ----------------------
 if(PREDSTOP_SANITIZE)
+  # -g1: line tables only, enough for the sanitizers' stack traces (file:line) and ~25 % less
+  # compile time than full debug info on the Eigen-heavy suites.
   add_compile_options(-fsanitize=${PREDSTOP_SANITIZE} -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g -O1)
+                      -fno-omit-frame-pointer -g1 -O1)
   add_link_options(-fsanitize=${PREDSTOP_SANITIZE} -fno-sanitize-recover=all)
 endif()
 
