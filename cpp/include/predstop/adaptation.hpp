@@ -574,21 +574,9 @@ class BrakingLearner {
     // Serially correlated residuals (coloured sensor noise, quantization along a smooth path)
     // carry fewer independent samples than they count: the AR(1) variance factor (1+ρ)/(1−ρ)
     // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
-    Scalar lag1 = 0;
-    Scalar lag0 = 0;
-    if (angle_peak > Scalar(0)) {
-      for (int k = 0; k < count_; ++k) {
-        const Scalar rk = r0_[static_cast<std::size_t>(k)] / angle_peak;
-        lag0 += rk * rk;
-        if (k + 1 < count_) lag1 += rk * (r0_[static_cast<std::size_t>(k + 1)] / angle_peak);
-      }
-    }
-    Scalar rho = lag0 > Scalar(0) ? lag1 / lag0 : Scalar(0);
-    if (!(rho > Scalar(0))) rho = Scalar(0);
-    if (rho > Scalar(0.9)) rho = Scalar(0.9);
-    const Scalar correlation = (Scalar(1) + rho) / (Scalar(1) - rho);
+    const Scalar rho = residual_correlation(angle_peak, angle_ss);
     fit_.residual_correlation = rho;
-    info /= ratio * ratio * correlation;
+    info /= ratio * ratio * ((Scalar(1) + rho) / (Scalar(1) - rho));
     const Matrix post_z = (info + Matrix::Identity()).inverse();
     Matrix post = l * post_z * l.transpose();
     post = Scalar(0.5) * (post + post.transpose()).eval();
@@ -654,6 +642,19 @@ class BrakingLearner {
       ++stops_;
     }
     return fit_.status = Status::Ok;
+  }
+
+  //! Lag-1 autocorrelation of the angle residuals in r0_, clamped to [0, 0.9]; angle_ss is
+  //! their Σ (r/angle_peak)², as fit() already summed it.
+  Scalar residual_correlation(Scalar angle_peak, Scalar angle_ss) const noexcept {
+    if (!(angle_peak > Scalar(0)) || !(angle_ss > Scalar(0))) return Scalar(0);
+    Scalar lag1 = 0;
+    for (int k = 0; k + 1 < count_; ++k)
+      lag1 += (r0_[static_cast<std::size_t>(k)] / angle_peak) *
+              (r0_[static_cast<std::size_t>(k + 1)] / angle_peak);
+    const Scalar rho = lag1 / angle_ss;
+    if (!(rho > Scalar(0))) return Scalar(0);
+    return rho > Scalar(0.9) ? Scalar(0.9) : rho;
   }
 
   //! Keep the covariance symmetric, positive and never wider than the prior.
