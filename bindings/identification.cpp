@@ -58,6 +58,10 @@ void bind_models(py::module_& m) {
   m.def("brake_transient_stop_time", py::vectorize(&brake_transient_stop_time<double>),
         py::arg("speed"), py::arg("a_brake"), py::arg("a_total"), py::arg("lag"),
         "rest instant of the lagged brake transient [s]");
+  m.def("brake_transient_viscous_loss", py::vectorize(&brake_transient_viscous_loss<double>),
+        py::arg("speed"), py::arg("a_brake"), py::arg("a_total"), py::arg("lag"),
+        py::arg("viscous_rate"), py::arg("u"), py::arg("stop_time"),
+        "travel a viscous b·ω takes off the lagged brake transient by u [s] (first order) [rad]");
 }
 
 void bind_learner(py::module_& m) {
@@ -73,9 +77,11 @@ void bind_learner(py::module_& m) {
       .def_readwrite("trend_drift_std", &BLP::trend_drift_std,
                      "random walk of the trend per stop [rad/s² per stop]")
       .def_readwrite("brake_share", &BLP::brake_share, "a_b/a [1]")
+      .def_readwrite("viscous_rate", &BLP::viscous_rate, "b = B/J of a + b·ω, modeled by the fit [1/s]")
       .def_readwrite("angle_noise_std", &BLP::angle_noise_std, "[rad]")
       .def_readwrite("angle_prior_std", &BLP::angle_prior_std, "[rad]")
       .def_readwrite("speed_prior_std", &BLP::speed_prior_std, "[rad/s]")
+      .def_readwrite("settle_prior_std", &BLP::settle_prior_std, "σ of the spring-back once at rest; 0 = none fitted [rad]")
       .def_readwrite("rest_angle_std", &BLP::rest_angle_std, "[rad] (0: rest angle unused)")
       .def_readwrite("robust_threshold", &BLP::robust_threshold, "Huber threshold [σ]")
       .def_readwrite("iterations", &BLP::iterations)
@@ -94,7 +100,8 @@ void bind_learner(py::module_& m) {
       .def_readonly("alone_std", &BF::alone_std, "σ from this stop alone")
       .def_readonly("command_angle", &BF::command_angle, "[rad]")
       .def_readonly("command_speed", &BF::command_speed, "[rad/s]")
-      .def_readonly("predicted_rest", &BF::predicted_rest, "[rad]");
+      .def_readonly("predicted_rest", &BF::predicted_rest, "[rad]")
+      .def_readonly("settle", &BF::settle, "spring-back fitted once at rest, against the motion [rad]");
   py::class_<BL>(m, "BrakingLearner",
                  "learns deceleration, dead time and brake lag from whole stops (4096 samples)")
       .def(py::init([](const BLP& p) {
@@ -107,10 +114,16 @@ void bind_learner(py::module_& m) {
       .def("set_frozen", &BL::set_frozen, py::arg("frozen"))
       .def_property_readonly("frozen", &BL::frozen)
       .def("set_brake_share", &BL::set_brake_share, py::arg("share"))
+      .def("set_viscous_rate", &BL::set_viscous_rate, py::arg("rate"),
+           "b = B/J the stop's model adds to a as b·ω [1/s]")
       .def("set_measurement_noise", &BL::set_measurement_noise, py::arg("angle_noise_std"),
            py::arg("rest_angle_std"))
       .def("begin_stop", &BL::begin_stop, py::arg("command_time"), py::arg("angle"),
-           py::arg("speed"), py::arg("acceleration") = 0.0)
+           py::arg("speed"), py::arg("acceleration") = 0.0, py::arg("kick") = 0.0)
+      .def("revise_drive_motion", &BL::revise_drive_motion, py::arg("acceleration"), py::arg("kick"),
+           "replace begin_stop's acceleration through the dead time and onset kick [rad/s², rad/s]")
+      .def("set_command_prior_std", &BL::set_command_prior_std, py::arg("angle_std"),
+           py::arg("speed_std"), "σ of the angle and speed given at the command [rad], [rad/s]")
       .def("observe_dead_time", &BL::observe_dead_time, py::arg("dead_time"), py::arg("std"),
            "a direct measurement of this stop's dead time and its σ [s]")
       .def_property_readonly("trend", &BL::trend, "learned trend of a [rad/s² per stop]")

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -1726,6 +1726,14 @@ class BrakingLearnerParams:
     def robust_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def settle_prior_std(self) -> float:
+        """
+        σ of the spring-back once at rest; 0 = none fitted [rad]
+        """
+    @settle_prior_std.setter
+    def settle_prior_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def speed_prior_std(self) -> float:
         """
         [rad/s]
@@ -1756,6 +1764,14 @@ class BrakingLearnerParams:
         """
     @upper.setter
     def upper(self, arg0: BrakingModel) -> None:
+        ...
+    @property
+    def viscous_rate(self) -> float:
+        """
+        b = B/J of a + b·ω, modeled by the fit [1/s]
+        """
+    @viscous_rate.setter
+    def viscous_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class BrakingFit:
     """
@@ -1812,6 +1828,11 @@ class BrakingFit:
     def samples(self) -> int:
         ...
     @property
+    def settle(self) -> float:
+        """
+        spring-back fitted once at rest, against the motion [rad]
+        """
+    @property
     def status(self) -> Status:
         ...
 class BrakingLearner:
@@ -1828,7 +1849,7 @@ class BrakingLearner:
         """
     def apply(self, params: PredictiveStopParams, direction: typing.SupportsFloat | typing.SupportsIndex) -> PredictiveStopParams:
         ...
-    def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex, acceleration: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Status:
+    def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex, acceleration: typing.SupportsFloat | typing.SupportsIndex = 0.0, kick: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Status:
         ...
     def carried_model(self) -> BrakingModel:
         """
@@ -1854,12 +1875,24 @@ class BrakingLearner:
         """
     def reset(self) -> None:
         ...
+    def revise_drive_motion(self, acceleration: typing.SupportsFloat | typing.SupportsIndex, kick: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        replace begin_stop's acceleration through the dead time and onset kick [rad/s², rad/s]
+        """
     def set_brake_share(self, share: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         ...
+    def set_command_prior_std(self, angle_std: typing.SupportsFloat | typing.SupportsIndex, speed_std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        σ of the angle and speed given at the command [rad], [rad/s]
+        """
     def set_frozen(self, frozen: bool) -> None:
         ...
     def set_measurement_noise(self, angle_noise_std: typing.SupportsFloat | typing.SupportsIndex, rest_angle_std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         ...
+    def set_viscous_rate(self, rate: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        b = B/J the stop's model adds to a as b·ω [1/s]
+        """
     def std_dev(self) -> BrakingModel:
         ...
     @property
@@ -3710,6 +3743,10 @@ def brake_transient_stop_time(speed: typing.Annotated[numpy.typing.ArrayLike, nu
 def brake_transient_travel(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_brake: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_total: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lag: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     travel u [s] after the lagged brake starts to act [rad]
+    """
+def brake_transient_viscous_loss(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_brake: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_total: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lag: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], viscous_rate: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], stop_time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    travel a viscous b·ω takes off the lagged brake transient by u [s] (first order) [rad]
     """
 def braking_distance_constant(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], deceleration: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """

@@ -50,6 +50,9 @@ struct Plant {
   double spike_probability = 0;
   double fault_probability = 0;
   double drive_acceleration = 0;  // rad/s² the drive keeps producing until the brake acts
+  double viscous_rate = 0;        // b [1/s]: a viscous b·ω on top of the brake's deceleration
+  double kick = 0;                // rad/s the motor current's decay adds at the brake's onset
+  double settle = 0;              // rad the shaft springs back once at rest (presliding)
 };
 
 struct Stop {
@@ -70,25 +73,30 @@ Stop simulate(const Plant& p, double speed, unsigned seed, double angle0 = 1.0) 
   double w = std::abs(speed), x = 0.0;
   const double h = 1e-5;
   double t = s.command_time;
-  auto decel = [&](double tt) {
+  auto decel = [&](double tt, double ww) {
     const double uu = tt - s.command_time - p.dead_time;
     if (uu < 0) return -p.drive_acceleration;
-    return p.a * (1 - p.share) + p.a * p.share * (1 - std::exp(-uu / p.lag));
+    return p.a * (1 - p.share) + p.a * p.share * (1 - std::exp(-uu / p.lag)) + p.viscous_rate * ww;
   };
+  bool kicked = false;
   double next_sample = std::ceil(s.command_time * 1000.0) / 1000.0;
   int rest_samples = 0;
   while (rest_samples < 30) {
     while (t + h <= next_sample + 1e-15) {
+      if (!kicked && t - s.command_time - p.dead_time >= 0) {
+        w += p.kick;
+        kicked = true;
+      }
       if (w > 0) {
         // RK4 on (x, w) with ω clamped at rest (the brake holds).
-        const double k1w = -decel(t), k1x = w;
-        const double k2w = -decel(t + h / 2), k2x = w + h / 2 * k1w;
-        const double k3w = -decel(t + h / 2), k3x = w + h / 2 * k2w;
-        const double k4w = -decel(t + h), k4x = w + h * k3w;
+        const double k1w = -decel(t, w), k1x = w;
+        const double k2w = -decel(t + h / 2, w + h / 2 * k1w), k2x = w + h / 2 * k1w;
+        const double k3w = -decel(t + h / 2, w + h / 2 * k2w), k3x = w + h / 2 * k2w;
+        const double k4w = -decel(t + h, w + h * k3w), k4x = w + h * k3w;
         const double wn = w + h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
         if (wn <= 0) {  // NOLINT
           const double frac = w / (w - wn);  // stop inside the step: linear to rest
-          x += frac * h * w / 2;
+          x += frac * h * w / 2 - p.settle;
           w = 0;
         } else {
           x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
@@ -116,9 +124,10 @@ Stop simulate(const Plant& p, double speed, unsigned seed, double angle0 = 1.0) 
 }
 
 template <class Scalar, int Cap>
-Status feed(BrakingLearner<Scalar, Cap>& l, const Stop& s, double drive_acceleration = 0) {
+Status feed(BrakingLearner<Scalar, Cap>& l, const Stop& s, double drive_acceleration = 0,
+            double kick = 0) {
   EXPECT_EQ(l.begin_stop(Scalar(s.command_time), Scalar(s.command_angle), Scalar(s.speed),
-                         Scalar(drive_acceleration)),
+                         Scalar(drive_acceleration), Scalar(kick)),
             Status::Ok);
   for (std::size_t k = 0; k < s.t.size(); ++k)
     l.add_sample(Scalar(s.t[k]), Scalar(s.theta[k]), s.flags[k]);
@@ -133,6 +142,22 @@ BrakingLearnerParams<Scalar> nominal_params(double share) {
   p.trend_prior_std = Scalar(0);
   p.trend_drift_std = Scalar(0);
   return p;
+}
+
+// Mean |τ_d + share·τ_b − truth| (the delay a stop sees) of `stops` stops at 5 rad/s, each fitted
+// alone from the nominal prior, told `acceleration` and `kick` at begin_stop.
+double mean_delay_error(const Plant& plant, int stops, unsigned seed, double acceleration,
+                        double kick) {
+  double sum = 0;
+  for (int k = 0; k < stops; ++k) {
+    BrakingLearner<double, 512> learner;
+    EXPECT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+    EXPECT_EQ(feed(learner, simulate(plant, 5.0, seed + unsigned(k)), acceleration, kick),
+              Status::Ok);
+    sum += std::abs(learner.model().dead_time + plant.share * learner.model().brake_lag -
+                    (plant.dead_time + plant.share * plant.lag));
+  }
+  return sum / stops;
 }
 
 template <class Scalar>
@@ -197,19 +222,8 @@ TEST(BrakingLearner, TheDrivesAccelerationThroughTheDeadTimeIsNotLearnedAsDeadTi
   // assuming a constant speed it explains the longer travel with a wrong τ_d.
   Plant plant;
   plant.drive_acceleration = 8.0;
-  double err_told = 0, err_untold = 0;
-  const int stops = 6;
-  for (int k = 0; k < stops; ++k) {
-    for (const bool told : {true, false}) {
-      BrakingLearner<double, 512> learner;
-      ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
-      ASSERT_EQ(feed(learner, simulate(plant, 5.0, 40 + k), told ? plant.drive_acceleration : 0.0),
-                Status::Ok);
-      const double e = learner.model().dead_time + plant.share * learner.model().brake_lag -
-                       (plant.dead_time + plant.share * plant.lag);  // the delay a stop sees
-      (told ? err_told : err_untold) += std::abs(e) / stops;
-    }
-  }
+  const double err_told = mean_delay_error(plant, 6, 40, plant.drive_acceleration, 0.0);
+  const double err_untold = mean_delay_error(plant, 6, 40, 0.0, 0.0);
   EXPECT_LT(err_told, 0.8e-3);  // 0.42 ms measured; 2.6 ms untold
   EXPECT_GT(err_untold, 2.0 * err_told);
   EXPECT_GT(err_untold, 1.5e-3);
@@ -227,6 +241,115 @@ TEST(BrakingLearner, TheDrivesAccelerationThroughTheDeadTimeIsNotLearnedAsDeadTi
               1e-12);
   // A drive decelerating to rest before τ_d travels ω0²/(2|α|) and no further.
   EXPECT_NEAR(L::travel(1.0, a, 1.0, tb, 1.0, plant.share, 0.0, -4.0), 1.0 / 8.0, 1e-12);
+}
+
+// The stop's model decelerates by a + b·ω (PredictiveStopParams: T_b, T_c, T_L and B): a fit
+// without the b·ω term learns its mean into a, and the stop then counts it twice (on the
+// mismatch plant at 300 °/s: a +0.06 rad/s², every stop 0.1° long).
+TEST(BrakingLearner, AViscousDecelerationIsNotLearnedIntoA) {
+  Plant plant;
+  plant.viscous_rate = 0.3;  // b·ω ≈ 0.75 rad/s² mean over a stop from 5 rad/s: ~3 % of a
+  plant.noise = 2e-4;
+  // The first-order travel loss against the independent integration (noise-free samples).
+  {
+    Plant exact = plant;
+    exact.noise = 0;
+    exact.lsb = 1e-12;
+    const Stop s = simulate(exact, 5.0, 1);
+    using L = BrakingLearner<double, 512>;
+    const double us = predstop::brake_transient_stop_time(5.0, plant.share * plant.a, plant.a,
+                                                          plant.lag);
+    double worst = 0, worst_without = 0;
+    for (std::size_t k = 0; k < s.t.size(); ++k) {
+      const double u = s.t[k] - s.command_time;
+      const double x = s.theta[k] - s.command_angle;
+      worst = std::max(worst, std::abs(x - L::travel(u, plant.a, plant.dead_time, plant.lag, 5.0,
+                                                      plant.share, us, 0.0, 0.0, plant.viscous_rate)));
+      worst_without = std::max(worst_without, std::abs(x - L::travel(u, plant.a, plant.dead_time,
+                                                                      plant.lag, 5.0, plant.share, us)));
+    }
+    EXPECT_GT(worst_without, 0.015);       // the viscous travel: 0.019 rad
+    EXPECT_LT(worst, 0.05 * worst_without);  // first order in b·u_s = 0.06
+  }
+  double err_told = 0, err_untold = 0;
+  const int stops = 4;
+  for (int k = 0; k < stops; ++k) {
+    for (const bool told : {true, false}) {
+      BrakingLearnerParams<double> p = nominal_params<double>(plant.share);
+      if (told) p.viscous_rate = plant.viscous_rate;
+      BrakingLearner<double, 512> learner;
+      ASSERT_EQ(learner.configure(p), Status::Ok);
+      ASSERT_EQ(feed(learner, simulate(plant, 5.0, 60 + k)), Status::Ok);
+      (told ? err_told : err_untold) += (learner.model().deceleration - plant.a) / stops;
+    }
+  }
+  EXPECT_LT(std::abs(err_told), 0.005 * plant.a);
+  EXPECT_GT(err_untold, 0.015 * plant.a);  // learned into a
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+  EXPECT_EQ(learner.set_viscous_rate(-1.0), Status::InvalidFriction);
+  EXPECT_EQ(learner.set_viscous_rate(std::numeric_limits<double>::infinity()), Status::InvalidFriction);
+  EXPECT_EQ(learner.set_viscous_rate(0.3), Status::Ok);
+  EXPECT_EQ(learner.params().viscous_rate, 0.3);
+  BrakingLearnerParams<double> bad = nominal_params<double>(plant.share);
+  bad.viscous_rate = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(predstop::validate(bad), Status::InvalidFriction);
+}
+
+// The drive-aware stop adds the kick of the motor current's decay at the bridge's cut-off to the
+// onset speed (DriveAwareStop::onset_kick()); told it, the fit finds the brake's delay, untold it
+// learns the extra travel as delay.
+TEST(BrakingLearner, TheCurrentsKickAtTheOnsetIsNotLearnedAsDelay) {
+  Plant plant;
+  plant.kick = 0.08;  // rad/s: 0.4 A through K_t L/(R J) on a small drive, 1.6 % of 5 rad/s
+  plant.noise = 2e-4;
+  const double err_told = mean_delay_error(plant, 4, 80, 0.0, plant.kick);
+  const double err_untold = mean_delay_error(plant, 4, 80, 0.0, 0.0);
+  EXPECT_LT(err_told, 0.5e-3);
+  EXPECT_GT(err_untold, 2.0 * err_told);
+  using L = BrakingLearner<double, 512>;
+  EXPECT_NEAR(L::onset_speed(5.0, 0.02, 8.0, 0.08), 5.0 + 8.0 * 0.02 + 0.08, 1e-12);
+  BrakingLearner<double, 512> learner;
+  ASSERT_EQ(learner.configure(nominal_params<double>(plant.share)), Status::Ok);
+  EXPECT_EQ(learner.begin_stop(0.0, 0.0, 2.0, 0.0, std::numeric_limits<double>::quiet_NaN()),
+            Status::NonFiniteSample);
+}
+
+// Brake pads and bearings hold the shaft on their presliding stiffness: once at rest it springs
+// back by a fraction of a mrad, whatever the speed. Unfitted, a slow stop learns that deficit as
+// a higher deceleration (2a²δ/ω²), which a fast stop then overshoots; fitted (settle_prior_std),
+// a stays.
+TEST(BrakingLearner, TheSpringBackAtRestIsNotLearnedIntoA) {
+  Plant plant;
+  plant.settle = 3e-4;
+  plant.noise = 2e-4;
+  double err_fitted = 0, err_unfitted = 0, settle = 0;
+  const int stops = 4;
+  for (int k = 0; k < stops; ++k) {
+    for (const bool fitted : {true, false}) {
+      BrakingLearnerParams<double> p = nominal_params<double>(plant.share);
+      p.angle_noise_std = plant.noise;  // as the engine sets them: the sensor's, and the rest
+      p.rest_angle_std = 0.1 * plant.noise;  // angle's over its ~100 samples at rest
+      if (fitted) p.settle_prior_std = 3e-4;
+      BrakingLearner<double, 512> learner;
+      ASSERT_EQ(learner.configure(p), Status::Ok);
+      ASSERT_EQ(feed(learner, simulate(plant, 1.0, 100 + k)), Status::Ok);  // a slow stop
+      (fitted ? err_fitted : err_unfitted) += (learner.model().deceleration - plant.a) / stops;
+      if (fitted) {
+        settle += learner.last_fit().settle / stops;
+      } else {
+        EXPECT_NEAR(learner.last_fit().settle, 0.0, 1e-9);
+      }
+    }
+  }
+  // Measured: a 2.8 rad/s² high unfitted (one stop from a prior 68 % off: τ_d and τ_b trade
+  // with it), 0.5 fitted; the spring-back found within 5 %.
+  EXPECT_GT(err_unfitted, 0.2) << err_unfitted;
+  EXPECT_LT(std::abs(err_fitted), 0.3 * err_unfitted) << err_fitted;
+  EXPECT_NEAR(settle, plant.settle, 0.5 * plant.settle);
+  BrakingLearnerParams<double> bad = nominal_params<double>(plant.share);
+  bad.settle_prior_std = -1.0;
+  EXPECT_EQ(predstop::validate(bad), Status::InvalidCovarianceBound);
 }
 
 TEST(BrakingLearner, ReverseMotionIsTheSameBrake) {

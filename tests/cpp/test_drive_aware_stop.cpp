@@ -202,6 +202,12 @@ TEST(DriveAwareStop, OnsetSpeedIsTheDrivesSpeedOneDeadTimeLater) {
     for (int j = 0; j < dead_samples; ++j) truth.propagate_sample(ahead, truth.drive_update(ahead));
     if (s.speed > 0.0) {
       EXPECT_NEAR(stop.onset_speed(), ahead.speed, 1e-9) << t;
+      // ... and the kick of the current's decay there, K_t·i·L/(R·J) (rest_angle() adds it).
+      const DriveModelParams<double>& d = stop.model().params();
+      EXPECT_NEAR(stop.onset_kick(),
+                  d.torque_constant * ahead.current * d.inductance / (d.resistance * d.inertia),
+                  1e-9) << t;
+      EXPECT_DOUBLE_EQ(stop.onset_kick(), stop.kick(ahead));
       worst_tangent = std::max(worst_tangent, std::abs(s.speed + alpha * p.stop.dead_time - ahead.speed));
     }
     truth.propagate_sample(s, truth.drive_update(s));
@@ -209,6 +215,7 @@ TEST(DriveAwareStop, OnsetSpeedIsTheDrivesSpeedOneDeadTimeLater) {
   EXPECT_GT(worst_tangent, 0.05);  // the tangent misses it by > 0.05 rad/s somewhere in the ramp
   stop.reset();
   EXPECT_TRUE(std::isnan(stop.onset_speed()));
+  EXPECT_TRUE(std::isnan(stop.onset_kick()));
 }
 
 TEST(DriveAwareStop, TooCloseBrakesAtOnceAndReportsTheOvershoot) {

@@ -320,6 +320,8 @@ void run_learner(Report& rep, Reader& r) {
   p.angle_noise_std = r.around<S>(1e-3);
   p.angle_prior_std = r.around<S>(0.02);
   p.speed_prior_std = r.around<S>(0.3);
+  p.settle_prior_std = r.chance(128) ? S(0) : r.around<S>(3e-4);
+  p.viscous_rate = r.chance(128) ? S(0) : r.around<S>(0.02);
   p.rest_angle_std = r.chance(40) ? S(0) : r.around<S>(5e-4);
   p.robust_threshold = r.around<S>(3);
   p.iterations = r.chance(200) ? 1 + int(r.byte() % 12) : int(r.byte()) - 20;  // cost: few
@@ -337,6 +339,19 @@ void run_learner(Report& rep, Reader& r) {
       const S share = r.chance(128) ? r.around<S>(0.9) : r.scalar<S>();
       const Status ss = l.set_brake_share(share);
       rep.check((ss == Status::Ok) == (share >= S(0) && share <= S(1)), "set_brake_share status");
+    }
+    if (r.chance(8)) {
+      const S rate = r.chance(128) ? r.around<S>(0.02) : r.scalar<S>();
+      const Status ss = l.set_viscous_rate(rate);
+      rep.check((ss == Status::Ok) == (finite(rate) && rate >= S(0)), "set_viscous_rate status");
+    }
+    if (r.chance(8)) {
+      const S angle = r.chance(128) ? r.around<S>(1e-3) : r.scalar<S>();
+      const S speed = r.chance(128) ? r.around<S>(0.01) : r.scalar<S>();
+      const Status ss = l.set_command_prior_std(angle, speed);
+      if (ss == Status::Ok)
+        rep.check(finite(angle) && angle > S(0) && finite(speed) && speed > S(0),
+                  "set_command_prior_std accepted a bad σ");
     }
     if (r.chance(8)) {
       const S noise = r.scalar<S>();
@@ -365,9 +380,11 @@ void run_learner(Report& rep, Reader& r) {
     const S ca = r.chance(8) ? r.scalar<S>() : S(angle0);
     const S cw = r.chance(8) ? r.scalar<S>() : S(w0);
     const S cacc = r.chance(8) ? r.scalar<S>() : S(0);  // the drive's acceleration through τ_d
-    const Status bs = l.begin_stop(ct, ca, cw, cacc);
+    const S ckick = r.chance(8) ? r.scalar<S>() : S(0);  // the current's kick at the onset
+    const Status bs = l.begin_stop(ct, ca, cw, cacc, ckick);
     if (!configured) rep.check(bs == Status::NotConfigured, "learner: unconfigured begin_stop");
-    else if (!finite(ct) || !finite(ca) || !finite(cw) || cw == S(0) || !finite(cacc))
+    else if (!finite(ct) || !finite(ca) || !finite(cw) || cw == S(0) || !finite(cacc) ||
+             !finite(ckick))
       rep.check(bs == Status::NonFiniteSample, "learner: non-finite begin_stop accepted");
     else rep.check(bs == Status::Ok, "learner: valid begin_stop refused");
     const int n = 1 + int(r.byte()) % 96;

@@ -177,6 +177,35 @@ def test_the_bound_learner_is_the_core_one():
         _core.BrakingLearner(bad)
 
 
+def test_the_learner_models_what_the_stop_models():
+    # The fit's model carries the stop's: viscous b·ω, the current's kick at the onset and a
+    # spring-back at rest (a nuisance parameter); a noiseless stop of that model fits back exactly.
+    p = _core.BrakingLearnerParams()
+    p.angle_noise_std = 1e-6
+    p.viscous_rate = 0.5
+    p.settle_prior_std = 3e-4
+    learner = _core.BrakingLearner(p)
+    a, td, tb, w0, kick, settle = 30.0, 0.025, 0.007, 3.0, 0.05, 2e-4
+    share = p.brake_share
+    w1 = w0 + kick
+    us = _core.brake_transient_stop_time(w1, share * a, a, tb)
+    t = np.arange(0.0, 0.4, 1e-3)
+    u = np.clip(t - td, 0.0, None)
+    loss = _core.brake_transient_viscous_loss(w1, share * a, a, tb, 0.5, u, us)
+    travel = np.where(t <= td, w0 * t, w0 * td + _core.brake_transient_travel(w1, share * a, a, tb, u) - loss)
+    travel = travel - np.where(u >= us, settle, 0.0)
+    assert learner.begin_stop(0.0, 0.0, w0, 0.0, kick) == _core.Status.OK
+    assert learner.revise_drive_motion(0.0, float("nan")) == _core.Status.NON_FINITE_SAMPLE
+    assert learner.revise_drive_motion(0.0, kick) == _core.Status.OK
+    assert learner.add_samples(t, travel) == len(t)
+    assert learner.finish_stop(float(travel[-1])) == _core.Status.OK
+    assert learner.model().deceleration == pytest.approx(a, rel=1e-3)
+    assert learner.model().brake_lag == pytest.approx(tb, abs=1e-4)
+    assert learner.last_fit().settle == pytest.approx(settle, rel=0.05)
+    assert learner.set_viscous_rate(-1.0) == _core.Status.INVALID_FRICTION
+    assert learner.set_command_prior_std(0.0, 0.01) == _core.Status.INVALID_COVARIANCE_BOUND
+
+
 @pytest.mark.parametrize(
     ("content", "named"),
     [

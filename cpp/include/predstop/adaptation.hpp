@@ -94,6 +94,9 @@ struct BrakingLearnerParams {
   Scalar trend_prior_std{Scalar(0.1)};
   Scalar trend_drift_std{Scalar(0.02)};
   Scalar brake_share{Scalar(0.9)};         //!< a_b/a, the part that lags (brake_share_of) [1]
+  //! b = B/J, the viscous deceleration per speed the stop's model adds to a (a + b·ω) [1/s]: the
+  //! fit models it, or it learns its mean into a and the stop counts it twice; 0 = none
+  Scalar viscous_rate{0};
   Scalar angle_noise_std{Scalar(1e-3)};    //!< σ of one angle sample [rad]
   //! σ of the angle and speed given at the command (the observer's θ̂, ω̂ the stop was predicted
   //! from) [rad], [rad/s]. About the observer's own error (a current observer: ω̂ ≈ 0.003 rad/s
@@ -101,6 +104,11 @@ struct BrakingLearnerParams {
   //! trading a, τ_d, τ_b against a speed the predictor never saw.
   Scalar angle_prior_std{Scalar(1e-3)};
   Scalar speed_prior_std{Scalar(0.01)};
+  //! σ of the spring-back once at rest [rad] (0: none fitted): brake pads and bearings hold the
+  //! shaft on their presliding stiffness, so it settles back by a few 0.1 mrad whatever its speed
+  //! was. Unmodeled, that deficit is learned into a as 2a²δ/ω² — large from a slow stop (+0.3
+  //! rad/s² at 60 °/s on the mismatch plant, noise-free), which then overshoots a fast one.
+  Scalar settle_prior_std{0};
   Scalar rest_angle_std{Scalar(5e-4)};     //!< σ of the final rest angle given (0: not used) [rad]
   Scalar robust_threshold{Scalar(3)};      //!< Huber threshold in σ: spikes are down-weighted [1]
   int iterations{30};                      //!< Levenberg–Marquardt iterations per stop
@@ -129,7 +137,8 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !detail::finite_positive(p.angle_prior_std) || !detail::finite_positive(p.speed_prior_std) ||
       !variance_ok(p.prior_std.deceleration) || !variance_ok(p.prior_std.dead_time) ||
       !variance_ok(p.prior_std.brake_lag) || !variance_ok(p.angle_prior_std) ||
-      !variance_ok(p.speed_prior_std))
+      !variance_ok(p.speed_prior_std) || !detail::finite_non_negative(p.settle_prior_std) ||
+      !variance_ok(p.settle_prior_std))
     return Status::InvalidCovarianceBound;
   if (!detail::finite_non_negative(p.drift_std.deceleration) ||
       !detail::finite_non_negative(p.drift_std.dead_time) ||
@@ -143,6 +152,7 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
     return Status::InvalidProcessNoise;
   if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
     return Status::InvalidPlausibilityBand;
+  if (!detail::finite_non_negative(p.viscous_rate)) return Status::InvalidFriction;
   if (!detail::finite_positive(p.angle_noise_std) || !detail::finite_non_negative(p.rest_angle_std) ||
       !detail::finite_positive(p.robust_threshold))
     return Status::InvalidMeasurementNoise;
@@ -179,6 +189,7 @@ struct BrakingFit {
   Scalar command_angle{0};        //!< fitted angle at the command [rad]
   Scalar command_speed{0};        //!< fitted speed at the command (signed) [rad/s]
   Scalar predicted_rest{0};       //!< rest angle of the fitted model [rad]
+  Scalar settle{0};               //!< spring-back once at rest, against the motion (settle_prior_std) [rad]
 };
 
 //! Learns the braking model from whole stops. Capacity = braking samples kept per stop.
@@ -186,7 +197,7 @@ template <class Scalar, int Capacity = 512>
 class BrakingLearner {
  public:
   static constexpr int kModel = 3;   // a, τ_d, τ_b
-  static constexpr int kParams = 5;  // + angle and speed at the command (nuisance)
+  static constexpr int kParams = 6;  // + angle and speed at the command, spring-back (nuisance)
   using ModelMatrix = Eigen::Matrix<Scalar, kModel, kModel>;
   using ModelVector = Eigen::Matrix<Scalar, kModel, 1>;
 
@@ -223,6 +234,25 @@ class BrakingLearner {
     return Status::Ok;
   }
 
+  //! σ of the angle and speed given at the command (angle_prior_std, speed_prior_std) from the
+  //! next finish_stop() on [rad], [rad/s]: e.g. wider for a stop whose observer ran on a model
+  //! that its move's identification then corrected. <= 0 or non-finite → InvalidCovarianceBound.
+  Status set_command_prior_std(Scalar angle_std, Scalar speed_std) noexcept {
+    if (!detail::finite_positive(angle_std) || !detail::finite_positive(speed_std) ||
+        !is_finite(angle_std * angle_std) || !is_finite(speed_std * speed_std))
+      return Status::InvalidCovarianceBound;
+    params_.angle_prior_std = angle_std;
+    params_.speed_prior_std = speed_std;
+    return Status::Ok;
+  }
+
+  //! The viscous rate b = B/J to assume from the next stop on (see viscous_rate) [1/s].
+  Status set_viscous_rate(Scalar rate) noexcept {
+    if (!detail::finite_non_negative(rate)) return Status::InvalidFriction;
+    params_.viscous_rate = rate;
+    return Status::Ok;
+  }
+
   //! The noise of the next stops' samples: σ of one angle sample and of the rest angle [rad]
   //! (rest 0: not used), e.g. when the sensor or the number of rest samples changes.
   Status set_measurement_noise(Scalar angle_noise_std, Scalar rest_angle_std) noexcept {
@@ -237,23 +267,39 @@ class BrakingLearner {
   //! angle [rad], (signed) speed [rad/s] and (signed) acceleration [rad/s²] at that instant; the
   //! sign of the speed is the direction of the move. The acceleration is what the drive keeps
   //! producing until the brake acts (a speed loop still settling): without it the extra travel
-  //! and the higher speed at the brake's onset would be learned as dead time. Non-finite input →
-  //! NonFiniteSample and nothing is recorded.
+  //! and the higher speed at the brake's onset would be learned as dead time. `kick` is the speed
+  //! the motor current's decay adds once the bridge is switched off at the brake's onset
+  //! (K_t·i·L/(R·J), signed; DriveAwareStop::onset_kick()): the stop predicts it, so the fit must
+  //! too, or it is learned as brake lag. Non-finite input → NonFiniteSample and nothing is recorded.
   Status begin_stop(Scalar command_time, Scalar angle, Scalar speed,
-                    Scalar acceleration = Scalar(0)) noexcept {
+                    Scalar acceleration = Scalar(0), Scalar kick = Scalar(0)) noexcept {
     recording_ = false;
     count_ = 0;
     fit_ = BrakingFit<Scalar>{};
     if (!configured_) return fit_.status = Status::NotConfigured;
     if (!is_finite(command_time) || !is_finite(angle) || !is_finite(speed) || speed == Scalar(0) ||
-        !is_finite(acceleration))
+        !is_finite(acceleration) || !is_finite(kick))
       return fit_.status = Status::NonFiniteSample;
     command_time_ = command_time;
     command_angle_ = angle;
     command_speed_ = speed;
     command_acceleration_ = speed < Scalar(0) ? -acceleration : acceleration;  // along the motion
+    command_kick_ = speed < Scalar(0) ? -kick : kick;
     observed_dead_time_std_ = Scalar(0);
     recording_ = true;
+    return Status::Ok;
+  }
+
+  //! Replace the drive's acceleration through the dead time and the kick given at begin_stop()
+  //! (signed, as there), e.g. re-predicted once the move has identified the drive: a first stop
+  //! predicted with the commissioned inertia (30 % off) put its onset speed off by ~0.03 rad/s,
+  //! and the fit learned that as brake lag (+4…+6 ms at 7–14 σ). Between begin_stop() and
+  //! finish_stop(); non-finite → NonFiniteSample, the values of begin_stop() kept.
+  Status revise_drive_motion(Scalar acceleration, Scalar kick) noexcept {
+    if (!recording_) return Status::NotConfigured;
+    if (!is_finite(acceleration) || !is_finite(kick)) return Status::NonFiniteSample;
+    command_acceleration_ = command_speed_ < Scalar(0) ? -acceleration : acceleration;
+    command_kick_ = command_speed_ < Scalar(0) ? -kick : kick;
     return Status::Ok;
   }
 
@@ -341,9 +387,11 @@ class BrakingLearner {
   }
 
   //! Speed magnitude when the brake acts, after the dead time τ_d at the drive's acceleration
-  //! along the motion (eq. 16 with the drive still accelerating) [rad/s].
-  static Scalar onset_speed(Scalar w0, Scalar td, Scalar drive_acceleration = Scalar(0)) noexcept {
-    const Scalar w = w0 + drive_acceleration * td;
+  //! along the motion (eq. 16 with the drive still accelerating), plus the kick of the motor
+  //! current's decay at the bridge's cut-off (along the motion) [rad/s].
+  static Scalar onset_speed(Scalar w0, Scalar td, Scalar drive_acceleration = Scalar(0),
+                            Scalar kick = Scalar(0)) noexcept {
+    const Scalar w = w0 + drive_acceleration * td + kick;
     return w > Scalar(0) ? w : Scalar(0);
   }
 
@@ -370,19 +418,20 @@ class BrakingLearner {
 
   //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad]:
   //! the drive's motion until the brake acts (speed w0, acceleration along the motion), then the
-  //! lagged brake transient from onset_speed(); stop_time is that transient's rest instant
-  //! (brake_transient_stop_time of the onset speed).
+  //! lagged brake transient from onset_speed() (with the kick); stop_time is that transient's rest
+  //! instant (brake_transient_stop_time of the onset speed).
   static Scalar travel(Scalar s, Scalar a, Scalar td, Scalar tb, Scalar w0, Scalar share,
-                       Scalar stop_time, Scalar drive_acceleration = Scalar(0)) noexcept {
+                       Scalar stop_time, Scalar drive_acceleration = Scalar(0),
+                       Scalar kick = Scalar(0), Scalar viscous_rate = Scalar(0)) noexcept {
     const auto driven = [&](Scalar u) {  // a decelerating drive comes to rest on its own
       if (drive_acceleration < Scalar(0) && w0 + drive_acceleration * u < Scalar(0))
         return w0 * w0 / (Scalar(-2) * drive_acceleration);
       return travel_during_delay(w0, drive_acceleration, u);
     };
     if (s <= td) return driven(s);
-    return driven(td) + brake_transient(onset_speed(w0, td, drive_acceleration), share * a, a, tb,
-                                        s - td, stop_time)
-                            .travel;
+    const Scalar w1 = onset_speed(w0, td, drive_acceleration, kick);
+    return driven(td) + brake_transient(w1, share * a, a, tb, s - td, stop_time).travel -
+           brake_transient_viscous_loss(w1, share * a, a, tb, viscous_rate, s - td, stop_time);
   }
 
  private:
@@ -393,9 +442,12 @@ class BrakingLearner {
   struct Point {
     Scalar a, td, tb, w0;  // model (w0 = speed magnitude at the command)
     Scalar theta0;         // angle offset at the command (relative to the given angle)
+    Scalar settle;         // spring-back once at rest, against the motion [rad]
   };
 
-  Point point_of(const Vector& x) const noexcept { return Point{x(0), x(1), x(2), x(4), x(3)}; }
+  Point point_of(const Vector& x) const noexcept {
+    return Point{x(0), x(1), x(2), x(4), x(3), x(5)};
+  }
 
   //! Clamp a parameter vector into the plausibility band (a model the fit may evaluate).
   void clamp(Vector& x) const noexcept {
@@ -411,19 +463,24 @@ class BrakingLearner {
   void residuals(const Point& q, bool use_rest, Out& r) const noexcept {
     const Scalar share = params_.brake_share;
     const Scalar acc = command_acceleration_;
+    const Scalar kick = command_kick_;
+    const Scalar b = params_.viscous_rate;
     const Scalar us =
-        brake_transient_stop_time(onset_speed(q.w0, q.td, acc), share * q.a, q.a, q.tb);
+        brake_transient_stop_time(onset_speed(q.w0, q.td, acc, kick), share * q.a, q.a, q.tb);
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
     const Scalar inv = Scalar(1) / params_.angle_noise_std;
     for (int k = 0; k < count_; ++k) {
       const auto i = static_cast<std::size_t>(k);
+      const Scalar back = times_[i] >= q.td + us ? q.settle : Scalar(0);
       const Scalar model =
-          q.theta0 + dir * travel(times_[i], q.a, q.td, q.tb, q.w0, share, us, acc);
+          q.theta0 + dir * (travel(times_[i], q.a, q.td, q.tb, q.w0, share, us, acc, kick, b) - back);
       r[i] = (angles_[i] - model) * inv;
     }
     if (use_rest) {
       const Scalar rest =
-          q.theta0 + dir * travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us, acc);
+          q.theta0 +
+          dir * (travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us, acc, kick, b) -
+                 q.settle);
       r[static_cast<std::size_t>(count_)] = (rest_ - rest) / params_.rest_angle_std;
     }
     if (observed_dead_time_std_ > Scalar(0))
@@ -463,8 +520,11 @@ class BrakingLearner {
     p0.template topLeftCorner<kModel, kModel>() = prior_cov;
     p0(3, 3) = sq(params_.angle_prior_std);
     p0(4, 4) = sq(params_.speed_prior_std);
+    // No spring-back fitted: a σ far below any travel keeps it at 0 (and P₀ positive definite).
+    p0(5, 5) = params_.settle_prior_std > Scalar(0) ? sq(params_.settle_prior_std)
+                                                      : sq(Scalar(1e-9) * params_.angle_prior_std);
     Vector m0;
-    m0 << prior_mean(0), prior_mean(1), prior_mean(2), Scalar(0), std::abs(command_speed_);
+    m0 << prior_mean(0), prior_mean(1), prior_mean(2), Scalar(0), std::abs(command_speed_), Scalar(0);
     // Whitening x = m0 + L z with L Lᵀ = P₀: the prior term is |z|² and the steps well scaled.
     const Eigen::LLT<Matrix> llt(p0);
     if (llt.info() != Eigen::Success) return fit_.status = Status::InvalidCovarianceBound;
@@ -586,6 +646,7 @@ class BrakingLearner {
       Matrix alone = info_x;
       alone(3, 3) += Scalar(1) / p0(3, 3);
       alone(4, 4) += Scalar(1) / p0(4, 4);
+      alone(5, 5) += Scalar(1) / p0(5, 5);
       for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
       const Matrix alone_cov = alone.inverse();
       // A stop that says nothing about a direction (one that ends before the brake acts) leaves
@@ -608,11 +669,15 @@ class BrakingLearner {
     {
       const Scalar share = params_.brake_share;
       const Scalar acc = command_acceleration_;
-      const Scalar us =
-          brake_transient_stop_time(onset_speed(x(4), x(1), acc), share * x(0), x(0), x(2));
+      const Scalar kick = command_kick_;
+      const Scalar us = brake_transient_stop_time(onset_speed(x(4), x(1), acc, kick), share * x(0),
+                                                  x(0), x(2));
+      fit_.settle = x(5);
       fit_.predicted_rest =
           fit_.command_angle +
-          dir * travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us, acc);
+          dir * (travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us, acc, kick,
+                        params_.viscous_rate) -
+                 x(5));
     }
     // An absurd but finite stop (a speed of 1e154 rad/s travels past the largest double) fits
     // to a non-finite rest: it says nothing and the belief stays.
@@ -706,6 +771,7 @@ class BrakingLearner {
   Scalar command_angle_{0};
   Scalar command_speed_{0};
   Scalar command_acceleration_{0};  // the drive's, along the motion, until the brake acts
+  Scalar command_kick_{0};          // the current decay's speed at the onset, along the motion
   Scalar observed_dead_time_{0};
   Scalar observed_dead_time_std_{0};  // 0: no observation this stop
   Scalar rest_{0};

@@ -106,7 +106,7 @@ class DriveAwareStop {
   void reset() noexcept {
     life_.reset();
     average_.reset();
-    onset_speed_ = std::numeric_limits<Scalar>::quiet_NaN();
+    onset_speed_ = onset_kick_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -120,9 +120,14 @@ class DriveAwareStop {
   //! Rest angle when the bridge is switched off and the brake commanded at state `a` [rad]: the
   //! motor current decays with L/R (an impulse K_t·i·L/R), then brake lag and braking distance.
   Scalar rest_angle(const DriveState<Scalar>& a) const noexcept {
+    return a.angle + brake_.reach(a.speed + kick(a), Scalar(0));
+  }
+
+  //! Speed the motor current's decay adds after the bridge is switched off at state `a`,
+  //! K_t·i·L/(R·J) (signed) [rad/s].
+  Scalar kick(const DriveState<Scalar>& a) const noexcept {
     const DriveModelParams<Scalar>& d = model_.params();
-    const Scalar kick = d.torque_constant * a.current * d.inductance / (d.resistance * d.inertia);
-    return a.angle + brake_.reach(a.speed + kick, Scalar(0));
+    return d.torque_constant * a.current * d.inductance / (d.resistance * d.inertia);
   }
 
   //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free.
@@ -161,7 +166,9 @@ class DriveAwareStop {
     };
 
     const Scalar late = miss(Scalar(0));
-    onset_speed_ = model_.state_after(first, v_first, dead_time_phase_).speed;
+    const DriveState<Scalar> onset = model_.state_after(first, v_first, dead_time_phase_);
+    onset_speed_ = onset.speed;
+    onset_kick_ = kick(onset);
     // Finite but absurd signals (e.g. a current of 1e30 A) can overflow the model: fault, brake.
     if (!is_finite(late)) return life_.numeric_fault();
     const Scalar stop_now = target + dir * late;
@@ -200,6 +207,9 @@ class DriveAwareStop {
   //! then (signed) [rad/s]: (onset_speed() − ω̂)/τ_d is the acceleration the stop predicts through
   //! the dead time. NaN before the first prediction.
   Scalar onset_speed() const noexcept { return onset_speed_; }
+  //! kick() at that onset: the speed the current's decay adds once the bridge is off (signed)
+  //! [rad/s]; NaN before the first prediction.
+  Scalar onset_kick() const noexcept { return onset_kick_; }
   const DriveAwareStopParams<Scalar>& params() const noexcept { return params_; }
   const DriveModel<Scalar>& model() const noexcept { return model_; }
 
@@ -285,6 +295,7 @@ class DriveAwareStop {
   int horizon_samples_{0};
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
   Scalar onset_speed_{std::numeric_limits<Scalar>::quiet_NaN()};  // see onset_speed()
+  Scalar onset_kick_{std::numeric_limits<Scalar>::quiet_NaN()};   // see onset_kick()
   bool configured_{false};
 };
 

@@ -201,6 +201,24 @@ inline BrakeTransientPoint<Scalar> brake_transient(Scalar speed, Scalar a_brake,
   return out;
 }
 
+//! Travel a viscous deceleration b·ω [rad/s², b in 1/s] takes off the lagged brake transient by
+//! u [s] after the brake starts to act, to first order in b·u_s: the speed lost by u' is
+//! b·travel(u'), so the travel lost is b·∫₀^v travel du' with v = min(u, u_s) (at rest, nothing
+//! more is lost) [rad]:
+//!   b·[ω0 v²/2 − a_total v³/6 + a_b τ_b (v²/2 − τ_b v + τ_b²(1 − e^{−v/τ_b}))].
+template <class Scalar>
+inline Scalar brake_transient_viscous_loss(Scalar speed, Scalar a_brake, Scalar a_total,
+                                           Scalar lag, Scalar viscous_rate, Scalar u,
+                                           Scalar stop_time) noexcept {
+  const Scalar w = std::abs(speed);
+  if (u <= Scalar(0) || w <= Scalar(0) || !(viscous_rate > Scalar(0))) return Scalar(0);
+  const Scalar v = u < stop_time ? u : stop_time;
+  Scalar sum = Scalar(0.5) * w * v * v - a_total * v * v * v / Scalar(6);
+  if (lag > Scalar(0))
+    sum += a_brake * lag * (Scalar(0.5) * v * v - lag * v - lag * lag * std::expm1(-v / lag));
+  return sum > Scalar(0) ? viscous_rate * sum : Scalar(0);
+}
+
 //! Point of the lagged brake transient at u [s] (the rest instant computed here).
 template <class Scalar>
 inline BrakeTransientPoint<Scalar> brake_transient(Scalar speed, Scalar a_brake, Scalar a_total,
