@@ -80,6 +80,11 @@ constexpr int kMaxMoves = 100000;
 // The drive identification uses a sample once the filtered sign of the motion has reached this
 // share of its final ±1: the filters have then mostly forgotten the stick phase [1].
 constexpr double kIdentificationSettledSign = 0.3;
+// The learner's command prior (θ̂, ω̂ σ) widens by 1 per this relative change of J that the move's
+// identification made to the model the observer ran on (learn()): 30 % → 2.5× [1]. On the
+// mismatch sequences, seeds 1–60 pooled (moves 6–10 p99, constant / random speeds): no widening
+// 0.091 / 0.278°, 0.1: 0.100 / 0.238°, 0.2: 0.096 / 0.227° (spring-back fitted, 0.3 mrad).
+constexpr double kCommandPriorInertiaStep = 0.2;
 
 void validate_sequence(const MoveSequenceParams& q, const SimulationParams& sim) {
   const std::string p = "sequence";
@@ -635,7 +640,9 @@ void Experiment::begin_move(const MoveSetup& move) {
   pid.target = move.aim;
   pid_.configure(pid);
   learner_.set_brake_share(brake_share_of(move.predictive, move.direction));
+  learner_.set_viscous_rate(move.predictive.viscous_coefficient / move.predictive.inertia);
   stop_recorded_ = false;
+  stop_command_time_ = kNaN;
   rest_angle_sum_ = 0.0;
   rest_angle_count_ = 0;
 }
@@ -675,12 +682,54 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
     out.adaptation_status = Status::TooFewSamples;
     return;
   }
+  // The stop's model as identified by the end of this move (J, T_L): the lagging share of the
+  // deceleration and b = B/J follow it, and the drive's motion through the dead time is predicted
+  // again with it (a first stop fires on the commissioned model). The observer's θ̂, ω̂ at the
+  // command ran on the move's model: by as much as the identification corrected J, they count
+  // less (σ × (1 + |ΔJ/J|/kCommandPriorInertiaStep)). Without it a first stop 30 % off in J
+  // learned τ_b at 4.8 σ off (rms z over 20 seeds), with it (4×) 1.2 σ.
+  double widen = 1.0;
+  if (identifies_drive() && drive_id_.estimator().updates() > 0) {
+    const PredictiveStopParams<double> identified = drive_id_.apply(move.predictive, move.direction);
+    if (predstop::validate(identified) == Status::Ok) {
+      widen += std::abs(identified.inertia - move.predictive.inertia) / identified.inertia /
+               kCommandPriorInertiaStep;
+      learner_.set_brake_share(brake_share_of(identified, move.direction));
+      learner_.set_viscous_rate(identified.viscous_coefficient / identified.inertia);
+      double acceleration = 0.0, kick = 0.0;
+      if (repredict_drive_motion(identified, move, acceleration, kick))
+        (void)learner_.revise_drive_motion(acceleration, kick);
+    }
+  }
+  const BrakingLearnerParams<double>& base = config_.adaptation.learner;
+  (void)learner_.set_command_prior_std(base.angle_prior_std * widen, base.speed_prior_std * widen);
   // The rest angle's σ: one sample's over the samples averaged.
   const BrakingLearnerParams<double>& lp = learner_.params();
   learner_.set_measurement_noise(lp.angle_noise_std,
                                  lp.angle_noise_std / std::sqrt(static_cast<double>(rest_angle_count_)));
   out.adaptation_status = learner_.finish_stop(rest);
   report_belief();
+}
+
+bool Experiment::repredict_drive_motion(const PredictiveStopParams<double>& identified,
+                                        const MoveSetup& move, double& acceleration,
+                                        double& kick) const noexcept {
+  if (!std::isfinite(stop_command_time_)) return false;
+  DriveAwareStopParams<double> d = drive_aware_params();
+  d.stop = identified;
+  // Far ahead along the move: the stop only predicts (Drive), whatever its braking belief.
+  d.stop.target = stop_estimate_.angle + move.direction * 1e3;
+  d.drive.cruise_speed = move.cruise;
+  DriveAwareStop<double> again;
+  if (again.configure(d) != Status::Ok) return false;
+  // d̂ = 0: the identified J and load explain what d̂ made up for with the commissioned ones.
+  DriveSignals<double> signals = stop_signals_;
+  signals.disturbance = 0.0;
+  if (again.step(stop_estimate_, signals).kind != CommandKind::Drive) return false;
+  const double td = d.stop.dead_time;
+  acceleration = (again.onset_speed() - stop_estimate_.speed) / td;
+  kick = again.onset_kick();
+  return std::isfinite(acceleration) && std::isfinite(kick) && td > 0.0;
 }
 
 void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& move, double t0,
@@ -815,9 +864,20 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
         const double acceleration = std::isfinite(chord) ? chord
                                     : std::isfinite(est.acceleration) ? est.acceleration
                                                                       : 0.0;
+        // ... and the kick of the current's decay it adds at the onset (the paper's stop: none).
+        const double kick = std::isfinite(chord) && std::isfinite(drive_aware_.onset_kick())
+                                ? drive_aware_.onset_kick()
+                                : 0.0;
         stop_recorded_ = learner_.begin_stop(r.brake_fire_time_s,
                                              est.angle + est.speed * (r.brake_fire_time_s - t),
-                                             est.speed, acceleration) == Status::Ok;
+                                             est.speed, acceleration, kick) == Status::Ok;
+        if (std::isfinite(chord)) {  // for repredict_drive_motion()
+          stop_estimate_ = est;
+          stop_signals_.speed_reference = drive_.reference();
+          stop_signals_.integral = drive_.integral();
+          stop_signals_.current = current;
+          stop_command_time_ = t;
+        }
       }
     }
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.

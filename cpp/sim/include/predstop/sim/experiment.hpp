@@ -203,6 +203,14 @@ inline DriveIdentifierParams<double> paper_drive_identifier() {
   return p;
 }
 
+//! The braking learner on `paper`: the core's defaults, and the shaft's spring-back once at rest
+//! fitted per stop (paper::learner_settle_prior_std_rad).
+inline BrakingLearnerParams<double> paper_learner() {
+  BrakingLearnerParams<double> p;
+  p.settle_prior_std = paper::learner_settle_prior_std_rad;
+  return p;
+}
+
 //! The predictive controller's belief on `paper`: the true inertia, brake torque, dead time, lag,
 //! Coulomb and viscous friction, and the averaged command instant
 //! (paper::predictive_fire_time_filter_s). The acceleration term of eq. 8 stays off: after the
@@ -310,7 +318,7 @@ struct AdaptationParams {
   //! Braking by default: learning across stops is never worse than none on a plant that equals
   //! the model (README, Adaptation), and a single move is the same either way.
   AdaptationKind kind{AdaptationKind::Braking};
-  BrakingLearnerParams<double> learner{};         //!< band, prior σ, drift σ; prior set by the engine
+  BrakingLearnerParams<double> learner{paper_learner()};  //!< band, prior σ, drift σ; prior set by the engine
   TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
   bool frozen{false};  //!< fit and report, but never change the belief
   //! kind = Braking: also identify J and the resisting torque while the drive drives (eq. 1,
@@ -584,6 +592,18 @@ class Experiment {
   TerminalCorrection<double> terminal_{};
   // The last move's braking phase as a drive sees it (measured angle), for learn().
   bool stop_recorded_{false};
+  // What the drive-aware stop predicted the dead time from at the command (θ̂, ω̂, its signals;
+  // valid when stop_command_time_ is finite): learn() re-predicts it with the drive identified by
+  // the end of the move.
+  Estimate<double> stop_estimate_{};
+  DriveSignals<double> stop_signals_{};
+  double stop_command_time_{std::numeric_limits<double>::quiet_NaN()};
+  //! The drive's acceleration through the dead time and the onset kick of the stop recorded
+  //! last, predicted again with the model `identified` in its move (drive_id_.apply()); false
+  //! when there is nothing to re-predict (no drive-aware stop) or the model does not configure.
+  bool repredict_drive_motion(const PredictiveStopParams<double>& identified,
+                              const MoveSetup& move, double& acceleration,
+                              double& kick) const noexcept;
   double rest_angle_sum_{0.0};
   long rest_angle_count_{0};
 };

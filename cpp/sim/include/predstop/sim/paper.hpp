@@ -160,6 +160,12 @@ inline constexpr double current_observer_narrowing_time_s = 0.3;
 inline constexpr double current_observer_disturbance_bandwidth_rad_s = 2.0;
 //! Current observer: innovations' mean (in its σ) beyond which the d pole widens [1].
 inline constexpr double current_observer_disturbance_gate = 4.5;
+//! Braking learner: σ of the spring-back once at rest [rad]. The brake pads (presliding 0.1 mrad)
+//! and the bearings' bristles (T_s/σ0 = 0.1 mrad) let the shaft settle back by ~0.2–0.3 mrad; the
+//! fit without it learned a +0.32 rad/s² too high from a 60 °/s stop (noise-free, true model),
+//! with it +0.05. Mismatch sequences at random speeds 60–300 °/s, moves 6–10 p99 over seeds
+//! 1–60 pooled: 0.306° without, 0.227° with (constant speed: 0.100 / 0.096°).
+inline constexpr double learner_settle_prior_std_rad = 3e-4;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
