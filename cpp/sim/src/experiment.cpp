@@ -687,7 +687,7 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
   // again with it (a first stop fires on the commissioned model). The observer's θ̂, ω̂ at the
   // command ran on the move's model: by as much as the identification corrected J, they count
   // less (σ × (1 + |ΔJ/J|/kCommandPriorInertiaStep)). Without it a first stop 30 % off in J
-  // learned τ_b at 4.8 σ off (rms z over 20 seeds), with it (4×) 1.2 σ.
+  // learned τ_b at 4.8 σ off (rms z over 20 random-speed seeds), widened 2.5× 1.8 σ (4×: 1.2 σ).
   double widen = 1.0;
   if (identifies_drive() && drive_id_.estimator().updates() > 0) {
     const PredictiveStopParams<double> identified = drive_id_.apply(move.predictive, move.direction);
