@@ -248,6 +248,35 @@ TEST(SimMoves, TheFirstMoveAlreadyIdentifiesTheInertiaDespiteTheBreakaway) {
   }
 }
 
+// Before the shaft can slide, the brake (released at a move's start, from the second move on)
+// and the static friction take whatever torque the motor applies; counted as samples of
+// K_t i = J α + T_resist from the move's first sample, that stuck phase left the filters biased
+// into a 300 °/s move's short ramp: noise-free, J +2.9 % (load +2 mN·m) and −1.6 % (−2 mN·m)
+// after 5 moves, and the late stops 0.4° and 0.22° off (now 0.6 % and 0.1 %, within 0.05°).
+TEST(SimMoves, TheStuckPhaseOfAMoveStartIsNoSampleOfTheInertia) {
+  for (const double load : {0.002, -0.002}) {
+    ps::ExperimentConfig c = sequence(6);
+    c.adaptation.kind = ps::AdaptationKind::Braking;
+    c.brake_monitor.monitor = false;
+    c.drive.cruise_speed_rad_s = 300.0 * kDeg;
+    c.plant.load.torque_nm = load;
+    c.sensor.white_noise_rms_rad = 0.0;
+    c.sensor.colored_noise_rms_rad = 0.0;
+    c.sensor.resolution_bits = 0;
+    c.current_sensor.white_noise_rms_a = 0.0;
+    c.current_sensor.offset_a = 0.0;
+    c.current_sensor.adc_bits = 0;
+    ps::Experiment e(c);
+    const ps::Result r = e.run();
+    ASSERT_EQ(r.moves.size(), 6u);
+    const double j = c.plant.inertia_kgm2;
+    for (std::size_t m = 4; m < 6; ++m) {
+      EXPECT_NEAR(r.moves[m].identified_inertia_kgm2, j, 0.01 * j) << "load " << load << " move " << m;
+      EXPECT_LT(std::abs(r.moves[m].final_error_rad), 0.1 * kDeg) << "load " << load << " move " << m;
+    }
+  }
+}
+
 TEST(SimMoves, TheBridgeCutOffInTheCurrentPinsTheDeadTime) {
   // Nominal plant but a 27 ms dead time: the current's collapse dates each actuation, so the
   // learner's τ_d is exact after one stop; from the angle alone τ_d and τ_b trade off (±2 ms).

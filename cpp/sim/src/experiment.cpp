@@ -142,6 +142,15 @@ IntegratorOptions integrator_options(const SimulationParams& s) {
   return o;
 }
 
+//! The brake torque the model still holds the shaft with `since` the move's start [N·m]: every
+//! move after the first starts on the applied brake, released then, so T_b·e^{−t/τ_b} (eq. 12's
+//! lag; the release has no dead time). The first move starts released: 0.
+double held_brake_torque(int move_index, const PredictiveStopParams<double>& m,
+                         double since) noexcept {
+  if (move_index == 0 || !(m.brake_lag > 0.0)) return 0.0;
+  return m.brake_torque * std::exp(-since / m.brake_lag);
+}
+
 }  // namespace
 
 //! One angle sample's σ [rad]: white and colored noise and the quantization step q (q²/12) of
@@ -755,6 +764,12 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   const bool learning = config_.adaptation.kind == AdaptationKind::Braking &&
                         config_.controller == ControllerKind::Predictive && !blending;
   const bool identifying = identifies_drive();
+  // The drive identification's start (eq. 1): sliding once the motor's torque has reached what
+  // holds the shaft (a load that helps the motion makes this late by its share of T̂_resist on a
+  // first move, until the identification has seen it).
+  bool identification_sliding = false;
+  const double breakaway_excess =
+      breakaway_torque(config_.current_observer) - config_.current_observer.coulomb_torque;
 
   const PlantParams& plant = plant_.params();
   const double target = move.target;
@@ -819,11 +834,21 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       const Estimate<double> moving = identification_observer_.estimate();
       const double kt = drive_id_.params().torque_constant;
       // T_resist opposes the direction the drive drives the move in (its speed reference's
-      // sign), known from the first sample: sgn ω̂ would switch on only once the noisy ω̂ clears
+      // sign), known from the start: sgn ω̂ would switch on only once the noisy ω̂ clears
       // min_speed, some ms after the breakaway, and the friction of those ms would be learned as
-      // inertia (J +4 % noise-free, ±20 % on a first move under sensor noise).
-      const double sign = direction;
-      torque_filter_.update(t, torque_integral_.add(kt * current, ts));
+      // inertia (J +4 % noise-free, ±20 % on a first move under sensor noise). Until the motor's
+      // torque along the move first reaches what holds the shaft (T̂_resist, the breakaway's
+      // excess over T_c, the brake still releasing) it cannot slide: brake and static friction
+      // take whatever the motor applies (K_t i = F, α = 0), which K_t i = J α + T_resist says
+      // nothing about. Both sides are 0 there, an exact sample of the model, so the filters carry
+      // no stuck phase into the sliding one.
+      if (!identification_sliding &&
+          direction * kt * current >= drive_id_.resisting_torque() + breakaway_excess +
+                                          held_brake_torque(move.index, move.predictive, t - t0))
+        identification_sliding = true;
+      const double sign = identification_sliding ? direction : 0.0;
+      const double torque = identification_sliding ? kt * current : 0.0;
+      torque_filter_.update(t, torque_integral_.add(torque, ts));
       sign_filter_.update(t, sign_integral_.add(sign, ts));
       DriveSample<double> sample;
       sample.estimate = moving;
