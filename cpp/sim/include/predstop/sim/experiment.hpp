@@ -208,6 +208,7 @@ inline DriveIdentifierParams<double> paper_drive_identifier() {
 inline BrakingLearnerParams<double> paper_learner() {
   BrakingLearnerParams<double> p;
   p.settle_prior_std = paper::learner_settle_prior_std_rad;
+  p.drift_std.deceleration = paper::learner_deceleration_drift_std_rad_s2;
   return p;
 }
 

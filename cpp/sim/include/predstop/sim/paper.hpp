@@ -166,6 +166,13 @@ inline constexpr double current_observer_disturbance_gate = 4.5;
 //! with it +0.05. Mismatch sequences at random speeds 60–300 °/s, moves 6–10 p99 over seeds
 //! 1–60 pooled: 0.306° without, 0.227° with (constant speed: 0.100 / 0.096°).
 inline constexpr double learner_settle_prior_std_rad = 3e-4;
+//! Braking learner: random-walk σ of a per stop [rad/s²] (the core's default: 0.1). Beside the
+//! trend a constant plant needs little, and at the mismatch plant's a = 23 rad/s² a 290 °/s stop
+//! pays 1.4° per rad/s² of its belief. Mismatch sequences, moves 6–10 p99 per seed set 1–20, …,
+//! 101–120 at random speeds 60–300 °/s: 0.1 → 0.171/0.219/0.193/0.233/0.241/0.215° (pooled
+//! 0.218°), 0.03 → 0.150/0.173/0.181/0.162/0.206/0.197° (0.188°); at constant speed (seeds 1–60)
+//! 0.072/0.085/0.106° → 0.071/0.090/0.082°; fade 2 %/move max 0.161 → 0.159°.
+inline constexpr double learner_deceleration_drift_std_rad_s2 = 0.03;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
