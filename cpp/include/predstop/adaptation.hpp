@@ -458,31 +458,40 @@ class BrakingLearner {
     if (x(4) < Scalar(1e-6)) x(4) = Scalar(1e-6);
   }
 
+  //! The model's travel from the command `time` later, spring-back included, along the motion;
+  //! us = stop_time(q) [rad].
+  Scalar model_travel(const Point& q, Scalar us, Scalar time) const noexcept {
+    const Scalar back = time >= q.td + us ? q.settle : Scalar(0);
+    return travel(time, q.a, q.td, q.tb, q.w0, params_.brake_share, us, command_acceleration_,
+                  command_kick_, params_.viscous_rate) -
+           back;
+  }
+
+  //! The model's brake transient duration from the onset to rest (the onset one τ_d after the
+  //! command, with the drive's acceleration and kick through the dead time) [s].
+  Scalar stop_time(const Point& q) const noexcept {
+    return brake_transient_stop_time(onset_speed(q.w0, q.td, command_acceleration_, command_kick_),
+                                     params_.brake_share * q.a, q.a, q.tb);
+  }
+
+  //! The model's travel from the command to rest, spring-back included [rad].
+  Scalar rest_travel(const Point& q, Scalar us) const noexcept {
+    return model_travel(q, us, q.td + us + Scalar(1));
+  }
+
   //! Travel of the model at every sample, plus the rest travel: residuals into r.
   template <class Out>
   void residuals(const Point& q, bool use_rest, Out& r) const noexcept {
-    const Scalar share = params_.brake_share;
-    const Scalar acc = command_acceleration_;
-    const Scalar kick = command_kick_;
-    const Scalar b = params_.viscous_rate;
-    const Scalar us =
-        brake_transient_stop_time(onset_speed(q.w0, q.td, acc, kick), share * q.a, q.a, q.tb);
+    const Scalar us = stop_time(q);
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
     const Scalar inv = Scalar(1) / params_.angle_noise_std;
     for (int k = 0; k < count_; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      const Scalar back = times_[i] >= q.td + us ? q.settle : Scalar(0);
-      const Scalar model =
-          q.theta0 + dir * (travel(times_[i], q.a, q.td, q.tb, q.w0, share, us, acc, kick, b) - back);
-      r[i] = (angles_[i] - model) * inv;
+      r[i] = (angles_[i] - (q.theta0 + dir * model_travel(q, us, times_[i]))) * inv;
     }
-    if (use_rest) {
-      const Scalar rest =
-          q.theta0 +
-          dir * (travel(q.td + us + Scalar(1), q.a, q.td, q.tb, q.w0, share, us, acc, kick, b) -
-                 q.settle);
-      r[static_cast<std::size_t>(count_)] = (rest_ - rest) / params_.rest_angle_std;
-    }
+    if (use_rest)
+      r[static_cast<std::size_t>(count_)] =
+          (rest_ - (q.theta0 + dir * rest_travel(q, us))) / params_.rest_angle_std;
     if (observed_dead_time_std_ > Scalar(0))
       r[static_cast<std::size_t>(count_ + (use_rest ? 1 : 0))] =
           (observed_dead_time_ - q.td) / observed_dead_time_std_;
@@ -667,17 +676,9 @@ class BrakingLearner {
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
     fit_.command_speed = dir * x(4);
     {
-      const Scalar share = params_.brake_share;
-      const Scalar acc = command_acceleration_;
-      const Scalar kick = command_kick_;
-      const Scalar us = brake_transient_stop_time(onset_speed(x(4), x(1), acc, kick), share * x(0),
-                                                  x(0), x(2));
-      fit_.settle = x(5);
-      fit_.predicted_rest =
-          fit_.command_angle +
-          dir * (travel(x(1) + us + Scalar(1), x(0), x(1), x(2), x(4), share, us, acc, kick,
-                        params_.viscous_rate) -
-                 x(5));
+      const Point q = point_of(x);
+      fit_.settle = q.settle;
+      fit_.predicted_rest = fit_.command_angle + dir * rest_travel(q, stop_time(q));
     }
     // An absurd but finite stop (a speed of 1e154 rad/s travels past the largest double) fits
     // to a non-finite rest: it says nothing and the belief stays.

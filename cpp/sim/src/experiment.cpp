@@ -651,7 +651,7 @@ void Experiment::begin_move(const MoveSetup& move) {
   learner_.set_brake_share(brake_share_of(move.predictive, move.direction));
   learner_.set_viscous_rate(move.predictive.viscous_coefficient / move.predictive.inertia);
   stop_recorded_ = false;
-  stop_command_time_ = kNaN;
+  stop_motion_saved_ = false;
   rest_angle_sum_ = 0.0;
   rest_angle_count_ = 0;
 }
@@ -723,7 +723,7 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
 bool Experiment::repredict_drive_motion(const PredictiveStopParams<double>& identified,
                                         const MoveSetup& move, double& acceleration,
                                         double& kick) const noexcept {
-  if (!std::isfinite(stop_command_time_)) return false;
+  if (!stop_motion_saved_) return false;
   DriveAwareStopParams<double> d = drive_aware_params();
   d.stop = identified;
   // Far ahead along the move: the stop only predicts (Drive), whatever its braking belief.
@@ -901,7 +901,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
           stop_signals_.speed_reference = drive_.reference();
           stop_signals_.integral = drive_.integral();
           stop_signals_.current = current;
-          stop_command_time_ = t;
+          stop_motion_saved_ = true;
         }
       }
     }

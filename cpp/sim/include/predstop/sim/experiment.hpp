@@ -594,11 +594,11 @@ class Experiment {
   // The last move's braking phase as a drive sees it (measured angle), for learn().
   bool stop_recorded_{false};
   // What the drive-aware stop predicted the dead time from at the command (θ̂, ω̂, its signals;
-  // valid when stop_command_time_ is finite): learn() re-predicts it with the drive identified by
-  // the end of the move.
+  // valid when stop_motion_saved_): learn() re-predicts it with the drive identified by the end
+  // of the move.
   Estimate<double> stop_estimate_{};
   DriveSignals<double> stop_signals_{};
-  double stop_command_time_{std::numeric_limits<double>::quiet_NaN()};
+  bool stop_motion_saved_{false};
   //! The drive's acceleration through the dead time and the onset kick of the stop recorded
   //! last, predicted again with the model `identified` in its move (drive_id_.apply()); false
   //! when there is nothing to re-predict (no drive-aware stop) or the model does not configure.
