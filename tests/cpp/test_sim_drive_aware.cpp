@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "predstop/sim/experiment.hpp"
+#include "quiet_sensors.hpp"
 
 namespace {
 
@@ -18,12 +19,7 @@ ps::ExperimentConfig quiet(double speed_dps, double target_deg) {
   ps::ExperimentConfig c;
   c.target_rad = target_deg * kDeg;
   c.drive.cruise_speed_rad_s = speed_dps * kDeg;
-  c.sensor.white_noise_rms_rad = 0.0;
-  c.sensor.colored_noise_rms_rad = 0.0;
-  c.sensor.resolution_bits = 0;
-  c.current_sensor.white_noise_rms_a = 0.0;
-  c.current_sensor.offset_a = 0.0;
-  c.current_sensor.adc_bits = 0;
+  ps::testing::quiet_sensors(c);
   c.simulation.duration_s = 8.0;
   // Without noise the gate's yardstick (the innovations' own spread) is ~0, so every small
   // model error (the start's presliding) widens the d pole in bursts: 0.09° on the first case.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "predstop/sim/experiment.hpp"
+#include "quiet_sensors.hpp"
 
 namespace {
 
@@ -260,12 +261,7 @@ TEST(SimMoves, TheStuckPhaseOfAMoveStartIsNoSampleOfTheInertia) {
     c.brake_monitor.monitor = false;
     c.drive.cruise_speed_rad_s = 300.0 * kDeg;
     c.plant.load.torque_nm = load;
-    c.sensor.white_noise_rms_rad = 0.0;
-    c.sensor.colored_noise_rms_rad = 0.0;
-    c.sensor.resolution_bits = 0;
-    c.current_sensor.white_noise_rms_a = 0.0;
-    c.current_sensor.offset_a = 0.0;
-    c.current_sensor.adc_bits = 0;
+    ps::testing::quiet_sensors(c);
     ps::Experiment e(c);
     const ps::Result r = e.run();
     ASSERT_EQ(r.moves.size(), 6u);
