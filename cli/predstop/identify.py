@@ -235,7 +235,12 @@ def read_stops(path: Path) -> list[StopLog]:
         if command_time is not None and math.isfinite(command_time[k]) and \
                 t_edge - 1.5 * ts <= command_time[k] <= t_edge + 1.5 * ts:
             tc = float(command_time[k])  # the fire time between samples
-        begin = edges[n - 1] if n > 0 else 0
+        # The move starts where the stop before it ended (its first DRIVE sample), not at that
+        # stop's command: its braking (K_t i = 0 at −44 rad/s²) read as the start ramp halved Ĵ.
+        begin = 0
+        if n > 0:
+            after = np.nonzero(~is_stop[edges[n - 1]:k])[0]
+            begin = edges[n - 1] + int(after[0]) if len(after) else k
         cruise = (time >= tc - _CRUISE_WINDOW_S) & (time < tc) & np.isfinite(angle)
         cruise[:begin] = False
         if np.count_nonzero(cruise) < 10:

@@ -128,6 +128,26 @@ def test_identify_with_current_and_the_fragment_stops_on_target(logs, tmp_path):
     assert max(abs(e) for e in errors.values()) <= 0.2, errors
 
 
+def test_a_log_of_several_moves_gives_each_stop_its_own_start(tmp_path):
+    # `run --moves 3` writes the three stops into one log. Each start ramp begins where the stop
+    # before it ended, not at that stop's command: its braking (no current at −44 rad/s²), read as
+    # a start ramp, halved Ĵ (3.1e-4 for 5e-4 kg·m²) and the fragment's run stopped 0.31° short.
+    log = tmp_path / "moves.csv"
+    runner = CliRunner()
+    assert invoke(runner, ["run", "--moves", "3", "--csv", str(log)]).exit_code == 0
+    stops = read_stops(log)
+    assert len(stops) == 3
+    for before, stop in zip(stops, stops[1:]):
+        assert stop.start_time_s[0] > before.time_s[-1]  # after the stop before it
+    result = identify([log])
+    assert abs(result.inertia.value / 5e-4 - 1.0) < 0.05
+    assert abs(result.deceleration.value / 44.0 - 1.0) < 0.05
+    out = tmp_path / "model.toml"
+    assert invoke(runner, ["identify", "--input", str(log), "--output", str(out)]).exit_code == 0
+    run = invoke(runner, ["run", "--scenario", str(out), "--json"])
+    assert abs(json.loads(run.output)["final_error_deg"]) <= 0.2
+
+
 def test_the_table_output_and_the_base_option(logs, tmp_path):
     out = tmp_path / "m.toml"
     result = invoke(CliRunner(), ["identify", "--input", str(logs[1]), "--output", str(out),
