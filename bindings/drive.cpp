@@ -1,5 +1,7 @@
 // Bindings of the drive-aware parts of the core: the drive model's parameters, the current-input
 // observer and the drive-aware stop's parameters (double precision). No logic of their own.
+#include <limits>
+
 #include <pybind11/pybind11.h>
 
 #include "errors.hpp"
@@ -42,6 +44,8 @@ void bind_drive(py::module_& m) {
                      "the disturbance state's own error pole at e^(−bw_d·Ts) [rad/s]; 0 = bandwidth")
       .def_readwrite("disturbance_gate", &CP::disturbance_gate,
                      "σ of the innovations' mean beyond which the d pole widens towards bandwidth; 0 = off")
+      .def_readwrite("disturbance_hold_speed", &CP::disturbance_hold_speed,
+                     "|ω̂| below which, once the shaft has broken away, d̂ is held [rad/s]; 0 = never")
       .def_readwrite("cruise_bandwidth", &CP::cruise_bandwidth,
                      "bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off")
       .def_readwrite("narrowing_time", &CP::narrowing_time,
@@ -59,6 +63,11 @@ void bind_drive(py::module_& m) {
       .def_readwrite("stick_speed", &CP::stick_speed, "|ω̂| below which it may stick [rad/s]")
       .def_readwrite("electrical_time_constant", &CP::electrical_time_constant,
                      "τ_e = L/R [s]; 0 = quasi-static current")
+      .def_readwrite("resistance", &CP::resistance, "R of the voltage model [Ω]")
+      .def_readwrite("back_emf", &CP::back_emf, "K_e of the voltage model [V·s/rad]")
+      .def_readwrite("current_correction_bandwidth", &CP::current_correction_bandwidth,
+                     "the measured current corrects the voltage model's through a filter at this "
+                     "[rad/s]; 0 = the measured current alone")
       .def_readwrite("outlier_gate", &CP::outlier_gate, "|innovation| gate [rad], 0 = off")
       .def_readwrite("max_consecutive_outliers", &CP::max_consecutive_outliers);
   py::class_<CO>(m, "CurrentObserver")
@@ -69,10 +78,16 @@ void bind_drive(py::module_& m) {
            }),
            py::arg("params"))
       .def("reset", &CO::reset)
-      .def("update", &CO::update, py::arg("time"), py::arg("measured_angle"),
-           py::arg("measured_current"))
+      .def("update",
+           py::overload_cast<double, double, double, double>(&CO::update),
+           py::arg("time"), py::arg("measured_angle"), py::arg("measured_current"),
+           py::arg("applied_voltage") = std::numeric_limits<double>::quiet_NaN(),
+           "one sample; applied_voltage: the drive's voltage since the last sample [V], NaN = none")
       .def("estimate", &CO::estimate)
       .def_property_readonly("disturbance", &CO::disturbance, "d̂ [rad/s²]")
+      .def_property_readonly("current", &CO::current, "î, the current the observer used [A]")
+      .def_property_readonly("current_bias", &CO::current_bias,
+                             "b̂, the measured current's excess over the voltage model [A]")
       .def_property_readonly("faulted", &CO::faulted);
 }
 

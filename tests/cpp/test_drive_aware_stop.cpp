@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -492,6 +493,171 @@ TEST(CurrentObserver, ThePoleNarrowsWhileTheShaftMovesAndWidensAgainWhenItSticks
   bad.narrowing_time = 0.0;
   EXPECT_EQ(c.configure(bad), Status::InvalidCruiseBandwidth);
   EXPECT_STREQ(predstop::status_field(Status::InvalidCruiseBandwidth), "cruise_bandwidth");
+}
+
+// A DC motor at quasi-static electrics (τ_e = 0) started by a constant voltage, exactly:
+// ω' = (K_t (V − K_e ω)/R − T_c)/J, i = (V − K_e ω)/R; the current observer's own defaults.
+struct VoltageDrivenShaft {
+  double kt = 0.02, ke = 0.02, r = 2.0, j = 5e-4, tc = 2e-3, v = 0.3;
+  double theta = 0, omega = 0.0;  // from rest; V = T_c R/K_t + K_e ω settles at 5 rad/s
+  double current() const { return (v - ke * omega) / r; }
+  void advance(double dt) {
+    const double a = (kt * v / r - tc) / j, b = kt * ke / (r * j), w_inf = a / b;
+    const double e = std::exp(-b * dt);
+    theta += w_inf * dt + (omega - w_inf) * (1.0 - e) / b;
+    omega = w_inf + (omega - w_inf) * e;
+  }
+};
+
+CurrentObserverParams<double> voltage_observer(double correction_bandwidth) {
+  CurrentObserverParams<double> p;
+  p.bandwidth = 30.0;
+  p.disturbance_bandwidth = 2.0;
+  p.sample_period = 4e-3;  // 250 Hz, where the measured current's noise counts most
+  p.coulomb_torque = 2e-3;
+  p.current_correction_bandwidth = correction_bandwidth;
+  return p;
+}
+
+// With the drive's voltage the current is the motor's model, which the measured current only
+// corrects through ω_c: its white noise (5 mA, 0.2 rad/s² a sample) no longer drives ω̂, and its
+// offset ends up in b̂. A NaN voltage (bridge off) is the measured current's path, bit for bit.
+TEST(CurrentObserver, TheVoltageModelsCurrentPassesLittleOfTheMeasuredCurrentsNoise) {
+  CurrentObserver<double> measured, modeled;
+  ASSERT_EQ(measured.configure(voltage_observer(0.0)), Status::Ok);
+  ASSERT_EQ(modeled.configure(voltage_observer(0.5)), Status::Ok);
+  VoltageDrivenShaft shaft;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 5e-3);
+  double sum_measured = 0, sum_modeled = 0;
+  int n = 0;
+  for (int k = 0; k <= 2500; ++k) {  // 10 s
+    const double t = k * 4e-3, i = shaft.current() + noise(rng);
+    measured.update(t, shaft.theta, i, shaft.v);  // ω_c = 0: the voltage is not used
+    modeled.update(t, shaft.theta, i, shaft.v);
+    if (k >= 500) {
+      sum_measured += std::pow(measured.estimate().speed - shaft.omega, 2);
+      sum_modeled += std::pow(modeled.estimate().speed - shaft.omega, 2);
+      ++n;
+    }
+    shaft.advance(4e-3);
+  }
+  const double rms_measured = std::sqrt(sum_measured / n), rms_modeled = std::sqrt(sum_modeled / n);
+  EXPECT_LT(rms_modeled, 0.25 * rms_measured) << rms_measured << " " << rms_modeled;
+  EXPECT_EQ(measured.current_bias(), 0.0);
+  // An offset of the measurement ends up in b̂ (time constant 1/ω_c = 2 s; after 10 s e^{−5}
+  // of it is left, and b̂'s own noise is 5 mA·√(g/2) = 0.16 mA).
+  CurrentObserver<double> offset_seen;
+  ASSERT_EQ(offset_seen.configure(voltage_observer(0.5)), Status::Ok);
+  VoltageDrivenShaft offset_shaft;
+  const double offset = 2e-3;
+  for (int k = 0; k <= 2500; ++k) {
+    offset_seen.update(k * 4e-3, offset_shaft.theta, offset_shaft.current() + offset + noise(rng),
+                       offset_shaft.v);
+    offset_shaft.advance(4e-3);
+  }
+  EXPECT_NEAR(offset_seen.current_bias(), offset, 5e-4);
+  EXPECT_NEAR(offset_seen.current(), offset_shaft.current() + offset, 6e-4);
+
+  // NaN: no voltage known, the measured current as it is (same as the three-argument update).
+  CurrentObserver<double> none, plain;
+  ASSERT_EQ(none.configure(voltage_observer(0.5)), Status::Ok);
+  ASSERT_EQ(plain.configure(voltage_observer(0.0)), Status::Ok);
+  VoltageDrivenShaft again;
+  for (int k = 0; k <= 500; ++k) {
+    const double i = again.current() + noise(rng);
+    none.update(k * 4e-3, again.theta, i, std::numeric_limits<double>::quiet_NaN());
+    plain.update(k * 4e-3, again.theta, i);
+    ASSERT_EQ(none.estimate().speed, plain.estimate().speed) << k;
+    again.advance(4e-3);
+  }
+  EXPECT_EQ(none.update(2.1, again.theta, 0.1, std::numeric_limits<double>::infinity()),
+            Status::Fault);
+  EXPECT_TRUE(none.faulted());
+
+  CurrentObserverParams<double> bad = voltage_observer(-1.0);
+  EXPECT_EQ(none.configure(bad), Status::InvalidCurrentCorrection);
+  bad = voltage_observer(200.0);  // ω_c·Ts = 0.8 > 0.5
+  EXPECT_EQ(none.configure(bad), Status::InvalidCurrentCorrection);
+  bad = voltage_observer(0.5);
+  bad.resistance = 0.0;
+  EXPECT_EQ(none.configure(bad), Status::InvalidResistance);
+  bad = voltage_observer(0.5);
+  bad.back_emf = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(none.configure(bad), Status::InvalidBackEmf);
+  bad = voltage_observer(0.0);
+  bad.resistance = 0.0;  // unused without ω_c
+  EXPECT_EQ(none.configure(bad), Status::Ok);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidCurrentCorrection),
+               "current_correction_bandwidth");
+}
+
+// From the breakaway until |ω̂| reaches ω_h, d̂ is held: a start that runs ahead of the model
+// (the plant's presliding and dynamic friction) is taken up by the (θ, ω) pair alone, instead of
+// being learned by the slow d̂, which then kept ω̂ biased for its ~0.5 s time constant.
+TEST(CurrentObserver, TheDisturbanceIsHeldThroughTheBreakaway) {
+  CurrentObserverParams<double> free_d = frictionless_observer(2.0);
+  CurrentObserverParams<double> held = free_d;
+  held.disturbance_hold_speed = 0.5;
+  CurrentObserver<double> a, b;
+  ASSERT_EQ(a.configure(free_d), Status::Ok);
+  ASSERT_EQ(b.configure(held), Status::Ok);
+  const double current = 0.25;  // α_u = K_t i/J = 10 rad/s²
+  double th = 0, w = 0, worst_held_d = 0, worst_free_d = 0, late_a = 0, late_b = 0;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * 1e-3;
+    a.update(t, th, current);
+    b.update(t, th, current);
+    if (std::abs(b.estimate().speed) < 0.5) {
+      worst_held_d = std::max(worst_held_d, std::abs(b.disturbance()));
+      worst_free_d = std::max(worst_free_d, std::abs(a.disturbance()));
+    }
+    if (k == 600) {
+      late_a = std::abs(a.estimate().speed - w);
+      late_b = std::abs(b.estimate().speed - w);
+    }
+    const double alpha = 10.0 + (t < 0.02 ? 5.0 : 0.0);  // runs 0.1 rad/s ahead in 20 ms
+    th += w * 1e-3 + 0.5 * alpha * 1e-6;
+    w += alpha * 1e-3;
+  }
+  EXPECT_EQ(worst_held_d, 0.0);
+  EXPECT_GT(worst_free_d, 0.02);  // rad/s²: the free d̂ learns the start
+  EXPECT_LT(late_b, 0.8 * late_a) << late_a << " " << late_b;
+  EXPECT_GT(late_a, 1e-3);  // the free d̂ still carries the start 0.6 s on
+  CurrentObserverParams<double> bad = held;
+  bad.disturbance_hold_speed = -1.0;
+  EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceBandwidth);
+}
+
+// A narrowed pair widens back with the d gate: a load step the model misses is let go about as
+// fast as with the wide pole, while the cruise keeps the narrow pole's lower noise.
+TEST(CurrentObserver, ANarrowedPoleWidensBackWithTheGate) {
+  const CurrentObserverParams<double> wide = frictionless_observer(2.0, 4.5);
+  CurrentObserverParams<double> narrow = wide;
+  narrow.cruise_bandwidth = 15.0;
+  narrow.narrowing_time = 0.3;
+  CurrentObserver<double> o[2];
+  ASSERT_EQ(o[0].configure(wide), Status::Ok);
+  ASSERT_EQ(o[1].configure(narrow), Status::Ok);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  double th = 0, w = 2.0, sum[2] = {0, 0}, worst[2] = {0, 0};
+  int n = 0;
+  for (int k = 0; k <= 5000; ++k) {
+    const double t = k * 1e-3, a = t >= 3.0 ? -3.0 : 0.0;  // −3 rad/s² from 3 s on
+    const double m = th + noise(rng);
+    for (int j = 0; j < 2; ++j) {
+      o[j].update(t, m, 0.0);
+      const double e = o[j].estimate().speed - w;
+      if (k >= 1500 && k < 3000) sum[j] += e * e;
+      if (k >= 3300) worst[j] = std::max(worst[j], std::abs(e));
+    }
+    n += k >= 1500 && k < 3000;
+    th += w * 1e-3 + 0.5 * a * 1e-6;
+    w += a * 1e-3;
+  }
+  EXPECT_LT(std::sqrt(sum[1] / n), 0.8 * std::sqrt(sum[0] / n));
+  EXPECT_LT(worst[1], 1.5 * worst[0]) << worst[0] << " " << worst[1];
 }
 
 }  // namespace

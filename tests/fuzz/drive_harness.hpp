@@ -202,6 +202,7 @@ struct CurrentObserverUnderTest {
   Report& rep;
   Reader& r;
   S current;
+  S voltage;  // NaN: the measured current alone (the bridge off)
   CurrentObserver<S> o{};
 
   void reset(S) { o.reset(); }
@@ -210,11 +211,13 @@ struct CurrentObserverUnderTest {
 
   Status update(S time, S angle) {
     const S i = r.chance(24) ? r.scalar<S>() : current;
-    const Status s = o.update(time, angle, i);
-    if (!finite(i))
-      rep.check(s == Status::Fault && o.faulted(), "non-finite current without Fault");
-    rep.check(finite(o.acceleration()) && finite(o.disturbance()),
-              "non-finite acceleration or disturbance");
+    const S v = r.chance(24) ? r.scalar<S>() : voltage;
+    const Status s = o.update(time, angle, i, v);
+    if (!finite(i) || std::isinf(v))
+      rep.check(s == Status::Fault && o.faulted(), "non-finite current or voltage without Fault");
+    rep.check(finite(o.acceleration()) && finite(o.disturbance()) && finite(o.current()) &&
+                  finite(o.current_bias()),
+              "non-finite acceleration, disturbance or current");
     return s;
   }
 };
@@ -244,9 +247,17 @@ void run_current_observer(Report& rep, Reader& r) {
     p.static_torque = r.around<S>(3e-3);
     p.stribeck_speed = r.around<S>(0.1);
   }
+  if (r.chance(128)) p.disturbance_hold_speed = r.around<S>(0.5);
+  if (r.chance(128)) {  // the current from the voltage model, corrected by the measured one
+    p.current_correction_bandwidth = r.around<S>(0.5);
+    p.resistance = r.around<S>(2);
+    p.back_emf = r.around<S>(0.02);
+  }
   p.outlier_gate = r.around<S>(0);
   p.max_consecutive_outliers = 1 + int(r.byte() % 8);
-  CurrentObserverUnderTest<S> o{rep, r, r.around<S>(0.1)};
+  const S current = r.around<S>(0.1);
+  const S voltage = r.chance(64) ? std::numeric_limits<S>::quiet_NaN() : r.around<S>(0.3);
+  CurrentObserverUnderTest<S> o{rep, r, current, voltage};
   const Status s = o.o.configure(p);
   rep.check(std::strcmp(status_message(s), "unknown status") != 0, "configure status unknown");
   check_observer<S>(rep, r, o, s == Status::Ok, p.max_consecutive_outliers);

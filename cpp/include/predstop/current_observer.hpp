@@ -28,8 +28,16 @@
 //! that does not increase is skipped and re-acquired after a few, as in the Kalman observer.
 //! Optionally the pole narrows while the shaft keeps moving (cruise_bandwidth, narrowing_time):
 //! the start needs the wide one, the cruise passes less angle noise into ω̂ with the narrow one.
+//! Optionally the current comes from the drive's voltage (current_correction_bandwidth ω_c > 0
+//! and update() given the voltage applied since the last sample): i_∞ = (V − K_e ω̂)/R + b̂ (eq. 2
+//! at rest of L di/dt), the path from the last sample's î as above, and the measured current
+//! corrects the model's î_k through a first-order filter, r = i_m − î_k, b̂ += g r, î_k += g r
+//! (g = 1 − e^{−ω_c Ts}). The measurement's white noise then reaches α_u through g instead of
+//! whole: at 250 Hz with 5 mA rms the pole can narrow and ω̂'s error halves. R, K_e errors and
+//! the current offset end up in b̂ (DC) or, faster than ω_c, in d̂.
 
 #include <cmath>
+#include <limits>
 
 #include "predstop/detail/validate.hpp"
 #include "predstop/detail/latency.hpp"
@@ -52,6 +60,8 @@ struct CurrentObserverParams {
   //! kInnovationWindow) stands more than g of its own σ from zero (an acceleration the model
   //! misses: a load step, an inertia error during a ramp), fully at 2g; 0 = bw_d always
   Scalar disturbance_gate{0};
+  //! ω_h [rad/s]: from the breakaway until |ω̂| reaches ω_h, d̂ is held (not corrected); 0 = never
+  Scalar disturbance_hold_speed{0};
   Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
   Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
   Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
@@ -65,6 +75,11 @@ struct CurrentObserverParams {
   Scalar load_torque{0};               //!< T_L along +θ [N·m]
   Scalar stick_speed{Scalar(0.02)};    //!< |ω̂| below which the shaft may be stuck [rad/s]
   Scalar electrical_time_constant{0};  //!< τ_e = L/R of the motor [s]; 0 = quasi-static
+  Scalar resistance{Scalar(2)};        //!< R of the voltage model [Ω] (with ω_c > 0)
+  Scalar back_emf{Scalar(0.02)};       //!< K_e of the voltage model [V·s/rad] (with ω_c > 0)
+  //! ω_c [rad/s]: the measured current corrects the voltage model's current through a filter at
+  //! ω_c (see the file comment); 0 = the measured current as it is, voltage or not
+  Scalar current_correction_bandwidth{0};
   Scalar outlier_gate{0};              //!< |innovation| above which a sample is skipped [rad]; 0 = off
   int max_consecutive_outliers{3};     //!< after this many skipped samples, re-lock on the data
 };
@@ -85,7 +100,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
     return Status::InvalidCruiseBandwidth;
   if (!detail::finite_non_negative(p.disturbance_bandwidth) ||
       p.disturbance_bandwidth * p.sample_period > Scalar(0.5) ||
-      !detail::finite_non_negative(p.disturbance_gate))
+      !detail::finite_non_negative(p.disturbance_gate) ||
+      !detail::finite_non_negative(p.disturbance_hold_speed))
     return Status::InvalidDisturbanceBandwidth;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
@@ -107,6 +123,14 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!is_finite(rest_acceleration * p.latency * p.latency)) return Status::InvalidLatency;
   if (!detail::finite_non_negative(p.electrical_time_constant))
     return Status::InvalidElectricalTimeConstant;
+  if (!detail::finite_non_negative(p.current_correction_bandwidth) ||
+      p.current_correction_bandwidth * p.sample_period > Scalar(0.5))
+    return Status::InvalidCurrentCorrection;
+  if (p.current_correction_bandwidth > Scalar(0)) {
+    if (!detail::finite_positive(p.resistance)) return Status::InvalidResistance;
+    if (!detail::finite_positive(p.back_emf) || !is_finite(p.back_emf / p.resistance))
+      return Status::InvalidBackEmf;
+  }
   if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
     return Status::InvalidOutlierGate;
   return Status::Ok;
@@ -132,6 +156,7 @@ class CurrentObserver {
       settle_ = e;  // i_k = i_∞ + (i_k−1 − i_∞)·e
       start_weight_speed_ = r * (Scalar(1) - e);                                  // of (i_k−1 − i_∞)
       start_weight_angle_ = Scalar(2) * (r - r * r * (Scalar(1) - e));            // likewise
+      correction_gain_ = Scalar(1) - std::exp(-params_.current_correction_bandwidth * ts);
     }
     reset();
     return s;
@@ -141,10 +166,11 @@ class CurrentObserver {
   void reset() noexcept {
     initialized_ = false;
     angle_ = speed_ = disturbance_ = Scalar(0);
-    current_ = Scalar(0);
+    current_ = current_bias_ = Scalar(0);
     outliers_ = 0;
     stale_ = 0;
     moving_ = false;
+    held_ = false;
     moving_since_ = Scalar(0);
     pair_bandwidth_ = configured_ ? params_.bandwidth : Scalar(0);
     innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
@@ -158,25 +184,37 @@ class CurrentObserver {
   //! increase skips the sample (Status::NonIncreasingTime); after max_consecutive_outliers such
   //! samples in a row the observer re-initializes on the next one, so it never freezes.
   Status update(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+    return update(time, measured_angle, measured_current,
+                  std::numeric_limits<Scalar>::quiet_NaN());
+  }
+
+  //! The same with the voltage the drive applied to the motor since the last sample [V] (NaN:
+  //! none known, e.g. the bridge off: the measured current alone, as above); it is used when
+  //! current_correction_bandwidth > 0. An infinite voltage latches the fault.
+  Status update(Scalar time, Scalar measured_angle, Scalar measured_current,
+                Scalar applied_voltage) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle) ||
-        !is_finite(measured_current)) {
+        !is_finite(measured_current) || std::isinf(applied_voltage)) {
       faulted_ = true;
       return Status::Fault;
     }
-    // A finite but huge current, angle or latency can overflow the state or its extrapolation:
-    // keep the last finite estimate and latch the fault, as the tracking observer does.
-    const Scalar saved[5] = {time_, angle_, speed_, disturbance_, current_};
+    // A finite but huge current, angle, voltage or latency can overflow the state or its
+    // extrapolation: keep the last finite estimate and latch the fault, as the tracking
+    // observer does.
+    const Scalar saved[6] = {time_, angle_, speed_, disturbance_, current_, current_bias_};
     const bool was_initialized = initialized_;
-    const Status status = observe(time, measured_angle, measured_current);
+    const Status status = observe(time, measured_angle, measured_current, applied_voltage);
     const Estimate<Scalar> e = estimate();
-    if (is_finite(angle_) && is_finite(speed_) && is_finite(disturbance_) && is_finite(e.angle) &&
-        is_finite(e.speed) && is_finite(e.acceleration))
+    if (is_finite(angle_) && is_finite(speed_) && is_finite(disturbance_) && is_finite(current_) &&
+        is_finite(current_bias_) && is_finite(e.angle) && is_finite(e.speed) &&
+        is_finite(e.acceleration))
       return status;
     time_ = saved[0];
     angle_ = saved[1];
     speed_ = saved[2];
     disturbance_ = saved[3];
     current_ = saved[4];
+    current_bias_ = saved[5];
     initialized_ = was_initialized;
     faulted_ = true;
     return Status::Fault;
@@ -194,6 +232,11 @@ class CurrentObserver {
   }
   //! d̂, the acceleration the motor model does not explain [rad/s²].
   Scalar disturbance() const noexcept { return disturbance_; }
+  //! î, the motor current of the last sample the observer used [A]: the measured one, or the
+  //! voltage model's corrected by it (current_correction_bandwidth).
+  Scalar current() const noexcept { return current_; }
+  //! b̂, the measured current's mean excess over the voltage model [A] (0 without one).
+  Scalar current_bias() const noexcept { return current_bias_; }
   bool faulted() const noexcept { return faulted_; }
   bool initialized() const noexcept { return initialized_; }
   const CurrentObserverParams<Scalar>& params() const noexcept { return params_; }
@@ -212,7 +255,8 @@ class CurrentObserver {
   }
 
   //! The observer step proper (prediction, gate, correction).
-  Status observe(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+  Status observe(Scalar time, Scalar measured_angle, Scalar measured_current,
+                 Scalar applied_voltage) noexcept {
     if (!initialized_) return start(time, measured_angle, measured_current);
     if (!(time > time_)) {
       if (stale_ < params_.max_consecutive_outliers) {
@@ -226,13 +270,23 @@ class CurrentObserver {
     time_ = time;
     const Scalar ts = params_.sample_period;
     // The current's path over the sample: settled value i_∞, then its speed and angle averages.
-    const Scalar settled = (measured_current - current_ * settle_) / (Scalar(1) - settle_);
+    const bool modeled = params_.current_correction_bandwidth > Scalar(0) &&
+                         !std::isnan(applied_voltage);
+    const Scalar settled =
+        modeled ? (applied_voltage - params_.back_emf * speed_) / params_.resistance + current_bias_
+                : (measured_current - current_ * settle_) / (Scalar(1) - settle_);
     const Scalar start = current_ - settled;
     const Scalar a_speed =
         input_acceleration(settled + start_weight_speed_ * start, speed_) + disturbance_;
     const Scalar a_angle =
         input_acceleration(settled + start_weight_angle_ * start, speed_) + disturbance_;
-    current_ = measured_current;
+    if (modeled) {  // the model's î_k, corrected by the measurement through g
+      const Scalar correction = correction_gain_ * (measured_current - (settled + start * settle_));
+      current_bias_ += correction;
+      current_ = settled + start * settle_ + correction;
+    } else {
+      current_ = measured_current;
+    }
     angle_ += (speed_ + Scalar(0.5) * a_angle * ts) * ts;
     speed_ += a_speed * ts;
     const Scalar innovation = measured_angle - angle_;
@@ -249,7 +303,13 @@ class CurrentObserver {
     }
     // The poles of this sample: the pair's (narrowing) and the disturbance's (gated).
     const bool narrowing = narrow(time);
-    if (narrowing || gated()) gains(pair_bandwidth_, disturbance_pole(innovation));
+    const bool holding = holds_disturbance(measured_current);
+    if (narrowing || gated() || holding || held_) {
+      const Scalar pole_d = disturbance_pole(innovation);
+      gains(pair_bandwidth_, pole_d);
+    }
+    held_ = holding;
+    if (holding) pair_gains(pair_bandwidth_);
     angle_ += k1_ * innovation;
     speed_ += k2_ * innovation;
     disturbance_ += k3_ * innovation;
@@ -310,6 +370,24 @@ class CurrentObserver {
     return true;
   }
 
+  //! Whether d̂ is held this sample: the shaft has broken away (not stuck) and |ω̂| < ω_h.
+  bool holds_disturbance(Scalar current) const noexcept {
+    const CurrentObserverParams<Scalar>& p = params_;
+    if (!(p.disturbance_hold_speed > Scalar(0)) || !(std::abs(speed_) < p.disturbance_hold_speed))
+      return false;
+    const Scalar drive = p.torque_constant * current - p.load_torque;
+    return !(std::abs(speed_) < p.stick_speed && std::abs(drive) <= breakaway_torque(p));
+  }
+
+  //! The (θ, ω) pair's gains for a double pole at p = e^{−bw·Ts} with d̂ held (k3 = 0).
+  void pair_gains(Scalar bw) noexcept {
+    const Scalar ts = params_.sample_period;
+    const Scalar q = Scalar(1) - std::exp(-bw * ts);
+    k1_ = q * (Scalar(2) - q);  // 1 − p²
+    k2_ = q * q / ts;           // (1 − p)²/Ts
+    k3_ = Scalar(0);
+  }
+
   //! A slow d pole with its gate (disturbance_gate and disturbance_bandwidth > 0).
   bool gated() const noexcept {
     return params_.disturbance_gate > Scalar(0) && params_.disturbance_bandwidth > Scalar(0);
@@ -338,6 +416,8 @@ class CurrentObserver {
       const Scalar z = std::abs(innovation_mean_) / spread;
       share = std::min(Scalar(1), std::max(Scalar(0), z / p.disturbance_gate - Scalar(1)));
     }
+    // A narrowed pair widens back with d's pole: the narrow pole is for a model that fits.
+    pair_bandwidth_ += (p.bandwidth - pair_bandwidth_) * share;
     return p.disturbance_bandwidth + (pair_bandwidth_ - p.disturbance_bandwidth) * share;
   }
 
@@ -349,6 +429,7 @@ class CurrentObserver {
   Scalar innovation_power_{0};    // ⟨e²⟩ over kInnovationWindow [rad²]
   Scalar innovation_weight_{0};   // 1 − (1 − β)^k, the weight ⟨e²⟩ has gathered
   bool moving_{false};
+  bool held_{false};  // d̂ was held on the last sample
   Scalar settle_{0};              // e^{−Ts/τ_e}
   Scalar start_weight_speed_{0};  // (τ_e/Ts)(1 − e^{−Ts/τ_e})
   Scalar start_weight_angle_{0};  // 2[τ_e/Ts − (τ_e/Ts)²(1 − e^{−Ts/τ_e})]
@@ -356,7 +437,9 @@ class CurrentObserver {
   Scalar angle_{0};
   Scalar speed_{0};
   Scalar disturbance_{0};
-  Scalar current_{0};  // current of the last sample [A]
+  Scalar current_{0};       // î, current of the last sample [A]
+  Scalar current_bias_{0};  // b̂, the measured current's excess over the voltage model [A]
+  Scalar correction_gain_{0};  // g = 1 − e^{−ω_c·Ts}
   int outliers_{0};
   int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};

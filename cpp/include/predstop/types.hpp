@@ -82,6 +82,7 @@ enum class Status : std::uint8_t {
   InvalidLandingFilterTime,  //!< blend landing filter_time must be finite and >= 0
   InvalidDisturbanceBandwidth,  //!< current observer bw_d >= 0, bw_d·Ts <= 0.5, gate >= 0
   InvalidStaticFriction,   //!< current observer static_torque >= 0, stribeck_speed > 0
+  InvalidCurrentCorrection,  //!< current observer current_correction_bandwidth >= 0, ω_c·Ts <= 0.5
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -180,6 +181,9 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidStaticFriction:
       return "static_torque/stribeck_speed: static_torque finite and >= 0 [N*m], "
              "stribeck_speed finite and > 0 [rad/s]";
+    case Status::InvalidCurrentCorrection:
+      return "current_correction_bandwidth: must be finite and >= 0 with "
+             "current_correction_bandwidth*sample_period <= 0.5 [rad/s]";
   }
   return "unknown status";
 }
@@ -231,6 +235,7 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidMonitorHistory: return "history";
     case Status::InvalidAngleNoise: return "angle_noise";
     case Status::InvalidCruiseBandwidth: return "cruise_bandwidth";
+    case Status::InvalidCurrentCorrection: return "current_correction_bandwidth";
     case Status::InvalidTorqueLimit: return "torque_limit";
     case Status::InvalidTaperSpeed: return "taper_speed";
     case Status::InvalidLandingFilterTime: return "filter_time";
