@@ -80,7 +80,9 @@ void bind_enums(py::module_& m) {
       .value("INVALID_TAPER_SPEED", Status::InvalidTaperSpeed)
       .value("INVALID_LANDING_FILTER_TIME", Status::InvalidLandingFilterTime)
       .value("INVALID_DISTURBANCE_BANDWIDTH", Status::InvalidDisturbanceBandwidth)
-      .value("INVALID_STATIC_FRICTION", Status::InvalidStaticFriction);
+      .value("INVALID_STATIC_FRICTION", Status::InvalidStaticFriction)
+      .value("INVALID_CURRENT_CORRECTION", Status::InvalidCurrentCorrection)
+      .value("INVALID_DISTURBANCE_HOLD", Status::InvalidDisturbanceHold);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

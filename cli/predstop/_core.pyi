@@ -140,6 +140,10 @@ class Status:
       INVALID_DISTURBANCE_BANDWIDTH
     
       INVALID_STATIC_FRICTION
+    
+      INVALID_CURRENT_CORRECTION
+    
+      INVALID_DISTURBANCE_HOLD
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -159,9 +163,11 @@ class Status:
     INVALID_COVARIANCE_BOUND: typing.ClassVar[Status]
     INVALID_CRUISE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
+    INVALID_CURRENT_CORRECTION: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
     INVALID_DISTURBANCE_BANDWIDTH: typing.ClassVar[Status]
+    INVALID_DISTURBANCE_HOLD: typing.ClassVar[Status]
     INVALID_ELECTRICAL_TIME_CONSTANT: typing.ClassVar[Status]
     INVALID_FIELD_BAND: typing.ClassVar[Status]
     INVALID_FILTER_TIME: typing.ClassVar[Status]
@@ -1452,6 +1458,14 @@ class CurrentObserverParams:
     def __init__(self) -> None:
         ...
     @property
+    def back_emf(self) -> float:
+        """
+        K_e of the voltage model [V·s/rad]
+        """
+    @back_emf.setter
+    def back_emf(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def bandwidth(self) -> float:
         """
         angle/speed error poles at e^(−bw·Ts) (and d's, unless disturbance_bandwidth) [rad/s]
@@ -1476,6 +1490,14 @@ class CurrentObserverParams:
     def cruise_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def current_correction_bandwidth(self) -> float:
+        """
+        the measured current corrects the voltage model's through a filter at this [rad/s]; 0 = the measured current alone
+        """
+    @current_correction_bandwidth.setter
+    def current_correction_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def disturbance_bandwidth(self) -> float:
         """
         the disturbance state's own error pole at e^(−bw_d·Ts) [rad/s]; 0 = bandwidth
@@ -1490,6 +1512,14 @@ class CurrentObserverParams:
         """
     @disturbance_gate.setter
     def disturbance_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def disturbance_hold_speed(self) -> float:
+        """
+        |ω̂| below which, once the shaft has broken away, d̂ is held [rad/s]; 0 = never
+        """
+    @disturbance_hold_speed.setter
+    def disturbance_hold_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def electrical_time_constant(self) -> float:
@@ -1546,6 +1576,14 @@ class CurrentObserverParams:
     def outlier_gate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def resistance(self) -> float:
+        """
+        R of the voltage model [Ω]
+        """
+    @resistance.setter
+    def resistance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def sample_period(self) -> float:
         """
         Ts [s]
@@ -1600,8 +1638,20 @@ class CurrentObserver:
         ...
     def reset(self) -> None:
         ...
-    def update(self, time: typing.SupportsFloat | typing.SupportsIndex, measured_angle: typing.SupportsFloat | typing.SupportsIndex, measured_current: typing.SupportsFloat | typing.SupportsIndex) -> Status:
-        ...
+    def update(self, time: typing.SupportsFloat | typing.SupportsIndex, measured_angle: typing.SupportsFloat | typing.SupportsIndex, measured_current: typing.SupportsFloat | typing.SupportsIndex, applied_voltage: typing.SupportsFloat | typing.SupportsIndex = ...) -> Status:
+        """
+        one sample; applied_voltage: the drive's voltage since the last sample [V], NaN = none
+        """
+    @property
+    def current(self) -> float:
+        """
+        î, the current the observer used [A]
+        """
+    @property
+    def current_bias(self) -> float:
+        """
+        b̂, the measured current's excess over the voltage model [A]
+        """
     @property
     def disturbance(self) -> float:
         """

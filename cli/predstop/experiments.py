@@ -117,6 +117,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.narrowing_time = s["observer.current_narrowing_time_s"]
     cur.disturbance_bandwidth = s["observer.current_disturbance_bandwidth_rad_s"]
     cur.disturbance_gate = s["observer.current_disturbance_gate_sigma"]
+    cur.disturbance_hold_speed = s["observer.current_disturbance_hold_speed_dps"] * RAD
     cur.latency = s["sensor.latency_s"]
     cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
     cur.inertia = s["controller.model_inertia_kgm2"]
@@ -126,6 +127,9 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.static_torque = s["controller.model_static_torque_nm"]
     cur.stribeck_speed = s["controller.model_stribeck_speed_dps"] * RAD
     cur.electrical_time_constant = s["motor.inductance_h"] / s["motor.resistance_ohm"]  # nameplate L/R
+    cur.resistance = s["motor.resistance_ohm"]
+    cur.back_emf = s["motor.back_emf_v_s_per_rad"]
+    cur.current_correction_bandwidth = s["observer.current_correction_bandwidth_rad_s"]
     cfg.current_observer = cur
     cfg.observer_kind = {
         "tracking": _core.ObserverKind.TRACKING,
@@ -310,6 +314,10 @@ ENGINE_KEYS = {
     "current_observer.bandwidth": "observer.current_bandwidth_rad_s",
     "current_observer.cruise_bandwidth": "observer.current_cruise_bandwidth_rad_s",
     "current_observer.disturbance_bandwidth": "observer.current_disturbance_bandwidth_rad_s",
+    "current_observer.disturbance_hold_speed": "observer.current_disturbance_hold_speed_dps",
+    "current_observer.current_correction_bandwidth": "observer.current_correction_bandwidth_rad_s",
+    "current_observer.resistance": "motor.resistance_ohm",
+    "current_observer.back_emf": "motor.back_emf_v_s_per_rad",
     "current_observer.static_torque": "controller.model_static_torque_nm",
     "current_observer.latency": "sensor.latency_s",
     "current_observer.outlier_gate": "observer.outlier_gate_deg",

@@ -191,7 +191,8 @@ SCHEMA: tuple[Key, ...] = (
        "current_disturbance_bandwidth_rad_s) at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
     _k("observer", "current_cruise_bandwidth_rad_s", float, "rad/s",
        "current observer: the pole narrows to this while the shaft keeps moving, "
-       "bw_c + (bw − bw_c)·e^(−t/current_narrowing_time_s) (0 = off; <= current_bandwidth_rad_s)", **NONNEG),
+       "bw_c + (bw − bw_c)·e^(−t/current_narrowing_time_s), wide again with the disturbance gate "
+       "(0 = off; <= current_bandwidth_rad_s)", **NONNEG),
     _k("observer", "current_narrowing_time_s", float, "s",
        "current observer: time constant of that narrowing, from the start of the motion", **NONNEG),
     _k("observer", "current_disturbance_bandwidth_rad_s", float, "rad/s",
@@ -201,6 +202,13 @@ SCHEMA: tuple[Key, ...] = (
        "current observer: the disturbance pole widens towards current_bandwidth_rad_s while the innovations' "
        "mean stands more than this many of its σ from zero (a load or inertia the model misses), fully at "
        "twice it (0 = never)", **NONNEG),
+    _k("observer", "current_disturbance_hold_speed_dps", float, "deg/s",
+       "current observer: from the breakaway until |ω̂| reaches this, the disturbance state is held "
+       "(the start's presliding and dynamic friction are no load; 0 = never)", **NONNEG),
+    _k("observer", "current_correction_bandwidth_rad_s", float, "rad/s",
+       "current observer: the current is the motor's voltage model (V − K_e·ω̂)/R, corrected by the "
+       "measured current through a first-order filter at this (0 = the measured current alone; "
+       "·Ts <= 0.5)", **NONNEG),
     _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
     _k("observer", "outlier_gate_deg", float, "deg",
        "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "

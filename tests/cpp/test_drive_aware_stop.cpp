@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -372,33 +373,49 @@ TEST(CurrentObserver, ASlowDisturbancePolePassesLessNoiseAndStillFindsTheLoad) {
 
 // The gate widens the slow d pole while the innovations are biased: a load step the model does
 // not know is found about as fast as by the triple pole, and the noise stays that of the slow one.
-TEST(CurrentObserver, TheGateWidensTheDisturbancePoleForALoadStepOnly) {
-  const CurrentObserverParams<double> triple = frictionless_observer();
-  const CurrentObserverParams<double> slow = frictionless_observer(2.0);
-  const CurrentObserverParams<double> gated = frictionless_observer(2.0, 4.5);
-  CurrentObserver<double> o[3];
-  ASSERT_EQ(o[0].configure(triple), Status::Ok);
-  ASSERT_EQ(o[1].configure(slow), Status::Ok);
-  ASSERT_EQ(o[2].configure(gated), Status::Ok);
+// Observers on a shaft at 2 rad/s (1 kHz, angle noise 1e-3 rad) whose −3 rad/s² load, unknown to
+// them, starts at 3 s: for each the ω̂ error's rms over the cruise (1.5–3 s) and its worst from
+// 3.3 s on (0.3 s after the step).
+struct LoadStepScore {
+  double cruise_rms{0};
+  double worst_after{0};
+};
+
+template <std::size_t N>
+std::array<LoadStepScore, N> load_step_scores(const std::array<CurrentObserverParams<double>, N>& params) {
+  std::array<CurrentObserver<double>, N> o{};
+  for (std::size_t j = 0; j < N; ++j) EXPECT_EQ(o[j].configure(params[j]), Status::Ok);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 1e-3);
-  double th = 0, w = 2.0, sum[3] = {0, 0, 0}, worst[3] = {0, 0, 0};
+  std::array<double, N> sum{};
+  std::array<LoadStepScore, N> score{};
+  double th = 0, w = 2.0;
   int n = 0;
   for (int k = 0; k <= 5000; ++k) {
-    const double t = k * 1e-3, a = t >= 3.0 ? -3.0 : 0.0;  // −3 rad/s² from 3 s on
+    const double t = k * 1e-3, a = t >= 3.0 ? -3.0 : 0.0;
     const double m = th + noise(rng);
-    for (int j = 0; j < 3; ++j) {
+    for (std::size_t j = 0; j < N; ++j) {
       o[j].update(t, m, 0.0);
       const double e = o[j].estimate().speed - w;
       if (k >= 1500 && k < 3000) sum[j] += e * e;
-      if (k >= 3300) worst[j] = std::max(worst[j], std::abs(e));  // 0.3 s after the step on
+      if (k >= 3300) score[j].worst_after = std::max(score[j].worst_after, std::abs(e));
     }
     n += k >= 1500 && k < 3000;
     th += w * 1e-3 + 0.5 * a * 1e-6;
     w += a * 1e-3;
   }
-  const double rms_triple = std::sqrt(sum[0] / n), rms_slow = std::sqrt(sum[1] / n),
-               rms_gated = std::sqrt(sum[2] / n);
+  for (std::size_t j = 0; j < N; ++j) score[j].cruise_rms = std::sqrt(sum[j] / n);
+  return score;
+}
+
+TEST(CurrentObserver, TheGateWidensTheDisturbancePoleForALoadStepOnly) {
+  const CurrentObserverParams<double> triple = frictionless_observer();
+  const CurrentObserverParams<double> slow = frictionless_observer(2.0);
+  const CurrentObserverParams<double> gated = frictionless_observer(2.0, 4.5);
+  const std::array<LoadStepScore, 3> score = load_step_scores<3>({triple, slow, gated});
+  const double worst[3] = {score[0].worst_after, score[1].worst_after, score[2].worst_after};
+  const double rms_triple = score[0].cruise_rms, rms_slow = score[1].cruise_rms,
+               rms_gated = score[2].cruise_rms;
   EXPECT_LT(rms_gated, 1.1 * rms_slow) << rms_gated << " " << rms_slow;
   EXPECT_LT(rms_gated, 0.6 * rms_triple) << rms_gated << " " << rms_triple;
   // The slow pole alone still carries the step 0.3 s on; the gated one has let it go.
@@ -406,7 +423,8 @@ TEST(CurrentObserver, TheGateWidensTheDisturbancePoleForALoadStepOnly) {
   EXPECT_LT(worst[2], 2.0 * worst[0] + 0.01) << worst[2] << " " << worst[0];
   CurrentObserverParams<double> bad = gated;
   bad.disturbance_gate = -1.0;
-  EXPECT_EQ(o[0].configure(bad), Status::InvalidDisturbanceBandwidth);
+  CurrentObserver<double> o;
+  EXPECT_EQ(o.configure(bad), Status::InvalidDisturbanceBandwidth);
 }
 
 // With the breakaway torque T_s the observer keeps a shaft whose motor torque lies between T_c
@@ -626,7 +644,8 @@ TEST(CurrentObserver, TheDisturbanceIsHeldThroughTheBreakaway) {
   EXPECT_GT(late_a, 1e-3);  // the free d̂ still carries the start 0.6 s on
   CurrentObserverParams<double> bad = held;
   bad.disturbance_hold_speed = -1.0;
-  EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceBandwidth);
+  EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceHold);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidDisturbanceHold), "disturbance_hold_speed");
 }
 
 // A narrowed pair widens back with the d gate: a load step the model misses is let go about as
@@ -636,28 +655,10 @@ TEST(CurrentObserver, ANarrowedPoleWidensBackWithTheGate) {
   CurrentObserverParams<double> narrow = wide;
   narrow.cruise_bandwidth = 15.0;
   narrow.narrowing_time = 0.3;
-  CurrentObserver<double> o[2];
-  ASSERT_EQ(o[0].configure(wide), Status::Ok);
-  ASSERT_EQ(o[1].configure(narrow), Status::Ok);
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> noise(0.0, 1e-3);
-  double th = 0, w = 2.0, sum[2] = {0, 0}, worst[2] = {0, 0};
-  int n = 0;
-  for (int k = 0; k <= 5000; ++k) {
-    const double t = k * 1e-3, a = t >= 3.0 ? -3.0 : 0.0;  // −3 rad/s² from 3 s on
-    const double m = th + noise(rng);
-    for (int j = 0; j < 2; ++j) {
-      o[j].update(t, m, 0.0);
-      const double e = o[j].estimate().speed - w;
-      if (k >= 1500 && k < 3000) sum[j] += e * e;
-      if (k >= 3300) worst[j] = std::max(worst[j], std::abs(e));
-    }
-    n += k >= 1500 && k < 3000;
-    th += w * 1e-3 + 0.5 * a * 1e-6;
-    w += a * 1e-3;
-  }
-  EXPECT_LT(std::sqrt(sum[1] / n), 0.8 * std::sqrt(sum[0] / n));
-  EXPECT_LT(worst[1], 1.5 * worst[0]) << worst[0] << " " << worst[1];
+  const std::array<LoadStepScore, 2> score = load_step_scores<2>({wide, narrow});
+  EXPECT_LT(score[1].cruise_rms, 0.8 * score[0].cruise_rms);
+  EXPECT_LT(score[1].worst_after, 1.5 * score[0].worst_after)
+      << score[0].worst_after << " " << score[1].worst_after;
 }
 
 }  // namespace

@@ -121,10 +121,11 @@ def test_identify_with_current_and_the_fragment_stops_on_target(logs, tmp_path):
         assert abs(nominal) > 0.8  # the mismatch is real: the nominal model stops ~1–3.4° long
         known = json.loads(invoke(runner, ["run", *true_model, *common]).output)["final_error_deg"]
         # About as good as knowing the plant. At 137.5 °/s the fragment's residual errors
-        # (J −2.7 %, T_c + T_L −14 %) cost 0.16° more (+0.19° against +0.03°): the current
-        # observer's slow disturbance pole (2 rad/s) lets an acceleration error of 0.6 rad/s²
-        # bias ω̂ for ~0.5 s (with the triple pole at 30 rad/s this was within 0.1°).
-        assert abs(error - known) < 0.17
+        # (J −2.7 %, T_c + T_L −14 %) cost 0.17° more (+0.18° against +0.01°; +0.19° against
+        # +0.03° before the voltage model and the narrowing): the current observer's slow
+        # disturbance pole (2 rad/s) lets an acceleration error of 0.6 rad/s² bias ω̂ for ~0.5 s
+        # (with the triple pole at 30 rad/s this was within 0.1°).
+        assert abs(error - known) < 0.18
     assert max(abs(e) for e in errors.values()) <= 0.2, errors
 
 

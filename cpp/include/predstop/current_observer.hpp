@@ -39,6 +39,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/detail/current_path.hpp"
 #include "predstop/detail/validate.hpp"
 #include "predstop/detail/latency.hpp"
 #include "predstop/types.hpp"
@@ -100,9 +101,9 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
     return Status::InvalidCruiseBandwidth;
   if (!detail::finite_non_negative(p.disturbance_bandwidth) ||
       p.disturbance_bandwidth * p.sample_period > Scalar(0.5) ||
-      !detail::finite_non_negative(p.disturbance_gate) ||
-      !detail::finite_non_negative(p.disturbance_hold_speed))
+      !detail::finite_non_negative(p.disturbance_gate))
     return Status::InvalidDisturbanceBandwidth;
+  if (!detail::finite_non_negative(p.disturbance_hold_speed)) return Status::InvalidDisturbanceHold;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
   if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
@@ -150,12 +151,7 @@ class CurrentObserver {
     if (configured_) {
       const Scalar ts = params_.sample_period;
       // Weights of the current's exponential approach over one sample (see the file comment).
-      const Scalar tau = params_.electrical_time_constant;
-      const Scalar r = tau / ts;
-      const Scalar e = r > Scalar(0) ? std::exp(-Scalar(1) / r) : Scalar(0);
-      settle_ = e;  // i_k = i_∞ + (i_k−1 − i_∞)·e
-      start_weight_speed_ = r * (Scalar(1) - e);                                  // of (i_k−1 − i_∞)
-      start_weight_angle_ = Scalar(2) * (r - r * r * (Scalar(1) - e));            // likewise
+      path_ = detail::CurrentPath<Scalar>::of(params_.electrical_time_constant, ts);
       correction_gain_ = Scalar(1) - std::exp(-params_.current_correction_bandwidth * ts);
     }
     reset();
@@ -274,16 +270,17 @@ class CurrentObserver {
                          !std::isnan(applied_voltage);
     const Scalar settled =
         modeled ? (applied_voltage - params_.back_emf * speed_) / params_.resistance + current_bias_
-                : (measured_current - current_ * settle_) / (Scalar(1) - settle_);
+                : path_.settled(current_, measured_current);
     const Scalar start = current_ - settled;
     const Scalar a_speed =
-        input_acceleration(settled + start_weight_speed_ * start, speed_) + disturbance_;
+        input_acceleration(settled + path_.speed * start, speed_) + disturbance_;
     const Scalar a_angle =
-        input_acceleration(settled + start_weight_angle_ * start, speed_) + disturbance_;
+        input_acceleration(settled + path_.angle * start, speed_) + disturbance_;
     if (modeled) {  // the model's î_k, corrected by the measurement through g
-      const Scalar correction = correction_gain_ * (measured_current - (settled + start * settle_));
+      const Scalar correction =
+          correction_gain_ * (measured_current - (settled + start * path_.settle));
       current_bias_ += correction;
-      current_ = settled + start * settle_ + correction;
+      current_ = settled + start * path_.settle + correction;
     } else {
       current_ = measured_current;
     }
@@ -430,9 +427,7 @@ class CurrentObserver {
   Scalar innovation_weight_{0};   // 1 − (1 − β)^k, the weight ⟨e²⟩ has gathered
   bool moving_{false};
   bool held_{false};  // d̂ was held on the last sample
-  Scalar settle_{0};              // e^{−Ts/τ_e}
-  Scalar start_weight_speed_{0};  // (τ_e/Ts)(1 − e^{−Ts/τ_e})
-  Scalar start_weight_angle_{0};  // 2[τ_e/Ts − (τ_e/Ts)²(1 − e^{−Ts/τ_e})]
+  detail::CurrentPath<Scalar> path_{};  // the current's path over a sample (τ_e, Ts)
   Scalar time_{0};
   Scalar angle_{0};
   Scalar speed_{0};

@@ -83,6 +83,7 @@ enum class Status : std::uint8_t {
   InvalidDisturbanceBandwidth,  //!< current observer bw_d >= 0, bw_d·Ts <= 0.5, gate >= 0
   InvalidStaticFriction,   //!< current observer static_torque >= 0, stribeck_speed > 0
   InvalidCurrentCorrection,  //!< current observer current_correction_bandwidth >= 0, ω_c·Ts <= 0.5
+  InvalidDisturbanceHold,  //!< current observer disturbance_hold_speed finite and >= 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -184,6 +185,8 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidCurrentCorrection:
       return "current_correction_bandwidth: must be finite and >= 0 with "
              "current_correction_bandwidth*sample_period <= 0.5 [rad/s]";
+    case Status::InvalidDisturbanceHold:
+      return "disturbance_hold_speed: must be finite and >= 0 [rad/s]";
   }
   return "unknown status";
 }
@@ -236,6 +239,7 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidAngleNoise: return "angle_noise";
     case Status::InvalidCruiseBandwidth: return "cruise_bandwidth";
     case Status::InvalidCurrentCorrection: return "current_correction_bandwidth";
+    case Status::InvalidDisturbanceHold: return "disturbance_hold_speed";
     case Status::InvalidTorqueLimit: return "torque_limit";
     case Status::InvalidTaperSpeed: return "taper_speed";
     case Status::InvalidLandingFilterTime: return "filter_time";

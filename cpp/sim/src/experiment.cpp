@@ -190,9 +190,11 @@ TrackingObserverParams<double> identification_observer_params(const ExperimentCo
 }
 
 //! The blend landing's observer: the controller's current-input observer (eq. 1) at the
-//! landing's bandwidth (at most 0.5/Ts, no narrowing) on the move's belief of J and T_L. The
-//! engine gives it the measured current less the landing model's brake (T_b(t)/K_t along the
-//! motion), so that the brake's torque is an input and not a lag, as it is for a tracking loop.
+//! landing's bandwidth (at most 0.5/Ts, no narrowing, d̂ never held: the landing ends at low
+//! speed, where the trim needs it) on the move's belief of J and T_L, without the voltage
+//! model. The engine gives it the measured current less the landing model's brake (T_b(t)/K_t
+//! along the motion), so that the brake's torque is an input and not a lag, as it is for a
+//! tracking loop.
 CurrentObserverParams<double> landing_observer_params(const ExperimentConfig& c,
                                                       const PredictiveStopParams<double>& belief) noexcept {
   CurrentObserverParams<double> o = c.current_observer;
@@ -200,6 +202,8 @@ CurrentObserverParams<double> landing_observer_params(const ExperimentConfig& c,
   o.bandwidth = std::min(c.blend.observer_bandwidth_rad_s, 0.5 / c.simulation.sample_period_s);
   o.cruise_bandwidth = 0.0;
   o.disturbance_bandwidth = 0.0;  // the trim needs d̂ at the landing's own pace
+  o.disturbance_hold_speed = 0.0;
+  o.current_correction_bandwidth = 0.0;
   o.inertia = belief.inertia;
   o.load_torque = belief.load_torque;
   return o;
@@ -476,13 +480,17 @@ void Experiment::configure_observer(const PredictiveStopParams<double>& belief) 
   torque_filter_.configure(linear);
   sign_filter_.configure(linear);
   torque_integral_ = DoubleIntegral{};
+  current_path_ = detail::CurrentPath<double>::of(
+      config_.drive_model.inductance / config_.drive_model.resistance,
+      config_.simulation.sample_period_s);
   sign_integral_ = DoubleIntegral{};
 }
 
-void Experiment::update_observer(double t, double angle, double current) noexcept {
+void Experiment::update_observer(double t, double angle, double current,
+                                 double voltage) noexcept {
   switch (config_.observer_kind) {
     case ObserverKind::Kalman: kalman_.update(t, angle); break;
-    case ObserverKind::Current: current_observer_.update(t, angle, current); break;
+    case ObserverKind::Current: current_observer_.update(t, angle, current, voltage); break;
     case ObserverKind::Tracking:
     default: observer_.update(t, angle); break;
   }
@@ -806,6 +814,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   };
 
   // --- the sampled loop ------------------------------------------------------------------------
+  double applied_voltage = kNaN;  // the drive's voltage since the last sample; NaN: bridge off
   for (std::size_t k = 0; k < samples; ++k) {
     const double t = t0 + static_cast<double>(k) * ts;
     if (stop_latched && !actuated && r.actuation_time_s <= t) actuate();
@@ -821,7 +830,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     const Measurement meas = measure(t, theta, omega);
     const double current = current_sensor_.measure(plant_.y(kCurrent));
     // A flagged sample latches the observer's fault.
-    update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current);
+    update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current, applied_voltage);
     const Estimate<double> est = observer_estimate();
     const bool fault = observer_faulted();
     if (blending) {  // the landing's observer: the model's brake as an input (eq. 12)
@@ -842,13 +851,17 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       // take whatever the motor applies (K_t i = F, α = 0), which K_t i = J α + T_resist says
       // nothing about. Both sides are 0 there, an exact sample of the model, so the filters carry
       // no stuck phase into the sliding one.
+      const bool was_sliding = identification_sliding;
       if (!identification_sliding &&
           direction * kt * current >= drive_id_.resisting_torque() + breakaway_excess +
                                           held_brake_torque(move.index, move.predictive, t - t0))
         identification_sliding = true;
       const double sign = identification_sliding ? direction : 0.0;
       const double torque = identification_sliding ? kt * current : 0.0;
-      torque_filter_.update(t, torque_integral_.add(torque, ts));
+      // K_t·i along the current's path inside the sample, not the trapezoid's straight line: at
+      // 250 Hz (Ts = 16 τ_e) the current settles at the start of each sample, and the trapezoid's
+      // lag of Ts/2 made Ĵ −0.6 % and T̂_resist +1.3 % (the next stops 0.016° long on average).
+      torque_filter_.update(t, torque_integral_.add_path(torque, ts, current_path_, !was_sliding));
       sign_filter_.update(t, sign_integral_.add(sign, ts));
       DriveSample<double> sample;
       sample.estimate = moving;
@@ -961,6 +974,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
       plant_.disable_drive();  // motor braking or the landing ended: at rest
     }
 
+    applied_voltage = plant_.inputs().drive_enabled ? voltage : kNaN;
     r.t_s.push_back(t);
     r.theta_rad.push_back(theta);
     r.omega_rad_s.push_back(omega);

@@ -25,10 +25,11 @@ struct ReplayObserver {
     kalman.configure(c.kalman);
     current.configure(c.current_observer);
   }
-  void update(double t, double angle, double i) noexcept {
+  //! `voltage`: the drive's since the last sample [V], NaN while its bridge is off.
+  void update(double t, double angle, double i, double voltage) noexcept {
     switch (kind) {
       case ObserverKind::Kalman: kalman.update(t, angle); break;
-      case ObserverKind::Current: current.update(t, angle, i); break;
+      case ObserverKind::Current: current.update(t, angle, i, voltage); break;
       case ObserverKind::Tracking:
       default: tracking.update(t, angle); break;
     }
@@ -105,6 +106,9 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
   bool latched = false;
   bool actuated = false;
   double actuation_time = kNaN;
+  // The voltage the replayed drive applied since the last sample (the engine's, as its PI sees
+  // the same estimates); NaN before its first update and once the bridge is off.
+  double applied_voltage = kNaN;
 
   for (std::size_t k = 0; k < n; ++k) {
     const double t = log.time_s[k];
@@ -120,7 +124,7 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
       if (!std::isfinite(angle)) flags = flag_bit(DecoderFlag::NonFinite);
     }
     const double current = log.current_a != nullptr ? log.current_a[k] : 0.0;
-    observer.update(t, flags == 0 ? angle : kNaN, current);
+    observer.update(t, flags == 0 ? angle : kNaN, current, applied_voltage);
     const Estimate<double> est = observer.estimate();
     const bool fault = observer.faulted();
     if (!armed && (fault || direction * est.speed > c.drive.stop_arm_speed_rad_s)) armed = true;
@@ -152,6 +156,7 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
       actuation_time = r.command_time_s + c.drive.dead_time_s;
       if (actuation_time <= t) actuated = true;
     }
+    applied_voltage = kNaN;
     if (!actuated) {
       if (log.speed_reference_rad_s != nullptr) {
         const double reference = log.speed_reference_rad_s[k];
@@ -159,10 +164,10 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
           Command<double> follow;
           follow.kind = CommandKind::SpeedReference;
           follow.speed_reference = reference;
-          drive.update(follow, est.speed);
+          applied_voltage = drive.update(follow, est.speed).voltage_v;
         }
       } else {
-        drive.update(cmd, est.speed);
+        applied_voltage = drive.update(cmd, est.speed).voltage_v;
       }
     }
 

@@ -163,6 +163,8 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.narrowing_time = paper::current_observer_narrowing_time_s;
   o.disturbance_bandwidth = paper::current_observer_disturbance_bandwidth_rad_s;
   o.disturbance_gate = paper::current_observer_disturbance_gate;
+  o.disturbance_hold_speed = paper::current_observer_disturbance_hold_speed_rad_s;
+  o.current_correction_bandwidth = paper::current_observer_correction_bandwidth_rad_s;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
   o.inertia = paper::inertia_kgm2;
@@ -173,6 +175,8 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.stribeck_speed = paper::stribeck_speed_rad_s;
   o.load_torque = paper::load_torque_nm;
   o.electrical_time_constant = paper::inductance_h / paper::resistance_ohm;
+  o.resistance = paper::resistance_ohm;
+  o.back_emf = paper::back_emf_v_s_per_rad;
   return o;
 }
 
@@ -545,7 +549,8 @@ class Experiment {
   // The selected observer (no allocation, no virtual call).
   //! The selected observer, its motor model (current observer) from the move's belief.
   void configure_observer(const PredictiveStopParams<double>& belief) noexcept;
-  void update_observer(double t, double angle, double current) noexcept;
+  //! `voltage`: what the drive applied since the last sample [V], NaN while the bridge is off.
+  void update_observer(double t, double angle, double current, double voltage) noexcept;
   Estimate<double> observer_estimate() const noexcept;
   bool observer_faulted() const noexcept;
 
@@ -567,7 +572,7 @@ class Experiment {
   TrackingObserver<double> identification_observer_{};
   TrackingObserver<double> torque_filter_{};
   TrackingObserver<double> sign_filter_{};
-  struct DoubleIntegral {  // trapezoidal ∫∫ x dt of a sampled signal, from rest
+  struct DoubleIntegral {  // ∫∫ x dt of a sampled signal, from rest (trapezoidal, or a current's path)
     double last{0}, first{0}, second{0};
     double add(double x, double ts) noexcept {
       const double before = first;
@@ -576,8 +581,22 @@ class Experiment {
       last = x;
       return second;
     }
+    // A current (or K_t·i) measured at the end of the sample over which the drive held its
+    // voltage: its path from the last sample's value (detail/current_path.hpp) integrated
+    // exactly; `from_hold`: no last value (the first sample that counts), held over the sample.
+    double add_path(double x, double ts, const detail::CurrentPath<double>& path,
+                    bool from_hold) noexcept {
+      const double from = from_hold ? x : last;
+      const double settled = path.settled(from, x);
+      const double start = from - settled;
+      second += ts * first + 0.5 * ts * ts * (settled + path.angle * start);
+      first += ts * (settled + path.speed * start);
+      last = x;
+      return second;
+    }
   };
   DoubleIntegral torque_integral_{};
+  detail::CurrentPath<double> current_path_{};  // the drive's current over a sample (L/R, Ts)
   DoubleIntegral sign_integral_{};
   DriveIdentifier<double> drive_id_{};
   PredictiveStop<double> predictive_{};

@@ -143,13 +143,14 @@ inline constexpr double kalman_initial_acceleration_std_rad_s2 = 1.0;
 //! observer's passes less angle noise into ω̂ (bw·Ts = 0.03). Over 300 envelope runs
 //! (30–400 °/s, 5–720°) the drive-aware p99 was 0.16° at 60 rad/s, 0.11° at 30 and 20.
 inline constexpr double current_observer_bandwidth_rad_s = 30.0;
-//! Narrowing of that pole while the shaft keeps moving [rad/s], [s]: off on `paper`. With a
-//! perfect model 30 → 15 rad/s at 0.3 s cut the error's spread from 0.044° to 0.027° for
-//! commands 0.6–2 s into the move (1000 envelope runs, seed 3; nominal p99 0.068° → 0.054°),
-//! but with an unknown plant (J ±30 %, load ±3 mN·m) the narrow pole follows the model's error
-//! more slowly: p50 0.84° → 1.03°, p95 7.3° → 8.5°. A default must hold for the plant one has;
-//! a well-identified drive can turn it on (README, observer).
-inline constexpr double current_observer_cruise_bandwidth_rad_s = 0.0;
+//! Narrowing of that pole while the shaft keeps moving [rad/s], [s]: 30 → 15 rad/s at 0.3 s.
+//! Before the current came from the voltage model, the measured current's white noise (5 mA,
+//! 0.2 rad/s² a sample) made a narrow pole worse at 250 Hz (p99 0.117 → 0.135°); with it the
+//! 250 Hz envelope sweeps (seeds 11/1/3/7) went 0.099/0.098/0.093/0.087° → 0.088/0.086/0.090/0.079°.
+//! With an unknown plant (J ±30 %, load ±3 mN·m, `--seed 3`, monitor off) an ungated narrow pole
+//! followed the model's error more slowly (p99 10.4° → 12.6°); since the pair widens back with
+//! the d gate's share it is 10.5° (p50 1.01°, p95 6.6°, as with the wide pole).
+inline constexpr double current_observer_cruise_bandwidth_rad_s = 15.0;
 inline constexpr double current_observer_narrowing_time_s = 0.3;
 //! Current observer: the disturbance state's own pole [rad/s]; 0 = a triple pole at the bandwidth.
 //! With the plant's model known the unexplained acceleration is slow, and a d pole at 2 instead
@@ -160,6 +161,17 @@ inline constexpr double current_observer_narrowing_time_s = 0.3;
 inline constexpr double current_observer_disturbance_bandwidth_rad_s = 2.0;
 //! Current observer: innovations' mean (in its σ) beyond which the d pole widens [1].
 inline constexpr double current_observer_disturbance_gate = 4.5;
+//! Current observer: from the breakaway until |ω̂| reaches this, d̂ is held [rad/s]. The
+//! observer's friction is the Stribeck curve at ω̂ and has neither the plant's presliding nor its
+//! dynamic friction: ω̂ lags by up to 1.3 °/s 30 ms into a start, and a d̂ that learned that lag
+//! kept ω̂ 0.1 °/s high for ~1 s (stops 0.02–0.04° short for commands 0.4–1.7 s into the move,
+//! noise-free). 5 ω_s, past the Stribeck region; the envelope's slowest moves (30 °/s) pass it.
+inline constexpr double current_observer_disturbance_hold_speed_rad_s = 0.5;
+//! Current observer: the measured current corrects the voltage model's through a filter at this
+//! [rad/s]. At 250 Hz (seeds 11/1/3/7 of the envelope sweep, with the narrowing and the hold)
+//! ω_c = 5 / 2 / 1 / 0.5 / 0.25 gave p99 up to 0.110 / 0.099 / 0.098 / 0.090 / 0.089°; R's
+//! thermal drift (0.4 %/K) and the offset are slow, and d̂ takes what is faster.
+inline constexpr double current_observer_correction_bandwidth_rad_s = 0.5;
 //! Braking learner: σ of the spring-back once at rest [rad]. The brake pads (presliding 0.1 mrad)
 //! and the bearings' bristles (T_s/σ0 = 0.1 mrad) let the shaft settle back by ~0.2–0.3 mrad; the
 //! fit without it learned a +0.32 rad/s² too high from a 60 °/s stop (noise-free, true model),
