@@ -10,6 +10,17 @@ function(predstop_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endfunction()
 
+# The two largest translation units first (each instantiates the whole core in float and
+# double, ~4–5 min apiece): defined last, they were built last, alone, at the build's end.
+# random_core: a seeded random driver over every core class and free function
+# (tests/fuzz/core_harness.hpp).
+set(PREDSTOP_RANDOM_CASES 300000 CACHE STRING "cases of the random_core ctest")
+add_executable(random_core ${PROJECT_SOURCE_DIR}/tests/fuzz/random_core.cpp)
+target_link_libraries(random_core PRIVATE predstop::predstop predstop_warnings)
+add_test(NAME random_core COMMAND random_core ${PREDSTOP_RANDOM_CASES} 1)
+set_tests_properties(random_core PROPERTIES TIMEOUT 300)
+predstop_add_gtest(test_numeric_robustness test_numeric_robustness.cpp)
+
 predstop_add_gtest(test_event_time test_event_time.cpp)
 predstop_add_gtest(test_kinematics test_kinematics.cpp)
 predstop_add_gtest(test_predictive_stop test_predictive_stop.cpp)
@@ -56,12 +67,5 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/magnet_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/embedded_tests.cmake)
-predstop_add_gtest(test_numeric_robustness test_numeric_robustness.cpp)
 predstop_add_gtest(test_brake_monitor test_brake_monitor.cpp)
 
-# Seeded random driver over every core class and free function (tests/fuzz/core_harness.hpp).
-set(PREDSTOP_RANDOM_CASES 300000 CACHE STRING "cases of the random_core ctest")
-add_executable(random_core ${PROJECT_SOURCE_DIR}/tests/fuzz/random_core.cpp)
-target_link_libraries(random_core PRIVATE predstop::predstop predstop_warnings)
-add_test(NAME random_core COMMAND random_core ${PREDSTOP_RANDOM_CASES} 1)
-set_tests_properties(random_core PROPERTIES TIMEOUT 300)
