@@ -438,8 +438,7 @@ Command<double> Experiment::step_controller(const ControllerCallback* callback,
       drive.integral = drive_.integral();
       drive.current = measured_current;
       // The current observer's d̂ is the acceleration its motor model misses; others know none.
-      drive.disturbance =
-          config_.observer_kind == ObserverKind::Current ? current_observer_.disturbance() : 0.0;
+      drive.disturbance = observer_.disturbance();
       return drive_aware_.step(est, drive);
     }
     case ControllerKind::Reactive: return reactive_.step(est);
@@ -464,15 +463,13 @@ Experiment::Measurement Experiment::measure(double t, double theta, double omega
 
 void Experiment::configure_observer(const PredictiveStopParams<double>& belief) noexcept {
   // All validated at construction; only the selected one is updated.
-  observer_.configure(config_.observer);
-  kalman_.configure(config_.kalman);
   CurrentObserverParams<double> current = config_.current_observer;
   if (identifies_drive()) {  // the identified mechanics (the belief's J and T_L)
     current.inertia = belief.inertia;
     current.load_torque = belief.load_torque;
     if (predstop::validate(current) != Status::Ok) current = config_.current_observer;
   }
-  current_observer_.configure(current);
+  observer_.configure(config_.observer_kind, config_.observer, config_.kalman, current);
   const TrackingObserverParams<double> id = identification_observer_params(config_);
   identification_observer_.configure(id);
   TrackingObserverParams<double> linear = id;  // no gate: a filter of exact signals
@@ -484,34 +481,6 @@ void Experiment::configure_observer(const PredictiveStopParams<double>& belief) 
       config_.drive_model.inductance / config_.drive_model.resistance,
       config_.simulation.sample_period_s);
   sign_integral_ = DoubleIntegral{};
-}
-
-void Experiment::update_observer(double t, double angle, double current,
-                                 double voltage) noexcept {
-  switch (config_.observer_kind) {
-    case ObserverKind::Kalman: kalman_.update(t, angle); break;
-    case ObserverKind::Current: current_observer_.update(t, angle, current, voltage); break;
-    case ObserverKind::Tracking:
-    default: observer_.update(t, angle); break;
-  }
-}
-
-Estimate<double> Experiment::observer_estimate() const noexcept {
-  switch (config_.observer_kind) {
-    case ObserverKind::Kalman: return kalman_.estimate();
-    case ObserverKind::Current: return current_observer_.estimate();
-    case ObserverKind::Tracking:
-    default: return observer_.estimate();
-  }
-}
-
-bool Experiment::observer_faulted() const noexcept {
-  switch (config_.observer_kind) {
-    case ObserverKind::Kalman: return kalman_.faulted();
-    case ObserverKind::Current: return current_observer_.faulted();
-    case ObserverKind::Tracking:
-    default: return observer_.faulted();
-  }
 }
 
 StopPhase Experiment::phase_of(const Command<double>& command, bool stop_latched,
@@ -830,9 +799,9 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     const Measurement meas = measure(t, theta, omega);
     const double current = current_sensor_.measure(plant_.y(kCurrent));
     // A flagged sample latches the observer's fault.
-    update_observer(t, meas.flags == 0 ? meas.angle : kNaN, current, applied_voltage);
-    const Estimate<double> est = observer_estimate();
-    const bool fault = observer_faulted();
+    observer_.update(t, meas.flags == 0 ? meas.angle : kNaN, current, applied_voltage);
+    const Estimate<double> est = observer_.estimate();
+    const bool fault = observer_.faulted();
     if (blending) {  // the landing's observer: the model's brake as an input (eq. 12)
       const double kt = config_.current_observer.torque_constant;
       landing_observer_.update(t, meas.flags == 0 ? meas.angle : kNaN,

@@ -2,6 +2,7 @@
 #include "predstop/sim/replay.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "predstop/event_time.hpp"
@@ -12,48 +13,6 @@ namespace predstop::sim {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// The configured observer (the engine's choice, experiment.cpp), without a virtual call.
-struct ReplayObserver {
-  ObserverKind kind;
-  TrackingObserver<double> tracking{};
-  KalmanObserver<double> kalman{};
-  CurrentObserver<double> current{};
-
-  explicit ReplayObserver(const ExperimentConfig& c) : kind(c.observer_kind) {
-    tracking.configure(c.observer);
-    kalman.configure(c.kalman);
-    current.configure(c.current_observer);
-  }
-  //! `voltage`: the drive's since the last sample [V], NaN while its bridge is off.
-  void update(double t, double angle, double i, double voltage) noexcept {
-    switch (kind) {
-      case ObserverKind::Kalman: kalman.update(t, angle); break;
-      case ObserverKind::Current: current.update(t, angle, i, voltage); break;
-      case ObserverKind::Tracking:
-      default: tracking.update(t, angle); break;
-    }
-  }
-  Estimate<double> estimate() const noexcept {
-    switch (kind) {
-      case ObserverKind::Kalman: return kalman.estimate();
-      case ObserverKind::Current: return current.estimate();
-      case ObserverKind::Tracking:
-      default: return tracking.estimate();
-    }
-  }
-  bool faulted() const noexcept {
-    switch (kind) {
-      case ObserverKind::Kalman: return kalman.faulted();
-      case ObserverKind::Current: return current.faulted();
-      case ObserverKind::Tracking:
-      default: return tracking.faulted();
-    }
-  }
-  double disturbance() const noexcept {
-    return kind == ObserverKind::Current ? current.disturbance() : 0.0;
-  }
-};
 
 }  // namespace
 
@@ -76,7 +35,8 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
     if (const Status s = decoder.configure(*decoder_params); s != Status::Ok)
       throw ConfigError(std::string("decoder.") + status_message(s));
   }
-  ReplayObserver observer(c);
+  SelectedObserver observer;  // the engine's choice
+  observer.configure(c.observer_kind, c.observer, c.kalman, c.current_observer);
   PredictiveStop<double> predictive;
   predictive.configure(c.predictive);
   DriveAwareStop<double> drive_aware;

@@ -71,6 +71,7 @@
 #include "predstop/predictive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
 #include "predstop/reactive_stop.hpp"
+#include "predstop/sim/selected_observer.hpp"
 #include "predstop/sim/brake_supervision.hpp"
 #include "predstop/sim/current_sensor.hpp"
 #include "predstop/sim/drive.hpp"
@@ -93,12 +94,6 @@ enum class ControllerKind : std::uint8_t {
 
 //! Name of a controller kind ("predictive", "reactive", "pid", "callback", "ramp").
 const char* controller_name(ControllerKind kind) noexcept;
-
-enum class ObserverKind : std::uint8_t {
-  Tracking = 0,  //!< TrackingObserver: type-II PLL with acceleration feed-forward (observer.hpp)
-  Kalman,        //!< KalmanObserver: (θ, ω, α), white-jerk process noise (kalman_observer.hpp)
-  Current,       //!< CurrentObserver: (θ, ω, d) driven by the measured current (current_observer.hpp)
-};
 
 //! How the predictive stop predicts the motion until the brake acts.
 enum class PredictorKind : std::uint8_t {
@@ -546,13 +541,8 @@ class Experiment {
   Command<double> step_controller(const ControllerCallback* callback, const Estimate<double>& est,
                                   double measured_current);
   StopPhase phase_of(const Command<double>& command, bool stop_latched, double t) const noexcept;
-  // The selected observer (no allocation, no virtual call).
   //! The selected observer, its motor model (current observer) from the move's belief.
   void configure_observer(const PredictiveStopParams<double>& belief) noexcept;
-  //! `voltage`: what the drive applied since the last sample [V], NaN while the bridge is off.
-  void update_observer(double t, double angle, double current, double voltage) noexcept;
-  Estimate<double> observer_estimate() const noexcept;
-  bool observer_faulted() const noexcept;
 
   ExperimentConfig config_;
   PlantIntegrator plant_;
@@ -563,9 +553,7 @@ class Experiment {
   MagnetDecoderParams<double> decoder_params_{};
   MagnetDecoder<double> decoder_{};
   SpeedDrive drive_;
-  TrackingObserver<double> observer_{};
-  KalmanObserver<double> kalman_{};
-  CurrentObserver<double> current_observer_{};
+  SelectedObserver observer_{};
   // Eq. 1 for drive_id_ with both sides through the same linear filter: one tracking observer
   // on the measured angle (α̂ free of the motor model) and two more on the double integrals of
   // K_t·i and of sgn ω, whose "accelerations" are K_t·i and sgn ω filtered exactly as α̂ is.
