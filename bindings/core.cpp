@@ -82,7 +82,9 @@ void bind_enums(py::module_& m) {
       .value("INVALID_DISTURBANCE_BANDWIDTH", Status::InvalidDisturbanceBandwidth)
       .value("INVALID_STATIC_FRICTION", Status::InvalidStaticFriction)
       .value("INVALID_CURRENT_CORRECTION", Status::InvalidCurrentCorrection)
-      .value("INVALID_DISTURBANCE_HOLD", Status::InvalidDisturbanceHold);
+      .value("INVALID_DISTURBANCE_HOLD", Status::InvalidDisturbanceHold)
+      .value("INVALID_DISTURBANCE_HOLD_TIME", Status::InvalidDisturbanceHoldTime)
+      .value("INVALID_AVERAGE_DELAY", Status::InvalidAverageDelay);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 

@@ -46,6 +46,8 @@ void bind_drive(py::module_& m) {
                      "σ of the innovations' mean beyond which the d pole widens towards bandwidth; 0 = off")
       .def_readwrite("disturbance_hold_speed", &CP::disturbance_hold_speed,
                      "|ω̂| below which, once the shaft has broken away, d̂ is held [rad/s]; 0 = never")
+      .def_readwrite("disturbance_hold_time", &CP::disturbance_hold_time,
+                     "time from the breakaway during which d̂ is held as well [s]; 0 = by speed alone")
       .def_readwrite("cruise_bandwidth", &CP::cruise_bandwidth,
                      "bandwidth the pole narrows to while the shaft keeps moving [rad/s]; 0 = off")
       .def_readwrite("narrowing_time", &CP::narrowing_time,

@@ -503,6 +503,9 @@ void bind_experiment(py::module_& m) {
                      "`predictive`)")
       .def_readwrite("prediction_horizon_s", &EC::prediction_horizon_s,
                      "drive-aware stop: look-ahead of the averaged command instant [s]")
+      .def_readwrite("fire_time_average_delay_s", &EC::fire_time_average_delay_s,
+                     "drive-aware stop: the command instant's average starts this long after the "
+                     "move's first prediction [s]")
       .def_readwrite("reactive", &EC::reactive, "ReactiveStopParams")
       .def_readwrite("ramp", &EC::ramp, "RampStopParams (controller = RAMP)")
       .def_readwrite("pid", &EC::pid, "PidParams")

@@ -144,6 +144,10 @@ class Status:
       INVALID_CURRENT_CORRECTION
     
       INVALID_DISTURBANCE_HOLD
+    
+      INVALID_DISTURBANCE_HOLD_TIME
+    
+      INVALID_AVERAGE_DELAY
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -152,6 +156,7 @@ class Status:
     INCOMPLETE_TURN: typing.ClassVar[Status]
     INVALID_ACCELERATION_FILTER_TIME: typing.ClassVar[Status]
     INVALID_ANGLE_NOISE: typing.ClassVar[Status]
+    INVALID_AVERAGE_DELAY: typing.ClassVar[Status]
     INVALID_BACK_EMF: typing.ClassVar[Status]
     INVALID_BAND: typing.ClassVar[Status]
     INVALID_BANDWIDTH: typing.ClassVar[Status]
@@ -168,6 +173,7 @@ class Status:
     INVALID_DECELERATION: typing.ClassVar[Status]
     INVALID_DISTURBANCE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_DISTURBANCE_HOLD: typing.ClassVar[Status]
+    INVALID_DISTURBANCE_HOLD_TIME: typing.ClassVar[Status]
     INVALID_ELECTRICAL_TIME_CONSTANT: typing.ClassVar[Status]
     INVALID_FIELD_BAND: typing.ClassVar[Status]
     INVALID_FILTER_TIME: typing.ClassVar[Status]
@@ -1520,6 +1526,14 @@ class CurrentObserverParams:
         """
     @disturbance_hold_speed.setter
     def disturbance_hold_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def disturbance_hold_time(self) -> float:
+        """
+        time from the breakaway during which d̂ is held as well [s]; 0 = by speed alone
+        """
+    @disturbance_hold_time.setter
+    def disturbance_hold_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def electrical_time_constant(self) -> float:
@@ -3641,6 +3655,14 @@ class ExperimentConfig:
         """
     @drive_model.setter
     def drive_model(self, arg0: DriveModelParams) -> None:
+        ...
+    @property
+    def fire_time_average_delay_s(self) -> float:
+        """
+        drive-aware stop: the command instant's average starts this long after the move's first prediction [s]
+        """
+    @fire_time_average_delay_s.setter
+    def fire_time_average_delay_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kalman(self) -> KalmanObserverParams:

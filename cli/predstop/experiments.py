@@ -118,6 +118,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cur.disturbance_bandwidth = s["observer.current_disturbance_bandwidth_rad_s"]
     cur.disturbance_gate = s["observer.current_disturbance_gate_sigma"]
     cur.disturbance_hold_speed = s["observer.current_disturbance_hold_speed_dps"] * RAD
+    cur.disturbance_hold_time = s["observer.current_disturbance_hold_time_s"]
     cur.latency = s["sensor.latency_s"]
     cur.outlier_gate = s["observer.outlier_gate_deg"] * RAD
     cur.inertia = s["controller.model_inertia_kgm2"]
@@ -151,6 +152,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cfg.predictor = {"drive": _core.PredictorKind.DRIVE_MODEL,
                      "constant_speed": _core.PredictorKind.CONSTANT_SPEED}[s["controller.predictor"]]
     cfg.prediction_horizon_s = s["controller.prediction_horizon_s"]
+    cfg.fire_time_average_delay_s = s["controller.fire_time_average_delay_s"]
     # The drive-aware stop's motor belief: the nameplate (R, L, K_t, K_e); the drive's own
     # settings and the mechanics are copied in by the engine.
     model = cfg.drive_model
@@ -315,6 +317,7 @@ ENGINE_KEYS = {
     "current_observer.cruise_bandwidth": "observer.current_cruise_bandwidth_rad_s",
     "current_observer.disturbance_bandwidth": "observer.current_disturbance_bandwidth_rad_s",
     "current_observer.disturbance_hold_speed": "observer.current_disturbance_hold_speed_dps",
+    "current_observer.disturbance_hold_time": "observer.current_disturbance_hold_time_s",
     "current_observer.current_correction_bandwidth": "observer.current_correction_bandwidth_rad_s",
     "current_observer.resistance": "motor.resistance_ohm",
     "current_observer.back_emf": "motor.back_emf_v_s_per_rad",
@@ -322,6 +325,7 @@ ENGINE_KEYS = {
     "current_observer.latency": "sensor.latency_s",
     "current_observer.outlier_gate": "observer.outlier_gate_deg",
     "drive_model.horizon": "controller.prediction_horizon_s",
+    "drive_model.average_delay": "controller.fire_time_average_delay_s",
     "current_sensor.white_noise_rms_a": "sensor.current_noise_rms_a",
     "current_sensor.offset_a": "sensor.current_offset_a",
     "current_sensor.adc_bits": "sensor.current_adc_bits",

@@ -205,6 +205,10 @@ SCHEMA: tuple[Key, ...] = (
     _k("observer", "current_disturbance_hold_speed_dps", float, "deg/s",
        "current observer: from the breakaway until |ω̂| reaches this, the disturbance state is held "
        "(the start's presliding and dynamic friction are no load; 0 = never)", **NONNEG),
+    _k("observer", "current_disturbance_hold_time_s", float, "s",
+       "current observer: the disturbance state is also held for this long from the breakaway, however "
+       "fast the shaft already is (the start's error in θ̂, ω̂ outlasts a fast ramp's pass through "
+       "current_disturbance_hold_speed_dps; 0 = by speed alone)", **NONNEG),
     _k("observer", "current_correction_bandwidth_rad_s", float, "rad/s",
        "current observer: the current is the motor's voltage model (V − K_e·ω̂)/R, corrected by the "
        "measured current through a first-order filter at this (0 = the measured current alone; "
@@ -225,6 +229,9 @@ SCHEMA: tuple[Key, ...] = (
        choices=PREDICTORS),
     _k("controller", "prediction_horizon_s", float, "s",
        "drive predictor: look-ahead of the averaged command instant beyond the next sample", **NONNEG),
+    _k("controller", "fire_time_average_delay_s", float, "s",
+       "drive predictor: the averaged command instant starts this long after the move's first prediction "
+       "(before, each sample's own instant: the observer's start transient)", **NONNEG),
     _k("controller", "model_inertia_kgm2", float, "kg·m²", "controller's belief of J", **POS),
     _k("controller", "model_brake_torque_nm", float, "N·m", "controller's belief of T_b", **POS),
     _k("controller", "model_dead_time_s", float, "s", "controller's belief of τ_d", **NONNEG),

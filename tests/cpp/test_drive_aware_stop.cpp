@@ -120,9 +120,15 @@ TEST(DriveModel, ConfigureNamesTheBadField) {
 
 // A closed loop in which the truth *is* the drive model: the stop must land on the target to
 // the model's own precision, at any sample period, also when the move is too short for cruise.
+// start_bias [rad/s] is added to the speed estimate from the second sample (the first moving
+// one) until start_time_s (an observer's start transient); average_delay as
+// DriveAwareStopParams::average_delay.
 template <class Scalar>
-double closed_loop_miss(double target, double cruise, double ts, double filter) {
+double closed_loop_miss(double target, double cruise, double ts, double filter,
+                        double start_bias = 0.0, double average_delay = 0.0,
+                        double start_time_s = 0.1) {
   DriveAwareStopParams<Scalar> p;
+  p.average_delay = Scalar(average_delay);
   p.stop.target = Scalar(target);
   p.stop.sample_period = Scalar(ts);
   p.stop.coulomb_torque = Scalar(2e-3);
@@ -137,7 +143,8 @@ double closed_loop_miss(double target, double cruise, double ts, double filter) 
   DriveState<Scalar> s{};
   for (int k = 0; k < 200000; ++k) {
     const Scalar t = Scalar(k) * Scalar(ts);
-    const Estimate<Scalar> est{t, s.angle, s.speed, truth.acceleration(s)};
+    const Scalar bias = k > 0 && t < Scalar(start_time_s) ? Scalar(start_bias) : Scalar(0);
+    const Estimate<Scalar> est{t, s.angle, s.speed + bias, truth.acceleration(s)};
     const Command<Scalar> c = stop.step(est, {s.reference, s.integral, s.current, Scalar(0)});
     const Scalar v = truth.drive_update(s);
     if (c.kind == CommandKind::Brake) {
@@ -168,6 +175,46 @@ TEST(DriveAwareStop, LandsOnTheTargetAtCruiseDuringTheRampAndOnShortMoves) {
       }
     }
   }
+}
+
+// The command instant's average starts average_delay after the move's first prediction: a
+// speed estimate biased early in the move (the observer's start transient) no longer reaches
+// a short move's stop, which it did through the average's first samples.
+TEST(DriveAwareStop, TheAverageStartsAfterTheDelay) {
+  // The estimate is biased for the move's first 0.1 s.
+  const double ts = 4e-3, filter = 0.06, target = 0.6, cruise = 6.0, bias = 0.05;  // rad, rad/s
+  const double clean = closed_loop_miss<double>(target, cruise, ts, filter);
+  const double biased = closed_loop_miss<double>(target, cruise, ts, filter, bias);
+  const double clean_delayed = closed_loop_miss<double>(target, cruise, ts, filter, 0.0, 0.1);
+  const double biased_delayed = closed_loop_miss<double>(target, cruise, ts, filter, bias, 0.1);
+  EXPECT_LT(std::abs(clean), 1e-4);  // rad
+  EXPECT_LT(std::abs(clean_delayed), 1e-4);
+  EXPECT_GT(std::abs(biased - clean), 1.5e-4) << biased;  // the early predictions are averaged in
+  EXPECT_EQ(biased_delayed, clean_delayed);  // the delayed average never sees them
+  DriveAwareStop<double> stop;
+  DriveAwareStopParams<double> dp;
+  dp.average_delay = -1.0;
+  EXPECT_EQ(stop.configure(dp), Status::InvalidAverageDelay);
+  dp.average_delay = NAN;
+  EXPECT_EQ(stop.configure(dp), Status::InvalidAverageDelay);
+  EXPECT_STREQ(status_field(Status::InvalidAverageDelay), "average_delay");
+}
+
+// The average of the command instant is the plain mean of the move's first predictions, then
+// exponential: the first one no longer keeps a weight of several samples.
+TEST(FireTimeAverage, IsThePlainMeanOfTheFirstPredictions) {
+  predstop::detail::FireTimeAverage<double> a;
+  const double w = 0.1;  // Ts/(T_f + Ts): the mean for the first 10 predictions
+  EXPECT_EQ(a.update(1.0, w), 1.0);
+  EXPECT_DOUBLE_EQ(a.update(2.0, w), 1.5);
+  EXPECT_DOUBLE_EQ(a.update(6.0, w), 3.0);
+  for (int n = 4; n <= 10; ++n) a.update(3.0, w);
+  EXPECT_DOUBLE_EQ(a.average, 3.0);
+  a.update(14.0, w);  // 11th: 1/11 < w, the exponential weight
+  EXPECT_DOUBLE_EQ(a.average, 3.0 + w * 11.0);
+  a.reset();
+  EXPECT_EQ(a.update(-5.0, w), -5.0);  // a new move starts afresh
+  EXPECT_DOUBLE_EQ(a.update(-3.0, w), -4.0);
 }
 
 TEST(DriveAwareStop, FloatAgreesWithDouble) {
@@ -610,6 +657,24 @@ TEST(CurrentObserver, TheVoltageModelsCurrentPassesLittleOfTheMeasuredCurrentsNo
                "current_correction_bandwidth");
 }
 
+// Two observers fed the same start at 1 kHz for 0.8 s: a constant current, and a shaft that
+// accelerates at alpha [rad/s²] plus lead for its first lead_time [s] (it runs ahead of the
+// model, as a presliding start does). visit(k, t, ω) follows both updates of sample k.
+template <class Visit>
+void start_that_runs_ahead(CurrentObserver<double>& a, CurrentObserver<double>& b, double current,
+                           double alpha, double lead, double lead_time, Visit visit) {
+  double th = 0, w = 0;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * 1e-3;
+    a.update(t, th, current);
+    b.update(t, th, current);
+    visit(k, t, w);
+    const double acceleration = alpha + (t < lead_time ? lead : 0.0);
+    th += w * 1e-3 + 0.5 * acceleration * 1e-6;
+    w += acceleration * 1e-3;
+  }
+}
+
 // From the breakaway until |ω̂| reaches ω_h, d̂ is held: a start that runs ahead of the model
 // (the plant's presliding and dynamic friction) is taken up by the (θ, ω) pair alone, instead of
 // being learned by the slow d̂, which then kept ω̂ biased for its ~0.5 s time constant.
@@ -620,12 +685,9 @@ TEST(CurrentObserver, TheDisturbanceIsHeldThroughTheBreakaway) {
   CurrentObserver<double> a, b;
   ASSERT_EQ(a.configure(free_d), Status::Ok);
   ASSERT_EQ(b.configure(held), Status::Ok);
-  const double current = 0.25;  // α_u = K_t i/J = 10 rad/s²
-  double th = 0, w = 0, worst_held_d = 0, worst_free_d = 0, late_a = 0, late_b = 0;
-  for (int k = 0; k <= 800; ++k) {
-    const double t = k * 1e-3;
-    a.update(t, th, current);
-    b.update(t, th, current);
+  double worst_held_d = 0, worst_free_d = 0, late_a = 0, late_b = 0;
+  // α_u = K_t i/J = 10 rad/s² at 0.25 A; the shaft runs 0.1 rad/s ahead in its first 20 ms
+  start_that_runs_ahead(a, b, 0.25, 10.0, 5.0, 0.02, [&](int k, double, double w) {
     if (std::abs(b.estimate().speed) < 0.5) {
       worst_held_d = std::max(worst_held_d, std::abs(b.disturbance()));
       worst_free_d = std::max(worst_free_d, std::abs(a.disturbance()));
@@ -634,10 +696,7 @@ TEST(CurrentObserver, TheDisturbanceIsHeldThroughTheBreakaway) {
       late_a = std::abs(a.estimate().speed - w);
       late_b = std::abs(b.estimate().speed - w);
     }
-    const double alpha = 10.0 + (t < 0.02 ? 5.0 : 0.0);  // runs 0.1 rad/s ahead in 20 ms
-    th += w * 1e-3 + 0.5 * alpha * 1e-6;
-    w += alpha * 1e-3;
-  }
+  });
   EXPECT_EQ(worst_held_d, 0.0);
   EXPECT_GT(worst_free_d, 0.02);  // rad/s²: the free d̂ learns the start
   EXPECT_LT(late_b, 0.8 * late_a) << late_a << " " << late_b;
@@ -646,6 +705,41 @@ TEST(CurrentObserver, TheDisturbanceIsHeldThroughTheBreakaway) {
   bad.disturbance_hold_speed = -1.0;
   EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceHold);
   EXPECT_STREQ(predstop::status_field(Status::InvalidDisturbanceHold), "disturbance_hold_speed");
+}
+
+// d̂ is also held for T_h from the breakaway: a fast ramp passes ω_h within a few samples, while
+// the start's error in (θ̂, ω̂) decays only with the pair's pole; a d̂ freed at ω_h learned it.
+TEST(CurrentObserver, TheDisturbanceIsHeldForTheHoldTimeFromTheBreakaway) {
+  CurrentObserverParams<double> by_speed = frictionless_observer(2.0);
+  by_speed.disturbance_hold_speed = 0.5;
+  CurrentObserverParams<double> by_time = by_speed;
+  by_time.disturbance_hold_time = 0.15;
+  CurrentObserver<double> a, b;
+  ASSERT_EQ(a.configure(by_speed), Status::Ok);
+  ASSERT_EQ(b.configure(by_time), Status::Ok);
+  double early_a = 0, early_b = 0, after_b = 0, late_a = 0, late_b = 0;
+  // α_u = 40 rad/s² at 1 A (ω_h within ~15 ms); the shaft runs 0.3 rad/s ahead in 30 ms
+  start_that_runs_ahead(a, b, 1.0, 40.0, 10.0, 0.03, [&](int k, double t, double w) {
+    if (t < 0.149) {
+      early_a = std::max(early_a, std::abs(a.disturbance()));
+      early_b = std::max(early_b, std::abs(b.disturbance()));
+    }
+    if (k == 300) after_b = std::abs(b.disturbance());
+    if (k == 600) {
+      late_a = std::abs(a.estimate().speed - w);
+      late_b = std::abs(b.estimate().speed - w);
+    }
+  });
+  EXPECT_EQ(early_b, 0.0);  // held from the breakaway (the first sample) for 0.15 s
+  EXPECT_GT(early_a, 0.05);  // rad/s²: freed at ω_h, d̂ learns the start
+  EXPECT_GT(after_b, 0.0);  // and free again after T_h
+  EXPECT_LT(late_b, 0.5 * late_a) << late_a << " " << late_b;
+  CurrentObserverParams<double> bad = by_time;
+  bad.disturbance_hold_time = -1.0;
+  EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceHoldTime);
+  bad.disturbance_hold_time = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(a.configure(bad), Status::InvalidDisturbanceHoldTime);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidDisturbanceHoldTime), "disturbance_hold_time");
 }
 
 // A narrowed pair widens back with the d gate: a load step the model misses is let go about as

@@ -174,6 +174,7 @@ void run_drive_aware(Report& rep, Reader& r) {
   const DriveModelParams<S> drive = draw_drive_model<S>(r);
   p.drive = drive;
   p.horizon = r.around<S>(0.1);
+  if (r.chance(128)) p.average_delay = r.around<S>(0.1);
   DriveAwareUnderTest<S> c{rep, r, DriveSignals<S>{drive.cruise_speed, r.around<S>(0.05),
                                                    r.around<S>(0.1), r.around<S>(0)}};
   const Status s = c.stop.configure(p);
@@ -248,6 +249,7 @@ void run_current_observer(Report& rep, Reader& r) {
     p.stribeck_speed = r.around<S>(0.1);
   }
   if (r.chance(128)) p.disturbance_hold_speed = r.around<S>(0.5);
+  if (r.chance(128)) p.disturbance_hold_time = r.around<S>(0.15);
   if (r.chance(128)) {  // the current from the voltage model, corrected by the measured one
     p.current_correction_bandwidth = r.around<S>(0.5);
     p.resistance = r.around<S>(2);

@@ -63,6 +63,10 @@ struct CurrentObserverParams {
   Scalar disturbance_gate{0};
   //! ω_h [rad/s]: from the breakaway until |ω̂| reaches ω_h, d̂ is held (not corrected); 0 = never
   Scalar disturbance_hold_speed{0};
+  //! T_h [s]: d̂ is also held for T_h from the breakaway, however fast the shaft already is: on a
+  //! fast ramp ω_h comes within 20 ms, while the start's error in (θ̂, ω̂) (the shaft's presliding
+  //! runs ahead of the Stribeck curve) takes ~4/bw to decay, and d̂ would learn it; 0 = by ω_h alone
+  Scalar disturbance_hold_time{0};
   Scalar sample_period{Scalar(1e-3)};  //!< Ts [s]
   Scalar latency{0};                   //!< measurement age compensated by extrapolation [s]
   Scalar inertia{Scalar(5e-4)};        //!< J of the motor model [kg·m²]
@@ -104,6 +108,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.disturbance_gate))
     return Status::InvalidDisturbanceBandwidth;
   if (!detail::finite_non_negative(p.disturbance_hold_speed)) return Status::InvalidDisturbanceHold;
+  if (!detail::finite_non_negative(p.disturbance_hold_time))
+    return Status::InvalidDisturbanceHoldTime;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
   if (!detail::finite_positive(p.inertia)) return Status::InvalidInertia;
   if (!detail::finite_positive(p.torque_constant)) return Status::InvalidTorqueConstant;
@@ -167,6 +173,8 @@ class CurrentObserver {
     stale_ = 0;
     moving_ = false;
     held_ = false;
+    broken_away_ = false;
+    breakaway_time_ = Scalar(0);
     moving_since_ = Scalar(0);
     pair_bandwidth_ = configured_ ? params_.bandwidth : Scalar(0);
     innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
@@ -300,7 +308,7 @@ class CurrentObserver {
     }
     // The poles of this sample: the pair's (narrowing) and the disturbance's (gated).
     const bool narrowing = narrow(time);
-    const bool holding = holds_disturbance(measured_current);
+    const bool holding = holds_disturbance(measured_current, time);
     if (narrowing || gated() || holding || held_) {
       const Scalar pole_d = disturbance_pole(innovation);
       gains(pair_bandwidth_, pole_d);
@@ -367,13 +375,21 @@ class CurrentObserver {
     return true;
   }
 
-  //! Whether d̂ is held this sample: the shaft has broken away (not stuck) and |ω̂| < ω_h.
-  bool holds_disturbance(Scalar current) const noexcept {
+  //! Whether d̂ is held this sample: the shaft has broken away (not stuck), and |ω̂| < ω_h or
+  //! less than T_h has passed since the breakaway (the first sample not stuck).
+  bool holds_disturbance(Scalar current, Scalar time) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
-    if (!(p.disturbance_hold_speed > Scalar(0)) || !(std::abs(speed_) < p.disturbance_hold_speed))
-      return false;
     const Scalar drive = p.torque_constant * current - p.load_torque;
-    return !(std::abs(speed_) < p.stick_speed && std::abs(drive) <= breakaway_torque(p));
+    if (std::abs(speed_) < p.stick_speed && std::abs(drive) <= breakaway_torque(p)) {
+      broken_away_ = false;  // stuck: the next breakaway starts the hold afresh
+      return false;
+    }
+    if (!broken_away_) {
+      broken_away_ = true;
+      breakaway_time_ = time;
+    }
+    const bool slow = p.disturbance_hold_speed > Scalar(0) && std::abs(speed_) < p.disturbance_hold_speed;
+    return slow || time - breakaway_time_ < p.disturbance_hold_time;
   }
 
   //! The (θ, ω) pair's gains for a double pole at p = e^{−bw·Ts} with d̂ held (k3 = 0).
@@ -427,6 +443,8 @@ class CurrentObserver {
   Scalar innovation_weight_{0};   // 1 − (1 − β)^k, the weight ⟨e²⟩ has gathered
   bool moving_{false};
   bool held_{false};  // d̂ was held on the last sample
+  bool broken_away_{false};   // the shaft has not been stuck since breakaway_time_
+  Scalar breakaway_time_{0};  // first sample of this motion that was not stuck [s]
   detail::CurrentPath<Scalar> path_{};  // the current's path over a sample (τ_e, Ts)
   Scalar time_{0};
   Scalar angle_{0};

@@ -47,6 +47,12 @@ struct DriveAwareStopParams {
   //! Look-ahead beyond the next sample for the averaged command instant [s]; past it the
   //! instant is extrapolated at the predicted speed.
   Scalar horizon{Scalar(0.1)};
+  //! T_a [s]: the average of the command instant starts T_a after the move's first prediction
+  //! (its first sample with ω̂ ≠ 0); before, each sample's own instant is used. Those early
+  //! predictions come from the observer's start transient (at 250 Hz ω̂ −1.3 °/s 40 ms in, 0.7 °/s
+  //! rms 50–100 ms in), the worst of the move, and a short move's average began with them.
+  //! 0 = average from the first prediction.
+  Scalar average_delay{0};
 };
 
 //! The drive model with the mechanics of the stop's belief.
@@ -66,6 +72,7 @@ inline Status validate(const DriveAwareStopParams<Scalar>& p) noexcept {
   if (const Status s = validate(p.stop); s != Status::Ok) return s;
   if (const Status s = validate(drive_model_of(p)); s != Status::Ok) return s;
   if (!detail::finite_non_negative(p.horizon)) return Status::InvalidHorizon;
+  if (!detail::finite_non_negative(p.average_delay)) return Status::InvalidAverageDelay;
   // τ_d/Ts and horizon/Ts become sample counts (int) and the model samples of a step: a count
   // past INT_MAX was undefined behaviour, a large one an unbounded step. At most 1e6 each.
   const Scalar max_samples = Scalar(1e6);
@@ -105,6 +112,7 @@ class DriveAwareStop {
   //! Back to Driving with the same parameters (e.g. for the next move).
   void reset() noexcept {
     life_.reset();
+    predicting_ = false;
     average_.reset();
     onset_speed_ = onset_kick_ = std::numeric_limits<Scalar>::quiet_NaN();
   }
@@ -143,6 +151,10 @@ class DriveAwareStop {
     const Scalar dir = sign(est.speed);
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
     const Scalar t = est.time;
+    if (!predicting_) {
+      predicting_ = true;
+      first_prediction_ = t;
+    }
     const Scalar ts = params_.stop.sample_period;
 
     // The drive's loop through the dead time: whole samples, then the two sample intervals
@@ -217,6 +229,7 @@ class DriveAwareStop {
   static constexpr int kMaxRootIterations = 16;
 
   Command<Scalar> decide(Scalar t, Scalar fire, Scalar stop_now, Scalar late) noexcept {
+    if (t - first_prediction_ < params_.average_delay) average_.reset();  // not yet averaged
     const Scalar when = params_.stop.fire_time_filter > Scalar(0)
                             ? average_.update(fire, fire_weight_)
                             : fire;
@@ -290,6 +303,8 @@ class DriveAwareStop {
   PredictiveStop<Scalar> brake_{};  // zero dead time: reach() is the part after the actuation
   detail::StopLifecycle<Scalar> life_{};
   detail::FireTimeAverage<Scalar> average_{};
+  bool predicting_{false};      // this move has made its first prediction
+  Scalar first_prediction_{0};  // instant of that prediction [s]
   int whole_samples_{0};           // ⌊τ_d/Ts⌋
   Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
   int horizon_samples_{0};

@@ -84,6 +84,8 @@ enum class Status : std::uint8_t {
   InvalidStaticFriction,   //!< current observer static_torque >= 0, stribeck_speed > 0
   InvalidCurrentCorrection,  //!< current observer current_correction_bandwidth >= 0, ω_c·Ts <= 0.5
   InvalidDisturbanceHold,  //!< current observer disturbance_hold_speed finite and >= 0
+  InvalidDisturbanceHoldTime,  //!< current observer disturbance_hold_time finite and >= 0
+  InvalidAverageDelay,     //!< drive-aware stop average_delay finite and >= 0
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -187,6 +189,10 @@ constexpr const char* status_message(Status s) noexcept {
              "current_correction_bandwidth*sample_period <= 0.5 [rad/s]";
     case Status::InvalidDisturbanceHold:
       return "disturbance_hold_speed: must be finite and >= 0 [rad/s]";
+    case Status::InvalidDisturbanceHoldTime:
+      return "disturbance_hold_time: must be finite and >= 0 [s]";
+    case Status::InvalidAverageDelay:
+      return "average_delay: must be finite and >= 0 [s]";
   }
   return "unknown status";
 }
@@ -240,6 +246,8 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidCruiseBandwidth: return "cruise_bandwidth";
     case Status::InvalidCurrentCorrection: return "current_correction_bandwidth";
     case Status::InvalidDisturbanceHold: return "disturbance_hold_speed";
+    case Status::InvalidDisturbanceHoldTime: return "disturbance_hold_time";
+    case Status::InvalidAverageDelay: return "average_delay";
     case Status::InvalidTorqueLimit: return "torque_limit";
     case Status::InvalidTaperSpeed: return "taper_speed";
     case Status::InvalidLandingFilterTime: return "filter_time";

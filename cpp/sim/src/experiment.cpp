@@ -203,6 +203,7 @@ CurrentObserverParams<double> landing_observer_params(const ExperimentConfig& c,
   o.cruise_bandwidth = 0.0;
   o.disturbance_bandwidth = 0.0;  // the trim needs d̂ at the landing's own pace
   o.disturbance_hold_speed = 0.0;
+  o.disturbance_hold_time = 0.0;
   o.current_correction_bandwidth = 0.0;
   o.inertia = belief.inertia;
   o.load_torque = belief.load_torque;
@@ -302,10 +303,7 @@ void validate(const ExperimentConfig& config) {
       if (const Status s = predstop::validate(c.predictive); s != Status::Ok)
         fail_core("predictive", s);
       if (c.predictor == PredictorKind::DriveModel) {
-        DriveAwareStopParams<double> d;
-        d.stop = c.predictive;
-        d.drive = c.drive_model;
-        d.horizon = c.prediction_horizon_s;
+        DriveAwareStopParams<double> d = drive_aware_params(c);
         if (const Status s = predstop::validate(d); s != Status::Ok) fail_core("drive_model", s);
         for (const double v : c.sequence.cruise_speeds_rad_s) {  // each move's drive loop
           d.drive.cruise_speed = std::abs(v);
@@ -419,12 +417,17 @@ Result Experiment::run(const ControllerCallback& controller) {
   return run_loop(&controller);
 }
 
-DriveAwareStopParams<double> Experiment::drive_aware_params() const noexcept {
+DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexcept {
   DriveAwareStopParams<double> d;
-  d.stop = config_.predictive;
-  d.drive = config_.drive_model;
-  d.horizon = config_.prediction_horizon_s;
+  d.stop = c.predictive;
+  d.drive = c.drive_model;
+  d.horizon = c.prediction_horizon_s;
+  d.average_delay = c.fire_time_average_delay_s;
   return d;
+}
+
+DriveAwareStopParams<double> Experiment::drive_aware_params() const noexcept {
+  return predstop::sim::drive_aware_params(config_);
 }
 
 Command<double> Experiment::step_controller(const ControllerCallback* callback,

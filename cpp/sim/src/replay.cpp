@@ -40,10 +40,7 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
   PredictiveStop<double> predictive;
   predictive.configure(c.predictive);
   DriveAwareStop<double> drive_aware;
-  DriveAwareStopParams<double> dp;
-  dp.stop = c.predictive;
-  dp.drive = c.drive_model;
-  dp.horizon = c.prediction_horizon_s;
+  DriveAwareStopParams<double> dp = drive_aware_params(c);
   drive_aware.configure(dp);
   const bool drive_model = c.predictor == PredictorKind::DriveModel;
   // The drive's own PI rebuilds the integrator (and, without a logged reference, the ramp).

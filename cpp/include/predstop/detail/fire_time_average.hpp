@@ -13,20 +13,28 @@ template <class Scalar>
 struct FireTimeAverage {
   Scalar average{0};    // t̄, the averaged command instant [s]
   bool running{false};  // t̄ holds a prediction of the current move
+  int count{0};         // predictions averaged in this move (saturates)
 
   void reset() noexcept { running = false; }
 
-  //! t̄ ← t̄ + w·(t_c − t̄) with w = Ts/(T_f + Ts) (fixed at configure), started on the move's
-  //! first prediction (whose weight decays as e^(−Δt/T_f)).
+  //! t̄ ← t̄ + w·(t_c − t̄) with w = max(1/n, Ts/(T_f + Ts)) for the move's n-th prediction: the
+  //! plain mean of the first ones, then the exponential average (Ts/(T_f + Ts) is fixed at
+  //! configure). Started at w = Ts/(T_f + Ts) instead, the first prediction kept the weight
+  //! e^(−Δt/T_f) (0.19 after a 0.1 s horizon, ~3 samples' worth) for a single noisy sample.
   Scalar update(Scalar predicted, Scalar weight) noexcept {
     if (!running) {
       average = predicted;
       running = true;
-    } else {
-      average += weight * (predicted - average);
+      count = 1;
+      return average;
     }
+    if (count < kMeanSamples) ++count;
+    const Scalar mean_weight = Scalar(1) / Scalar(count);
+    average += (mean_weight > weight ? mean_weight : weight) * (predicted - average);
     return average;
   }
+
+  static constexpr int kMeanSamples = 1 << 20;  // n stops counting here (1/n ≈ 1e-6, so w = Ts/(T_f + Ts) unless T_f > 1e6 Ts)
 };
 
 //! Brake now once the (averaged) command instant `fire` has passed, reporting the rest angle of

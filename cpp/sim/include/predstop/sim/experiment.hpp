@@ -159,6 +159,7 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.disturbance_bandwidth = paper::current_observer_disturbance_bandwidth_rad_s;
   o.disturbance_gate = paper::current_observer_disturbance_gate;
   o.disturbance_hold_speed = paper::current_observer_disturbance_hold_speed_rad_s;
+  o.disturbance_hold_time = paper::current_observer_disturbance_hold_time_s;
   o.current_correction_bandwidth = paper::current_observer_correction_bandwidth_rad_s;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
@@ -358,6 +359,8 @@ struct ExperimentConfig {
   //! `drive`, the mechanics and Ts from `predictive`
   DriveModelParams<double> drive_model{paper_drive_model()};
   double prediction_horizon_s{paper::prediction_horizon_s};  //!< DriveAwareStopParams::horizon
+  //! DriveAwareStopParams::average_delay [s]
+  double fire_time_average_delay_s{paper::fire_time_average_delay_s};
   ReactiveStopParams<double> reactive{paper_reactive()};        //!< for controller = Reactive
   RampStopParams<double> ramp{paper_ramp()};                    //!< for controller = Ramp
   PidParams<double> pid{};                                      //!< for controller = Pid
@@ -470,6 +473,9 @@ struct Result {
   double motor_braking_time_s{kNaN};
   std::vector<MoveResult> moves;  //!< one per move run (a fault ends the sequence)
 };
+
+//! The drive-aware stop's parameters of a configuration (before the move's target and belief).
+DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexcept;
 
 //! A controller written outside the core (e.g. in Python): one call per sample.
 using ControllerCallback = std::function<Command<double>(const Estimate<double>&)>;

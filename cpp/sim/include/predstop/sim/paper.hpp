@@ -167,6 +167,13 @@ inline constexpr double current_observer_disturbance_gate = 4.5;
 //! kept ω̂ 0.1 °/s high for ~1 s (stops 0.02–0.04° short for commands 0.4–1.7 s into the move,
 //! noise-free). 5 ω_s, past the Stribeck region; the envelope's slowest moves (30 °/s) pass it.
 inline constexpr double current_observer_disturbance_hold_speed_rad_s = 0.5;
+//! Current observer: d̂ is also held for this long from the breakaway [s]. A 300 °/s ramp passes
+//! ω_h within 20 ms, while the start's lag of ω̂ (−1.3 °/s at 40 ms, −0.14 °/s at 120 ms) decays
+//! with the wide pole over ~4/bw; d̂ learned the rest, and commands 0.25–0.45 s into a 300 °/s
+//! move stopped 0.031–0.042° short (noise-free, 250 Hz); with 0.2 s 0.002–0.010°. 0.15 s was as
+//! good on the envelope, but the nominal 250 Hz sequences with adaptation on came to 0.092°
+//! against 0.081° at 0.2 s (off: 0.067 / 0.073°; 200 seeds, moves 6–10).
+inline constexpr double current_observer_disturbance_hold_time_s = 0.2;
 //! Current observer: the measured current corrects the voltage model's through a filter at this
 //! [rad/s]. At 250 Hz (seeds 11/1/3/7 of the envelope sweep, with the narrowing and the hold)
 //! ω_c = 5 / 2 / 1 / 0.5 / 0.25 gave p99 up to 0.110 / 0.099 / 0.098 / 0.090 / 0.089°; R's
@@ -187,6 +194,11 @@ inline constexpr double learner_settle_prior_std_rad = 3e-4;
 inline constexpr double learner_deceleration_drift_std_rad_s2 = 0.03;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
+//! Drive-aware stop: the command instant's average starts this long after the move's first
+//! prediction [s]. 250 Hz envelope sweep, seeds 1–24 (7200 runs, with a 0.15 s hold time): pooled
+//! p99 0.092 → 0.086°, the worst seed 0.109 → 0.101°; a 300 °/s, 20° move (command at 0.145 s):
+//! rms 0.068 → 0.050° (0.13 s: worse on the first seeds).
+inline constexpr double fire_time_average_delay_s = 0.1;
 //! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
 //! prediction scatters by ≈ (θ̂ error + 0.08 s·ω̂ error)/ω ≈ 0.8 ms (0.1° of travel); averaging
 //! over 30 ms halves that. It needs the ε̂ term of eq. 8: at the command the speed loop is still
