@@ -84,7 +84,8 @@ void bind_enums(py::module_& m) {
       .value("INVALID_CURRENT_CORRECTION", Status::InvalidCurrentCorrection)
       .value("INVALID_DISTURBANCE_HOLD", Status::InvalidDisturbanceHold)
       .value("INVALID_DISTURBANCE_HOLD_TIME", Status::InvalidDisturbanceHoldTime)
-      .value("INVALID_AVERAGE_DELAY", Status::InvalidAverageDelay);
+      .value("INVALID_AVERAGE_DELAY", Status::InvalidAverageDelay)
+      .value("INVALID_REST_COMPLIANCE", Status::InvalidRestCompliance);
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
 
@@ -233,7 +234,9 @@ void bind_controllers(py::module_& m) {
       .def_readwrite("rest_speed", &PP::rest_speed, "[rad/s]")
       .def_readwrite("use_acceleration", &PP::use_acceleration)
       .def_readwrite("fire_time_filter", &PP::fire_time_filter,
-                     "T_f, time constant of the averaged command instant [s]; 0 = off");
+                     "T_f, time constant of the averaged command instant [s]; 0 = off")
+      .def_readwrite("rest_compliance", &PP::rest_compliance,
+                     "C, spring-back at rest per braking torque [rad/(N·m)]; 0 = none");
   py::class_<PredictiveStop<double>> ps(m, "PredictiveStop", "predictive stop, eq. 12–16");
   bind_controller_common<PredictiveStop<double>, PP>(ps, "PredictiveStopParams");
   ps.def_property_readonly("phase", &PredictiveStop<double>::phase)

@@ -148,6 +148,8 @@ class Status:
       INVALID_DISTURBANCE_HOLD_TIME
     
       INVALID_AVERAGE_DELAY
+    
+      INVALID_REST_COMPLIANCE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -196,6 +198,7 @@ class Status:
     INVALID_PLAUSIBILITY_BAND: typing.ClassVar[Status]
     INVALID_PROCESS_NOISE: typing.ClassVar[Status]
     INVALID_RESISTANCE: typing.ClassVar[Status]
+    INVALID_REST_COMPLIANCE: typing.ClassVar[Status]
     INVALID_REST_SPEED: typing.ClassVar[Status]
     INVALID_SAMPLE_PERIOD: typing.ClassVar[Status]
     INVALID_SINGLE_CHANNEL_RANGE: typing.ClassVar[Status]
@@ -496,6 +499,14 @@ class PredictiveStopParams:
         """
     @load_torque.setter
     def load_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_compliance(self) -> float:
+        """
+        C, spring-back at rest per braking torque [rad/(N·m)]; 0 = none
+        """
+    @rest_compliance.setter
+    def rest_compliance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def rest_speed(self) -> float:

@@ -148,6 +148,7 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     pred.load_torque = 0.0
     pred.use_acceleration = s["controller.use_acceleration"]
     pred.fire_time_filter = s["controller.fire_time_filter_s"]
+    pred.rest_compliance = s["controller.model_rest_compliance_rad_per_nm"]
     cfg.predictive = pred
     cfg.predictor = {"drive": _core.PredictorKind.DRIVE_MODEL,
                      "constant_speed": _core.PredictorKind.CONSTANT_SPEED}[s["controller.predictor"]]
@@ -331,6 +332,7 @@ ENGINE_KEYS = {
     "current_sensor.adc_bits": "sensor.current_adc_bits",
     "current_sensor.full_scale_a": "sensor.current_full_scale_a",
     "predictive.fire_time_filter": "controller.fire_time_filter_s",
+    "predictive.rest_compliance": "controller.model_rest_compliance_rad_per_nm",
     "pid.output_limit": "motion.speed_dps",
     "ramp.deceleration": "controller.ramp_deceleration_dps2",
     "ramp.final_band": "controller.ramp_final_band_deg",

@@ -103,6 +103,30 @@ TYPED_TEST(PredictiveStopTest, IdealWorldWithApproachAcceleration) {
   }
 }
 
+// With a spring-back at rest the shaft settles C·J·a back from its peak: the stop aims that far
+// past the target, so the settled angle (not the peak) lands on it, in both directions.
+TYPED_TEST(PredictiveStopTest, SpringBackAtRestIsAimedPast) {
+  using S = TypeParam;
+  std::mt19937_64 rng(4242);
+  for (int n = 0; n < 2000; ++n) {
+    const Case c = random_case(rng, false);
+    PredictiveStopParams<S> p = params_for<S>(c);
+    const double settle = 1e-3;  // [rad]
+    p.rest_compliance = static_cast<S>(settle / (c.world.deceleration * 1e-3));  // C·J·a = settle
+    PredictiveStop<S> rigid, springy;
+    ASSERT_EQ(rigid.configure(params_for<S>(c)), Status::Ok);
+    ASSERT_EQ(springy.configure(p), Status::Ok);
+    const double dir = c.world.speed > 0 ? 1.0 : -1.0;
+    const S w = static_cast<S>(c.world.speed);
+    EXPECT_NEAR(static_cast<double>(springy.reach(w, S(0))),
+                static_cast<double>(rigid.reach(w, S(0))) - dir * settle, 10 * rest_tol<S>());
+    const double fire = first_fire_time<S>(springy, c.world, c.ts);
+    ASSERT_TRUE(std::isfinite(fire));
+    const double settled = c.world.rest_angle(fire) - dir * settle;
+    ASSERT_NEAR(settled, c.target, 2 * rest_tol<S>()) << "case " << n;
+  }
+}
+
 TYPED_TEST(PredictiveStopTest, EmitsTheExactInstantBetweenSamples) {
   using S = TypeParam;
   // Paper numbers: 2.5 rad/s, T_b/J = 40 rad/s², τ_d = 20 ms → command at 0.5770685 s (eq. 15–16).
@@ -255,6 +279,17 @@ TYPED_TEST(PredictiveStopTest, InvalidParametersNameTheField) {
        Status::InvalidFireTimeFilter, "fire_time_filter"},
       {[](PredictiveStopParams<S>& p) { p.fire_time_filter = std::numeric_limits<S>::infinity(); },
        Status::InvalidFireTimeFilter, "fire_time_filter"},
+      {[](PredictiveStopParams<S>& p) { p.rest_compliance = S(-1e-3); },
+       Status::InvalidRestCompliance, "rest_compliance"},
+      {[](PredictiveStopParams<S>& p) { p.rest_compliance = std::numeric_limits<S>::quiet_NaN(); },
+       Status::InvalidRestCompliance, "rest_compliance"},
+      {[](PredictiveStopParams<S>& p) { p.rest_compliance = std::numeric_limits<S>::infinity(); },
+       Status::InvalidRestCompliance, "rest_compliance"},
+      {[](PredictiveStopParams<S>& p) {  // a spring-back C·(T_b + T_c) beyond the scalar
+         p.brake_torque = S(2);
+         p.rest_compliance = std::numeric_limits<S>::max();
+       },
+       Status::InvalidRestCompliance, "rest_compliance"},
   };
   (void)nan;
   for (const Bad& bad : cases) {

@@ -220,6 +220,7 @@ void run_predictive(Report& rep, Reader& r) {
   p.rest_speed = r.around<S>(1e-3);
   p.use_acceleration = r.chance(200);
   p.fire_time_filter = r.around<S>(0.0);
+  p.rest_compliance = r.around<S>(3.5e-3);
   PredictiveStop<S> c;
   const Status s = c.configure(p);
   rep.check(std::strcmp(status_message(s), "unknown status") != 0, "configure status unknown");
@@ -592,7 +593,7 @@ void run_free_functions(Report& rep, Reader& r) {
   if (finite(j) && finite(w)) rep.check(!std::isnan(kinetic_energy(j, w)), "kinetic_energy NaN");
   if (finite(angle)) rep.check(finite(detail::wrap_angle(angle)), "wrap_angle not finite");
   // Every status has a message and a field string.
-  const auto st = static_cast<Status>(r.byte() % (static_cast<int>(Status::InvalidAverageDelay) + 1));
+  const auto st = static_cast<Status>(r.byte() % (static_cast<int>(Status::InvalidRestCompliance) + 1));
   rep.check(status_message(st) != nullptr && status_field(st) != nullptr &&
                 std::strcmp(status_message(st), "unknown status") != 0,
             "status without a message");

@@ -171,6 +171,7 @@ void run_drive_aware(Report& rep, Reader& r) {
   p.stop.sample_period = r.around<S>(1e-3);
   p.stop.rest_speed = r.around<S>(1e-3);
   p.stop.fire_time_filter = r.chance(128) ? r.around<S>(0.06) : S(0);
+  p.stop.rest_compliance = r.around<S>(3.5e-3);
   const DriveModelParams<S> drive = draw_drive_model<S>(r);
   p.drive = drive;
   p.horizon = r.around<S>(0.1);

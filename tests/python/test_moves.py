@@ -106,11 +106,12 @@ def test_adaptation_reduces_the_error_on_the_mismatch_case():
     assert _late_max(off) > 0.5
     assert _late_max(on) < 0.15
     assert all(m["adaptation_status"] == "ok" for m in on.moves)
-    # σ(a) falls from the prior's 15 rad/s² to below 1 % of a = 23 rad/s² at the first stop and
-    # settles where each stop's information balances the random walk and the trend's σ (~0.12);
-    # it may rise towards that from a first stop that fitted tighter.
+    # σ(a) falls from the prior's 15 rad/s² to below 1.5 % of a = 23 rad/s² at the first stop
+    # (0.09–0.23 as the identification's ΔJ widens the command's prior) and settles where each
+    # stop's information balances the random walk and the trend's σ (~0.12–0.13), from above or
+    # from a first stop that fitted tighter.
     stds = [m["estimate_deceleration_std_rad_s2"] for m in on.moves]
-    assert max(stds) < 0.2
+    assert max(stds) < 0.35
     assert max(stds[-3:]) < 1.1 * min(stds[-3:])
     terminal = experiments.run(load_scenario("paper", keys + ["controller.adaptation=terminal"]))
     assert abs(terminal.moves[-1]["final_error_deg"]) < abs(terminal.moves[0]["final_error_deg"])

@@ -68,7 +68,8 @@ inline PredictiveStopParams<Scalar> with_braking_model(PredictiveStopParams<Scal
   const Scalar tiny = Scalar(1e-3) * p.inertia * m.deceleration;
   if (tb < floor) tb = floor;
   if (tb < tiny) tb = tiny;
-  if (detail::finite_positive(tb) && std::abs(p.load_torque) < tb + p.coulomb_torque)
+  if (detail::finite_positive(tb) && std::abs(p.load_torque) < tb + p.coulomb_torque &&
+      detail::spring_back_fits(p.rest_compliance, tb + p.coulomb_torque))
     p.brake_torque = tb;
   if (detail::finite_non_negative(m.dead_time)) p.dead_time = m.dead_time;
   if (detail::finite_non_negative(m.brake_lag)) p.brake_lag = m.brake_lag;

@@ -36,6 +36,11 @@ struct PredictiveStopParams {
   //! the average removes estimate noise without lag; while the approach speed changes it lags by
   //! ≈ T_f·d(t + τ)/dt (a late command when accelerating, an early one when decelerating).
   Scalar fire_time_filter{0};
+  //! C [rad/(N·m)]: the shaft's spring-back once at rest per braking torque. While braking, the
+  //! brake pads and the bearings' bristles are deflected by T_b + T_c ± T_L; at rest they relax
+  //! to the load's share, so the shaft settles back by C·(T_b + T_c ± T_L) = C·J·a against the
+  //! motion, and the stop aims that far past the target. 0 = a rigid contact (no spring-back).
+  Scalar rest_compliance{0};
 };
 
 //! Validate predictive-stop parameters; the Status names the first bad field.
@@ -55,6 +60,9 @@ inline Status validate(const PredictiveStopParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
   if (!detail::finite_non_negative(p.rest_speed)) return Status::InvalidRestSpeed;
   if (!detail::finite_non_negative(p.fire_time_filter)) return Status::InvalidFireTimeFilter;
+  if (!detail::finite_non_negative(p.rest_compliance) ||
+      !detail::spring_back_fits(p.rest_compliance, p.brake_torque + p.coulomb_torque))
+    return Status::InvalidRestCompliance;
   return Status::Ok;
 }
 
@@ -169,7 +177,8 @@ class PredictiveStop {
   }
 
   //! Signed travel from issuing the command at speed w until rest: dead time (ε kept),
-  //! brake lag, then the Coulomb + viscous braking distance (eq. 5/12 as B → 0).
+  //! brake lag, then the Coulomb + viscous braking distance (eq. 5/12 as B → 0), less the
+  //! spring-back once at rest (rest_compliance).
   Scalar reach(Scalar w, Scalar acc) const noexcept { return reach_terms(w, acc).travel; }
 
   //! d reach / dω at fixed ε: τ_d + τ_b·a_b/a + |ω_b|/(a + b|ω_b|) (the last term is dΔθ/dω0 of
@@ -190,6 +199,7 @@ class PredictiveStop {
     Scalar viscous_ratio{0};   // b/a [s/rad]: x = b·|ω_b|/a
     Scalar lag_slope{0};       // τ_b·a_b/a [s]
     Scalar lag_offset{0};      // a_b²τ_b²/(2a) − a_b·τ_b² [rad]
+    Scalar settle{0};          // spring-back once at rest, C·J·a [rad]
   };
 
   //! reach(ω, ε) with its first two derivatives in ω at fixed ε (the curvature is that of the
@@ -220,6 +230,9 @@ class PredictiveStop {
       side.viscous_ratio = viscous_rate_ / a;
       side.lag_slope = lag * share;
       side.lag_offset = Scalar(0.5) * a_brake * share * lag * lag - a_brake * lag * lag;
+      const Scalar held = params_.brake_torque + params_.coulomb_torque +
+                          (k == 0 ? -params_.load_torque : params_.load_torque);  // J·a [N·m]
+      side.settle = params_.rest_compliance * held;  // finite: detail::spring_back_fits
     }
     fire_weight_ = params_.sample_period / (params_.fire_time_filter + params_.sample_period);
   }
@@ -260,7 +273,7 @@ class PredictiveStop {
       r.remainder_scale = r.z_rate * r.curvature;
     }
     r.slope += td + (r.lag_active ? side.lag_slope : Scalar(0));
-    r.travel = w * td + acc * half_dead_time_sq_ + dir * (lag + distance);
+    r.travel = w * td + acc * half_dead_time_sq_ + dir * (lag + distance - side.settle);
     return r;
   }
 

@@ -86,6 +86,7 @@ enum class Status : std::uint8_t {
   InvalidDisturbanceHold,  //!< current observer disturbance_hold_speed finite and >= 0
   InvalidDisturbanceHoldTime,  //!< current observer disturbance_hold_time finite and >= 0
   InvalidAverageDelay,     //!< drive-aware stop average_delay finite and >= 0
+  InvalidRestCompliance,   //!< predictive rest_compliance finite and >= 0 (finite spring-back)
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -193,6 +194,8 @@ constexpr const char* status_message(Status s) noexcept {
       return "disturbance_hold_time: must be finite and >= 0 [s]";
     case Status::InvalidAverageDelay:
       return "average_delay: must be finite and >= 0 [s]";
+    case Status::InvalidRestCompliance:
+      return "rest_compliance: must be finite and >= 0, with a finite spring-back [rad/(N·m)]";
   }
   return "unknown status";
 }
@@ -248,6 +251,7 @@ constexpr const char* status_field(Status s) noexcept {
     case Status::InvalidDisturbanceHold: return "disturbance_hold_speed";
     case Status::InvalidDisturbanceHoldTime: return "disturbance_hold_time";
     case Status::InvalidAverageDelay: return "average_delay";
+    case Status::InvalidRestCompliance: return "rest_compliance";
     case Status::InvalidTorqueLimit: return "torque_limit";
     case Status::InvalidTaperSpeed: return "taper_speed";
     case Status::InvalidLandingFilterTime: return "filter_time";

@@ -213,7 +213,7 @@ inline BrakingLearnerParams<double> paper_learner() {
 }
 
 //! The predictive controller's belief on `paper`: the true inertia, brake torque, dead time, lag,
-//! Coulomb and viscous friction, and the averaged command instant
+//! Coulomb and viscous friction, the spring-back at rest, and the averaged command instant
 //! (paper::predictive_fire_time_filter_s). The acceleration term of eq. 8 stays off: after the
 //! start ramp the observer's ε̂ decays with its slow mode (≈ acceleration_filter_time), and on
 //! shorter or heavier moves (paper-fast, heavy) that stale ε̂ would bias the stop by degrees.
@@ -231,6 +231,7 @@ inline PredictiveStopParams<double> paper_predictive() {
   p.rest_speed = paper::controller_rest_speed_rad_s;
   p.use_acceleration = false;
   p.fire_time_filter = paper::predictive_fire_time_filter_s;
+  p.rest_compliance = paper::predictive_rest_compliance_rad_per_nm;
   return p;
 }
 

@@ -208,6 +208,12 @@ inline constexpr double fire_time_average_delay_s = 0.1;
 //! average no longer lags: 60 ms gives the envelope p99 0.11° against 0.20° at 30 ms and 0.48°
 //! without averaging (300 runs, 30–400 °/s, 5–720°). The constant-speed predictor preferred 30 ms.
 inline constexpr double predictive_fire_time_filter_s = 0.06;
+//! Predictive stop: spring-back at rest per braking torque C [rad/(N·m)]. Once at rest the brake
+//! pads (T_b/z_b = 200 N·m/rad) and the bearings' bristles (σ0 = 30 N·m/rad), deflected by the
+//! braking torque J·a = 0.022 N·m, relax: the shaft settles back 0.0044–0.0046° (7.8e-5 rad)
+//! after its peak, measured noise-free at 40 / 137.5 / 380 °/s, both directions (the elastic
+//! bound 1/(k_b + σ0) = 4.3e-3 rad/(N·m) gives 0.0055°: LuGre contacts unload stiffer).
+inline constexpr double predictive_rest_compliance_rad_per_nm = 3.5e-3;
 //! |ω̂| the stop controllers call "at rest" [rad/s]: > 3× the ω̂ noise.
 inline constexpr double controller_rest_speed_rad_s = 0.05;
 //! Ramp mode (Fig. 2–3): deceleration a_r of the reference ramp [rad/s²]. Two limits: (1) the
