@@ -285,6 +285,8 @@ TYPED_TEST(PredictiveStopTest, InvalidParametersNameTheField) {
        Status::InvalidRestCompliance, "rest_compliance"},
       {[](PredictiveStopParams<S>& p) { p.rest_compliance = std::numeric_limits<S>::infinity(); },
        Status::InvalidRestCompliance, "rest_compliance"},
+      {[](PredictiveStopParams<S>& p) { p.rest_compliance = S(3); },  // 0.12 rad > 0.1 rad
+       Status::InvalidRestCompliance, "rest_compliance"},
       {[](PredictiveStopParams<S>& p) {  // a spring-back C·(T_b + T_c) beyond the scalar
          p.brake_torque = S(2);
          p.rest_compliance = std::numeric_limits<S>::max();

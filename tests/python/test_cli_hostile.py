@@ -81,6 +81,10 @@ def test_observer_bandwidth_error_names_the_scenario_key(runner):
                    "controller.model_stribeck_speed_dps")
     one_line_error(runner.invoke(main, ["run", "--set", "controller.model_static_torque_nm=-1"]),
                    "controller.model_static_torque_nm")
+    # The engine's bound (a spring-back of at most 0.1 rad), under the scenario key that sets it.
+    line = one_line_error(runner.invoke(main, ["run", "--set", "controller.model_rest_compliance_rad_per_nm=10"]),
+                          "controller.model_rest_compliance_rad_per_nm", "0.1 rad")
+    assert "predictive.rest_compliance" not in line
 
 
 # --- scenario files --------------------------------------------------------------------------

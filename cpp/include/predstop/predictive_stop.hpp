@@ -232,7 +232,7 @@ class PredictiveStop {
       side.lag_offset = Scalar(0.5) * a_brake * share * lag * lag - a_brake * lag * lag;
       const Scalar held = params_.brake_torque + params_.coulomb_torque +
                           (k == 0 ? -params_.load_torque : params_.load_torque);  // J·a [N·m]
-      side.settle = params_.rest_compliance * held;  // finite: detail::spring_back_fits
+      side.settle = params_.rest_compliance * held;  // <= 0.1 rad: detail::spring_back_fits
     }
     fire_weight_ = params_.sample_period / (params_.fire_time_filter + params_.sample_period);
   }

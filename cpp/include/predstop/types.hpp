@@ -86,7 +86,7 @@ enum class Status : std::uint8_t {
   InvalidDisturbanceHold,  //!< current observer disturbance_hold_speed finite and >= 0
   InvalidDisturbanceHoldTime,  //!< current observer disturbance_hold_time finite and >= 0
   InvalidAverageDelay,     //!< drive-aware stop average_delay finite and >= 0
-  InvalidRestCompliance,   //!< predictive rest_compliance finite and >= 0 (finite spring-back)
+  InvalidRestCompliance,   //!< predictive rest_compliance finite, >= 0, spring-back <= 0.1 rad
 };
 
 //! Human-readable message for a status (static storage, safe in the hot path).
@@ -195,7 +195,8 @@ constexpr const char* status_message(Status s) noexcept {
     case Status::InvalidAverageDelay:
       return "average_delay: must be finite and >= 0 [s]";
     case Status::InvalidRestCompliance:
-      return "rest_compliance: must be finite and >= 0, with a finite spring-back [rad/(N·m)]";
+      return "rest_compliance: must be finite and >= 0, its spring-back C·2(T_b + T_c) <= 0.1 rad "
+             "[rad/(N·m)]";
   }
   return "unknown status";
 }

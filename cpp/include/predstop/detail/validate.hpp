@@ -16,11 +16,17 @@ constexpr bool finite_non_negative(Scalar x) noexcept {
   return is_finite(x) && x >= Scalar(0);
 }
 
-//! A stop's spring-back at rest C·(T_b + T_c ± T_L) stays a finite angle for every load the brake
-//! holds (|T_L| < T_b + T_c): C·2(T_b + T_c) is finite. `hold` = T_b + T_c [N·m].
+//! Largest spring-back at rest a stop accepts [rad]: a contact's presliding compliance settles the
+//! shaft by fractions of a mrad; 0.1 rad (5.7°) is a torsion spring, not a compliance, and would
+//! move the command by as much.
+inline constexpr double kMaxRestSpringBack = 0.1;
+
+//! A stop's spring-back at rest C·(T_b + T_c ± T_L) stays below kMaxRestSpringBack for every load
+//! the brake holds (|T_L| < T_b + T_c): C·2(T_b + T_c) <= 0.1 rad. `hold` = T_b + T_c [N·m].
 template <class Scalar>
 constexpr bool spring_back_fits(Scalar compliance, Scalar hold) noexcept {
-  return !(compliance > Scalar(0)) || is_finite(compliance * (Scalar(2) * hold));
+  return !(compliance > Scalar(0)) ||
+         compliance * (Scalar(2) * hold) <= Scalar(kMaxRestSpringBack);  // false for NaN or ∞
 }
 
 //! The configure() step every component shares: validate `in` (found by argument-dependent
