@@ -126,7 +126,8 @@ class DriveAwareStop {
   }
 
   //! Rest angle when the bridge is switched off and the brake commanded at state `a` [rad]: the
-  //! motor current decays with L/R (an impulse K_t·i·L/R), then brake lag and braking distance.
+  //! motor current decays with L/R (an impulse K_t·i·L/R), then brake lag and braking distance,
+  //! less the spring-back at rest (PredictiveStop::reach).
   Scalar rest_angle(const DriveState<Scalar>& a) const noexcept {
     return a.angle + brake_.reach(a.speed + kick(a), Scalar(0));
   }
