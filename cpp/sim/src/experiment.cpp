@@ -426,10 +426,6 @@ DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexc
   return d;
 }
 
-DriveAwareStopParams<double> Experiment::drive_aware_params() const noexcept {
-  return predstop::sim::drive_aware_params(config_);
-}
-
 Command<double> Experiment::step_controller(const ControllerCallback* callback,
                                             const Estimate<double>& est,
                                             double measured_current) {
@@ -612,7 +608,7 @@ void Experiment::begin_move(const MoveSetup& move) {
   drive_ = SpeedDrive(drive, config_.plant, ts);  // at rest: the ramp restarts from 0
   configure_observer(move.predictive);  // re-initialized from the move's first measurement
   supervision_.reset();  // the brake monitor watches each move's own stop
-  DriveAwareStopParams<double> d = drive_aware_params();
+  DriveAwareStopParams<double> d = drive_aware_params(config_);
   d.stop = move.predictive;
   d.drive.cruise_speed = move.cruise;
   predictive_.configure(move.predictive);
@@ -704,7 +700,7 @@ bool Experiment::repredict_drive_motion(const PredictiveStopParams<double>& iden
                                         const MoveSetup& move, double& acceleration,
                                         double& kick) const noexcept {
   if (!stop_motion_saved_) return false;
-  DriveAwareStopParams<double> d = drive_aware_params();
+  DriveAwareStopParams<double> d = drive_aware_params(config_);
   d.stop = identified;
   // Far ahead along the move: the stop only predicts (Drive), whatever its braking belief.
   d.stop.target = stop_estimate_.angle + move.direction * 1e3;

@@ -543,8 +543,6 @@ class Experiment {
   Measurement measure(double t, double theta, double omega) noexcept;
   //! Adaptation identifies J and T_resist (predictive controller, kind Braking, identify_drive).
   bool identifies_drive() const noexcept;
-  //! The drive-aware stop's parameters composed from the configuration.
-  DriveAwareStopParams<double> drive_aware_params() const noexcept;
   Command<double> step_controller(const ControllerCallback* callback, const Estimate<double>& est,
                                   double measured_current);
   StopPhase phase_of(const Command<double>& command, bool stop_latched, double t) const noexcept;
