@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import difflib
 import math
-import reprlib
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -17,273 +16,14 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import tomli_w
+
 from predstop.errors import ScenarioError
+from predstop.keys import (AUTO, CONTROLLERS, DEFAULTS, INT_LIMIT, KEYS, MODES, OBSERVERS, PREDICTORS, SCHEMA,
+                           SECTIONS, Key)
 
-DEFAULT_SCENARIO = "paper"
-CONTROLLERS: tuple[str, ...] = ("reactive", "predictive", "pid", "mpc")
-MODES: tuple[str, ...] = ("brake", "ramp", "blend")
-OBSERVERS: tuple[str, ...] = ("tracking", "kalman", "current")
-PREDICTORS: tuple[str, ...] = ("drive", "constant_speed")
-AUTO = "auto"  # a key declared with auto=True takes this string: predstop derives the value
-INT_LIMIT = 2**63 - 1  # integer keys without their own maximum stay within a signed 64-bit int
+DEFAULT_SCENARIO = "paper"  # built in: the key table's defaults (keys.py)
 MAX_SCENARIO_BYTES = 1 << 20  # a scenario file is a page of TOML; refuse anything over 1 MiB
-
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxstring, _REPR.maxother = 3, 6, 60, 60
-
-
-def _show(value: Any) -> str:
-    """A short repr for error messages: deep or huge values are abbreviated."""
-    return _REPR.repr(value)
-
-
-@dataclass(frozen=True)
-class Key:
-    """One scenario key: its type, unit, allowed range and meaning."""
-
-    section: str
-    name: str
-    kind: type
-    unit: str
-    help: str
-    minimum: float | None = None
-    maximum: float | None = None
-    exclusive_minimum: bool = False
-    choices: tuple[str, ...] | None = None
-    auto: bool = False  # also accepts the string "auto" (AUTO): derived where it is used
-
-    @property
-    def path(self) -> str:
-        return f"{self.section}.{self.name}"
-
-    def check(self, value: Any) -> Any:
-        """Return the value converted to this key's type, or raise ScenarioError naming it."""
-        if self.auto and value == AUTO:
-            return AUTO
-        if self.kind is bool:
-            if not isinstance(value, bool):
-                raise ScenarioError(self.path, f"expected true or false, got {_show(value)}")
-            return value
-        if self.kind is str:
-            if not isinstance(value, str):
-                raise ScenarioError(self.path, f"expected a string, got {_show(value)}")
-            if self.choices is not None and value not in self.choices:
-                raise ScenarioError(self.path, f"must be one of {', '.join(self.choices)} (got {_show(value)})")
-            return value
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ScenarioError(self.path, f"expected a number [{self.unit}], got {_show(value)}")
-        if self.kind is int:
-            if isinstance(value, float) and not value.is_integer():
-                raise ScenarioError(self.path, f"expected an integer, got {_show(value)}")
-            value = int(value)
-            if self.maximum is None and abs(value) > INT_LIMIT:
-                raise ScenarioError(self.path, f"must be an integer of magnitude <= {INT_LIMIT} (got {_show(value)})")
-        else:
-            value = float(value)
-            if not math.isfinite(value):
-                raise ScenarioError(self.path, f"must be finite (got {_show(value)})")
-        if self.minimum is not None:
-            if self.exclusive_minimum and not value > self.minimum:
-                raise ScenarioError(self.path, f"must be > {self.minimum:g} [{self.unit}] (got {_show(value)})")
-            if not self.exclusive_minimum and not value >= self.minimum:
-                raise ScenarioError(self.path, f"must be >= {self.minimum:g} [{self.unit}] (got {_show(value)})")
-        if self.maximum is not None and not value <= self.maximum:
-            raise ScenarioError(self.path, f"must be <= {self.maximum:g} [{self.unit}] (got {_show(value)})")
-        return value
-
-
-def _k(section: str, name: str, kind: type, unit: str, help: str, **limits: Any) -> Key:
-    return Key(section, name, kind, unit, help, **limits)
-
-
-POS = {"minimum": 0.0, "exclusive_minimum": True}
-NONNEG = {"minimum": 0.0}
-
-SCHEMA: tuple[Key, ...] = (
-    _k("motion", "target_deg", float, "deg", "target angle θ_ref; every move starts at rest at 0°"),
-    _k("motion", "speed_dps", float, "deg/s", "cruise speed; its sign is the direction of motion"),
-    _k("motion", "acceleration_dps2", float, "deg/s²", "start-up ramp of the speed reference", **POS),
-    _k("motion", "moves", int, "1", "consecutive moves of one run, each from rest where the last ended", minimum=1, maximum=10000),
-    _k("motion", "step_deg", float, "deg", "target step per move (target_m = target_deg + (m−1)·step); \"auto\": target_deg",
-       auto=True),
-    _k("motion", "speed_random_min_dps", float, "deg/s", "moves > 1: |cruise speed| per move drawn in [min, max] (seeded)", **NONNEG),
-    _k("motion", "speed_random_max_dps", float, "deg/s", "upper end of the per-move speed draw; 0: every move at speed_dps", **NONNEG),
-    _k("plant", "inertia_kgm2", float, "kg·m²", "rotor + load inertia J", **POS),
-    _k("plant", "viscous_nms_per_rad", float, "N·m·s/rad", "viscous friction B", **NONNEG),
-    _k("plant", "coulomb_torque_nm", float, "N·m", "LuGre Coulomb friction T_c", **NONNEG),
-    _k("plant", "static_torque_nm", float, "N·m", "LuGre static (breakaway) friction T_s >= T_c", **NONNEG),
-    _k("plant", "stribeck_speed_dps", float, "deg/s", "LuGre Stribeck speed ω_s", **POS),
-    _k("plant", "bristle_stiffness_nm_per_rad", float, "N·m/rad", "LuGre bristle stiffness σ0", **POS),
-    _k("plant", "bristle_damping_nms_per_rad", float, "N·m·s/rad", "LuGre bristle damping σ1", **NONNEG),
-    _k("motor", "resistance_ohm", float, "Ω", "winding resistance R", **POS),
-    _k("motor", "inductance_h", float, "H", "winding inductance L", **POS),
-    _k("motor", "torque_constant_nm_per_a", float, "N·m/A", "torque constant K_t", **POS),
-    _k("motor", "back_emf_v_s_per_rad", float, "V·s/rad", "back-EMF constant K_e", **POS),
-    _k("motor", "supply_v", float, "V", "drive supply; the voltage saturates at ±supply", **POS),
-    _k("drive", "speed_kp_v_s_per_rad", float, "V·s/rad", "PI speed loop proportional gain", **NONNEG),
-    _k("drive", "speed_ki_v_per_rad", float, "V/rad", "PI speed loop integral gain", **NONNEG),
-    _k("brake", "torque_nm", float, "N·m", "full brake torque T_b", **POS),
-    _k("brake", "lag_s", float, "s", "first-order brake torque lag τ_b", **NONNEG),
-    _k("brake", "dead_time_s", float, "s", "command-to-actuation dead time τ_d", **NONNEG),
-    _k("brake", "delivered_pct", float, "%", "share of its torque the true brake delivers (fault injection; 100 = healthy)",
-       minimum=0.0, maximum=1000.0),
-    _k("brake", "monitor", str, "", "deceleration monitoring of the stop (IEC 61800-5-2 SS1): BrakeFault when the "
-       "measured deceleration is below monitor_fraction of the expected one", choices=("on", "off")),
-    _k("brake", "monitor_fraction", float, "1", "required share of the expected deceleration (T_b + T_c)/J",
-       minimum=0.0, exclusive_minimum=True, maximum=1.0),
-    _k("brake", "monitor_window_s", float, "s",
-       "how long the brake acts at full torque before the monitor's first judgement", **POS),
-    _k("brake", "monitor_history_s", float, "s",
-       "how far before the actuation the monitor's least-squares fit of the angle reaches back", **NONNEG),
-    _k("brake", "monitor_bandwidth_rad_s", float, "rad/s",
-       "bandwidth of the monitor's own speed estimate (a tracking observer for direction, rest and its "
-       "outlier gate; bw·Ts <= 0.5)", **POS),
-    _k("brake", "motor_braking_nm", float, "N·m",
-       "on a BrakeFault the drive brakes with this motor torque until at rest (0 = off)", **NONNEG),
-    _k("brake", "fade_per_move_pct", float, "%", "true brake torque × (1 − fade/100)^(m−1) in move m", minimum=-50.0, maximum=50.0),
-    _k("load", "torque_nm", float, "N·m", "constant load torque T_L (along +θ)"),
-    _k("load", "step_torque_nm", float, "N·m", "extra load torque applied by the step"),
-    _k("load", "step_time_s", float, "s", "instant of the load step (negative: no time step)"),
-    _k("load", "step_angle_deg", float, "deg", "angle that triggers the load step (used when step_by = angle)"),
-    _k("load", "step_by", str, "", "what triggers the load step", choices=("none", "time", "angle")),
-    _k("load", "spring_nm_per_rad", float, "N·m/rad", "spring load k·(θ − θ0)", **NONNEG),
-    _k("load", "spring_zero_deg", float, "deg", "spring rest angle θ0"),
-    _k("load", "change_per_move_nm", float, "N·m", "true constant load + (m−1)·change in move m"),
-    _k("sensor", "bits", int, "bit", "angle quantization per revolution", minimum=4, maximum=24),
-    _k("sensor", "noise_deg_rms", float, "deg", "white measurement noise", **NONNEG),
-    _k("sensor", "colored_noise_deg_rms", float, "deg", "first-order Gauss–Markov noise", **NONNEG),
-    _k("sensor", "colored_noise_time_s", float, "s", "correlation time of the colored noise", **POS),
-    _k("sensor", "spike_probability", float, "1", "chance per sample of a non-periodic spike", minimum=0.0, maximum=1.0),
-    _k("sensor", "spike_deg", float, "deg", "spike amplitude", **NONNEG),
-    _k("sensor", "latency_s", float, "s", "age of a measurement when it reaches the controller", **NONNEG),
-    _k("sensor", "current_noise_rms_a", float, "A", "white noise of the drive's motor-current measurement", **NONNEG),
-    _k("sensor", "current_offset_a", float, "A", "offset of the motor-current measurement"),
-    _k("sensor", "current_adc_bits", int, "bit", "ADC resolution of the current measurement (0 = no ADC)",
-       minimum=0, maximum=24),
-    _k("sensor", "current_full_scale_a", float, "A", "current ADC range ±full scale", **POS),
-    _k("magnet", "model", str, "", "angle source: ideal (angle + noise), harmonic field model, or a magpylib field table",
-       choices=("ideal", "harmonic", "magpylib")),
-    _k("magnet", "channels", int, "1", "field channels: 2 (Bx, By → atan2) or 1 (eq. 11, asin)", minimum=1, maximum=2),
-    _k("magnet", "calibration", str, "", "decoder calibration: none, or fit on a simulated slow turn",
-       choices=("none", "fit")),
-    _k("magnet", "amplitude_mt", float, "mT", "field amplitude B0 at the sensor (harmonic model)", **POS),
-    _k("magnet", "offset_x_pct", float, "%", "x-channel offset, percent of B0"),
-    _k("magnet", "offset_y_pct", float, "%", "y-channel offset, percent of B0"),
-    _k("magnet", "gain_mismatch_pct", float, "%", "y/x gain mismatch, percent"),
-    _k("magnet", "phase_error_deg", float, "deg", "non-orthogonality of the channels"),
-    _k("magnet", "harmonic2_pct", float, "%", "2nd signal harmonic, percent of B0"),
-    _k("magnet", "harmonic3_pct", float, "%", "3rd signal harmonic, percent of B0"),
-    _k("magnet", "harmonic4_pct", float, "%", "4th signal harmonic, percent of B0"),
-    _k("magnet", "field_noise_mt_rms", float, "mT", "white noise on each field channel", **NONNEG),
-    _k("magnet", "adc_bits", int, "bit", "ADC resolution of each channel (0 = no ADC)", minimum=0, maximum=24),
-    _k("magnet", "adc_full_scale_mt", float, "mT", "ADC input range ±full scale", **POS),
-    _k("magnet", "skew_s", float, "s", "By sampled this long after Bx", **NONNEG),
-    _k("magnet", "field_loss_time_s", float, "s", "the magnet is lost from this instant on (negative: never)"),
-    _k("magnet", "diameter_mm", float, "mm", "magpylib: cylinder magnet diameter", **POS),
-    _k("magnet", "height_mm", float, "mm", "magpylib: cylinder magnet height", **POS),
-    _k("magnet", "polarization_t", float, "T", "magpylib: diametric polarization", **POS),
-    _k("magnet", "air_gap_mm", float, "mm", "magpylib: magnet face to sensor", **POS),
-    _k("magnet", "radial_offset_mm", float, "mm", "magpylib: sensor offset from the shaft axis", **NONNEG),
-    _k("observer", "kind", str, "", "velocity observer: type-II tracking loop, Kalman filter on (θ, ω, α), or "
-       "current-input observer on (θ, ω, d) driven by the measured motor current", choices=OBSERVERS),
-    _k("observer", "current_bandwidth_rad_s", float, "rad/s",
-       "current observer: angle/speed error poles (and the disturbance's, unless "
-       "current_disturbance_bandwidth_rad_s) at e^(−bw·Ts) (bw·Ts <= 0.5)", **POS),
-    _k("observer", "current_cruise_bandwidth_rad_s", float, "rad/s",
-       "current observer: the pole narrows to this while the shaft keeps moving, "
-       "bw_c + (bw − bw_c)·e^(−t/current_narrowing_time_s), wide again with the disturbance gate "
-       "(0 = off; <= current_bandwidth_rad_s)", **NONNEG),
-    _k("observer", "current_narrowing_time_s", float, "s",
-       "current observer: time constant of that narrowing, from the start of the motion", **NONNEG),
-    _k("observer", "current_disturbance_bandwidth_rad_s", float, "rad/s",
-       "current observer: the disturbance state's own error pole at e^(−bw_d·Ts), fixed while the "
-       "angle/speed pole narrows (0 = the triple pole at current_bandwidth_rad_s; bw_d·Ts <= 0.5)", **NONNEG),
-    _k("observer", "current_disturbance_gate_sigma", float, "1",
-       "current observer: the disturbance pole widens towards current_bandwidth_rad_s while the innovations' "
-       "mean stands more than this many of its σ from zero (a load or inertia the model misses), fully at "
-       "twice it (0 = never)", **NONNEG),
-    _k("observer", "current_disturbance_hold_speed_dps", float, "deg/s",
-       "current observer: from the breakaway until |ω̂| reaches this, the disturbance state is held "
-       "(the start's presliding and dynamic friction are no load; 0 = never)", **NONNEG),
-    _k("observer", "current_disturbance_hold_time_s", float, "s",
-       "current observer: the disturbance state is also held for this long from the breakaway, however "
-       "fast the shaft already is (the start's error in θ̂, ω̂ outlasts a fast ramp's pass through "
-       "current_disturbance_hold_speed_dps; 0 = by speed alone)", **NONNEG),
-    _k("observer", "current_correction_bandwidth_rad_s", float, "rad/s",
-       "current observer: the current is the motor's voltage model (V − K_e·ω̂)/R, corrected by the "
-       "measured current through a first-order filter at this (0 = the measured current alone; "
-       "·Ts <= 0.5)", **NONNEG),
-    _k("observer", "bandwidth_rad_s", float, "rad/s", "tracking observer bandwidth (kp = 2·bw, ki = bw²)", **POS),
-    _k("observer", "outlier_gate_deg", float, "deg",
-       "innovations above this are skipped (0 = off); kalman: gate of outlier_gate_deg / kalman_noise_deg_rms σ "
-       "on the normalized innovation", **NONNEG),
-    _k("observer", "acceleration_filter_s", float, "s", "tracking: low-pass time constant of the acceleration estimate",
-       **NONNEG),
-    _k("observer", "kalman_jerk_psd_rad2_s5", float, "rad²/s⁵", "kalman: white-jerk spectral density q", **POS),
-    _k("observer", "kalman_noise_deg_rms", float, "deg", "kalman: measurement noise σ (r = σ² in rad²)", **POS),
-    _k("controller", "kind", str, "", "controller of `predstop run`", choices=CONTROLLERS),
-    _k("controller", "mode", str, "", "predictive stop: open-loop brake, closed-loop ramp, or blend (brake + the motor's trim of the landing)",
-       choices=MODES),
-    _k("controller", "predictor", str, "",
-       "predictive stop: drive (the drive's own loop through the dead time) or constant_speed (eq. 15–16)",
-       choices=PREDICTORS),
-    _k("controller", "prediction_horizon_s", float, "s",
-       "drive predictor: look-ahead of the averaged command instant beyond the next sample", **NONNEG),
-    _k("controller", "fire_time_average_delay_s", float, "s",
-       "drive predictor: the averaged command instant starts this long after the move's first prediction "
-       "(before, each sample's own instant: the observer's start transient)", **NONNEG),
-    _k("controller", "model_inertia_kgm2", float, "kg·m²", "controller's belief of J", **POS),
-    _k("controller", "model_brake_torque_nm", float, "N·m", "controller's belief of T_b", **POS),
-    _k("controller", "model_dead_time_s", float, "s", "controller's belief of τ_d", **NONNEG),
-    _k("controller", "model_brake_lag_s", float, "s", "controller's belief of τ_b", **NONNEG),
-    _k("controller", "model_coulomb_torque_nm", float, "N·m", "controller's belief of T_c", **NONNEG),
-    _k("controller", "model_static_torque_nm", float, "N·m",
-       "controller's belief of the breakaway torque T_s (current observer's Stribeck curve; <= T_c: Coulomb only)", **NONNEG),
-    _k("controller", "model_stribeck_speed_dps", float, "deg/s",
-       "controller's belief of the Stribeck speed ω_s (current observer)", **POS),
-    _k("controller", "model_viscous_nms_per_rad", float, "N·m·s/rad", "controller's belief of B", **NONNEG),
-    _k("controller", "model_rest_compliance_rad_per_nm", float, "rad/(N·m)",
-       "controller's belief of the spring-back at rest per braking torque (the stop aims C·J·a past the target; 0: none)",
-       **NONNEG),
-    _k("controller", "ramp_deceleration_dps2", float, "deg/s²", "ramp mode: deceleration of the speed reference", **POS),
-    _k("controller", "ramp_final_band_deg", float, "deg", "ramp mode: linear final approach within this distance", **POS),
-    _k("controller", "blend_torque_limit_nm", float, "N·m", "blend mode: |motor torque| the landing's trim may apply", **POS),
-    _k("controller", "blend_final_band_deg", float, "deg",
-       "blend mode: remaining distance below which the required deceleration is held", **POS),
-    _k("controller", "blend_taper_speed_dps", float, "deg/s", "blend mode: the trim fades out below this speed", **POS),
-    _k("controller", "blend_filter_s", float, "s", "blend mode: low-pass time constant of the observed disturbance in the trim (0 = none)", **NONNEG),
-    _k("controller", "blend_observer_bandwidth_rad_s", float, "rad/s",
-       "blend mode: bandwidth of the landing's own current-input observer (at most 0.5 × sample rate)", **POS),
-    _k("controller", "use_acceleration", bool, "", "predict with the estimated acceleration (eq. 8)"),
-    _k("controller", "fire_time_filter_s", float, "s",
-       "time constant of the averaged predicted command instant (0 = off)", **NONNEG),
-    _k("controller", "pid_kp_per_s", float, "1/s", "PID position gain (output: speed reference)", **NONNEG),
-    _k("controller", "pid_ki_per_s2", float, "1/s²", "PID integral gain", **NONNEG),
-    _k("controller", "pid_kd", float, "1", "PID derivative gain (on the measurement)", **NONNEG),
-    _k("controller", "pid_filter_s", float, "s", "PID derivative filter time constant", **NONNEG),
-    _k("controller", "mpc_horizon", int, "1", "MPC horizon N (model steps)", minimum=2, maximum=500),
-    _k("controller", "mpc_step_s", float, "s", "MPC model step h", **POS),
-    _k("controller", "mpc_torque_limit_nm", float, "N·m", "MPC bound on the motor torque |u|", **POS),
-    _k("controller", "adaptation", str, "",
-       "learning across stops (predictive): braking learner on, off, or the terminal-error baseline",
-       choices=("off", "on", "terminal")),
-    _k("controller", "adaptation_identify_drive", bool, "",
-       "adaptation on: also identify J and the load while driving (eq. 1) for the next moves"),
-    _k("controller", "adaptation_drive_memory_s", float, "s",
-       "memory of that identification (forgetting λ = exp(−Ts/memory))", **POS),
-    _k("simulation", "sample_rate_hz", float, "Hz", "control and sensor sample rate 1/Ts", **POS),
-    _k("simulation", "duration_s", float, "s",
-       "maximum simulated time; \"auto\": derived from the move so that every feasible stop finishes",
-       auto=True, **POS),
-    _k("simulation", "settle_s", float, "s", "end the run once at rest this long after the stop", **POS),
-    _k("simulation", "rtol", float, "1", "CVODE relative tolerance", **POS),
-    _k("simulation", "atol", float, "1", "CVODE absolute tolerance", **POS),
-    _k("simulation", "max_steps", int, "1", "CVODE step limit per sample interval", minimum=1),
-    _k("simulation", "seed", int, "1", "noise seed", minimum=0),
-)
-
-KEYS: dict[str, Key] = {k.path: k for k in SCHEMA}
-SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(k.section for k in SCHEMA))
 
 
 @dataclass(frozen=True)
@@ -309,7 +49,7 @@ class Scenario:
             for key in SCHEMA:
                 if key.section != section:
                     continue
-                text = f"{key.name} = {_toml_value(self.values[key.path])}"
+                text = tomli_w.dumps({key.name: self.values[key.path]}).rstrip("\n")
                 if comments:
                     unit = f" [{key.unit}]" if key.unit else ""
                     text = f"{text:<40} # {key.help}{unit}"
@@ -317,20 +57,12 @@ class Scenario:
         return "\n".join(lines) + "\n"
 
 
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
-
-
 def builtin_names() -> list[str]:
-    """Names of the scenarios shipped with predstop."""
+    """Names of the scenarios shipped with predstop: `paper` (the key table's defaults) and the
+    files in predstop/scenarios."""
     folder = resources.files("predstop") / "scenarios"
-    return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
+    files = [p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml")]
+    return sorted({DEFAULT_SCENARIO, *files})
 
 
 def _read_toml(source: str) -> tuple[str, dict[str, Any]]:
@@ -380,6 +112,8 @@ def _unknown(path: str) -> ScenarioError:
 def _resolve(source: str, seen: tuple[str, ...] = ()) -> tuple[str, dict[str, Any]]:
     if source in seen:
         raise ScenarioError(source, "circular 'extends'")
+    if source == DEFAULT_SCENARIO:
+        return source, dict(DEFAULTS)
     name, raw = _read_toml(source)
     flat: dict[str, Any] = {}
     parent = raw.get("extends")
@@ -464,3 +198,7 @@ def _check_load_holdable(values: Mapping[str, Any]) -> None:
     if not torque < hold:
         raise ScenarioError(key, f"load torque {torque:g} N·m on the way to the target is more than the brake can hold "
                                  f"(brake.torque_nm + plant.coulomb_torque_nm = {hold:g} N·m)")
+
+
+__all__ = ["AUTO", "CONTROLLERS", "DEFAULT_SCENARIO", "INT_LIMIT", "KEYS", "MODES", "OBSERVERS", "PREDICTORS",
+           "SCHEMA", "SECTIONS", "Key", "Scenario", "builtin_names", "load_scenario", "parse_override", "validate"]

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from predstop import experiments
+from predstop import engine_config, experiments
 from predstop.calibration import Calibration
 from predstop.cli import main
 from predstop.metrics import StopMetrics
@@ -120,11 +120,11 @@ def test_plot_without_matplotlib_names_the_extra(runner, tmp_path, monkeypatch):
 
 
 def test_magpylib_model_without_magpylib_names_the_extra(runner, monkeypatch):
-    experiments._magpylib_table.cache_clear()
+    engine_config._magpylib_table.cache_clear()
     monkeypatch.setitem(sys.modules, "magpylib", None)
     one_line_error(runner.invoke(main, ["run", "--set", "magnet.model=magpylib"]), "magpylib",
                    "pip install 'predstop[magnet]'")
-    experiments._magpylib_table.cache_clear()
+    engine_config._magpylib_table.cache_clear()
 
 
 def test_mpc_without_osqp_names_the_extra(runner, monkeypatch):

@@ -243,6 +243,16 @@ inline ReactiveStopParams<double> paper_reactive() {
   return p;
 }
 
+//! The position PID baseline on `paper`: proportional on the angle (the derivative off), its speed
+//! reference bounded to the cruise speed.
+inline PidParams<double> paper_pid() {
+  PidParams<double> p;
+  p.target = paper::target_rad;
+  p.kd = 0.0;
+  p.output_limit = paper::cruise_speed_rad_s;
+  return p;
+}
+
 //! The ramp stop on `paper`: a ramp as steep as the brake (paper::ramp_deceleration_rad_s2), the
 //! true inertia for the feed-forward, rest detection tuned to the estimate's noise.
 inline RampStopParams<double> paper_ramp() {
@@ -364,7 +374,7 @@ struct ExperimentConfig {
   double fire_time_average_delay_s{paper::fire_time_average_delay_s};
   ReactiveStopParams<double> reactive{paper_reactive()};        //!< for controller = Reactive
   RampStopParams<double> ramp{paper_ramp()};                    //!< for controller = Ramp
-  PidParams<double> pid{};                                      //!< for controller = Pid
+  PidParams<double> pid{paper_pid()};                           //!< for controller = Pid
   SimulationParams simulation{};
   //! Deceleration monitoring of the latched stop (SS1) and motor braking on a BrakeFault; its
   //! expectation is the `predictive` belief (brake_expectation())
