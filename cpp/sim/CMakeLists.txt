@@ -3,6 +3,7 @@
 find_package(SUNDIALS REQUIRED)
 
 add_library(predstop_sim STATIC
+  src/actuation_scatter.cpp
   src/angle_disturbance.cpp
   src/brake_supervision.cpp
   src/current_sensor.cpp

@@ -270,6 +270,7 @@ void validate(const ExperimentConfig& config) {
   check::finite(config.target_rad, "config", "target_rad", "rad");
   validate(config.plant, "plant");
   validate(config.drive, "drive");
+  validate(config.actuation_scatter, config.drive.dead_time_s, config.plant.brake_lag_s);
   validate(config.sensor, "sensor");
   validate(config.current_sensor, "current_sensor");
   validate_simulation(config.simulation);
@@ -366,6 +367,7 @@ Experiment::Experiment(const ExperimentConfig& config)
       current_sensor_(config_.current_sensor, config_.simulation.seed),
       drive_(config_.drive, config_.plant, config_.simulation.sample_period_s) {
   supervision_.configure(config_.brake_monitor, brake_expectation(config_));
+  scatter_.configure(config_.actuation_scatter, config_.drive.dead_time_s, config_.plant.brake_lag_s);
   BrakingLearnerParams<double> learner = config_.adaptation.learner;
   learner.prior = braking_model_of(config_.predictive, config_.target_rad < 0.0 ? -1.0 : 1.0);
   if (config_.sensor.model == SensorModel::Ideal)
@@ -522,6 +524,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   plant_.reset(PlantState{}, 0.0);
   sensor_.reset(sim.seed);
   current_sensor_.reset(sim.seed);
+  scatter_.reset(sim.seed);
   if (magnet_) {
     magnet_->reset(sim.seed);
     decoder_.configure(decoder_params_);  // validated at construction; resets the unwrapping
@@ -775,7 +778,7 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
   auto actuate = [&]() {
     plant_.advance_to(r.actuation_time_s);
     plant_.disable_drive();
-    plant_.set_brake_command(plant.brake_torque_nm);
+    apply(mr.actuation, plant_);  // this stop's τ_b and T_b
     actuated = true;
     supervision_.arm(r.actuation_time_s);
     if (blending) blend_.start(r.actuation_time_s, direction);
@@ -855,7 +858,9 @@ void Experiment::run_move(const ControllerCallback* callback, const MoveSetup& m
     if (!stop_latched && is_stop) {
       stop_latched = true;
       r.brake_fire_time_s = (std::isfinite(cmd.fire_time) && cmd.fire_time > t) ? cmd.fire_time : t;
-      r.actuation_time_s = r.brake_fire_time_s + config_.drive.dead_time_s;
+      mr.actuation = scatter_.draw(r.brake_fire_time_s, direction, plant.brake_torque_nm,
+                                   plant_.y(kBrakeWork));
+      r.actuation_time_s = r.brake_fire_time_s + mr.actuation.dead_time_s;
       if (r.actuation_time_s <= t) actuate();
       // The learner's braking phase: from the command instant, on the measured angle.
       cutoff_.arm(r.brake_fire_time_s);

@@ -72,6 +72,7 @@
 #include "predstop/ramp_stop.hpp"
 #include "predstop/reactive_stop.hpp"
 #include "predstop/sim/selected_observer.hpp"
+#include "predstop/sim/actuation_scatter.hpp"
 #include "predstop/sim/brake_supervision.hpp"
 #include "predstop/sim/current_sensor.hpp"
 #include "predstop/sim/drive.hpp"
@@ -372,6 +373,8 @@ struct ExperimentConfig {
   MoveSequenceParams sequence{};  //!< one move by default
   AdaptationParams adaptation{};  //!< off by default
   BlendParams blend{};            //!< off by default (brake mode)
+  //! per-stop scatter of the true dead time, brake lag and torque, asymmetry, lining heat
+  ActuationScatterParams actuation_scatter{};  //!< none by default
 };
 
 //! What the drive's brake monitor expects of a stop (brake_supervision.hpp): a_e = (T_b + T_c +
@@ -399,6 +402,9 @@ struct MoveResult {
   double cruise_speed_rad_s{0.0};      //!< signed cruise speed of the move [rad/s]
   double plant_brake_torque_nm{0.0};   //!< true T_b in this move (after fade) [N·m]
   double plant_load_torque_nm{0.0};    //!< true constant T_L in this move [N·m]
+  //! the true actuation of this move's stop (actuation_scatter.hpp): τ_d [s], τ_b [s], T_b
+  //! commanded to the brake [N·m], lining ΔT [K]; NaN without a stop
+  ActuationDraw actuation{kNaN, kNaN, kNaN, kNaN};
   double command_time_s{kNaN};   //!< fire time of the stop, from the move's start; NaN without
   double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
   double overshoot_rad{0.0};     //!< largest excursion past θ_ref along the move, >= 0 [rad]
@@ -600,6 +606,7 @@ class Experiment {
   CurrentObserver<double> landing_observer_{};  // the blend landing's θ̂, ω̂ during braking
   Pid<double> pid_{};
   BrakeSupervision supervision_{};  // deceleration monitoring + motor braking (SS1)
+  ActuationScatter scatter_{};      // each stop's true τ_d, τ_b, T_b
   BrakingLearner<double, kLearnerCapacity> learner_{};
   BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
   TerminalCorrection<double> terminal_{};

@@ -9,6 +9,7 @@
 #include "predstop/sim/integrator.hpp"
 #include "predstop/sim/delay_line.hpp"
 #include "predstop/sim/noise.hpp"
+#include "predstop/sim/actuation_scatter.hpp"
 #include "predstop/sim/angle_disturbance.hpp"
 #include "predstop/sim/magnet_params.hpp"
 #include "predstop/sim/sensor.hpp"
