@@ -92,6 +92,10 @@ py::dict result_dict(const ps::Result& r) {
     x["cruise_speed_rad_s"] = mv.cruise_speed_rad_s;
     x["plant_brake_torque_nm"] = mv.plant_brake_torque_nm;
     x["plant_load_torque_nm"] = mv.plant_load_torque_nm;
+    x["plant_dead_time_s"] = mv.actuation.dead_time_s;
+    x["plant_brake_lag_s"] = mv.actuation.brake_lag_s;
+    x["plant_stop_brake_torque_nm"] = mv.actuation.brake_torque_nm;
+    x["lining_temperature_rise_k"] = mv.actuation.lining_temperature_rise_k;
     x["command_time_s"] = mv.command_time_s;
     x["stop_time_s"] = mv.stop_time_s;
     x["overshoot_rad"] = mv.overshoot_rad;
@@ -474,6 +478,26 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("observer_bandwidth_rad_s", &BLP::observer_bandwidth_rad_s,
                      "bandwidth of the landing's current-input observer (the model's brake an input), at most 0.5/Ts [rad/s]");
 
+  using AS = ps::ActuationScatterParams;
+  py::class_<AS>(m, "ActuationScatterParams",
+                 "per-stop scatter of the true actuation: each stop's dead time, brake lag and "
+                 "torque drawn from normals truncated at ±3σ (own streams keyed by the seed), a "
+                 "direction asymmetry and the lining's heat; all zero by default (no scatter)")
+      .def(py::init<>())
+      .def_readwrite("dead_time_std_s", &AS::dead_time_std_s,
+                     "σ of the per-stop dead time, <= drive.dead_time_s [s]")
+      .def_readwrite("brake_lag_std_s", &AS::brake_lag_std_s,
+                     "σ of the per-stop brake lag, <= plant.brake_lag_s [s]")
+      .def_readwrite("brake_torque_std", &AS::brake_torque_std,
+                     "σ of the per-stop brake torque relative to T_b, <= 1 [1]")
+      .def_readwrite("brake_asymmetry", &AS::brake_asymmetry,
+                     "a: T_b·(1 ± a/2) stopping a motion along ±θ, |a| <= 1 [1]")
+      .def_readwrite("thermal_capacity_j_per_k", &AS::thermal_capacity_j_per_k,
+                     "heat capacity of the lining; 0 = no heating [J/K]")
+      .def_readwrite("thermal_time_s", &AS::thermal_time_s, "cooling time constant of the lining [s]")
+      .def_readwrite("torque_per_kelvin", &AS::torque_per_kelvin,
+                     "relative torque loss per kelvin of the lining's rise, in [0, 1] [1/K]");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -513,7 +537,9 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("brake_monitor", &EC::brake_monitor, "BrakeSupervisionParams")
       .def_readwrite("sequence", &EC::sequence, "MoveSequenceParams (one move by default)")
       .def_readwrite("adaptation", &EC::adaptation, "AdaptationParams (off by default)")
-      .def_readwrite("blend", &EC::blend, "BlendParams (off by default: brake mode)");
+      .def_readwrite("blend", &EC::blend, "BlendParams (off by default: brake mode)")
+      .def_readwrite("actuation_scatter", &EC::actuation_scatter,
+                     "ActuationScatterParams (none by default)");
 
   py::class_<ps::Experiment>(m, "Experiment",
                              "closed loop of DESIGN.md §2, entirely in C++; run() releases the "

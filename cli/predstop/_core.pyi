@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -3451,6 +3451,68 @@ class MoveSequenceParams:
     @targets_rad.setter
     def targets_rad(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
         ...
+class ActuationScatterParams:
+    """
+    per-stop scatter of the true actuation: each stop's dead time, brake lag and torque drawn from normals truncated at ±3σ (own streams keyed by the seed), a direction asymmetry and the lining's heat; all zero by default (no scatter)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def brake_asymmetry(self) -> float:
+        """
+        a: T_b·(1 ± a/2) stopping a motion along ±θ, |a| <= 1 [1]
+        """
+    @brake_asymmetry.setter
+    def brake_asymmetry(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_lag_std_s(self) -> float:
+        """
+        σ of the per-stop brake lag, <= plant.brake_lag_s [s]
+        """
+    @brake_lag_std_s.setter
+    def brake_lag_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_torque_std(self) -> float:
+        """
+        σ of the per-stop brake torque relative to T_b, <= 1 [1]
+        """
+    @brake_torque_std.setter
+    def brake_torque_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_time_std_s(self) -> float:
+        """
+        σ of the per-stop dead time, <= drive.dead_time_s [s]
+        """
+    @dead_time_std_s.setter
+    def dead_time_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thermal_capacity_j_per_k(self) -> float:
+        """
+        heat capacity of the lining; 0 = no heating [J/K]
+        """
+    @thermal_capacity_j_per_k.setter
+    def thermal_capacity_j_per_k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thermal_time_s(self) -> float:
+        """
+        cooling time constant of the lining [s]
+        """
+    @thermal_time_s.setter
+    def thermal_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_per_kelvin(self) -> float:
+        """
+        relative torque loss per kelvin of the lining's rise, in [0, 1] [1/K]
+        """
+    @torque_per_kelvin.setter
+    def torque_per_kelvin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class AdaptationKind:
     """
     learning across stops
@@ -3610,6 +3672,14 @@ class ExperimentConfig:
     sensor: SensorParams
     simulation: SimulationParams
     def __init__(self) -> None:
+        ...
+    @property
+    def actuation_scatter(self) -> ActuationScatterParams:
+        """
+        ActuationScatterParams (none by default)
+        """
+    @actuation_scatter.setter
+    def actuation_scatter(self, arg0: ActuationScatterParams) -> None:
         ...
     @property
     def adaptation(self) -> AdaptationParams:

@@ -198,6 +198,18 @@ def build_config(scenario: Scenario, controller: str, mode: str) -> "_core.Exper
     cfg.brake_monitor = monitor
     _configure_sequence(cfg, s)
 
+    # --- per-stop actuation scatter of the true brake ---
+    scatter = cfg.actuation_scatter
+    scatter.dead_time_std_s = s["brake.dead_time_std_s"]
+    scatter.brake_lag_std_s = s["brake.lag_std_s"]
+    scatter.brake_torque_std = s["brake.torque_std_pct"] / 100.0
+    scatter.brake_asymmetry = s["brake.asymmetry_pct"] / 100.0
+    scatter.thermal_capacity_j_per_k = s["brake.thermal_capacity_j_per_k"]
+    scatter.thermal_time_s = s["brake.thermal_time_s"]
+    scatter.torque_per_kelvin = s["brake.torque_loss_pct_per_k"] / 100.0
+    cfg.actuation_scatter = scatter
+    # --- end of the actuation scatter ---
+
     blend = cfg.blend
     blend.enabled = controller == "predictive" and mode == "blend"
     blend.landing.torque_limit = s["controller.blend_torque_limit_nm"]
@@ -350,6 +362,14 @@ ENGINE_KEYS = {
     "sequence.cruise_speeds_rad_s": "motion.speed_random_min_dps",
     "sequence.brake_fade_per_move": "brake.fade_per_move_pct",
     "sequence.load_change_nm_per_move": "load.change_per_move_nm",
+    # --- per-stop actuation scatter ---
+    "actuation_scatter.dead_time_std_s": "brake.dead_time_std_s",
+    "actuation_scatter.brake_lag_std_s": "brake.lag_std_s",
+    "actuation_scatter.brake_torque_std": "brake.torque_std_pct",
+    "actuation_scatter.brake_asymmetry": "brake.asymmetry_pct",
+    "actuation_scatter.thermal_capacity_j_per_k": "brake.thermal_capacity_j_per_k",
+    "actuation_scatter.thermal_time_s": "brake.thermal_time_s",
+    "actuation_scatter.torque_per_kelvin": "brake.torque_loss_pct_per_k",
 }
 
 
@@ -544,7 +564,9 @@ def _finite(x: float, scale: float = 1.0) -> float | None:
 def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
     final_error_deg, overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's
-    start), the true brake torque and load of the move (drift), and the braking model: the belief
+    start), the true brake torque and load of the move (drift), the true actuation of its stop
+    (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
+    the actuation scatter), and the braking model: the belief
     the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
     deg = 180.0 / math.pi
     out = []
@@ -564,6 +586,10 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "cruise_speed_dps": float(m["cruise_speed_rad_s"]) * deg,
             "plant_brake_torque_nm": float(m["plant_brake_torque_nm"]),
             "plant_load_torque_nm": float(m["plant_load_torque_nm"]),
+            "plant_dead_time_s": _finite(m["plant_dead_time_s"]),
+            "plant_brake_lag_s": _finite(m["plant_brake_lag_s"]),
+            "plant_stop_brake_torque_nm": _finite(m["plant_stop_brake_torque_nm"]),
+            "lining_temperature_rise_k": _finite(m["lining_temperature_rise_k"]),
             "fault_time_s": _finite(m["fault_time_s"]),
             "aim_offset_deg": float(m["aim_offset_rad"]) * deg,
             "model_deceleration_rad_s2": float(b.deceleration),

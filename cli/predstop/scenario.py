@@ -141,6 +141,20 @@ SCHEMA: tuple[Key, ...] = (
     _k("brake", "motor_braking_nm", float, "N·m",
        "on a BrakeFault the drive brakes with this motor torque until at rest (0 = off)", **NONNEG),
     _k("brake", "fade_per_move_pct", float, "%", "true brake torque × (1 − fade/100)^(m−1) in move m", minimum=-50.0, maximum=50.0),
+    # --- per-stop actuation scatter of the true brake (engine: ExperimentConfig.actuation_scatter) ---
+    _k("brake", "dead_time_std_s", float, "s", "σ of each stop's dead time (normal truncated at ±3σ, never < 0), "
+       "<= dead_time_s", **NONNEG),
+    _k("brake", "lag_std_s", float, "s", "σ of each stop's brake lag (truncated at ±3σ), <= lag_s", **NONNEG),
+    _k("brake", "torque_std_pct", float, "%", "σ of each stop's brake torque, relative to torque_nm (truncated at ±3σ)",
+       minimum=0.0, maximum=100.0),
+    _k("brake", "asymmetry_pct", float, "%", "direction asymmetry a: torque × (1 ± a/200) stopping a motion along ±θ",
+       minimum=-100.0, maximum=100.0),
+    _k("brake", "thermal_capacity_j_per_k", float, "J/K", "heat capacity of the lining, heated by each stop's "
+       "∫T_b·|ω|dt (0 = no heating)", **NONNEG),
+    _k("brake", "thermal_time_s", float, "s", "cooling time constant of the lining towards ambient", **POS),
+    _k("brake", "torque_loss_pct_per_k", float, "%/K", "brake torque lost per kelvin of the lining's temperature rise",
+       minimum=0.0, maximum=100.0),
+    # --- end of the actuation scatter ---
     _k("load", "torque_nm", float, "N·m", "constant load torque T_L (along +θ)"),
     _k("load", "step_torque_nm", float, "N·m", "extra load torque applied by the step"),
     _k("load", "step_time_s", float, "s", "instant of the load step (negative: no time step)"),
@@ -443,6 +457,11 @@ def validate(name: str, flat: Mapping[str, Any]) -> Scenario:
     if values["motion.speed_random_max_dps"] > 0.0 and not (
             0.0 < values["motion.speed_random_min_dps"] <= values["motion.speed_random_max_dps"]):
         raise ScenarioError("motion.speed_random_min_dps", "must be > 0 and <= motion.speed_random_max_dps")
+    # --- per-stop actuation scatter: a σ no larger than its mean ---
+    for std, mean in (("brake.dead_time_std_s", "brake.dead_time_s"), ("brake.lag_std_s", "brake.lag_s")):
+        if values[std] > values[mean]:
+            raise ScenarioError(std, f"must be <= {mean} ({values[mean]:g} s): a σ no larger than its mean")
+    # --- end of the actuation scatter ---
     _check_load_holdable(values)
     return Scenario(name=name, values=values)
 

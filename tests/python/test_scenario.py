@@ -21,7 +21,7 @@ def test_builtins_present_and_complete():
 def test_every_key_has_unit_in_name_or_is_dimensionless():
     unit_suffixes = ("_deg", "_dps", "_dps2", "_kgm2", "_nm", "_rad", "_s", "_hz", "_ohm", "_h", "_v",
                      "_per_rad", "_per_a", "_per_s", "_per_s2", "_rad_s", "_deg_rms", "_pct", "_mt", "_mt_rms",
-                     "_mm", "_t", "_rad2_s5", "_a")
+                     "_mm", "_t", "_rad2_s5", "_a", "_per_k")
     for key in KEYS.values():
         if key.unit in ("", "1", "bit"):
             continue

@@ -61,8 +61,9 @@ struct ActuationDraw {
 };
 
 //! At the actuation instant: commands the stop's torque T_b,k to the plant's brake and, when it
-//! differs from the plant's, sets its lag τ_b,k (kept until the next stop: the next move's
-//! release decays with it too). A draw without scatter changes nothing but the brake command.
+//! differs from the plant's, sets its lag τ_b,k (until the engine sets the next move's plant,
+//! whose release decays with the nominal lag). A draw without scatter changes nothing but the
+//! brake command, to the nominal torque as before.
 void apply(const ActuationDraw& draw, PlantIntegrator& plant);
 
 class ActuationScatter {
