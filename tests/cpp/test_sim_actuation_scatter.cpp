@@ -326,6 +326,27 @@ TEST(ActuationScatterInTheEngine, TheLiningFadesTheTorqueOverASequence) {
   EXPECT_GT(r.moves[1].actuation.lining_temperature_rise_k, 3.0);
 }
 
+TEST(ActuationScatterInTheEngine, TheDrawsLeaveTheSensorsStreamsAlone) {
+  // With and without scatter the runs are the same up to the earlier of the two actuations:
+  // the draw at the latch (≈ 20 ms before) takes nothing from the angle or current noise.
+  ps::ExperimentConfig a;
+  ps::ExperimentConfig b = a;
+  b.actuation_scatter = field_like();
+  ps::Experiment ea(a), eb(b);
+  const ps::Result ra = ea.run(), rb = eb.run();
+  ASSERT_EQ(ra.brake_fire_time_s, rb.brake_fire_time_s);
+  ASSERT_NE(ra.actuation_time_s, rb.actuation_time_s);
+  const double first = std::min(ra.actuation_time_s, rb.actuation_time_s);
+  std::size_t after_latch = 0;
+  for (std::size_t i = 0; i < ra.t_s.size() && ra.t_s[i] < first; ++i) {
+    ASSERT_EQ(ra.theta_meas_rad[i], rb.theta_meas_rad[i]) << i;
+    ASSERT_EQ(ra.current_meas_a[i], rb.current_meas_a[i]) << i;
+    if (ra.t_s[i] >= ra.brake_fire_time_s) ++after_latch;
+  }
+  EXPECT_GE(after_latch, 10U);  // samples drawn after the scatter's draw were compared
+  EXPECT_NE(ra.final_error_rad, rb.final_error_rad);
+}
+
 TEST(ActuationScatterInTheEngine, NoScatterLeavesTheRunAsItWas) {
   // Explicit zeros (and a lining that heats but loses no torque) against the default config:
   // the same trajectory to the bit, the nominal actuation recorded.

@@ -18,7 +18,8 @@ def _fields(obj):
             yield name, value
 
 
-@pytest.mark.parametrize("section", ["plant", "drive", "sensor", "observer", "kalman", "predictive", "ramp", "simulation", "brake_monitor"])
+@pytest.mark.parametrize("section", ["plant", "drive", "sensor", "observer", "kalman", "predictive", "ramp", "simulation", "brake_monitor",
+                                     "actuation_scatter"])
 def test_paper_toml_equals_cpp_defaults(section):
     from_toml = getattr(build_config(load_scenario("paper"), "predictive", "ramp"), section)
     default = getattr(_core.ExperimentConfig(), section)
