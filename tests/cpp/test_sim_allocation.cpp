@@ -102,6 +102,28 @@ TEST(Allocation, MoveSequenceAllocatesOnlyAtSetup) {
   }
 }
 
+// Per-stop actuation scatter (each stop's draw, its lag set on the plant) allocates nothing.
+TEST(Allocation, ActuationScatterAllocatesOnlyAtSetup) {
+  ps::ExperimentConfig c;
+  c.sequence.moves = 3;
+  c.adaptation.kind = ps::AdaptationKind::Off;
+  c.simulation.duration_s = 2.0;
+  c.actuation_scatter.dead_time_std_s = 5e-4;
+  c.actuation_scatter.brake_lag_std_s = 5e-4;
+  c.actuation_scatter.brake_torque_std = 0.03;
+  c.actuation_scatter.brake_asymmetry = 0.05;
+  c.actuation_scatter.thermal_capacity_j_per_k = 1e-3;
+  c.actuation_scatter.torque_per_kelvin = 1e-3;
+  ps::Experiment e(c);
+  g_allocations = 0;
+  g_counting = true;
+  const ps::Result r = e.run();
+  g_counting = false;
+  EXPECT_EQ(r.moves.size(), 3u);
+  EXPECT_NE(r.moves[1].actuation.brake_lag_s, c.plant.brake_lag_s);
+  EXPECT_EQ(g_allocations, 16);  // as the sequence without scatter
+}
+
 // The magnet path (field model, skew, ADC, decoder) does not allocate per sample either.
 TEST(Allocation, MagnetPathAllocatesOnlyAtSetup) {
   for (const ps::SensorModel model : {ps::SensorModel::Harmonic, ps::SensorModel::Table}) {
