@@ -165,7 +165,9 @@ def _finite(x: float, scale: float = 1.0) -> float | None:
 def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
     final_error_deg, overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's
-    start), the true brake torque and load of the move (drift), and the braking model: the belief
+    start), the true brake torque and load of the move (drift), the true actuation of its stop
+    (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
+    the actuation scatter), and the braking model: the belief
     the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
     deg = 180.0 / math.pi
     out = []
@@ -185,6 +187,10 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "cruise_speed_dps": float(m["cruise_speed_rad_s"]) * deg,
             "plant_brake_torque_nm": float(m["plant_brake_torque_nm"]),
             "plant_load_torque_nm": float(m["plant_load_torque_nm"]),
+            "plant_dead_time_s": _finite(m["plant_dead_time_s"]),
+            "plant_brake_lag_s": _finite(m["plant_brake_lag_s"]),
+            "plant_stop_brake_torque_nm": _finite(m["plant_stop_brake_torque_nm"]),
+            "lining_temperature_rise_k": _finite(m["lining_temperature_rise_k"]),
             "fault_time_s": _finite(m["fault_time_s"]),
             "aim_offset_deg": float(m["aim_offset_rad"]) * deg,
             "model_deceleration_rad_s2": float(b.deceleration),

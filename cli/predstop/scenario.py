@@ -177,6 +177,11 @@ def validate(name: str, flat: Mapping[str, Any]) -> Scenario:
     if values["motion.speed_random_max_dps"] > 0.0 and not (
             0.0 < values["motion.speed_random_min_dps"] <= values["motion.speed_random_max_dps"]):
         raise ScenarioError("motion.speed_random_min_dps", "must be > 0 and <= motion.speed_random_max_dps")
+    # --- per-stop actuation scatter: a σ no larger than its mean ---
+    for std, mean in (("brake.dead_time_std_s", "brake.dead_time_s"), ("brake.lag_std_s", "brake.lag_s")):
+        if values[std] > values[mean]:
+            raise ScenarioError(std, f"must be <= {mean} ({values[mean]:g} s): a σ no larger than its mean")
+    # --- end of the actuation scatter ---
     _check_load_holdable(values)
     return Scenario(name=name, values=values)
 
