@@ -324,6 +324,31 @@ TYPED_TEST(ObserverTest, NonFiniteInputLatchesAFault) {
   EXPECT_EQ(o.update(S(0.2), S(0.5)), Status::Ok);
 }
 
+// A time that goes back is skipped (NonIncreasingTime, estimate unchanged) by every observer;
+// the tracking observer answered Ok and moved its estimate's time back to 0.5 s.
+TYPED_TEST(ObserverTest, SkipsATimeThatGoesBackAndReacquiresAfterAFew) {
+  using T = Traits<TypeParam>;
+  using S = typename T::S;
+  TypeParam o = make<TypeParam>(T::params());
+  ASSERT_EQ(o.update(S(1), S(0)), Status::Ok);
+  ASSERT_EQ(o.update(S(1.001), S(0.0025)), Status::Ok);
+  const auto before = o.estimate();
+  EXPECT_EQ(o.update(S(0.5), S(0.003)), Status::NonIncreasingTime);
+  EXPECT_EQ(o.update(S(1.001), S(0.003)), Status::NonIncreasingTime);  // equal: no increase
+  const auto after = o.estimate();
+  EXPECT_EQ(after.time, before.time);
+  EXPECT_EQ(after.angle, before.angle);
+  EXPECT_EQ(after.speed, before.speed);
+  EXPECT_FALSE(o.faulted());
+  EXPECT_EQ(o.update(S(1.002), S(0.005)), Status::Ok);  // the next increasing time is used
+  // A clock reset: after max_consecutive_outliers (3) skipped samples the observer re-acquires.
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(o.update(S(0.1), S(7)), Status::NonIncreasingTime) << k;
+  EXPECT_EQ(o.update(S(0.1), S(7)), Status::Ok);
+  EXPECT_EQ(o.estimate().time, S(0.1));
+  EXPECT_EQ(o.update(S(0.101), S(7)), Status::Ok);
+  EXPECT_NEAR(double(o.estimate().angle), 7.0, 1e-3);
+}
+
 template <class Scalar>
 class KalmanTest : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;

@@ -7,7 +7,8 @@
 //! the loop type III (α̂ integrates ki·Ts·e/(tf + Ts)), so it tracks a constant speed *and* a
 //! constant acceleration without steady error. Outlier gating skips a correction whose innovation
 //! exceeds the gate and re-locks on the measurement after too many in a row; the estimate is
-//! extrapolated over the measurement latency (age) so the controller sees the state *now*.
+//! extrapolated over the measurement latency (age) so the controller sees the state *now*. A time
+//! that does not increase is skipped and re-acquired after a few, as in the Kalman observer.
 
 #include <cmath>
 
@@ -71,12 +72,15 @@ class TrackingObserver {
     speed_ = is_finite(speed) && is_finite(speed * params_.latency) ? speed : Scalar(0);
     acceleration_ = Scalar(0);
     outliers_ = 0;
+    stale_ = 0;
     faulted_ = false;
   }
 
   //! One sample with the (unwrapped) measured angle taken `latency` before `time`.
   //! Non-finite input, or input so large that the estimate would not be finite, latches a fault
-  //! and returns Status::Fault with the last finite estimate.
+  //! and returns Status::Fault with the last finite estimate. A time that does not increase skips
+  //! the sample (Status::NonIncreasingTime, estimate unchanged); after max_consecutive_outliers
+  //! such samples in a row the observer re-initializes on the next one, so it never freezes.
   Status update(Scalar time, Scalar measured_angle) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle)) {
       faulted_ = true;
@@ -113,6 +117,17 @@ class TrackingObserver {
     saved_[1] = angle_;
     saved_[2] = speed_;
     saved_[3] = acceleration_;
+    if (initialized_ && !(time > time_)) {
+      if (stale_ < params_.max_consecutive_outliers) {
+        ++stale_;
+        return Status::NonIncreasingTime;
+      }
+      // The time base moved (a forward glitch, a clock reset): acquire afresh, at rest.
+      initialized_ = false;
+      speed_ = acceleration_ = Scalar(0);
+      outliers_ = 0;
+    }
+    stale_ = 0;
     time_ = time;
     if (!initialized_) {
       angle_ = measured_angle;
@@ -154,6 +169,7 @@ class TrackingObserver {
   Scalar speed_{0};
   Scalar acceleration_{0};
   int outliers_{0};
+  int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};
   bool faulted_{false};
   bool configured_{false};
