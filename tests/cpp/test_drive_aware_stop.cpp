@@ -327,6 +327,41 @@ TEST(CurrentObserver, TracksAnAcceleratingShaftAndFindsTheLoad) {
   EXPECT_TRUE(o.faulted());
 }
 
+// Every non-finite parameter is refused, also one whose feature is off (narrowing without a
+// cruise bandwidth, the voltage model without a correction bandwidth): params() held NaN.
+TEST(CurrentObserver, RefusesANonFiniteParameterWhoseFeatureIsOff) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double CurrentObserverParams<double>::*field;
+    Status expected;
+  };
+  for (const Case& c : {Case{&CurrentObserverParams<double>::narrowing_time,
+                             Status::InvalidCruiseBandwidth},
+                        Case{&CurrentObserverParams<double>::resistance, Status::InvalidResistance},
+                        Case{&CurrentObserverParams<double>::back_emf, Status::InvalidBackEmf}}) {
+    for (const double bad : {nan, inf, -inf}) {
+      CurrentObserverParams<double> p;
+      ASSERT_EQ(p.cruise_bandwidth, 0.0);
+      ASSERT_EQ(p.current_correction_bandwidth, 0.0);
+      p.*c.field = bad;
+      CurrentObserver<double> o;
+      EXPECT_EQ(o.configure(p), c.expected) << bad;
+      EXPECT_FALSE(std::isnan(o.params().*c.field)) << bad;
+    }
+  }
+  CurrentObserverParams<double> p;  // finite values of an unused feature stay accepted
+  p.narrowing_time = 0.0;
+  p.resistance = 0.0;
+  p.back_emf = -1.0;
+  CurrentObserver<double> o;
+  EXPECT_EQ(o.configure(p), Status::Ok);
+  CurrentObserverParams<float> f;
+  f.narrowing_time = std::numeric_limits<float>::quiet_NaN();
+  CurrentObserver<float> of;
+  EXPECT_EQ(of.configure(f), Status::InvalidCruiseBandwidth);
+}
+
 TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
   // The error of a constant-speed track decays as p³ = e^{−3·bw·Ts} per sample at worst; after
   // 10/bw it is below 1e-6 of the initial speed error.

@@ -100,7 +100,10 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
   if (!detail::finite_positive(p.bandwidth) || p.bandwidth * p.sample_period > Scalar(0.5))
     return Status::InvalidBandwidth;
+  // Every parameter must be a number even while the feature using it is off, so that params()
+  // never holds a NaN that a later switch-on (or a copy into another component) would carry.
   if (!detail::finite_non_negative(p.cruise_bandwidth) || p.cruise_bandwidth > p.bandwidth ||
+      !detail::finite_non_negative(p.narrowing_time) ||
       (p.cruise_bandwidth > Scalar(0) && !detail::finite_positive(p.narrowing_time)))
     return Status::InvalidCruiseBandwidth;
   if (!detail::finite_non_negative(p.disturbance_bandwidth) ||
@@ -133,6 +136,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.current_correction_bandwidth) ||
       p.current_correction_bandwidth * p.sample_period > Scalar(0.5))
     return Status::InvalidCurrentCorrection;
+  if (!is_finite(p.resistance)) return Status::InvalidResistance;
+  if (!is_finite(p.back_emf)) return Status::InvalidBackEmf;
   if (p.current_correction_bandwidth > Scalar(0)) {
     if (!detail::finite_positive(p.resistance)) return Status::InvalidResistance;
     if (!detail::finite_positive(p.back_emf) || !is_finite(p.back_emf / p.resistance))
