@@ -288,6 +288,51 @@ TEST(DriveAwareStop, NonFiniteDriveSignalLatchesAFaultAndBrakes) {
   EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
 }
 
+// A drive signal lost after the stop is scheduled, while it brakes or once it holds is latched
+// as a lost estimate is (it was answered Ok Brake / Hold without a fault).
+TEST(DriveAwareStop, NonFiniteDriveSignalAfterTheStopIsScheduledOrDoneLatchesAFault) {
+  DriveAwareStopParams<double> p;
+  p.stop.target = 2.0;  // [rad]
+  p.drive.cruise_speed = 4.0;  // [rad/s]
+  DriveModel<double> truth;
+  ASSERT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+  DriveAwareStop<double> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  DriveState<double> s{};
+  const double ts = p.stop.sample_period;
+  int k = 0;
+  for (; k < 100000; ++k) {  // drive the model until the stop is scheduled
+    const Estimate<double> est{k * ts, s.angle, s.speed, truth.acceleration(s)};
+    if (stop.step(est, {s.reference, s.integral, s.current, 0.0}).kind == CommandKind::Brake)
+      break;
+    truth.propagate_sample(s, truth.drive_update(s));
+  }
+  ASSERT_EQ(stop.phase(), StopPhase::StopScheduled);
+  const Estimate<double> next{(k + 1) * ts, s.angle, s.speed, 0.0};
+  const Command<double> c = stop.step(next, {s.reference, NAN, s.current, 0.0});
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(c.status, Status::Fault);
+  EXPECT_EQ(stop.phase(), StopPhase::Fault);
+  EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
+  EXPECT_DOUBLE_EQ(c.fire_time, next.time);  // brakes now, not at the scheduled instant
+
+  DriveAwareStopParams<double> q;
+  q.stop.target = 0.05;  // too close: brakes at once
+  for (const bool rest : {false, true}) {
+    ASSERT_EQ(stop.configure(q), Status::Ok);
+    ASSERT_EQ(stop.step({0.0, 0.04, 2.4, 0.0}, {2.4, 0.0, 0.1, 0.0}).kind, CommandKind::Brake);
+    ASSERT_EQ(stop.phase(), StopPhase::Braking);
+    if (rest) {
+      ASSERT_EQ(stop.step({0.1, 0.06, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}).kind, CommandKind::Hold);
+      ASSERT_EQ(stop.phase(), StopPhase::Stopped);
+    }
+    const Command<double> d = stop.step({0.2, 0.06, 0.0, 0.0}, {0.0, 0.0, INFINITY, 0.0});
+    EXPECT_EQ(d.kind, CommandKind::Brake) << rest;
+    EXPECT_EQ(stop.phase(), StopPhase::Fault) << rest;
+    EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal) << rest;
+  }
+}
+
 TEST(DriveAwareStop, AbsurdFiniteSignalsFaultInsteadOfANonFiniteCommand) {
   DriveAwareStop<float> stop;
   DriveAwareStopParams<float> p;

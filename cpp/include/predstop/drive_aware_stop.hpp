@@ -142,10 +142,15 @@ class DriveAwareStop {
   //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free.
   Command<Scalar> step(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive) noexcept {
     Command<Scalar> out;
-    if (life_.pre_step(est, configured_, params_.stop.rest_speed, out)) return out;
-    if (!is_finite(drive.speed_reference) || !is_finite(drive.integral) ||
-        !is_finite(drive.current) || !is_finite(drive.disturbance))
-      return life_.enter_fault(Status::NonFiniteDriveSignal);
+    const bool drive_finite = is_finite(drive.speed_reference) && is_finite(drive.integral) &&
+                              is_finite(drive.current) && is_finite(drive.disturbance);
+    if (life_.pre_step(est, configured_, params_.stop.rest_speed, out)) {
+      // Scheduled, braking or done: a lost drive signal is latched as a lost estimate is.
+      if (!drive_finite && life_.phase != StopPhase::Fault)
+        return life_.enter_fault(Status::NonFiniteDriveSignal);
+      return out;
+    }
+    if (!drive_finite) return life_.enter_fault(Status::NonFiniteDriveSignal);
     out.kind = CommandKind::Drive;
     const Scalar target = params_.stop.target;
     const Scalar move = life_.move_direction(target, est.angle);
