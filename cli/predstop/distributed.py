@@ -9,6 +9,7 @@ once, so no run is lost or duplicated. The workers need predstop installed (the 
 
 from __future__ import annotations
 
+import re
 import uuid
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -25,6 +26,22 @@ class DistributedError(PredstopError):
     """The Dask extra is missing, or the scheduler cannot be reached."""
 
 
+# [PROTOCOL://]HOST:PORT, HOST a name, an IPv4 address or a bracketed IPv6 one: what the Client's
+# transports (tcp, tls, ws, wss, ucx) can dial; without a protocol Dask takes tcp.
+_ADDRESS = re.compile(r"(?:(?:tcp|tls|ws|wss|ucx)://)?(?:\[[0-9A-Fa-f:.]+(?:%[\w.-]+)?\]|[\w.-]+):(\d{1,5})")
+
+
+def check_address(address: str) -> None:
+    """DistributedError naming `address` unless it is [PROTOCOL://]HOST:PORT with a port in
+    1–65535: a malformed address is refused at once instead of after the connect timeout."""
+    if not isinstance(address, str) or not address.strip():
+        raise DistributedError("scheduler: empty address (e.g. tcp://HOST:8786)")
+    match = _ADDRESS.fullmatch(address.strip())
+    if match is None or not 1 <= int(match.group(1)) <= 65535:
+        raise DistributedError(f"scheduler {address}: not an address (expected tcp://HOST:PORT, "
+                               "e.g. tcp://10.0.0.5:8786, port 1-65535)")
+
+
 def _client_class() -> Any:
     try:
         from dask.distributed import Client
@@ -37,8 +54,7 @@ def connect(address: str) -> Any:
     """A dask.distributed Client of the scheduler at `address` (DistributedError if dask is not
     installed or the scheduler does not answer within CONNECT_TIMEOUT_S)."""
     client_class = _client_class()
-    if not isinstance(address, str) or not address.strip():
-        raise DistributedError("scheduler: empty address (e.g. tcp://HOST:8786)")
+    check_address(address)
     try:
         return client_class(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
