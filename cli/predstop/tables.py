@@ -23,6 +23,12 @@ def read_text_columns(path: Path) -> dict[str, list[str]]:
             reader = csv.DictReader(handle)
             if not reader.fieldnames:
                 raise InputError(f"{path}: empty CSV (no header row)")
+            # A name given twice would read as one column of twice the rows (or the wrong cells).
+            seen: set[str] = set()
+            for name in reader.fieldnames:
+                if name in seen:
+                    raise InputError(f"{path}: column {name!r} appears twice in the header")
+                seen.add(name)
             columns: dict[str, list[str]] = {name: [] for name in reader.fieldnames}
             width = len(reader.fieldnames)
             for row in reader:
