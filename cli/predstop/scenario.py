@@ -444,7 +444,27 @@ def validate(name: str, flat: Mapping[str, Any]) -> Scenario:
             0.0 < values["motion.speed_random_min_dps"] <= values["motion.speed_random_max_dps"]):
         raise ScenarioError("motion.speed_random_min_dps", "must be > 0 and <= motion.speed_random_max_dps")
     _check_load_holdable(values)
+    _check_drive_model_samples(values)
     return Scenario(name=name, values=values)
+
+
+DRIVE_MODEL_MAX_SAMPLES = 1e6  # samples the drive predictor steps through per prediction (core bound)
+
+
+def _check_drive_model_samples(values: Mapping[str, Any]) -> None:
+    """The drive predictor steps its model sample by sample through the dead time and the
+    horizon; the core bounds each to DRIVE_MODEL_MAX_SAMPLES samples (τ·f_s <= 10⁶), so the sample
+    rate's bound is 10⁶ / the longer of the two."""
+    if values["controller.predictor"] != "drive":
+        return
+    span_key = max(("controller.model_dead_time_s", "controller.prediction_horizon_s"), key=lambda k: values[k])
+    span = values[span_key]
+    rate = values["simulation.sample_rate_hz"]
+    if span > 0.0 and span * rate > DRIVE_MODEL_MAX_SAMPLES:
+        raise ScenarioError("simulation.sample_rate_hz",
+                            f"must be <= {DRIVE_MODEL_MAX_SAMPLES / span:.6g} Hz with controller.predictor = drive: "
+                            f"the drive model steps through {span_key} = {span:g} s sample by sample, at most "
+                            f"{DRIVE_MODEL_MAX_SAMPLES:.0e} samples (or controller.predictor = constant_speed)")
 
 
 def _check_load_holdable(values: Mapping[str, Any]) -> None:
