@@ -386,3 +386,5 @@ def replay(input_path: Path, calibration_path: Path | None, csv_path: Path, scen
     else:
         click.echo(result.format())
         click.echo(f"wrote {csv_path}")
+    if result.status != "ok":  # the replayed controller faulted: as `run` does
+        sys.exit(EXIT_NOT_STOPPED)

@@ -33,6 +33,10 @@ from predstop.tables import InputError, numeric_column, read_text_columns
 RAD = math.pi / 180.0
 DEG = 180.0 / math.pi
 UNIFORM_TOLERANCE = 1e-6  # largest |Δt − Ts| / Ts of an evenly spaced log [1]
+# A step also carries the stamps' own rounding: each parsed stamp is off by up to ½ ulp, the mean
+# period's difference by another, so |Δt − Ts| may reach ~2 ulp(max |t|) even for an exact log
+# (1.9e-9 s at t = 1e7 s: 1.9e-6 of Ts = 1 ms); STAMP_ULPS of them are allowed on top [ulp].
+STAMP_ULPS = 4.0
 STOP_CODES = (int(_core.CommandKind.BRAKE), int(_core.CommandKind.HOLD))
 
 
@@ -48,6 +52,7 @@ class ReplayResult:
     recorded_command_time_s: float  # the log's command instant, NaN without a command column [s]
     recorded_rest_angle_deg: float  # the log's last measured angle, NaN without a command column [deg]
     status: str  # "ok", or the controller's fault reason
+    fault_time_s: float = math.nan  # first faulted sample, NaN without a fault [s]
 
     def summary(self) -> dict[str, Any]:
         """Flat dict (NaN → None): the replayed and the recorded stop and their differences."""
@@ -61,6 +66,7 @@ class ReplayResult:
             "command_time_s": clean(self.command_time_s),
             "rest_angle_deg": clean(self.rest_angle_deg),
             "status": self.status,
+            "fault_time_s": clean(self.fault_time_s),
         }
         if math.isfinite(self.recorded_command_time_s) or math.isfinite(self.recorded_rest_angle_deg):
             dt = self.command_time_s - self.recorded_command_time_s
@@ -78,10 +84,14 @@ class ReplayResult:
         def num(v: float | None, fmt: str) -> str:
             return "-" if v is None else format(v, fmt)
 
+        status = self.status if math.isnan(self.fault_time_s) else f"fault:{self.status} at {self.fault_time_s:.6f} s"
         lines = [f"replayed {s['samples']} samples (Ts {self.sample_period_s:g} s), target {self.target_deg:g} deg, "
-                 f"status {self.status}",
-                 f"predicted command instant {num(s['command_time_s'], '.6f')} s, "
-                 f"predicted rest angle {num(s['rest_angle_deg'], '.4f')} deg"]
+                 f"status {status}"]
+        if s["command_time_s"] is None and self.status != "ok":
+            lines.append("no stop predicted before the fault (the controller braked at the fault)")
+        else:
+            lines.append(f"predicted command instant {num(s['command_time_s'], '.6f')} s, "
+                         f"predicted rest angle {num(s['rest_angle_deg'], '.4f')} deg")
         if "recorded_command_time_s" in s:
             lines.append(f"recorded  command instant {num(s['recorded_command_time_s'], '.6f')} s, "
                          f"rest angle {num(s['recorded_rest_angle_deg'], '.4f')} deg")
@@ -103,7 +113,8 @@ def _sample_period(t: np.ndarray, path: Path) -> float:
         raise InputError(f"{path}: column 'time_s', row {row}: times must increase")
     ts = float((t[-1] - t[0]) / (t.size - 1))
     worst = int(np.argmax(np.abs(steps - ts)))
-    if abs(steps[worst] - ts) > UNIFORM_TOLERANCE * ts:
+    resolution = float(np.spacing(np.max(np.abs(t))))  # ulp of the largest stamp [s]
+    if abs(steps[worst] - ts) > UNIFORM_TOLERANCE * ts + STAMP_ULPS * resolution:
         raise InputError(f"{path}: column 'time_s', row {worst + 3}: not evenly spaced "
                          f"(step {steps[worst]:.9g} s, mean {ts:.9g} s)")
     return ts
@@ -157,6 +168,19 @@ def replay(scenario: Scenario, input_path: Path, calibration_path: Path | None =
 
     target_deg = cfg.target_rad * DEG
     command_time = float(raw["command_time_s"])
+    rest_angle = float(raw["command_rest_angle_rad"]) * DEG
+    phase = np.asarray(raw["phase"]).astype(np.int64)
+    faulted = phase == int(_core.StopPhase.FAULT)
+    fire_time = np.asarray(raw["fire_time_s"], dtype=float).copy()
+    rest = np.asarray(raw["rest_angle_rad"], dtype=float) * DEG
+    # A faulted sample brakes at once: its command instant is the fault's and its rest angle a
+    # placeholder (the last angle), neither a prediction. A stop first commanded by the fault
+    # (no prediction before it) reports no command instant or rest angle, only the fault's time.
+    fire_time[faulted] = math.nan
+    rest[faulted] = math.nan
+    first = int(raw["command_sample"])
+    if first >= 0 and faulted[first]:
+        command_time = rest_angle = math.nan
     fed = np.asarray(raw["angle_rad"]) * DEG
     columns: dict[str, np.ndarray] = {
         "time_s": t,
@@ -165,10 +189,10 @@ def replay(scenario: Scenario, input_path: Path, calibration_path: Path | None =
         "speed_est_dps": np.asarray(raw["omega_est_rad_s"]) * DEG,
         "accel_est_dps2": np.asarray(raw["alpha_est_rad_s2"]) * DEG,
         "event_time_s": np.asarray(raw["event_time_s"]),
-        "fire_time_s": np.asarray(raw["fire_time_s"]),
-        "rest_angle_deg": np.asarray(raw["rest_angle_rad"]) * DEG,
+        "fire_time_s": fire_time,
+        "rest_angle_deg": rest,
         "command": np.asarray(raw["command_kind"]).astype(np.int64),
-        "phase": np.asarray(raw["phase"]).astype(np.int64),
+        "phase": phase,
         "flags": np.asarray(raw["decoder_flags"]).astype(np.int64),
         "target_deg": np.full(t.size, target_deg),
         "command_time_s": np.full(t.size, command_time),
@@ -185,9 +209,10 @@ def replay(scenario: Scenario, input_path: Path, calibration_path: Path | None =
         recorded_rest = float(finite[-1]) if stops.size and finite.size else math.nan
     status = raw["fault_status"]
     return ReplayResult(columns=columns, target_deg=target_deg, sample_period_s=ts, command_time_s=command_time,
-                        rest_angle_deg=float(raw["command_rest_angle_rad"]) * DEG,
+                        rest_angle_deg=rest_angle,
                         recorded_command_time_s=recorded_time, recorded_rest_angle_deg=recorded_rest,
-                        status="ok" if status == _core.Status.OK else status.name.lower())
+                        status="ok" if status == _core.Status.OK else status.name.lower(),
+                        fault_time_s=float(raw["fault_time_s"]))
 
 
 def replay_csv(scenario: Scenario, input_path: Path, csv_path: Path,

@@ -53,9 +53,9 @@ def recorded_run(runner, tmp_path, extra=(), keep=("time_s", "angle_meas_deg", "
     return log, cols
 
 
-def replay_json(runner, log, out, extra=()):
+def replay_json(runner, log, out, extra=(), exit_code=0):
     result = invoke(runner, ["replay", "--input", str(log), "--csv", str(out), "--json", *extra])
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == exit_code, result.output
     return json.loads(result.output)
 
 
@@ -135,9 +135,10 @@ def test_a_nan_sample_faults_and_brakes(runner, tmp_path):
     data = read(log)
     data["angle_meas_deg"][300] = ""
     write(log, data)
-    s = replay_json(runner, log, tmp_path / "r.csv")
+    s = replay_json(runner, log, tmp_path / "r.csv", exit_code=3)  # a fault, as `run` says
     assert s["status"] != "ok"
-    assert s["command_time_s"] == pytest.approx(0.3, abs=1e-9)  # braked at the faulted sample
+    assert s["fault_time_s"] == pytest.approx(0.3, abs=1e-9)  # braked at the faulted sample
+    assert s["command_time_s"] is None  # not a predicted command instant
     flags = read(tmp_path / "r.csv")["flags"]
     assert flags[300] != "0" and flags[299] == "0"
 
