@@ -17,6 +17,7 @@ from predstop import _core
 from predstop.metrics import StopMetrics, compute_metrics
 from predstop.mpc import MpcController, MpcParams
 from predstop.output import write_columns_csv, write_rows_csv
+from predstop.reach import FOLLOWING_ERROR, reached, target_band_rad
 from predstop.scenario import AUTO, CONTROLLERS, MODES, Scenario
 
 RAD = math.pi / 180.0
@@ -431,9 +432,14 @@ class RunResult:
     arrays: Mapping[str, np.ndarray]
     metrics: StopMetrics
     extras: Mapping[str, Any] = field(default_factory=dict)
-    status: str = "stopped"  # run status: stopped, not_stopped, fault:<reason>, brake_fault (run_status)
+    # run status: stopped, not_stopped, fault:<reason>, brake_fault (run_status), following_error (reach)
+    status: str = "stopped"
     fault_time_s: float = math.nan  # first faulted sample [s], NaN without a fault
     moves: Sequence[Mapping[str, Any]] = ()  # per-move rows (move_rows) when motion.moves > 1
+    # The last move's target neighbourhood (short, past) [deg] (predstop.reach), and the moves
+    # (1-based) that came to rest outside their own
+    target_band_deg: tuple[float, float] = (math.nan, math.nan)
+    following_error_moves: tuple[int, ...] = ()
 
     def summary(self) -> dict[str, Any]:
         """Flat metrics dict (JSON-ready)."""
@@ -447,10 +453,20 @@ class RunResult:
         return out
 
     def to_json(self) -> dict[str, Any]:
-        """summary() plus, for a sequence, "moves": one dict per move (move_rows)."""
+        """summary() plus the target's neighbourhood and, for a sequence, "moves": one dict per
+        move (move_rows)."""
         out = self.summary()
+        out.update(self.reach_json())
         if self.moves:
             out["moves"] = [dict(m) for m in self.moves]
+        return out
+
+    def reach_json(self) -> dict[str, Any]:
+        """The JSON fields of predstop.reach: target_band_deg [short, past] and, for a sequence,
+        following_error_moves."""
+        out: dict[str, Any] = {"target_band_deg": [_finite(v) for v in self.target_band_deg]}
+        if self.moves:
+            out["following_error_moves"] = list(self.following_error_moves)
         return out
 
     def columns(self) -> dict[str, np.ndarray]:
@@ -533,8 +549,30 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
         extras["mpc_failures"] = mpc.failures
     fault_time = float(raw["fault_time_s"])
     status = run_status(metrics.at_rest, fault_time, int(raw["fault_decoder_flags"]), raw["fault_status"])
+    band, missed = judge_reach(scenario, raw["moves"], arrays["theta_rad"], metrics.final_error_deg * RAD)
+    if status == STOPPED and missed:
+        status = FOLLOWING_ERROR
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
-                     target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time, moves=moves)
+                     target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time, moves=moves,
+                     target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed)
+
+
+def judge_reach(scenario: Scenario, moves: Sequence[Mapping[str, Any]], theta_rad: np.ndarray,
+                last_final_error_rad: float) -> tuple[tuple[float, float], tuple[int, ...]]:
+    """The last move's target neighbourhood (short, past) [rad] and the moves (1-based) whose
+    shaft came to rest outside their own (predstop.reach), from the engine's per-move results
+    (the last move's final error is the run's, `last_final_error_rad`, NaN when not at rest)."""
+    band = (math.nan, math.nan)
+    missed = []
+    for n, m in enumerate(moves):
+        error = last_final_error_rad if n == len(moves) - 1 else float(m["final_error_rad"])
+        target = float(m["target_rad"])
+        distance = target - float(theta_rad[int(m["first_sample"])])
+        band = target_band_rad(scenario, float(m["cruise_speed_rad_s"]), distance)
+        direction = math.copysign(1.0, distance if distance != 0.0 else float(m["cruise_speed_rad_s"]))
+        if math.isfinite(error) and not reached(error, direction, band):
+            missed.append(n + 1)
+    return band, tuple(missed)
 
 
 def _finite(x: float, scale: float = 1.0) -> float | None:
@@ -653,6 +691,7 @@ def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[st
         row["at_rest"] = summary["at_rest"]
         row["status"] = summary["status"]
         row["fault_time_s"] = summary["fault_time_s"]
+        row.update(r.reach_json())
         if r.moves:  # a sequence: its first and late moves, and every move
             row.update(sequence_summary(r.moves))
             row["moves"] = [dict(m) for m in r.moves]

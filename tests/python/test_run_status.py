@@ -65,9 +65,11 @@ def test_explicit_short_duration_wins_and_a_moving_shaft_has_no_final_error(runn
 
 def test_weak_brake_runs_until_at_rest_by_default(runner):
     result = runner.invoke(main, ["run", *WEAK_BRAKE, "--json"])
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == EXIT_NOT_STOPPED, result.output
     data = _json(result)
-    assert data["status"] == "stopped" and data["at_rest"] is True
+    # At rest, but far outside the target's neighbourhood: a following error, not a stop.
+    assert data["status"] == "following_error" and data["at_rest"] is True
+    assert data["final_error_deg"] > data["target_band_deg"][1]
     # It stops by viscous friction alone, far past the target: the overshoot is the final error.
     assert data["final_error_deg"] > 1000.0
     assert data["final_error_deg"] == pytest.approx(data["overshoot_deg"], abs=0.1)
