@@ -460,9 +460,10 @@ def _check_drive_model_samples(values: Mapping[str, Any]) -> None:
     span_key = max(("controller.model_dead_time_s", "controller.prediction_horizon_s"), key=lambda k: values[k])
     span = values[span_key]
     rate = values["simulation.sample_rate_hz"]
-    if span > 0.0 and span * rate > DRIVE_MODEL_MAX_SAMPLES:
+    # As the core counts them: τ / Ts with Ts = 1/f_s (0.1 s at 1e7 Hz is 1e6 + 1e-10 samples).
+    if span > 0.0 and span / (1.0 / rate) > DRIVE_MODEL_MAX_SAMPLES:
         raise ScenarioError("simulation.sample_rate_hz",
-                            f"must be <= {DRIVE_MODEL_MAX_SAMPLES / span:.6g} Hz with controller.predictor = drive: "
+                            f"must be < {DRIVE_MODEL_MAX_SAMPLES / span:.6g} Hz with controller.predictor = drive: "
                             f"the drive model steps through {span_key} = {span:g} s sample by sample, at most "
                             f"{DRIVE_MODEL_MAX_SAMPLES:.0e} samples (or controller.predictor = constant_speed)")
 

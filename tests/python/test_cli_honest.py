@@ -137,8 +137,11 @@ def test_identify_names_a_duplicated_column(runner, tmp_path):
 
 def test_an_absurd_sample_rate_names_its_key_and_bound(runner):
     line = one_line_error(runner.invoke(main, ["run", "--set", "simulation.sample_rate_hz=1e9"]),
-                          "simulation.sample_rate_hz", "<= 1e+07 Hz", "controller.prediction_horizon_s = 0.1 s")
+                          "simulation.sample_rate_hz", "< 1e+07 Hz", "controller.prediction_horizon_s = 0.1 s")
     assert "drive_model" not in line
+    # Counted as the core counts τ/Ts: 1e7 Hz is one sample too many, just below it is not.
+    one_line_error(runner.invoke(main, ["run", "--set", "simulation.sample_rate_hz=1e7"]), "simulation.sample_rate_hz")
+    load_scenario("paper", ["simulation.sample_rate_hz=9.9e6"])
     # The bound is the drive predictor's: the constant-speed one has none.
     load_scenario("paper", ["simulation.sample_rate_hz=1e9", "controller.predictor=constant_speed"])
 
