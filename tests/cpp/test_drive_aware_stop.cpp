@@ -288,6 +288,51 @@ TEST(DriveAwareStop, NonFiniteDriveSignalLatchesAFaultAndBrakes) {
   EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
 }
 
+// A drive signal lost after the stop is scheduled, while it brakes or once it holds is latched
+// as a lost estimate is (it was answered Ok Brake / Hold without a fault).
+TEST(DriveAwareStop, NonFiniteDriveSignalAfterTheStopIsScheduledOrDoneLatchesAFault) {
+  DriveAwareStopParams<double> p;
+  p.stop.target = 2.0;  // [rad]
+  p.drive.cruise_speed = 4.0;  // [rad/s]
+  DriveModel<double> truth;
+  ASSERT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+  DriveAwareStop<double> stop;
+  ASSERT_EQ(stop.configure(p), Status::Ok);
+  DriveState<double> s{};
+  const double ts = p.stop.sample_period;
+  int k = 0;
+  for (; k < 100000; ++k) {  // drive the model until the stop is scheduled
+    const Estimate<double> est{k * ts, s.angle, s.speed, truth.acceleration(s)};
+    if (stop.step(est, {s.reference, s.integral, s.current, 0.0}).kind == CommandKind::Brake)
+      break;
+    truth.propagate_sample(s, truth.drive_update(s));
+  }
+  ASSERT_EQ(stop.phase(), StopPhase::StopScheduled);
+  const Estimate<double> next{(k + 1) * ts, s.angle, s.speed, 0.0};
+  const Command<double> c = stop.step(next, {s.reference, NAN, s.current, 0.0});
+  EXPECT_EQ(c.kind, CommandKind::Brake);
+  EXPECT_EQ(c.status, Status::Fault);
+  EXPECT_EQ(stop.phase(), StopPhase::Fault);
+  EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal);
+  EXPECT_DOUBLE_EQ(c.fire_time, next.time);  // brakes now, not at the scheduled instant
+
+  DriveAwareStopParams<double> q;
+  q.stop.target = 0.05;  // too close: brakes at once
+  for (const bool rest : {false, true}) {
+    ASSERT_EQ(stop.configure(q), Status::Ok);
+    ASSERT_EQ(stop.step({0.0, 0.04, 2.4, 0.0}, {2.4, 0.0, 0.1, 0.0}).kind, CommandKind::Brake);
+    ASSERT_EQ(stop.phase(), StopPhase::Braking);
+    if (rest) {
+      ASSERT_EQ(stop.step({0.1, 0.06, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}).kind, CommandKind::Hold);
+      ASSERT_EQ(stop.phase(), StopPhase::Stopped);
+    }
+    const Command<double> d = stop.step({0.2, 0.06, 0.0, 0.0}, {0.0, 0.0, INFINITY, 0.0});
+    EXPECT_EQ(d.kind, CommandKind::Brake) << rest;
+    EXPECT_EQ(stop.phase(), StopPhase::Fault) << rest;
+    EXPECT_EQ(stop.fault_reason(), Status::NonFiniteDriveSignal) << rest;
+  }
+}
+
 TEST(DriveAwareStop, AbsurdFiniteSignalsFaultInsteadOfANonFiniteCommand) {
   DriveAwareStop<float> stop;
   DriveAwareStopParams<float> p;
@@ -325,6 +370,41 @@ TEST(CurrentObserver, TracksAnAcceleratingShaftAndFindsTheLoad) {
   EXPECT_FALSE(o.faulted());
   EXPECT_EQ(o.update(4.0, NAN, 0.1), Status::Fault);
   EXPECT_TRUE(o.faulted());
+}
+
+// Every non-finite parameter is refused, also one whose feature is off (narrowing without a
+// cruise bandwidth, the voltage model without a correction bandwidth): params() held NaN.
+TEST(CurrentObserver, RefusesANonFiniteParameterWhoseFeatureIsOff) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double CurrentObserverParams<double>::*field;
+    Status expected;
+  };
+  for (const Case& c : {Case{&CurrentObserverParams<double>::narrowing_time,
+                             Status::InvalidCruiseBandwidth},
+                        Case{&CurrentObserverParams<double>::resistance, Status::InvalidResistance},
+                        Case{&CurrentObserverParams<double>::back_emf, Status::InvalidBackEmf}}) {
+    for (const double bad : {nan, inf, -inf}) {
+      CurrentObserverParams<double> p;
+      ASSERT_EQ(p.cruise_bandwidth, 0.0);
+      ASSERT_EQ(p.current_correction_bandwidth, 0.0);
+      p.*c.field = bad;
+      CurrentObserver<double> o;
+      EXPECT_EQ(o.configure(p), c.expected) << bad;
+      EXPECT_FALSE(std::isnan(o.params().*c.field)) << bad;
+    }
+  }
+  CurrentObserverParams<double> p;  // finite values of an unused feature stay accepted
+  p.narrowing_time = 0.0;
+  p.resistance = 0.0;
+  p.back_emf = -1.0;
+  CurrentObserver<double> o;
+  EXPECT_EQ(o.configure(p), Status::Ok);
+  CurrentObserverParams<float> f;
+  f.narrowing_time = std::numeric_limits<float>::quiet_NaN();
+  CurrentObserver<float> of;
+  EXPECT_EQ(of.configure(f), Status::InvalidCruiseBandwidth);
 }
 
 TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
