@@ -1,4 +1,4 @@
-"""The side-by-side benchmark of predstop, in one run on one machine (DESIGN §4: ratios, never
+"""The side-by-side benchmark of predstop, in one run on one machine (docs/design.md §8: ratios, never
 absolute times alone):
 
   1. core step costs (Google Benchmark, bench/bench_core.cpp): predictive step vs PID step;

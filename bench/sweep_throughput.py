@@ -1,4 +1,4 @@
-"""Sweep throughput, side by side (DESIGN §4: ratios measured in one run): the whole pipeline of
+"""Sweep throughput, side by side (docs/design.md §8: ratios measured in one run): the whole pipeline of
 `predstop sweep` against the engine alone, over the same runs on the same number of processes.
 
   pipeline: wall time of `predstop sweep --runs N --jobs J --controllers predictive --csv …` as a

@@ -283,7 +283,7 @@ void bind_magnet_sensor(py::module_& m) {
 
   using MP = ps::MagnetSensorParams;
   py::class_<MP> mp(m, "MagnetSensorParams",
-                    "magnet path (DESIGN §3, eq. 11): field model, front end, magnet loss, "
+                    "magnet path (eq. 11): field model, front end, magnet loss, "
                     "decoder calibration; used when SensorParams.model is not IDEAL");
   mp.def(py::init<>())
       .def_readwrite("channels", &MP::channels,
@@ -516,7 +516,7 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("blend", &EC::blend, "BlendParams (off by default: brake mode)");
 
   py::class_<ps::Experiment>(m, "Experiment",
-                             "closed loop of DESIGN.md §2, entirely in C++; run() releases the "
+                             "closed loop (docs/design.md §3), entirely in C++; run() releases the "
                              "GIL, so use one Experiment per thread")
       .def(py::init([](const EC& config) {
              return translated([&] { return std::make_unique<ps::Experiment>(config); });

@@ -2732,7 +2732,7 @@ class CalibrationSource:
         ...
 class MagnetSensorParams:
     """
-    magnet path (DESIGN §3, eq. 11): field model, front end, magnet loss, decoder calibration; used when SensorParams.model is not IDEAL
+    magnet path (eq. 11): field model, front end, magnet loss, decoder calibration; used when SensorParams.model is not IDEAL
     """
     def __init__(self) -> None:
         ...
@@ -3773,7 +3773,7 @@ class ExperimentConfig:
         ...
 class Experiment:
     """
-    closed loop of DESIGN.md §2, entirely in C++; run() releases the GIL, so use one Experiment per thread
+    closed loop (docs/design.md §3), entirely in C++; run() releases the GIL, so use one Experiment per thread
     """
     def __init__(self, config: ExperimentConfig = ...) -> None:
         """

@@ -1,4 +1,4 @@
-"""Magnet sensor calibration (DESIGN §3 "Magnet (eq. 11)"): fit, decode, save and load.
+"""Magnet sensor calibration (eq. 11): fit, decode, save and load.
 
 ``calibrate(bx, by)`` fits the sensor model of one slow turn — a Heydemann ellipse (offsets, gain
 ratio, non-orthogonality), then a Fourier table (k <= 8) of the remaining angle error against a

@@ -2,7 +2,7 @@
 
 The magnet turns about its axis z; the sensor sits `air_gap_mm` above the top face, displaced
 `radial_offset_mm` from the axis along x, and reads the in-plane field (bx, by). A radial offset
-makes the two channels unequal: mostly a 2nd-harmonic angle error (DESIGN §3, eq. 11).
+makes the two channels unequal: mostly a 2nd-harmonic angle error (eq. 11).
 magpylib is optional and imported only here.
 """
 

@@ -1,4 +1,4 @@
-// Speed observers (DESIGN §3 "Velocity"): the tracking observer and the (θ, ω, α) Kalman filter
+// Speed observers: the tracking observer and the (θ, ω, α) Kalman filter
 // against a difference + first-order low-pass estimator at equal velocity lag; tracking of a
 // 1000 rad/s² ramp, outlier gating, latency compensation, faults. Sensor as in the `paper`
 // scenario: Ts = 1 ms, 0.05° rms angle noise.

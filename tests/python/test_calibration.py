@@ -75,7 +75,7 @@ def test_magpylib_cylinder_with_radial_offset():
     print(f"magpylib: raw atan2 peak error {raw / DEG:.3f} deg, calibrated "
           f"{calibrated_ref / DEG:.2e} deg (reference), {calibrated_time / DEG:.2e} deg "
           f"(time-linear); |B| {field_mt.min():.1f}-{field_mt.max():.1f} mT")
-    assert 0.3 * DEG <= raw <= 0.5 * DEG  # DESIGN: 0.5 mm at 2 mm gap → ≈ 0.4°
+    assert 0.3 * DEG <= raw <= 0.5 * DEG  # a 0.5 mm misalignment at a 2 mm gap → ≈ 0.4°
     assert calibrated_ref <= 0.05 * DEG
     assert calibrated_time <= 0.05 * DEG
 

@@ -1,6 +1,6 @@
 #pragma once
 //! \file drive_model.hpp
-//! The controller's model of the drive's own speed loop (DESIGN §6): the start ramp of the speed
+//! The controller's model of the drive's own speed loop: the start ramp of the speed
 //! reference, the PI speed loop with back-EMF feed-forward, saturation at the supply and
 //! conditional-integration anti-windup, the motor electrics L di/dt = V − R i − K_e ω and the
 //! mechanics J ω̇ = K_t i − B ω − T_c sgn ω − T_L (eq. 1–2) with a constant disturbance

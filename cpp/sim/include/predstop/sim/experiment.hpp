@@ -1,6 +1,6 @@
 #pragma once
 //! \file experiment.hpp
-//! The closed-loop experiment engine (DESIGN.md §2), entirely in C++. Every sample k, t_k = k·Ts:
+//! The closed-loop experiment engine (docs/design.md §3), entirely in C++. Every sample k, t_k = k·Ts:
 //!   plant.advance_to(t_k)          CVODE; stops exactly at the actuation instant in between
 //!   sensor.measure(t_k)            ideal model: θ_true(t_k − latency) + noise, quantized;
 //!                                  magnet model: raw field (bx, by) of θ_true(t_k − latency)
@@ -18,7 +18,7 @@
 //! is noise); until then the drive starts the move on its own (Drive commands). PID and callbacks
 //! see every sample.
 //!
-//! Ramp mode (DESIGN §3, Fig. 2–3): the ramp stop answers SpeedReference commands from the ramp
+//! Ramp mode (Fig. 2–3): the ramp stop answers SpeedReference commands from the ramp
 //! start on — ω_ref re-planned every sample from the remaining distance, with the inertia
 //! feed-forward J·dω_ref/dt that the drive adds to its speed loop — and Hold once at rest inside
 //! its hold band; that Hold is the latched stop: through τ_d the drive keeps the last ramp

@@ -1,6 +1,6 @@
 #pragma once
 //! \file magnet_decoding.hpp
-//! Setup of the decoder in the loop (DESIGN.md §2: decoder.decode(bx, by) → θ_meas, flags): its
+//! Setup of the decoder in the loop (docs/design.md §3: decoder.decode(bx, by) → θ_meas, flags): its
 //! calibration per MagnetSensorParams::calibration_source and its parameters.
 //!   none  — the nominal calibration: zero offsets, unit gain ratio, no phase error, no
 //!           harmonics, amplitude = MagnetField::nominal_amplitude(); the sensor's distortions

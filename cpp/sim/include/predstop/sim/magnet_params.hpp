@@ -1,6 +1,6 @@
 #pragma once
 //! \file magnet_params.hpp
-//! Configuration of the magnet sensor path (DESIGN.md §3, eq. 11: B(θ) = B0·sin(θ + φ)): the
+//! Configuration of the magnet sensor path (eq. 11: B(θ) = B0·sin(θ + φ)): the
 //! field model and its distortions or field table, the front end (field noise, ADC, channel
 //! skew), a magnet-loss event, and how the decoder in the loop is calibrated. SensorParams::model
 //! selects the model; these fields are used (and validated) only when it is not Ideal.
@@ -10,7 +10,7 @@
 //!   by = B0·(o_y + (1 + g)·w(θ_y + δ − π/2))      (w(ψ − π/2) = sin ψ for an ideal waveform)
 //! with offsets o, gain mismatch g, non-orthogonality δ (by leads bx by 90° + δ), harmonics h_k —
 //! the sensor model the decoder's calibration inverts (magnet_decoder.hpp). Offsets 1 % → 0.57°
-//! 1st-harmonic angle error, gain 1 % → 0.29° 2nd, h3 1 % → 0.57° 4th (DESIGN §3).
+//! 1st-harmonic angle error, gain 1 % → 0.29° 2nd, h3 1 % → 0.57° 4th.
 //! Table model: bx(θ), by(θ) over one turn (e.g. from magpylib), periodic cubic interpolation;
 //! the table is the field as read, the harmonic model's distortions do not apply to it.
 //! One channel (eq. 11): the x channel only, mounted so that it reads B0·sin(θ + φ):

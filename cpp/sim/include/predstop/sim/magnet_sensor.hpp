@@ -1,6 +1,6 @@
 #pragma once
 //! \file magnet_sensor.hpp
-//! The magnet sensor of the closed loop (DESIGN.md §2: sensor.sample(θ_true(t_k − latency)) →
+//! The magnet sensor of the closed loop (docs/design.md §3: sensor.sample(θ_true(t_k − latency)) →
 //! raw field (bx, by) + noise + quantization), the field-producing counterpart of AngleSensor
 //! behind the same record()/measure() pair. At sample time t:
 //!   θ_x = θ_true(t − latency − skew), θ_y = θ_true(t − latency)  (one channel: no skew)

@@ -1,10 +1,11 @@
 #pragma once
 //! \file paper.hpp
-//! The reference scenario `paper` (DESIGN.md §5): a small 12 V DC servo with a spring-applied
+//! The reference scenario `paper` (docs/design.md §7): a small 12 V DC servo with a spring-applied
 //! electromagnetic brake, a 12-bit magnetic angle sensor and a 1 kHz control loop, chosen so that
 //! the purely reactive stop overshoots 6–8°, as the source paper reports (≈ 7.3° here: 2.8° during
 //! the dead time, 0.6° during the brake lag, 3.8° braking distance, eq. 5). Every default of the
-//! simulation's configuration structs comes from here; each number has its unit and source.
+//! simulation's configuration structs comes from here; each number has its unit and source. How
+//! the tuned ones were chosen: docs/notes/paper-constants.md.
 
 namespace predstop::sim::paper {
 
@@ -12,7 +13,7 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDegree = kPi / 180.0;  //!< [rad]
 
 // --- mechanics (eq. 1–2) ------------------------------------------------------------------------
-//! J [kg·m²]: rotor + hub + a small flywheel/load (DESIGN §5).
+//! J [kg·m²]: rotor + hub + a small flywheel/load of a 22 mm class servo.
 inline constexpr double inertia_kgm2 = 5e-4;
 //! B [N·m·s/rad]: ball bearings + brush drag; small DC motor data sheets give 1e-6…1e-4.
 inline constexpr double viscous_nm_s_per_rad = 1e-5;
@@ -42,13 +43,13 @@ inline constexpr double bristle_stiffness_nm_per_rad = 30.0;
 inline constexpr double bristle_damping_nm_s_per_rad = 0.12;
 
 // --- brake: first-order lag after a dead time, friction-like contact ---------------------------
-//! Full brake torque T_b [N·m] (DESIGN §5): a miniature spring-applied brake.
+//! Full brake torque T_b [N·m]: a miniature spring-applied brake.
 inline constexpr double brake_torque_nm = 0.02;
-//! τ_b [s]: armature travel + coil decay of the brake (DESIGN §5).
+//! τ_b [s]: armature travel + coil decay of the brake.
 inline constexpr double brake_lag_s = 5e-3;
 //! z_b [rad]: pad deflection before sliding, like the LuGre bristle (0.006°).
 inline constexpr double brake_presliding_rad = 1e-4;
-//! τ_d [s]: command → bridge off and brake on (DESIGN §5): relay, driver and bus latency.
+//! τ_d [s]: command → bridge off and brake on: relay, driver and bus latency.
 inline constexpr double dead_time_s = 0.02;
 
 // --- load ---------------------------------------------------------------------------------------
@@ -56,9 +57,9 @@ inline constexpr double dead_time_s = 0.02;
 inline constexpr double load_torque_nm = 0.0;
 
 // --- drive: PI speed loop at the control rate ---------------------------------------------------
-//! Ts [s]: 1 kHz sensor/observer/controller/drive loop (DESIGN §5).
+//! Ts [s]: 1 kHz sensor/observer/controller/drive loop.
 inline constexpr double sample_period_s = 1e-3;
-//! Approach speed [rad/s] (DESIGN §5: ≈ 2.5), 23 rpm.
+//! Approach speed [rad/s]: 23 rpm, a slow positioning move.
 inline constexpr double cruise_speed_rad_s = 2.4;
 //! Start ramp [rad/s²]: 0.1 s to cruise, needing J·25 = 12.5 mN·m.
 inline constexpr double start_acceleration_rad_s2 = 25.0;
@@ -69,10 +70,10 @@ inline constexpr double speed_ki_v_per_rad = 5.0;
 //! Stop logic armed once under way [rad/s]: 10 % of cruise, > 10× the ω̂ noise at rest.
 inline constexpr double stop_arm_speed_rad_s = 0.25;
 
-// --- sensor: diametric magnet + Hall/MR angle sensor (DESIGN §3) ---------------------------------
+// --- sensor: diametric magnet + Hall/MR angle sensor ------------------------------------------
 //! Latency [s]: conversion + filter delay of an integrated angle sensor (5 µs–2 ms).
 inline constexpr double sensor_latency_s = 1e-4;
-//! White noise [rad]: 0.05° rms (DESIGN §5).
+//! White noise [rad]: 0.05° rms, an integrated Hall/MR angle sensor.
 inline constexpr double sensor_white_noise_rms_rad = 0.05 * kDegree;
 //! Colored noise [rad]: 0.01° rms slow drift (temperature, stray fields).
 inline constexpr double sensor_colored_noise_rms_rad = 0.01 * kDegree;
@@ -82,29 +83,27 @@ inline constexpr double sensor_colored_noise_time_s = 0.02;
 inline constexpr double sensor_spike_probability = 0.0;
 //! Spike size when enabled [rad]: 1°, an EMI burst.
 inline constexpr double sensor_spike_amplitude_rad = 1.0 * kDegree;
-//! Resolution [bit]: 4096 counts/rev, 0.088° LSB (DESIGN §5).
+//! Resolution [bit]: 4096 counts/rev, 0.088° LSB.
 inline constexpr int sensor_resolution_bits = 12;
 
 // --- motor-current measurement (shunt + amplifier + ADC of the drive) --------------------------
 //! White noise [A]: 5 mA rms, a 12-bit shunt front end with a little switching ripple (0.2 % of
 //! the 2.5 A range); through K_t/J it is 0.2 rad/s² of acceleration noise.
 inline constexpr double current_noise_rms_a = 5e-3;
-//! Offset [A]: 0.5 mA left after the drive's zero-current calibration at power-up (bridge off,
-//! 1000 samples average the 5 mA noise to 0.16 mA; the rest is amplifier drift). The
-//! drive-aware stop reads an offset as an acceleration: ≈ +0.01° per mA at 400 °/s.
+//! Offset [A]: 0.5 mA left after the drive's zero-current calibration at power-up (amplifier drift).
 inline constexpr double current_offset_a = 5e-4;
 //! ADC resolution [bit]: 12 bits, the usual MCU ADC.
 inline constexpr int current_adc_bits = 12;
 //! ADC range ±[A]: 2.5 A, 3.4× the start-ramp current (0.73 A); LSB 1.2 mA.
 inline constexpr double current_full_scale_a = 2.5;
 
-// --- magnet path: diametric magnet, two-channel Hall/MR front end (DESIGN §3, eq. 11) ----------
+// --- magnet path: diametric magnet, two-channel Hall/MR front end (eq. 11) ---------------------
 //! B0 [T]: in-plane field of a 6 mm × 2.5 mm, 1.2 T diametric NdFeB disc 2 mm above its face
 //! (magpylib, cli/predstop/magnet_field.py: 82 mT).
 inline constexpr double magnet_amplitude_t = 0.082;
 //! White noise per field channel [T]: 0.049° rms angle-equivalent at B0, like the angle sensor.
 inline constexpr double magnet_field_noise_rms_t = 7e-5;
-//! ADC resolution per channel [bit] (DESIGN §5: 12-bit sensor).
+//! ADC resolution per channel [bit]: a 12-bit sensor front end.
 inline constexpr int magnet_adc_bits = 12;
 //! ADC full scale ±[T]: 2.4 × B0, so a field twice too strong (the decoder's upper band) is
 //! still converted, not clipped. LSB 98 µT = 0.068° at B0.
@@ -112,118 +111,68 @@ inline constexpr double magnet_adc_full_scale_t = 0.2;
 //! Single-channel mounting phase φ of eq. 11 [rad]: −45°, so the 90° move spans the middle of
 //! the monotonic asin branch.
 inline constexpr double magnet_single_channel_phase_rad = -45.0 * kDegree;
-//! Readings of the calibration turn: one revolution, 0.5° apart. calibrate() wants the turn
-//! closed within 1.5 steps (0.75°), far beyond the 0.05° reading noise (at 0.1° steps the noise
-//! alone would fail the check now and then); 720 readings average the noise to 0.004° per
-//! Fourier coefficient.
+//! Readings of the calibration turn: one revolution, 0.5° apart (calibrate() wants the turn
+//! closed within 1.5 steps; 720 readings average the noise to 0.004° per Fourier coefficient).
 inline constexpr int magnet_calibration_samples = 720;
 
 // --- observer, controllers and move -------------------------------------------------------------
 //! Tracking-observer bandwidth [rad/s]: 5× the speed loop, bw·Ts = 0.1.
 inline constexpr double observer_bandwidth_rad_s = 100.0;
-//! Low-pass on dω̂/dt [s]: (tf + Ts)·bw = 10.1, well above the damping limit 2 (at 2.1 the ω̂
-//! ripple was 0.03 rad/s and the MPC baseline limit-cycled).
+//! Low-pass on dω̂/dt [s]: (tf + Ts)·bw = 10.1, well above the damping limit 2.
 inline constexpr double observer_acceleration_filter_s = 0.1;
-//! Kalman observer (observer kind Kalman): white-jerk spectral density q [rad²/s⁵]. Swept
-//! 1e3…1e6 over 200 seeds: 1e4 is the best predictive p99 on paper/paper-fast with the MPC and
-//! the ramp well damped; larger q passes more noise into ω̂ (predictive p99 1.4° at 1e5 on
-//! paper-fast).
+//! Kalman observer (observer kind Kalman): white-jerk spectral density q [rad²/s⁵], the best
+//! predictive p99 of a sweep over 1e3…1e6 (docs/notes/paper-constants.md).
 inline constexpr double kalman_jerk_psd_rad2_s5 = 1e4;
 //! Kalman observer: measurement noise r [rad²] = (0.05°)², the sensor's white noise.
 inline constexpr double kalman_measurement_noise_rad2 =
     sensor_white_noise_rms_rad * sensor_white_noise_rms_rad;
-//! Kalman observer: prior σ of ω at lock [rad/s]. Every move starts at rest, so a loose prior
-//! (the core's 100 rad/s) only lets the first samples' noise through as a speed of ≈ 1 rad/s,
-//! which arms the stop controllers at rest; 0.1 rad/s is 4× below their arming speed.
+//! Kalman observer: prior σ of ω at lock [rad/s]: every move starts at rest; 4× below the stop
+//! controllers' arming speed, so the first samples' noise does not arm them.
 inline constexpr double kalman_initial_speed_std_rad_s = 0.1;
 //! Kalman observer: prior σ of α at lock [rad/s²], the same reasoning (the start ramp is 25).
 inline constexpr double kalman_initial_acceleration_std_rad_s2 = 1.0;
-//! Current-input observer bandwidth [rad/s]: the acceleration comes from the measured current,
-//! so the loop only has to remove the model's residual; a lower bandwidth than the tracking
-//! observer's passes less angle noise into ω̂ (bw·Ts = 0.03). Over 300 envelope runs
-//! (30–400 °/s, 5–720°) the drive-aware p99 was 0.16° at 60 rad/s, 0.11° at 30 and 20.
+//! Current-input observer bandwidth [rad/s]: the current gives the acceleration, so the loop only
+//! removes the model's residual (bw·Ts = 0.03; docs/notes/paper-constants.md).
 inline constexpr double current_observer_bandwidth_rad_s = 30.0;
-//! Narrowing of that pole while the shaft keeps moving [rad/s], [s]: 30 → 15 rad/s at 0.3 s.
-//! Before the current came from the voltage model, the measured current's white noise (5 mA,
-//! 0.2 rad/s² a sample) made a narrow pole worse at 250 Hz (p99 0.117 → 0.135°); with it the
-//! 250 Hz envelope sweeps (seeds 11/1/3/7) went 0.099/0.098/0.093/0.087° → 0.088/0.086/0.090/0.079°.
-//! With an unknown plant (J ±30 %, load ±3 mN·m, `--seed 3`, monitor off) an ungated narrow pole
-//! followed the model's error more slowly (p99 10.4° → 12.6°); since the pair widens back with
-//! the d gate's share it is 10.5° (p50 1.01°, p95 6.6°, as with the wide pole).
+//! Narrowing of that pole while the shaft keeps moving [rad/s], [s]: 30 → 15 rad/s at 0.3 s
+//! (docs/notes/paper-constants.md).
 inline constexpr double current_observer_cruise_bandwidth_rad_s = 15.0;
 inline constexpr double current_observer_narrowing_time_s = 0.3;
 //! Current observer: the disturbance state's own pole [rad/s]; 0 = a triple pole at the bandwidth.
-//! With the plant's model known the unexplained acceleration is slow, and a d pole at 2 instead
-//! of 30 rad/s halves the angle noise in ω̂ (0.42 → 0.19 °/s rms at 1 kHz): the envelope sweeps
-//! (`predstop sweep --runs 300 --vary motion.speed_dps=30:400 --vary motion.target_deg=5:720`,
-//! seeds 1/3/7) went from p99 0.105/0.125/0.099° to 0.069/0.070/0.071° with the breakaway below.
-//! The price is an unknown load's slower answer (time constant ~0.5 s instead of ~0.1 s).
+//! A known plant leaves d̂ little to do: halves the angle noise in ω̂ (docs/notes/paper-constants.md).
 inline constexpr double current_observer_disturbance_bandwidth_rad_s = 2.0;
 //! Current observer: innovations' mean (in its σ) beyond which the d pole widens [1].
 inline constexpr double current_observer_disturbance_gate = 4.5;
-//! Current observer: from the breakaway until |ω̂| reaches this, d̂ is held [rad/s]. The
-//! observer's friction is the Stribeck curve at ω̂ and has neither the plant's presliding nor its
-//! dynamic friction: ω̂ lags by up to 1.3 °/s 30 ms into a start, and a d̂ that learned that lag
-//! kept ω̂ 0.1 °/s high for ~1 s (stops 0.02–0.04° short for commands 0.4–1.7 s into the move,
-//! noise-free). 5 ω_s, past the Stribeck region; the envelope's slowest moves (30 °/s) pass it.
+//! Current observer: from the breakaway until |ω̂| reaches this, d̂ is held [rad/s]: 5 ω_s, past
+//! the Stribeck region the observer's friction curve lacks (docs/notes/paper-constants.md).
 inline constexpr double current_observer_disturbance_hold_speed_rad_s = 0.5;
-//! Current observer: d̂ is also held for this long from the breakaway [s]. A 300 °/s ramp passes
-//! ω_h within 20 ms, while the start's lag of ω̂ (−1.3 °/s at 40 ms, −0.14 °/s at 120 ms) decays
-//! with the wide pole over ~4/bw; d̂ learned the rest, and commands 0.25–0.45 s into a 300 °/s
-//! move stopped 0.031–0.042° short (noise-free, 250 Hz); with 0.2 s 0.002–0.010°. 0.15 s was as
-//! good on the envelope, but the nominal 250 Hz sequences with adaptation on came to 0.092°
-//! against 0.081° at 0.2 s (off: 0.067 / 0.073°; 200 seeds, moves 6–10).
+//! Current observer: d̂ is also held for this long from the breakaway [s], while the start's lag of
+//! ω̂ decays with the wide pole (docs/notes/paper-constants.md).
 inline constexpr double current_observer_disturbance_hold_time_s = 0.2;
 //! Current observer: the measured current corrects the voltage model's through a filter at this
-//! [rad/s]. At 250 Hz (seeds 11/1/3/7 of the envelope sweep, with the narrowing and the hold)
-//! ω_c = 5 / 2 / 1 / 0.5 / 0.25 gave p99 up to 0.110 / 0.099 / 0.098 / 0.090 / 0.089°; R's
-//! thermal drift (0.4 %/K) and the offset are slow, and d̂ takes what is faster.
+//! [rad/s]: R's thermal drift and the offset are slow (docs/notes/paper-constants.md).
 inline constexpr double current_observer_correction_bandwidth_rad_s = 0.5;
-//! Braking learner: σ of the spring-back once at rest [rad]. The brake pads (presliding 0.1 mrad)
-//! and the bearings' bristles (T_s/σ0 = 0.1 mrad) let the shaft settle back by ~0.2–0.3 mrad; the
-//! fit without it learned a +0.32 rad/s² too high from a 60 °/s stop (noise-free, true model),
-//! with it +0.05. Mismatch sequences at random speeds 60–300 °/s, moves 6–10 p99 over seeds
-//! 1–60 pooled: 0.306° without, 0.227° with (constant speed: 0.100 / 0.096°).
+//! Braking learner: σ of the spring-back once at rest [rad]: the pads' and bearings' presliding,
+//! ~0.2–0.3 mrad (docs/notes/paper-constants.md).
 inline constexpr double learner_settle_prior_std_rad = 3e-4;
-//! Braking learner: random-walk σ of a per stop [rad/s²] (the core's default: 0.1). Beside the
-//! trend a constant plant needs little, and at the mismatch plant's a = 23 rad/s² a 290 °/s stop
-//! pays 1.4° per rad/s² of its belief. Mismatch sequences, moves 6–10 p99 per seed set 1–20, …,
-//! 101–120 at random speeds 60–300 °/s: 0.1 → 0.171/0.219/0.193/0.233/0.241/0.215° (pooled
-//! 0.218°), 0.03 → 0.150/0.173/0.181/0.162/0.206/0.197° (0.188°); at constant speed (seeds 1–60)
-//! 0.072/0.085/0.106° → 0.071/0.090/0.082°; fade 2 %/move max 0.161 → 0.159°.
+//! Braking learner: random-walk σ of a per stop [rad/s²] (the core's default: 0.1); a constant plant
+//! needs little beside the trend (docs/notes/paper-constants.md).
 inline constexpr double learner_deceleration_drift_std_rad_s2 = 0.03;
 //! Drive-aware stop: look-ahead for the averaged command instant beyond the next sample [s].
 inline constexpr double prediction_horizon_s = 0.1;
 //! Drive-aware stop: the command instant's average starts this long after the move's first
-//! prediction [s]. 250 Hz envelope sweep, seeds 1–24 (7200 runs, with a 0.15 s hold time): pooled
-//! p99 0.092 → 0.086°, the worst seed 0.109 → 0.101°; a 300 °/s, 20° move (command at 0.145 s):
-//! rms 0.068 → 0.050° (0.13 s: worse on the first seeds).
+//! prediction [s], past the observer's start transient (docs/notes/paper-constants.md).
 inline constexpr double fire_time_average_delay_s = 0.1;
-//! Predictive stop: time constant of the averaged command instant t + τ [s]. A single sample's
-//! prediction scatters by ≈ (θ̂ error + 0.08 s·ω̂ error)/ω ≈ 0.8 ms (0.1° of travel); averaging
-//! over 30 ms halves that. It needs the ε̂ term of eq. 8: at the command the speed loop is still
-//! settling (ω̇ ≈ −0.45 rad/s², the PI zero at 5 rad/s), so with ε = 0 the prediction drifts and
-//! the average lags (mean error −0.05°); longer averages lag even with ε̂ (−0.08° at 50 ms).
-//! With the drive-aware predictor (the default) the predicted instant is stationary, so a longer
-//! average no longer lags: 60 ms gives the envelope p99 0.11° against 0.20° at 30 ms and 0.48°
-//! without averaging (300 runs, 30–400 °/s, 5–720°). The constant-speed predictor preferred 30 ms.
+//! Predictive stop: time constant of the averaged command instant t + τ [s]: one sample's
+//! prediction scatters by ≈ 0.8 ms (docs/notes/paper-constants.md).
 inline constexpr double predictive_fire_time_filter_s = 0.06;
-//! Predictive stop: spring-back at rest per braking torque C [rad/(N·m)]. Once at rest the brake
-//! pads (T_b/z_b = 200 N·m/rad) and the bearings' bristles (σ0 = 30 N·m/rad), deflected by the
-//! braking torque J·a = 0.022 N·m, relax: the shaft settles back 0.0044–0.0046° (7.8e-5 rad)
-//! after its peak, measured noise-free at 40 / 137.5 / 380 °/s, both directions (the elastic
-//! bound 1/(k_b + σ0) = 4.3e-3 rad/(N·m) gives 0.0055°: LuGre contacts unload stiffer).
+//! Predictive stop: spring-back at rest per braking torque C [rad/(N·m)]: the pads and bearings
+//! relax by 0.0044–0.0046° from J·a = 0.022 N·m, measured noise-free (docs/notes/paper-constants.md).
 inline constexpr double predictive_rest_compliance_rad_per_nm = 3.5e-3;
 //! |ω̂| the stop controllers call "at rest" [rad/s]: > 3× the ω̂ noise.
 inline constexpr double controller_rest_speed_rad_s = 0.05;
-//! Ramp mode (Fig. 2–3): deceleration a_r of the reference ramp [rad/s²]. Two limits: (1) the
-//! observer's speed estimate lags a deceleration step by up to 2·a_r/bw (0.14 rad/s here),
-//! decaying with tf as its α̂ feed-forward settles, and the speed loop passes that on to ω;
-//! (2) re-planning ω_ref = √(2a_r e) from the estimated remaining distance e closes a position
-//! loop of gain a_r/ω_ref [1/s] (√(2a_r/band) in the final band), which must stay below the
-//! 20 rad/s speed loop. 7 rad/s² keeps the mean speed error near 2.5 % of cruise and the gain
-//! <= 12 1/s (the brake's own 40 rad/s² would lag by 0.8 rad/s). Ramp from cruise: 0.41 rad,
-//! 0.34 s.
+//! Ramp mode (Fig. 2–3): deceleration a_r of the reference ramp [rad/s²]: ≈ 2.5 % mean speed error,
+//! the re-planning loop's gain ≤ 12 1/s below the 20 rad/s speed loop (docs/notes/paper-constants.md).
 inline constexpr double ramp_deceleration_rad_s2 = 7.0;
 //! Ramp mode: remaining distance of the linear final approach [rad] (5.7°), entered at
 //! ω_ref = 1.2 rad/s; slope √(2a_r/band) = 12 1/s, time constant 85 ms.
@@ -236,27 +185,20 @@ inline constexpr double target_rad = 90.0 * kDegree;
 // --- brake supervision: deceleration monitoring of the stop (IEC 61800-5-2 SS1) ----------------
 //! The drive checks every brake stop (brake_supervision.hpp): on in the reference run.
 inline constexpr bool brake_monitor_on = true;
-//! Required share of the expected deceleration [1]. A healthy stop decelerates at
-//! (T_b + T_c)/J = 44 rad/s², a brake at 30 % of its torque at 16 rad/s² (36 %): 0.68 puts the
-//! threshold (30 rad/s²) midway, 3.5 standard deviations of the first judgement (≈ 4 rad/s²
-//! here) from either. At 0.5 a fifth of the 30 % brakes read above it at the first judgement.
+//! Required share of the expected deceleration [1]: the threshold (30 rad/s²) midway between a
+//! healthy brake's 44 and a 30 % brake's 16 rad/s² (docs/notes/paper-constants.md).
 inline constexpr double brake_monitor_fraction = 0.68;
-//! How long the brake acts at full torque before the monitor's first judgement [s]: 18.5 ms, so
-//! that the first judgement falls within 20 ms after τ_d + τ_b whatever the phase of the fire
-//! time within the 1 ms sample (and the 0.1 ms age of the sample). A heavier or noisier drive
-//! needs a longer one (scenarios heavy, noisy).
+//! How long the brake acts at full torque before the monitor's first judgement [s]: within 20 ms
+//! after τ_d + τ_b whatever the fire time's phase in the sample; heavier or noisier drives need more.
 inline constexpr double brake_monitor_window_s = 0.0185;
 //! How far before the actuation the monitor's fit of the angle reaches back [s]: 60 ms of the
-//! approach (40 ms before the fire time) pin down the speed the brake has to remove (40 ms:
-//! ≈ 5 rad/s² rms at the first judgement instead of 4.4).
+//! approach pin down the speed the brake has to remove.
 inline constexpr double brake_monitor_history_s = 0.06;
-//! Bandwidth of the safety channel's own speed estimate [rad/s] (a tracking observer on the angle
-//! measurement, independent of the control observer): the direction of the stop, its rest, the
-//! speed motor braking acts against, and the outlier gate of the monitor's samples.
+//! Bandwidth of the safety channel's own speed estimate [rad/s]: a tracking observer on the angle,
+//! independent of the control observer (direction, rest, motor braking, outlier gate).
 inline constexpr double brake_monitor_bandwidth_rad_s = 150.0;
-//! Outlier gate of the safety channel's observer [rad]: 1°, 20× the sensor's noise and 7× the
-//! travel of one sample at cruise; a spike (an EMI burst, 1–10°) would otherwise read as a
-//! deceleration step.
+//! Outlier gate of the safety channel's observer [rad]: 1°, 20× the sensor's noise and 7× a sample's
+//! travel at cruise, so a spike does not read as a deceleration step.
 inline constexpr double brake_monitor_outlier_gate_rad = 1.0 * kDegree;
 //! Motor braking torque on a BrakeFault [N·m]: 0 = off in the reference run (the stop is the
 //! brake's; motor braking is the drive's option, e.g. 0.02 = the brake's own torque).

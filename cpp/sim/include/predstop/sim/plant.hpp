@@ -12,7 +12,7 @@
 //!   u̇_b = (ω − |ω| u_b)/z_b,  T_brake = T_b u_b                  (brake contact, see below)
 //!   Ẇ_f = T_f ω,  Ẇ_b = T_brake ω                                 (work done by friction/brake)
 //!
-//! DESIGN.md writes the LuGre law as ż = ω − σ0|ω|z/g with g in torque units; with g = S/σ0 in rad,
+//! The 1995 paper writes the LuGre law as ż = ω − σ0|ω|z/g with g in torque units; with g = S/σ0 in rad,
 //! as here, both are the same equation.
 //!
 //! Brake contact: the brake is a dry-friction contact whose sliding torque is the lagged level T_b

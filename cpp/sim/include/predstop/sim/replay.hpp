@@ -1,7 +1,7 @@
 #pragma once
 //! \file replay.hpp
 //! Replay of a recorded sensor log through the real-time pipeline of the core, sample by sample
-//! and entirely in C++ (DESIGN §6 "Recorded logs"): the decoder (when raw field samples bx, by are
+//! and entirely in C++ (docs/design.md §3): the decoder (when raw field samples bx, by are
 //! given, else the recorded angle), the configured observer, and the predictive stop with the
 //! configuration's controller belief (constant-speed, eq. 12–16, or drive-aware). It runs the
 //! same per-sample rules as the experiment engine (experiment.hpp): the stop is armed once ω̂

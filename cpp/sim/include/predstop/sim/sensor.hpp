@@ -1,6 +1,6 @@
 #pragma once
 //! \file sensor.hpp
-//! The sensor configuration and the ideal angle sensor of the closed loop (DESIGN.md §2:
+//! The sensor configuration and the ideal angle sensor of the closed loop (docs/design.md §3:
 //! sensor.sample(θ_true(t_k − latency))): true angle delayed by the latency, plus white Gaussian
 //! noise, colored noise and rare spikes (angle_disturbance.hpp), then quantized to N bits per
 //! revolution. The output is the unwrapped measured angle the observer consumes.
