@@ -33,7 +33,8 @@ sys.path.insert(0, str(HERE))
 
 import plant_vs_scipy  # noqa: E402
 
-from predstop import __version__, _core, experiments, sweep  # noqa: E402
+from predstop import __version__, _core, experiments  # noqa: E402
+from predstop.sweep import run_sweep  # noqa: E402
 from predstop.scenario import load_scenario  # noqa: E402
 
 CONTROLLERS = ("reactive", "pid", "predictive", "mpc")
@@ -123,7 +124,7 @@ def main() -> None:
     ours_total = sum(c["predstop_median_s"] for c in plant)
 
     print(f"Monte Carlo, {args.runs} runs x {len(CONTROLLERS)} controllers ...", flush=True)
-    mc = sweep.run_sweep(load_scenario("paper"), runs=args.runs, jobs=args.jobs, controllers=CONTROLLERS)
+    mc = run_sweep(load_scenario("paper"), runs=args.runs, jobs=args.jobs, controllers=CONTROLLERS)
     summary = {s["controller"]: s for s in mc.summary}
     reduction = 100.0 * (1 - summary["predictive"]["overshoot_deg_mean"] / summary["reactive"]["overshoot_deg_mean"])
 

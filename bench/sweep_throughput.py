@@ -43,12 +43,13 @@ TARGET_S = 30.0  # 10^4 runs of paper (predictive only) on 2 cores [s]
 
 def _engine_worker(args: tuple[str, int, int]) -> tuple[float, int]:
     """Engine-only seconds of runs [start, stop) of the sweep (configs built first, untimed)."""
-    from predstop import _core, experiments, sweep
+    from predstop import _core, experiments
+    from predstop.sweep import draw_case
     from predstop.scenario import load_scenario
 
     name, start, stop = args
     scenario = load_scenario(name)
-    configs = [experiments.build_config(sweep.draw_case(scenario, i, {})[0], "predictive", "brake")
+    configs = [experiments.build_config(draw_case(scenario, i, {})[0], "predictive", "brake")
                for i in range(start, stop)]
     elapsed = cpu = 0.0
     for cfg in configs:

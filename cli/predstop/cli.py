@@ -193,22 +193,22 @@ def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs
           as_json: bool, scheduler: str | None) -> None:
     """Monte Carlo over seeds and varied keys; p50/p95/p99 of |final error| and overshoot over the
     runs that stopped, and a count of each status. Rows stream to --csv as they finish."""
-    from predstop import sweep as sweep_api
+    from predstop.sweep import collect, format_summary, iter_sweep, parse_vary
     from predstop.output import rows_csv_writer
 
     names = _controllers(controllers)
     scenario = _load(scenario_name, overrides, seed)
-    ranges = sweep_api.parse_vary(vary)
-    batches = sweep_api.iter_sweep(scenario, runs, jobs, ranges, names, mode, scheduler)  # checks the cases
+    ranges = parse_vary(vary)
+    batches = iter_sweep(scenario, runs, jobs, ranges, names, mode, scheduler)  # checks the cases
     writer = rows_csv_writer(csv_path) if csv_path is not None else contextlib.nullcontext(None)
     with writer as write, click.progressbar(length=runs * len(names), label="sweep", file=sys.stderr,
                                             show_pos=True) as bar:
-        result = sweep_api.collect(batches, names, progress=bar.update, on_rows=write, keep_rows=False)
+        result = collect(batches, names, progress=bar.update, on_rows=write, keep_rows=False)
     if as_json:
         click.echo(json.dumps({"scenario": scenario.name, "runs": runs, "summary": result.summary},
                               indent=2, sort_keys=True))
     else:
-        click.echo(sweep_api.format_summary(result.summary))
+        click.echo(format_summary(result.summary))
 
 
 @main.command()

@@ -34,6 +34,10 @@ STOPPED = "stopped"
 
 @dataclass(frozen=True)
 class SweepResult:
+    """A sweep's rows (one dict per run and controller, in run order; empty with keep_rows=False)
+    and its summary (one dict per controller: runs, stopped, excluded, statuses, p50/p95/p99 of
+    |final error| and of the overshoot over the stopped runs, means)."""
+
     rows: list[dict[str, Any]]  # one per (run, controller)
     summary: list[dict[str, Any]]  # one per controller
 

@@ -12,7 +12,7 @@ import pytest
 
 distributed = pytest.importorskip("distributed", reason="the distributed extra (pip install predstop[distributed])")
 
-from predstop import sweep  # noqa: E402
+from predstop.sweep import iter_sweep, parse_vary  # noqa: E402
 from predstop.output import rows_csv_writer  # noqa: E402
 from predstop.scenario import load_scenario  # noqa: E402
 
@@ -50,11 +50,11 @@ def test_cluster_sweep_is_byte_identical_to_the_local_pool(cluster, local_csv, t
 
 def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_run(cluster, local_csv, tmp_path):
     scenario = load_scenario("paper")
-    ranges = sweep.parse_vary(["plant.inertia_kgm2=4.5e-4:5.5e-4"])
+    ranges = parse_vary(["plant.inertia_kgm2=4.5e-4:5.5e-4"])
     client = distributed.Client(cluster.scheduler_address, set_as_default=False)
     try:
         pids = client.run(os.getpid)
-        batches = sweep.iter_sweep(scenario, 24, 1, ranges, ("predictive", "reactive"), None,
+        batches = iter_sweep(scenario, 24, 1, ranges, ("predictive", "reactive"), None,
                                    scheduler=cluster.scheduler_address)
         out = tmp_path / "killed.csv"
         killed = None
@@ -107,5 +107,5 @@ def test_an_invalid_drawn_case_is_named_before_any_work(cluster):
 
     scenario = load_scenario("paper")
     with pytest.raises(SweepCaseError, match="run 0: motion.target_deg"):
-        sweep.iter_sweep(scenario, 5, 1, {"motion.target_deg": (-20.0, -10.0)}, ("predictive",),
+        iter_sweep(scenario, 5, 1, {"motion.target_deg": (-20.0, -10.0)}, ("predictive",),
                          scheduler=cluster.scheduler_address)
