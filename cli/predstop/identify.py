@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import tomli_w
 
 from predstop import _core
 from predstop.experiments import build_config
@@ -154,10 +155,8 @@ class Identification:
         ]
         for note in self.notes:
             lines.append(f"# {note}")
-        lines += ["", f"extends = {_toml_string(self.base)}", "", "[controller]"]
-        for key, value in self.model_keys.items():
-            lines.append(f"{key} = {value!r}")
-        return "\n".join(lines) + "\n"
+        body = tomli_w.dumps({"extends": self.base, "controller": {k: float(v) for k, v in self.model_keys.items()}})
+        return "\n".join(lines) + "\n\n" + body
 
     def format_table(self) -> str:
         """Human-readable report."""
@@ -186,10 +185,6 @@ class Identification:
 
 def _pm(q: Quantity, fmt: str, scale: float = 1.0) -> str:
     return f"{q.value * scale:{fmt}} ± {Z95 * q.std * scale:.2g}"
-
-
-def _toml_string(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
 def read_stops(path: Path) -> list[StopLog]:

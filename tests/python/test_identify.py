@@ -5,6 +5,7 @@ written fragment stops on target; the bindings of the core learner; bad input â†
 import csv
 import json
 import math
+import tomllib
 
 import numpy as np
 import pytest
@@ -316,3 +317,19 @@ def test_the_bound_gates_carry_a_change_only_where_it_stands_out():
     assert _core.acceleration_noise_gain(op) > 0.0
     op.bandwidth = -1.0
     assert _core.acceleration_noise_gain(op) == 0.0
+
+
+def test_the_written_scenario_is_toml_whatever_the_base_s_name(logs, tmp_path):
+    # A base file whose path needs escaping in TOML (a quote, a backslash): the written scenario
+    # parses back to the same base and the identified keys.
+    folder = tmp_path / 'odd "name" \\ here'
+    folder.mkdir()
+    base = folder / "base.toml"
+    base.write_text('extends = "paper"\n', encoding="utf-8")
+    out = tmp_path / "model.toml"
+    result = invoke(CliRunner(), ["identify", "--input", str(logs[1]), "--output", str(out),
+                                  "--scenario", str(base), "--json"])
+    assert result.exit_code == 0, result.output
+    data = tomllib.loads(out.read_text(encoding="utf-8"))
+    assert data["extends"] == str(base)
+    assert {f"controller.{k}": v for k, v in data["controller"].items()} == json.loads(result.output)["model_keys"]
