@@ -1,0 +1,100 @@
+"""MkDocs hook (mkdocs.yml `hooks:`): the manual's tables that are generated from the code at build
+time, so they cannot drift from it. A page asks for one with a marker comment on a line of its own:
+
+    <!-- predstop:scenario-keys -->   every scenario key (predstop.scenario.SCHEMA), by section
+    <!-- predstop:builtin-scenarios -->  the built-in scenarios, each with its file's leading comment
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+KEYS_MARKER = "<!-- predstop:scenario-keys -->"
+BUILTINS_MARKER = "<!-- predstop:builtin-scenarios -->"
+
+
+def _cell(text: str) -> str:
+    """Text for a Markdown table cell: pipes escaped, no line breaks."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def _value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "`true`" if value else "`false`"
+    if isinstance(value, str):
+        return f'`"{value}"`'
+    if isinstance(value, float):
+        return f"`{value:.12g}`" if math.isfinite(value) else f"`{value}`"
+    return f"`{value}`"
+
+
+def _range(key: Any) -> str:
+    """The allowed values of a key, from its declared limits."""
+    if key.choices:
+        text = " / ".join(f"`{c}`" for c in key.choices)
+    elif key.kind is bool:
+        text = "`true` / `false`"
+    elif key.kind is str:
+        text = "text"
+    else:
+        low = key.minimum
+        high = key.maximum
+        if low is not None and high is not None:
+            text = f"{'(' if key.exclusive_minimum else '['}{low:g}, {high:g}]"
+        elif low is not None:
+            text = f"{'>' if key.exclusive_minimum else '≥'} {low:g}"
+        elif high is not None:
+            text = f"≤ {high:g}"
+        else:
+            text = "any finite" if key.kind is float else "any integer"
+    if key.auto:
+        text += ' or `"auto"`'
+    return text
+
+
+def scenario_key_table() -> str:
+    """One table per section: key, type, unit, value on `paper`, allowed values, meaning."""
+    from predstop.scenario import SCHEMA, load_scenario
+
+    paper = load_scenario("paper").values
+    out: list[str] = []
+    section = None
+    for key in SCHEMA:
+        if key.section != section:
+            section = key.section
+            out += ["", f"### `[{section}]`", "",
+                    "| key | type | unit | `paper` | allowed | meaning |", "|---|---|---|---|---|---|"]
+        default = getattr(key, "default", None)
+        if default is None:
+            default = paper[key.path]
+        out.append(f"| `{key.path}` | {key.kind.__name__} | {_cell(key.unit)} | {_cell(_value(default))} "
+                   f"| {_cell(_range(key))} | {_cell(key.help)} |")
+    return "\n".join(out).lstrip("\n") + "\n"
+
+
+def builtin_scenarios() -> str:
+    """A list of the built-in scenarios, each with its file's leading comment."""
+    from importlib import resources
+
+    from predstop.scenario import builtin_names
+
+    lines = []
+    for name in builtin_names():
+        text = resources.files("predstop").joinpath("scenarios", f"{name}.toml").read_text(encoding="utf-8")
+        head = []
+        for line in text.splitlines():
+            if not line.startswith("#"):
+                break
+            head.append(line.lstrip("#").strip())
+        about = " ".join(head)
+        lines.append(f"- `{name}` — {_cell(about)}" if about else f"- `{name}`")
+    return "\n".join(lines) + "\n"
+
+
+def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
+    if KEYS_MARKER in markdown:
+        markdown = markdown.replace(KEYS_MARKER, scenario_key_table())
+    if BUILTINS_MARKER in markdown:
+        markdown = markdown.replace(BUILTINS_MARKER, builtin_scenarios())
+    return markdown
