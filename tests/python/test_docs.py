@@ -94,3 +94,25 @@ def test_the_checks_can_fail():
     assert "--scenario" in missing_options("predstop run --scenario-file", run)
     full = " ".join(o for p in run.params if isinstance(p, click.Option) for o in (*p.opts, *p.secondary_opts))
     assert missing_options(full, run) == []
+
+
+def test_every_design_reference_resolves_inside_the_repository():
+    # The code cites the design by section (docs/design.md §n); no file cites a design outside it.
+    foreign_notes = "DES" + "IGN"  # spelled so that this file does not contain it
+    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    design = (ROOT / "docs" / "design.md").read_text(encoding="utf-8")
+    sections = set(re.findall(r"^## (\d+)\. ", design, re.M))
+    cited = 0
+    for name in files:
+        path = ROOT / name
+        if path.suffix in {".png", ".so"} or not path.is_file():
+            continue
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            continue
+        assert foreign_notes not in text, f"{name} cites {foreign_notes}, which is not in the repository"
+        for number in re.findall(r"docs/design\.md §(\d+)", text):
+            assert number in sections, f"{name}: docs/design.md has no §{number}"
+            cited += 1
+    assert cited > 0
