@@ -27,7 +27,15 @@ except PackageNotFoundError:  # running from a build tree
 
 # After the submodules they import: the function `sweep` replaces the attribute that importing the
 # module predstop.sweep set on this package.
-from predstop.api import RunResult, Scenario, SweepResult, compare, load_scenario, run, sweep  # noqa: E402
+from predstop.api import Scenario, SweepResult, compare, load_scenario, run, sweep  # noqa: E402
+
+
+def __getattr__(name: str):
+    if name == "RunResult":  # from predstop.experiments, imported on first use (as predstop.run does)
+        from predstop.experiments import RunResult
+
+        return RunResult
+    raise AttributeError(f"module 'predstop' has no attribute {name!r}")
 
 __all__ = [
     "ParameterError", "PredstopError", "RunResult", "Scenario", "ScenarioError", "SimulationError",

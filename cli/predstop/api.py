@@ -12,14 +12,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from predstop import experiments
 from predstop import scenario as _scenario
 from predstop import sweep as _sweep
 from predstop.errors import ScenarioError
-from predstop.experiments import RunResult
 from predstop.scenario import CONTROLLERS, DEFAULT_SCENARIO, MODES, Scenario
 from predstop.sweep import SweepResult
+
+if TYPE_CHECKING:  # predstop.experiments is imported on the first run (it is most of the import time)
+    from predstop.experiments import RunResult
 
 #: What a scenario argument may be: a loaded Scenario, a built-in's name or a TOML file.
 ScenarioLike = Scenario | str | Path
@@ -100,6 +102,8 @@ def run(scenario: ScenarioLike = DEFAULT_SCENARIO, controller: str | None = None
     Raises:
         ScenarioError: A bad key, controller or mode (``key`` names it).
     """
+    from predstop import experiments
+
     if controller is not None:
         _check_controllers((controller,))
     return experiments.run(_scenario_of(scenario, overrides, seed), controller, _check_mode(mode))
@@ -123,6 +127,8 @@ def compare(scenario: ScenarioLike = DEFAULT_SCENARIO,
     Raises:
         ScenarioError: A bad key, controller or mode (``key`` names it).
     """
+    from predstop import experiments
+
     names = _check_controllers(controllers)
     return experiments.compare(_scenario_of(scenario, overrides, seed), names, _check_mode(mode))
 
@@ -172,5 +178,5 @@ def sweep(scenario: ScenarioLike = DEFAULT_SCENARIO, runs: int = 100, jobs: int 
                             _check_mode(mode), keep_rows=keep_rows, scheduler=scheduler)
 
 
-__all__ = ["DEFAULT_CONTROLLERS", "RunResult", "Scenario", "ScenarioLike", "SweepResult", "compare",
-           "load_scenario", "run", "sweep"]
+__all__ = ["DEFAULT_CONTROLLERS", "Scenario", "ScenarioLike", "SweepResult", "compare", "load_scenario", "run",
+           "sweep"]
