@@ -11,6 +11,8 @@ import math
 from typing import Any
 
 KEYS_MARKER = "<!-- predstop:scenario-keys -->"
+# mkdocs-click prints an option without a default as click's sentinel (click >= 8.3): no default.
+UNSET_DEFAULT = "<code>Sentinel.UNSET</code>"
 BUILTINS_MARKER = "<!-- predstop:builtin-scenarios -->"
 
 
@@ -98,3 +100,7 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
     if BUILTINS_MARKER in markdown:
         markdown = markdown.replace(BUILTINS_MARKER, builtin_scenarios())
     return markdown
+
+
+def on_page_content(html: str, page: Any, config: Any, files: Any) -> str:
+    return html.replace(UNSET_DEFAULT, "")

@@ -70,6 +70,7 @@ def test_every_option_of_every_command_is_in_the_cli_reference(site):
         assert name in sections, f"{name}: no section in the CLI reference"
         assert missing_options(sections[name], command) == [], name
     assert missing_options(sections["predstop"], main) == []
+    assert "Sentinel" not in page_text(site / "cli" / "index.html")  # click's "no default" marker
 
 
 def test_every_scenario_key_is_in_the_key_table_with_its_unit(site):
