@@ -47,6 +47,7 @@ nav:
   - The embedded build: embedded.md
   - Reliability: reliability.md
   - Benchmarks and results: benchmarks.md
+  - Recorded results: results.md
   - The paper's equations in the code: equations.md
   - Python API: api.md
   - Design: design.md

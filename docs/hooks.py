@@ -3,17 +3,22 @@ time, so they cannot drift from it. A page asks for one with a marker comment on
 
     <!-- predstop:scenario-keys -->   every scenario key (predstop.scenario.SCHEMA), by section
     <!-- predstop:builtin-scenarios -->  the built-in scenarios, each with its file's leading comment
+    <!-- predstop:include PATH -->  a file of the repository (PATH from its root) without its title,
+                                     e.g. bench/RESULTS.md, which the benchmark scripts write
 """
 
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 from typing import Any
 
 KEYS_MARKER = "<!-- predstop:scenario-keys -->"
 # mkdocs-click prints an option without a default as click's sentinel (click >= 8.3): no default.
 UNSET_DEFAULT = "<code>Sentinel.UNSET</code>"
 BUILTINS_MARKER = "<!-- predstop:builtin-scenarios -->"
+INCLUDE_MARKER = re.compile(r"^<!-- predstop:include (\S+) -->$", re.M)
 
 
 def _cell(text: str) -> str:
@@ -94,7 +99,15 @@ def builtin_scenarios() -> str:
     return "\n".join(lines) + "\n"
 
 
+def included(path: str, root: Path) -> str:
+    """A repository file's Markdown without its first-level title (the page has its own)."""
+    text = (root / path).read_text(encoding="utf-8")
+    return re.sub(r"\A# .*\n", "", text)
+
+
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
+    root = Path(config["config_file_path"]).parent
+    markdown = INCLUDE_MARKER.sub(lambda m: included(m.group(1), root), markdown)
     if KEYS_MARKER in markdown:
         markdown = markdown.replace(KEYS_MARKER, scenario_key_table())
     if BUILTINS_MARKER in markdown:

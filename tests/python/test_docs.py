@@ -89,6 +89,12 @@ def test_the_api_page_is_generated_from_the_docstrings(site):
     assert "Returns:" in text and "Raises:" in text and "ScenarioError" in text
 
 
+def test_the_recorded_results_are_the_benchmarks_own_file(site):
+    text = page_text(site / "results" / "index.html")
+    headings = re.findall(r"^## (.+)$", (ROOT / "bench" / "RESULTS.md").read_text(encoding="utf-8"), re.M)
+    assert headings and all(" ".join(h.replace("`", "").split()) in text for h in headings)
+
+
 def test_the_checks_can_fail():
     # A page without the options misses all of them; one with them misses none.
     run = main.commands["run"]
