@@ -60,7 +60,7 @@ BOUNDS = [
     ("tracking_observer.update", None, 60, "tracking observer update", 110),
     ("decoder.decode", None, 350, "decoder decode", 380),
 ]
-# Recorded, with the reason the 300 is not met (README "On a microcontroller").
+# Recorded, with the reason the 300 is not met (docs/embedded.md).
 NEWTON_BOUND = 1500  # ≤ 1,500 per sample: the bound for the non-paper predictors
 TEXT_TARGET = 8192
 STACK_TARGET = 256

@@ -1,4 +1,4 @@
-"""Stop metrics of one trajectory. Definitions (also in the README):
+"""Stop metrics of one trajectory. Definitions (also in docs/predictors.md, Metrics):
 
 - overshoot: largest excursion past the target in the direction of motion, >= 0 [deg];
 - final error: signed final angle − target once at rest [deg]; NaN when the shaft is not at rest at

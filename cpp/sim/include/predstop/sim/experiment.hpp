@@ -318,7 +318,7 @@ const char* adaptation_name(AdaptationKind kind) noexcept;
 //! the learner's own angle_noise_std is kept.
 struct AdaptationParams {
   //! Braking by default: learning across stops is never worse than none on a plant that equals
-  //! the model (README, Adaptation), and a single move is the same either way.
+  //! the model (docs/adaptation.md), and a single move is the same either way.
   AdaptationKind kind{AdaptationKind::Braking};
   BrakingLearnerParams<double> learner{paper_learner()};  //!< band, prior σ, drift σ; prior set by the engine
   TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
