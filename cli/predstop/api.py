@@ -15,10 +15,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from predstop import scenario as _scenario
-from predstop import sweep as _sweep
 from predstop.errors import ScenarioError
 from predstop.scenario import CONTROLLERS, DEFAULT_SCENARIO, MODES, Scenario
-from predstop.sweep import SweepResult
+from predstop.sweep import SweepResult, parse_vary, run_sweep
 
 if TYPE_CHECKING:  # predstop.experiments is imported on the first run (it is most of the import time)
     from predstop.experiments import RunResult
@@ -173,9 +172,9 @@ def sweep(scenario: ScenarioLike = DEFAULT_SCENARIO, runs: int = 100, jobs: int 
         items = [f"{path}={float(lo)!r}:{float(hi)!r}" for path, (lo, hi) in vary.items()]
     else:
         items = list(vary)
-    ranges = _sweep.parse_vary(items)
-    return _sweep.run_sweep(_scenario_of(scenario, overrides, seed), runs, jobs, ranges, names,
-                            _check_mode(mode), keep_rows=keep_rows, scheduler=scheduler)
+    ranges = parse_vary(items)
+    return run_sweep(_scenario_of(scenario, overrides, seed), runs, jobs, ranges, names,
+                     _check_mode(mode), keep_rows=keep_rows, scheduler=scheduler)
 
 
 __all__ = ["DEFAULT_CONTROLLERS", "Scenario", "ScenarioLike", "SweepResult", "compare", "load_scenario", "run",
