@@ -23,6 +23,11 @@ from predstop.keys import (AUTO, CONTROLLERS, DEFAULTS, INT_LIMIT, KEYS, MODES, 
                            SECTIONS, Key)
 
 DEFAULT_SCENARIO = "paper"  # built in: the key table's defaults (keys.py)
+PAPER_ABOUT = ("The reference scenario `paper`: a small 12 V DC servo with a spring-applied electromagnetic "
+               "brake, a 12-bit magnetic angle sensor and a 1 kHz control loop, chosen so that the purely "
+               "reactive stop overshoots 6–8° as the source paper reports; the key table's defaults "
+               "(cli/predstop/keys.py), equal to the C++ defaults (cpp/sim/include/predstop/sim/paper.hpp), "
+               "where each number carries its source.")
 MAX_SCENARIO_BYTES = 1 << 20  # a scenario file is a page of TOML; refuse anything over 1 MiB
 
 
@@ -63,6 +68,19 @@ def builtin_names() -> list[str]:
     folder = resources.files("predstop") / "scenarios"
     files = [p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml")]
     return sorted({DEFAULT_SCENARIO, *files})
+
+
+def builtin_about(name: str) -> str:
+    """What a built-in scenario is: `paper`'s description, or a file's leading comment lines."""
+    if name == DEFAULT_SCENARIO:
+        return PAPER_ABOUT
+    text = (resources.files("predstop") / "scenarios" / f"{name}.toml").read_text(encoding="utf-8")
+    head = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        head.append(line.lstrip("#").strip())
+    return " ".join(head)
 
 
 def _read_toml(source: str) -> tuple[str, dict[str, Any]]:
@@ -227,4 +245,4 @@ def _check_load_holdable(values: Mapping[str, Any]) -> None:
 
 
 __all__ = ["AUTO", "CONTROLLERS", "DEFAULT_SCENARIO", "INT_LIMIT", "KEYS", "MODES", "OBSERVERS", "PREDICTORS",
-           "SCHEMA", "SECTIONS", "Key", "Scenario", "builtin_names", "load_scenario", "parse_override", "validate"]
+           "SCHEMA", "SECTIONS", "Key", "Scenario", "builtin_about", "builtin_names", "load_scenario", "parse_override", "validate"]

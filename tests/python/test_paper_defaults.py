@@ -12,7 +12,7 @@ from predstop.keys import KEYS, SCHEMA, Choice
 from predstop.scenario import load_scenario, validate
 
 # The run length is "auto" in the table (derived from the move: test_run_status checks it) and 2 s in C++.
-DIFFERENT_BY_DESIGN = {"simulation.duration_s"}
+EXPECTED_DIFFERENCES = {"simulation.duration_s"}
 # Keys the engine never sees: the run's choices (passed to build_config as arguments) and the Python
 # MPC baseline's own settings.
 PYTHON_ONLY = {"controller.kind", "controller.mode", "controller.mpc_horizon", "controller.mpc_step_s",
@@ -65,7 +65,7 @@ def test_every_engine_field_of_paper_equals_the_cpp_default():
     assert built.keys() == default.keys()
     assert len(default) > 200  # the walk reaches into every nested struct
     wrong = [f"{p}: table {built[p]!r} vs C++ {default[p]!r}" for p in default
-             if p not in DIFFERENT_BY_DESIGN and not _same(built[p], default[p])]
+             if p not in EXPECTED_DIFFERENCES and not _same(built[p], default[p])]
     assert not wrong, "\n".join(wrong)
 
 
