@@ -21,6 +21,7 @@ add_test(NAME random_core COMMAND random_core ${PREDSTOP_RANDOM_CASES} 1)
 set_tests_properties(random_core PROPERTIES TIMEOUT 300)
 predstop_add_gtest(test_numeric_robustness test_numeric_robustness.cpp)
 
+predstop_add_gtest(test_status test_status.cpp)
 predstop_add_gtest(test_event_time test_event_time.cpp)
 predstop_add_gtest(test_kinematics test_kinematics.cpp)
 predstop_add_gtest(test_predictive_stop test_predictive_stop.cpp)

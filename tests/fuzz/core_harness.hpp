@@ -592,10 +592,11 @@ void run_free_functions(Report& rep, Reader& r) {
   const S j = std::abs(r.scalar<S>());
   if (finite(j) && finite(w)) rep.check(!std::isnan(kinetic_energy(j, w)), "kinetic_energy NaN");
   if (finite(angle)) rep.check(finite(detail::wrap_angle(angle)), "wrap_angle not finite");
-  // Every status has a message and a field string.
-  const auto st = static_cast<Status>(r.byte() % (static_cast<int>(Status::InvalidRestCompliance) + 1));
+  // Every status has a message, a name and a field string.
+  const auto st = static_cast<Status>(r.byte() % kStatusCount);
   rep.check(status_message(st) != nullptr && status_field(st) != nullptr &&
-                std::strcmp(status_message(st), "unknown status") != 0,
+                std::strcmp(status_message(st), "unknown status") != 0 &&
+                std::strcmp(status_name(st), "unknown") != 0,
             "status without a message");
 }
 
