@@ -608,7 +608,18 @@ TEST(BrakingLearner, FreezeResetAndValidation) {
   bad = p;
   bad.drift_std.deceleration = -1;
   EXPECT_EQ(learner.configure(bad), Status::InvalidProcessNoise);
-  EXPECT_EQ(learner.set_brake_share(1.5), Status::InvalidPlausibilityBand);
+  bad = p;
+  bad.brake_share = 1.5;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidBrakeShare);
+  bad = p;
+  bad.iterations = 101;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidIterations);
+  bad.iterations = 0;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidIterations);
+  bad = p;
+  bad.min_samples = 5;
+  EXPECT_EQ(learner.configure(bad), Status::InvalidMinSamples);
+  EXPECT_EQ(learner.set_brake_share(1.5), Status::InvalidBrakeShare);
 }
 
 TEST(BrakingLearner, ParamsRoundTripThroughThePredictiveStopModel) {

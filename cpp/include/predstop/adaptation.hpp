@@ -151,14 +151,13 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.trend_drift_std) || !variance_ok(p.trend_prior_std) ||
       !variance_ok(p.trend_drift_std))
     return Status::InvalidProcessNoise;
-  if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1)))
-    return Status::InvalidPlausibilityBand;
+  if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1))) return Status::InvalidBrakeShare;
   if (!detail::finite_non_negative(p.viscous_rate)) return Status::InvalidFriction;
   if (!detail::finite_positive(p.angle_noise_std) || !detail::finite_non_negative(p.rest_angle_std) ||
       !detail::finite_positive(p.robust_threshold))
     return Status::InvalidMeasurementNoise;
-  if (p.iterations < 1 || p.iterations > 100 || p.min_samples < 6)
-    return Status::TooFewSamples;
+  if (p.iterations < 1 || p.iterations > 100) return Status::InvalidIterations;
+  if (p.min_samples < 6) return Status::InvalidMinSamples;
   return Status::Ok;
 }
 
@@ -230,7 +229,7 @@ class BrakingLearner {
 
   //! The lagging share a_b/a to assume from the next stop on (e.g. after the model changed).
   Status set_brake_share(Scalar share) noexcept {
-    if (!(share >= Scalar(0) && share <= Scalar(1))) return Status::InvalidPlausibilityBand;
+    if (!(share >= Scalar(0) && share <= Scalar(1))) return Status::InvalidBrakeShare;
     params_.brake_share = share;
     return Status::Ok;
   }
