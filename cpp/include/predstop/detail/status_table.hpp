@@ -1,11 +1,16 @@
 #pragma once
 //! \file status_table.hpp
 //! The one list of status codes. types.hpp generates from it `enum class Status`, status_message(),
-//! status_name(), status_field() and kStatusCount; the Python bindings generate `_core.Status`.
+//! status_name(), status_field(), status_reason() and kStatusCount; the Python bindings generate
+//! `_core.Status`.
+//!
+//! Adding a status is one row, X(...) ending in a backslash, inserted at the END of the list
+//! (above its last line), and nothing else: enum, texts, count and the Python enum follow.
+//! Never insert or reorder rows above: a row's position is its numeric value. Two branches that
+//! each append a row conflict only in text; keep both rows, in merge order.
 //!
 //! Each row is X(Enumerator, snake_name, "field", "message"):
-//! - Enumerator: the C++ name; its position is its numeric value (Ok = 0), so rows are only ever
-//!   appended: adding a status is one new row at the end of the list, nothing else.
+//! - Enumerator: the C++ name; its position in the list is its value (Ok = 0).
 //! - snake_name: status_name() (a fault reason such as "non_finite_measurement"); the Python
 //!   member is its upper case (NON_FINITE_MEASUREMENT).
 //! - "field": the parameter the status refers to (the first one when the message names several,
@@ -164,5 +169,6 @@
   X(InvalidMinSamples, invalid_min_samples, "min_samples",                                         \
     "min_samples: must be >= 6")                                                                   \
   X(InvalidBrakeShare, invalid_brake_share, "brake_share",                                         \
-    "brake_share: must be in [0, 1]")
+    "brake_share: must be in [0, 1]")                                                              \
+  /* new rows go above this line */
 // clang-format on
