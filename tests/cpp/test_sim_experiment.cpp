@@ -367,6 +367,50 @@ TEST(Validation, ErrorsNameTheField) {
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.ramp.deceleration = 0.0; }), "");
 }
 
+// The error carries the offending field's dotted path and the rule apart; what() stays
+// "field: reason" (the first field when a core message names several).
+TEST(Validation, TheErrorCarriesItsFieldAndReason) {
+  struct Case {
+    void (*mutate)(ps::ExperimentConfig&);
+    const char* field;
+    const char* reason;
+    const char* what;
+  };
+  const Case cases[] = {
+      {[](ps::ExperimentConfig& c) { c.current_observer.disturbance_hold_time = -1.0; },
+       "current_observer.disturbance_hold_time", "must be finite and >= 0 [s]",
+       "current_observer.disturbance_hold_time: must be finite and >= 0 [s]"},
+      {[](ps::ExperimentConfig& c) { c.simulation.duration_s = 0.0; }, "simulation.duration_s",
+       "must be finite and > 0 [s]", "simulation.duration_s: must be finite and > 0 [s]"},
+      {[](ps::ExperimentConfig& c) {
+         c.controller = ps::ControllerKind::Ramp;
+         c.ramp.hold_band = -1.0;
+       },
+       "ramp.final_band", "must be finite and > 0 [rad]",
+       "ramp.final_band/hold_band: must be finite and > 0 [rad]"},
+      {[](ps::ExperimentConfig& c) { c.observer_kind = static_cast<ps::ObserverKind>(7); },
+       "observer_kind", "unknown observer kind", "observer_kind: unknown observer kind"},
+      {[](ps::ExperimentConfig& c) { c.adaptation.learner.iterations = 0; },
+       "adaptation.learner.iterations", "must be in [1, 100]",
+       "adaptation.learner.iterations: must be in [1, 100]"},
+      {[](ps::ExperimentConfig& c) { c.adaptation.learner.brake_share = 2.0; },
+       "adaptation.learner.brake_share", "must be in [0, 1]",
+       "adaptation.learner.brake_share: must be in [0, 1]"},
+  };
+  for (const Case& k : cases) {
+    ps::ExperimentConfig c;
+    k.mutate(c);
+    try {
+      ps::Experiment e(c);
+      ADD_FAILURE() << "no error for " << k.field;
+    } catch (const ps::ConfigError& e) {
+      EXPECT_EQ(e.field(), k.field);
+      EXPECT_EQ(e.reason(), k.reason);
+      EXPECT_STREQ(e.what(), k.what);
+    }
+  }
+}
+
 TEST(Validation, TheSelectedObserverIsCheckedAndNamed) {
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) {
               c.observer_kind = ps::ObserverKind::Kalman;

@@ -52,7 +52,7 @@ void validate(const BrakeSupervisionParams& p, const BrakeExpectation& e,
   if (const Status s = predstop::validate(safety_observer(p, e)); s != Status::Ok) {
     if (s == Status::InvalidBandwidth)
       check::fail(prefix, "bandwidth_rad_s", "must be <= 0.5 / sample_period [rad/s]");
-    throw ConfigError(prefix + ".observer." + status_message(s));
+    throw ConfigError(prefix + ".observer", s);
   }
   const Status s = predstop::validate(core_monitor_params(p, e));
   switch (s) {
@@ -67,7 +67,7 @@ void validate(const BrakeSupervisionParams& p, const BrakeExpectation& e,
       check::fail(prefix, "window_s", "must be finite and > 0 [s]");
     case Status::InvalidRestSpeed:
       check::fail(prefix, "rest_speed_rad_s", "must be finite and >= 0 [rad/s]");
-    default: throw ConfigError(prefix + "." + status_message(s));
+    default: throw ConfigError(prefix, s);
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Configure-time field checks shared by the simulation's validate() functions. Each throws
-// ConfigError with "<prefix>.<field>: <rule> [unit]".
+// ConfigError with field "<prefix>.<field>" and reason "<rule> [unit]".
 #include <cmath>
 #include <string>
 
@@ -10,7 +10,7 @@ namespace predstop::sim::check {
 
 [[noreturn]] inline void fail(const std::string& prefix, const char* field,
                               const std::string& rule) {
-  throw ConfigError(prefix + "." + field + ": " + rule);
+  throw ConfigError(prefix + "." + field, rule);
 }
 
 inline void positive(double x, const std::string& prefix, const char* field, const char* unit) {

@@ -52,9 +52,13 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxSamples = 1e7;  // a run's buffers stay below ~1 GB
 
-// "<prefix>.<field>: …" for a core configure status (the core message starts with the field).
-[[noreturn]] void fail_core(const std::string& prefix, Status s) {
-  throw ConfigError(prefix + "." + status_message(s));
+// "<prefix>.<field>: …" for a core configure status (the core message starts with the field);
+// the error's field is "<prefix>.<field>".
+[[noreturn]] void fail_core(const std::string& prefix, Status s) { throw ConfigError(prefix, s); }
+
+// "<field>: <component>.<status message>": a core status of `component` caused by `field`.
+[[noreturn]] void fail_core_from(const std::string& field, const std::string& component, Status s) {
+  throw ConfigError(field, component + "." + status_message(s));
 }
 
 void validate_simulation(const SimulationParams& s) {
@@ -279,7 +283,7 @@ void validate(const ExperimentConfig& config) {
     check::fail("sequence", "moves", "a callback controller runs one move");
   if (c.adaptation.kind != AdaptationKind::Off && c.adaptation.kind != AdaptationKind::Braking &&
       c.adaptation.kind != AdaptationKind::Terminal)
-    throw ConfigError("adaptation.kind: unknown adaptation kind");
+    throw ConfigError("adaptation.kind", "unknown adaptation kind");
   if (const Status s = predstop::validate(c.adaptation.terminal); s != Status::Ok)
     fail_core("adaptation.terminal", s);
 
@@ -296,7 +300,7 @@ void validate(const ExperimentConfig& config) {
         fail_core("current_observer", s);
       break;
     default:
-      throw ConfigError("observer_kind: unknown observer kind");
+      throw ConfigError("observer_kind", "unknown observer kind");
   }
   switch (c.controller) {
     case ControllerKind::Predictive:
@@ -308,10 +312,10 @@ void validate(const ExperimentConfig& config) {
         for (const double v : c.sequence.cruise_speeds_rad_s) {  // each move's drive loop
           d.drive.cruise_speed = std::abs(v);
           if (const Status s = predstop::validate(d); s != Status::Ok)
-            fail_core("sequence.cruise_speeds_rad_s: drive_model", s);
+            fail_core_from("sequence.cruise_speeds_rad_s", "drive_model", s);
         }
       } else if (c.predictor != PredictorKind::ConstantSpeed) {
-        throw ConfigError("predictor: unknown predictor kind");
+        throw ConfigError("predictor", "unknown predictor kind");
       }
       break;
     case ControllerKind::Reactive:
@@ -327,7 +331,7 @@ void validate(const ExperimentConfig& config) {
     case ControllerKind::Callback:
       break;
     default:
-      throw ConfigError("controller: unknown controller kind");
+      throw ConfigError("controller", "unknown controller kind");
   }
   validate(c.brake_monitor, brake_expectation(c));
   if (c.controller == ControllerKind::Predictive && c.blend.enabled) {
@@ -380,7 +384,7 @@ Experiment::Experiment(const ExperimentConfig& config)
   calibration_ = magnet_calibration(config_.sensor, ts, config_.simulation.seed);
   decoder_params_ = magnet_decoder_params(config_.sensor, calibration_.calibration);
   if (const Status s = predstop::validate(decoder_params_); s != Status::Ok)
-    throw ConfigError(std::string("sensor.magnet.") + status_message(s));
+    throw ConfigError("sensor.magnet", s);
   magnet_.emplace(config_.sensor, ts, config_.simulation.seed);
 }
 
@@ -403,17 +407,18 @@ bool Experiment::identifies_drive() const noexcept {
 
 Result Experiment::run() {
   if (config_.controller == ControllerKind::Callback)
-    throw ConfigError("controller: 'callback' needs a controller function passed to run()");
+    throw ConfigError("controller", "'callback' needs a controller function passed to run()");
   return run_loop(nullptr);
 }
 
 Result Experiment::run(const ControllerCallback& controller) {
   if (config_.controller != ControllerKind::Callback) {
-    throw ConfigError(std::string("controller: a controller function was passed to run() but "
-                                  "controller is '") +
-                      controller_name(config_.controller) + "'; set it to 'callback'");
+    throw ConfigError("controller", std::string("a controller function was passed to run() but "
+                                                "controller is '") +
+                                        controller_name(config_.controller) +
+                                        "'; set it to 'callback'");
   }
-  if (!controller) throw ConfigError("controller: the controller function is empty");
+  if (!controller) throw ConfigError("controller", "the controller function is empty");
   return run_loop(&controller);
 }
 

@@ -34,9 +34,9 @@ CalibrationFit<double> fitted(const SensorParams& params, double sample_period_s
   samples.count = n;
   const CalibrationFit<double> fit = calibrate(samples);
   if (fit.status != Status::Ok) {
-    throw ConfigError(std::string("sensor.magnet.calibration_source: the calibration fit of the "
-                                  "sensor model failed: ") +
-                      status_message(fit.status));
+    throw ConfigError("sensor.magnet.calibration_source",
+                      std::string("the calibration fit of the sensor model failed: ") +
+                          status_message(fit.status));
   }
   return fit;
 }

@@ -73,7 +73,7 @@ void validate(const MagnetSensorParams& p, SensorModel model, const std::string&
       break;
     case CalibrationSource::Given:
       if (const Status s = predstop::validate(p.calibration); s != Status::Ok)
-        throw ConfigError(prefix + "." + status_message(s));
+        throw ConfigError(prefix, s);
       break;
     default: check::fail(prefix, "calibration_source", "unknown calibration source");
   }

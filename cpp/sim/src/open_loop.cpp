@@ -31,8 +31,8 @@ Trajectory simulate_open_loop(const PlantParams& plant, const OpenLoopInputs& in
   for (std::size_t k = 0; k < times_s.size(); ++k) {
     const double t = times_s[k];
     if (!(std::isfinite(t) && t >= previous)) {
-      throw ConfigError("times_s[" + std::to_string(k) +
-                        "]: must be finite, >= 0 and non-decreasing [s]");
+      throw ConfigError("times_s[" + std::to_string(k) + "]",
+                        "must be finite, >= 0 and non-decreasing [s]");
     }
     previous = t;
   }

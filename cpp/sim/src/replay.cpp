@@ -19,21 +19,22 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
                     const MagnetDecoderParams<double>* decoder_params) {
   if (config.controller != ControllerKind::Predictive)
-    throw ConfigError("controller: replay runs the predictive stop (brake mode) only");
-  if (log.samples == 0 || log.time_s == nullptr) throw ConfigError("log.time_s: no samples");
+    throw ConfigError("controller", "replay runs the predictive stop (brake mode) only");
+  if (log.samples == 0 || log.time_s == nullptr) throw ConfigError("log.time_s", "no samples");
   const bool field = log.bx != nullptr || log.by != nullptr;
   if (field && (log.bx == nullptr || log.by == nullptr))
-    throw ConfigError("log.bx: bx and by are given together");
-  if (!field && log.angle_rad == nullptr) throw ConfigError("log.angle_rad: no angle and no field");
+    throw ConfigError("log.bx", "bx and by are given together");
+  if (!field && log.angle_rad == nullptr)
+    throw ConfigError("log.angle_rad", "no angle and no field");
   // The engine's preparation (experiment-owned fields copied in) and validation.
   const Experiment engine(config);
   const ExperimentConfig& c = engine.config();
 
   MagnetDecoder<double> decoder;
   if (field) {
-    if (decoder_params == nullptr) throw ConfigError("decoder: field samples need a calibration");
+    if (decoder_params == nullptr) throw ConfigError("decoder", "field samples need a calibration");
     if (const Status s = decoder.configure(*decoder_params); s != Status::Ok)
-      throw ConfigError(std::string("decoder.") + status_message(s));
+      throw ConfigError("decoder", s);
   }
   SelectedObserver observer;  // the engine's choice
   observer.configure(c.observer_kind, c.observer, c.kalman, c.current_observer);

@@ -5,13 +5,39 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "predstop/types.hpp"
 
 namespace predstop::sim {
 
-//! A configuration field is out of range; what() starts with the field, e.g.
-//! "plant.inertia_kgm2: must be finite and > 0".
-struct ConfigError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+//! A configuration field is out of range. field() is its dotted path in the engine's config
+//! (e.g. "current_observer.disturbance_hold_time"), reason() the rule it breaks, and what() is
+//! "field: reason", e.g. "plant.inertia_kgm2: must be finite and > 0 [kg*m^2]".
+class ConfigError : public std::invalid_argument {
+ public:
+  //! `field` breaks `reason`: what() is "field: reason".
+  ConfigError(const std::string& field, const std::string& reason)
+      : ConfigError(field, reason, field + ": " + reason) {}
+  //! A core configure status of the component at `prefix` (e.g. "current_observer"): what() is
+  //! "prefix." + status_message(s), field() "prefix." + status_field(s) (the first field when
+  //! the message names several, e.g. "predictive.coulomb_torque" for
+  //! "predictive.coulomb_torque/viscous_coefficient: …"), reason() the message after its ": ".
+  ConfigError(const std::string& prefix, Status s)
+      : ConfigError(*status_field(s) != '\0' ? prefix + "." + status_field(s) : prefix,
+                    status_reason(s), prefix + "." + status_message(s)) {}
+
+  //! Dotted path of the offending field in the engine's config.
+  const std::string& field() const noexcept { return field_; }
+  //! The rule the field breaks, with its unit (what() without "field: ").
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  ConfigError(std::string field, std::string reason, const std::string& what)
+      : std::invalid_argument(what), field_(std::move(field)), reason_(std::move(reason)) {}
+
+  std::string field_;
+  std::string reason_;
 };
 
 //! The CVODE integrator failed; what() carries CVODE's flag name, number and message.
