@@ -5,6 +5,7 @@ pybind11_add_module(_core MODULE
   module.cpp
   core.cpp
   drive.cpp
+  errors.cpp
   identification.cpp
   magnet.cpp)
 target_link_libraries(_core PRIVATE predstop::predstop predstop_warnings)

@@ -3,6 +3,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cctype>
+#include <string>
 #include <tuple>
 
 #include "errors.hpp"
@@ -17,77 +19,18 @@ using Est = Estimate<double>;
 using Cmd = Command<double>;
 
 void bind_enums(py::module_& m) {
-  py::enum_<Status>(m, "Status")
-      .value("OK", Status::Ok)
-      .value("INVALID_INERTIA", Status::InvalidInertia)
-      .value("INVALID_BRAKE_TORQUE", Status::InvalidBrakeTorque)
-      .value("INVALID_DEAD_TIME", Status::InvalidDeadTime)
-      .value("INVALID_BRAKE_LAG", Status::InvalidBrakeLag)
-      .value("INVALID_SAMPLE_PERIOD", Status::InvalidSamplePeriod)
-      .value("INVALID_TARGET", Status::InvalidTarget)
-      .value("INVALID_FRICTION", Status::InvalidFriction)
-      .value("INVALID_GAINS", Status::InvalidGains)
-      .value("INVALID_OUTPUT_LIMIT", Status::InvalidOutputLimit)
-      .value("INVALID_FILTER_TIME", Status::InvalidFilterTime)
-      .value("INVALID_REST_SPEED", Status::InvalidRestSpeed)
-      .value("INVALID_LOAD_TORQUE", Status::InvalidLoadTorque)
-      .value("INVALID_DECELERATION", Status::InvalidDeceleration)
-      .value("INVALID_BAND", Status::InvalidBand)
-      .value("NOT_CONFIGURED", Status::NotConfigured)
-      .value("NON_FINITE_MEASUREMENT", Status::NonFiniteMeasurement)
-      .value("NOT_REACHED", Status::NotReached)
-      .value("ALREADY_PASSED", Status::AlreadyPassed)
-      .value("FAULT", Status::Fault)
-      .value("OUTLIER_REJECTED", Status::OutlierRejected)
-      .value("INVALID_BANDWIDTH", Status::InvalidBandwidth)
-      .value("INVALID_LATENCY", Status::InvalidLatency)
-      .value("INVALID_ACCELERATION_FILTER_TIME", Status::InvalidAccelerationFilterTime)
-      .value("INVALID_OUTLIER_GATE", Status::InvalidOutlierGate)
-      .value("INVALID_PROCESS_NOISE", Status::InvalidProcessNoise)
-      .value("INVALID_MEASUREMENT_NOISE", Status::InvalidMeasurementNoise)
-      .value("INVALID_INITIAL_UNCERTAINTY", Status::InvalidInitialUncertainty)
-      .value("NON_INCREASING_TIME", Status::NonIncreasingTime)
-      .value("INVALID_CALIBRATION", Status::InvalidCalibration)
-      .value("INVALID_FIELD_BAND", Status::InvalidFieldBand)
-      .value("INVALID_SINGLE_CHANNEL_RANGE", Status::InvalidSingleChannelRange)
-      .value("TOO_FEW_SAMPLES", Status::TooFewSamples)
-      .value("NON_FINITE_SAMPLE", Status::NonFiniteSample)
-      .value("DEGENERATE_ELLIPSE", Status::DegenerateEllipse)
-      .value("INCOMPLETE_TURN", Status::IncompleteTurn)
-      .value("INVALID_FIRE_TIME_FILTER", Status::InvalidFireTimeFilter)
-      .value("INVALID_FORGETTING", Status::InvalidForgetting)
-      .value("INVALID_COVARIANCE_BOUND", Status::InvalidCovarianceBound)
-      .value("INVALID_PLAUSIBILITY_BAND", Status::InvalidPlausibilityBand)
-      .value("INVALID_TORQUE_CONSTANT", Status::InvalidTorqueConstant)
-      .value("INVALID_RESISTANCE", Status::InvalidResistance)
-      .value("INVALID_INDUCTANCE", Status::InvalidInductance)
-      .value("INVALID_BACK_EMF", Status::InvalidBackEmf)
-      .value("INVALID_SUPPLY_VOLTAGE", Status::InvalidSupplyVoltage)
-      .value("INVALID_SPEED_GAINS", Status::InvalidSpeedGains)
-      .value("INVALID_CRUISE_SPEED", Status::InvalidCruiseSpeed)
-      .value("INVALID_START_ACCELERATION", Status::InvalidStartAcceleration)
-      .value("INVALID_HORIZON", Status::InvalidHorizon)
-      .value("NON_FINITE_DRIVE_SIGNAL", Status::NonFiniteDriveSignal)
-      .value("INVALID_ELECTRICAL_TIME_CONSTANT", Status::InvalidElectricalTimeConstant)
-      .value("BRAKE_FAULT", Status::BrakeFault)
-      .value("INVALID_BRAKE_FRACTION", Status::InvalidBrakeFraction)
-      .value("INVALID_MONITOR_WINDOW", Status::InvalidMonitorWindow)
-      .value("INVALID_COAST_DECELERATION", Status::InvalidCoastDeceleration)
-      .value("INVALID_MONITOR_HISTORY", Status::InvalidMonitorHistory)
-      .value("INVALID_ANGLE_NOISE", Status::InvalidAngleNoise)
-      .value("INVALID_CRUISE_BANDWIDTH", Status::InvalidCruiseBandwidth)
-      .value("INVALID_TORQUE_LIMIT", Status::InvalidTorqueLimit)
-      .value("INVALID_TAPER_SPEED", Status::InvalidTaperSpeed)
-      .value("INVALID_LANDING_FILTER_TIME", Status::InvalidLandingFilterTime)
-      .value("INVALID_DISTURBANCE_BANDWIDTH", Status::InvalidDisturbanceBandwidth)
-      .value("INVALID_STATIC_FRICTION", Status::InvalidStaticFriction)
-      .value("INVALID_CURRENT_CORRECTION", Status::InvalidCurrentCorrection)
-      .value("INVALID_DISTURBANCE_HOLD", Status::InvalidDisturbanceHold)
-      .value("INVALID_DISTURBANCE_HOLD_TIME", Status::InvalidDisturbanceHoldTime)
-      .value("INVALID_AVERAGE_DELAY", Status::InvalidAverageDelay)
-      .value("INVALID_REST_COMPLIANCE", Status::InvalidRestCompliance);
+  // One value per row of PREDSTOP_STATUS_LIST, named by its upper-case status_name().
+  py::enum_<Status> status(m, "Status");
+  for (int i = 0; i < kStatusCount; ++i) {
+    const auto s = static_cast<Status>(i);
+    std::string name = status_name(s);
+    for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    status.value(name.c_str(), s);
+  }
   m.def("status_message", &status_message, py::arg("status"));
   m.def("status_field", &status_field, py::arg("status"));
+  m.def("status_name", &status_name, py::arg("status"));
+  m.attr("STATUS_COUNT") = kStatusCount;
 
   py::enum_<CommandKind>(m, "CommandKind")
       .value("DRIVE", CommandKind::Drive)
@@ -163,7 +106,7 @@ void bind_math(py::module_& m) {
         auto r = target.unchecked<1>();
         const py::ssize_t n = a.shape(0);
         if (w.shape(0) != n || e.shape(0) != n || r.shape(0) != n)
-          throw ParameterError("solve_event_time_many: arrays must have equal length");
+          throw ParameterError("solve_event_time_many", "arrays must have equal length");
         py::array_t<double> tau(n);
         py::array_t<int> status(n);
         auto t = tau.mutable_unchecked<1>();
@@ -202,7 +145,7 @@ void bind_controller_common(py::class_<Controller>& c, const char* name) {
              auto e = acceleration.unchecked<1>();
              const py::ssize_t n = t.shape(0);
              if (a.shape(0) != n || w.shape(0) != n || e.shape(0) != n)
-               throw ParameterError("step_many: arrays must have equal length");
+               throw ParameterError("step_many", "arrays must have equal length");
              py::array_t<int> kind(n);
              py::array_t<double> fire(n);
              auto k = kind.mutable_unchecked<1>();

@@ -136,7 +136,7 @@ void bind_learner(py::module_& m) {
             auto t = time.unchecked<1>();
             auto a = angle.unchecked<1>();
             if (a.shape(0) != t.shape(0))
-              throw ParameterError("add_samples: arrays must have equal length");
+              throw ParameterError("add_samples", "arrays must have equal length");
             int accepted = 0;
             for (py::ssize_t i = 0; i < t.shape(0); ++i)
               accepted += self.add_sample(t(i), a(i)) == Status::Ok;
@@ -233,7 +233,7 @@ void bind_drive_identifier(py::module_& m) {
             auto i = current.unchecked<1>();
             const py::ssize_t n = t.shape(0);
             if (w.shape(0) != n || e.shape(0) != n || i.shape(0) != n)
-              throw ParameterError("update_many: arrays must have equal length");
+              throw ParameterError("update_many", "arrays must have equal length");
             int accepted = 0;
             for (py::ssize_t k = 0; k < n; ++k) {
               DriveSample<double> s;

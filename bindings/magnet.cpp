@@ -27,10 +27,10 @@ using Vector = py::detail::unchecked_reference<double, 1>;
 //! A 1-D array argument `name`, of the length of argument `like` when that is given.
 Vector vector_of(const Array& a, const char* name, const char* like = nullptr,
                  py::ssize_t length = 0) {
-  if (a.ndim() != 1) throw ParameterError(std::string(name) + ": must be one-dimensional");
+  if (a.ndim() != 1) throw ParameterError(name, "must be one-dimensional");
   if (like != nullptr && a.shape(0) != length)
-    throw ParameterError(std::string(name) + ": length " + std::to_string(a.shape(0)) +
-                         " differs from " + like + " (" + std::to_string(length) + ")");
+    throw ParameterError(name, "length " + std::to_string(a.shape(0)) + " differs from " + like +
+                                   " (" + std::to_string(length) + ")");
   return a.unchecked<1>();
 }
 

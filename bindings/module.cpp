@@ -19,10 +19,7 @@ void bind_replay(py::module_& m);
 PYBIND11_MODULE(_core, m) {
   m.doc() = "predstop compiled core: controllers, event-time estimation, plant simulation";
   m.attr("__version__") = PREDSTOP_VERSION;
-  py::register_exception<predstop::bindings::ParameterError>(m, "ParameterError",
-                                                             PyExc_ValueError);
-  py::register_exception<predstop::bindings::SimulationError>(m, "SimulationError",
-                                                              PyExc_RuntimeError);
+  predstop::bindings::register_errors(m);
   predstop::bindings::bind_core(m);
   predstop::bindings::bind_magnet(m);
   predstop::bindings::bind_drive(m);

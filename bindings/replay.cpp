@@ -28,12 +28,12 @@ py::array_t<T> to_array(const std::vector<T>& v) {
 // A 1-D column of `n` samples (n = 0: the first column sets it), or null when absent.
 const double* column(const std::optional<Array>& a, const char* name, std::size_t& n) {
   if (!a) return nullptr;
-  if (a->ndim() != 1) throw ParameterError(std::string(name) + ": must be a one-dimensional array");
+  if (a->ndim() != 1) throw ParameterError(name, "must be a one-dimensional array");
   const auto size = static_cast<std::size_t>(a->size());
   if (n == 0) n = size;
   if (size != n)
-    throw ParameterError(std::string(name) + ": length " + std::to_string(size) +
-                         " differs from time_s (" + std::to_string(n) + ")");
+    throw ParameterError(name, "length " + std::to_string(size) + " differs from time_s (" +
+                                   std::to_string(n) + ")");
   return a->data();
 }
 
@@ -50,7 +50,7 @@ void bind_replay(py::module_& m) {
         ps::ReplayLog log;
         std::size_t n = 0;
         log.time_s = column(std::optional<Array>(time_s), "time_s", n);
-        if (n == 0) throw ParameterError("time_s: no samples");
+        if (n == 0) throw ParameterError("time_s", "no samples");
         log.samples = n;
         log.angle_rad = column(angle_rad, "angle_rad", n);
         log.bx = column(bx, "bx", n);
@@ -63,7 +63,7 @@ void bind_replay(py::module_& m) {
           try {
             r = ps::replay(config, log, decoder ? &*decoder : nullptr);
           } catch (const ps::ConfigError& e) {
-            throw ParameterError(e.what());
+            throw ParameterError(e.field(), e.reason(), e.what());
           }
         }
         py::dict d;

@@ -24,7 +24,7 @@ auto translated(F&& f) -> decltype(f()) {
   try {
     return f();
   } catch (const ps::ConfigError& e) {
-    throw ParameterError(e.what());
+    throw ParameterError(e.field(), e.reason(), e.what());
   } catch (const ps::SimulationError& e) {
     throw SimulationError(e.what());
   }
@@ -222,7 +222,7 @@ void bind_plant(py::module_& m) {
          double voltage_v,
          double brake_command_nm, bool drive_enabled, const ST& initial, double rtol, double atol,
          long max_steps) {
-        if (times.ndim() != 1) throw ParameterError("times_s: must be a 1-D array [s]");
+        if (times.ndim() != 1) throw ParameterError("times_s", "must be a 1-D array [s]");
         const std::vector<double> times_s(times.data(), times.data() + times.size());
         ps::OpenLoopInputs u;
         u.drive_enabled = drive_enabled;
@@ -260,7 +260,7 @@ void vector_property(py::class_<T>& cls, const char* name, std::vector<double> T
       name, [member](const T& self) { return to_array(self.*member); },
       [member, name](T& self, const Array& values) {
         if (values.ndim() != 1)
-          throw ParameterError(std::string(name) + ": must be a one-dimensional array");
+          throw ParameterError(name, "must be a one-dimensional array");
         self.*member = std::vector<double>(values.data(), values.data() + values.size());
       },
       doc);

@@ -6,9 +6,17 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
-    pass
+    """
+    An invalid parameter: .field names it (for the engine, its dotted path in the engine's
+        config, e.g. "current_observer.disturbance_hold_time"), .reason is the rule it breaks and
+        str() is "field: reason". Raised with a message only, .field and .reason are None.
+    """
+    field: str | None
+    reason: str | None
+    def __init__(self, message: str, field: str | None = None, reason: str | None = None) -> None:
+        ...
 class SimulationError(RuntimeError):
     pass
 class Status:
@@ -89,17 +97,11 @@ class Status:
     
       INVALID_FIRE_TIME_FILTER
     
-      INVALID_FORGETTING
-    
-      INVALID_COVARIANCE_BOUND
-    
-      INVALID_PLAUSIBILITY_BAND
-    
-      INVALID_TORQUE_CONSTANT
-    
       INVALID_RESISTANCE
     
       INVALID_INDUCTANCE
+    
+      INVALID_TORQUE_CONSTANT
     
       INVALID_BACK_EMF
     
@@ -116,6 +118,12 @@ class Status:
       NON_FINITE_DRIVE_SIGNAL
     
       INVALID_ELECTRICAL_TIME_CONSTANT
+    
+      INVALID_FORGETTING
+    
+      INVALID_COVARIANCE_BOUND
+    
+      INVALID_PLAUSIBILITY_BAND
     
       BRAKE_FAULT
     
@@ -150,6 +158,12 @@ class Status:
       INVALID_AVERAGE_DELAY
     
       INVALID_REST_COMPLIANCE
+    
+      INVALID_ITERATIONS
+    
+      INVALID_MIN_SAMPLES
+    
+      INVALID_BRAKE_SHARE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -164,6 +178,7 @@ class Status:
     INVALID_BANDWIDTH: typing.ClassVar[Status]
     INVALID_BRAKE_FRACTION: typing.ClassVar[Status]
     INVALID_BRAKE_LAG: typing.ClassVar[Status]
+    INVALID_BRAKE_SHARE: typing.ClassVar[Status]
     INVALID_BRAKE_TORQUE: typing.ClassVar[Status]
     INVALID_CALIBRATION: typing.ClassVar[Status]
     INVALID_COAST_DECELERATION: typing.ClassVar[Status]
@@ -187,10 +202,12 @@ class Status:
     INVALID_INDUCTANCE: typing.ClassVar[Status]
     INVALID_INERTIA: typing.ClassVar[Status]
     INVALID_INITIAL_UNCERTAINTY: typing.ClassVar[Status]
+    INVALID_ITERATIONS: typing.ClassVar[Status]
     INVALID_LANDING_FILTER_TIME: typing.ClassVar[Status]
     INVALID_LATENCY: typing.ClassVar[Status]
     INVALID_LOAD_TORQUE: typing.ClassVar[Status]
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
+    INVALID_MIN_SAMPLES: typing.ClassVar[Status]
     INVALID_MONITOR_HISTORY: typing.ClassVar[Status]
     INVALID_MONITOR_WINDOW: typing.ClassVar[Status]
     INVALID_OUTLIER_GATE: typing.ClassVar[Status]
@@ -3871,6 +3888,8 @@ def status_field(status: Status) -> str:
     ...
 def status_message(status: Status) -> str:
     ...
+def status_name(status: Status) -> str:
+    ...
 def stop_time_coulomb_viscous(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     time to rest for ω̇ = −(a + bω) [s]
@@ -3887,4 +3906,5 @@ def with_braking_model(params: PredictiveStopParams, model: BrakingModel, direct
     """
 MAX_HARMONIC: int = 8
 PLANT_STATE_NAMES: tuple = ('theta_rad', 'omega_rad_s', 'current_a', 'bristle_rad', 'brake_level_nm', 'brake_bristle', 'friction_work_j', 'brake_work_j')
+STATUS_COUNT: int = 71
 __version__: str = '0.1.0'

@@ -106,6 +106,42 @@ def test_invalid_parameters_raise_value_error_naming_field(field, value):
     assert isinstance(info.value, predstop.ParameterError)
 
 
+def test_core_parameter_error_carries_the_component_field_and_reason():
+    p = paper_params()
+    p.brake_torque = -1.0
+    with pytest.raises(predstop.ParameterError) as info:
+        _core.PredictiveStop(p)
+    assert info.value.field == "PredictiveStopParams.brake_torque"
+    assert info.value.reason == "must be finite and > 0 [N*m]"
+    assert str(info.value) == f"{info.value.field}: {info.value.reason}"
+
+
+def test_parameter_error_keeps_field_and_reason_through_pickle():
+    import pickle
+
+    err = _core.ParameterError("drive_model.horizon: must be finite and >= 0 [s]",
+                               "drive_model.horizon", "must be finite and >= 0 [s]")
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is _core.ParameterError
+    assert (str(back), back.field, back.reason) == (str(err), err.field, err.reason)
+    # Raised by the Python package with a message only: no field, no reason.
+    plain = _core.ParameterError("controller: unknown 'x'")
+    assert (str(plain), plain.field, plain.reason) == ("controller: unknown 'x'", None, None)
+
+
+def test_status_enum_is_the_core_table():
+    members = _core.Status.__members__
+    assert len(members) == _core.STATUS_COUNT
+    assert sorted(int(s) for s in members.values()) == list(range(_core.STATUS_COUNT))
+    for name, status in members.items():
+        assert _core.status_name(status) == name.lower()  # the fault reasons use name.lower()
+        assert _core.status_message(status)
+    assert int(_core.Status.OK) == 0
+    assert int(_core.Status.INVALID_REST_COMPLIANCE) == 67
+    assert _core.status_field(_core.Status.INVALID_BRAKE_SHARE) == "brake_share"
+    assert _core.status_field(_core.Status.INVALID_ITERATIONS) == "iterations"
+
+
 def test_pid_bindings_saturate():
     p = _core.PidParams()
     p.target = 10.0

@@ -216,6 +216,35 @@ def test_bad_config_raises_parameter_error_naming_the_field(path, value, field):
         _core.Experiment(config)
     assert str(info.value).startswith(field + ": ")
     assert isinstance(info.value, ValueError)
+    # The field and the rule come apart without parsing the message.
+    assert info.value.field == field
+    assert str(info.value) == f"{info.value.field}: {info.value.reason}"
+
+
+@pytest.mark.parametrize("path,value,field,reason,message", [
+    # A core status of a component: the component's path and the status's field.
+    ("current_observer.disturbance_hold_time", -1.0, "current_observer.disturbance_hold_time",
+     "must be finite and >= 0 [s]", None),
+    ("adaptation.learner.brake_share", 2.0, "adaptation.learner.brake_share", "must be in [0, 1]",
+     None),
+    ("adaptation.learner.iterations", 0, "adaptation.learner.iterations", "must be in [1, 100]",
+     None),
+    # A core message naming two fields: .field is the first, the message is unchanged.
+    ("predictive.viscous_coefficient", -1.0, "predictive.coulomb_torque", "must be finite and >= 0",
+     "predictive.coulomb_torque/viscous_coefficient: must be finite and >= 0"),
+])
+def test_engine_error_carries_the_engine_field_and_the_reason(path, value, field, reason, message):
+    config = _core.ExperimentConfig()
+    *parents, leaf = path.split(".")
+    obj = config
+    for name in parents:
+        obj = getattr(obj, name)
+    setattr(obj, leaf, value)
+    with pytest.raises(_core.ParameterError) as info:
+        _core.Experiment(config)
+    assert info.value.field == field
+    assert info.value.reason == reason
+    assert str(info.value) == (message or f"{field}: {reason}")
 
 
 def test_cvode_failure_raises_simulation_error_with_the_flag():
