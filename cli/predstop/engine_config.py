@@ -237,14 +237,18 @@ ENGINE_KEYS: Mapping[str, str] = _engine_names()
 
 
 def scenario_error(exc: Exception) -> Exception:
-    """A ParameterError of the engine with its field renamed to the scenario key that sets it."""
-    text = str(exc)
-    field, sep, rest = text.partition(": ")
-    field = getattr(exc, "field", field) or field
-    if sep and field in ENGINE_KEYS:
-        note = " (sample_period = 1 / simulation.sample_rate_hz)" if "sample_period" in rest else ""
-        return _core.ParameterError(f"{ENGINE_KEYS[field]}: {rest}{note}")
-    return exc
+    """A ParameterError of the engine with its field (``exc.field``, the dotted engine-config path)
+    renamed to the scenario key that sets it; ``.field`` of the result is that key."""
+    field, reason = getattr(exc, "field", None), getattr(exc, "reason", None)
+    if field is None or reason is None:  # raised with a message only
+        field, sep, reason = str(exc).partition(": ")
+        if not sep:
+            return exc
+    key = ENGINE_KEYS.get(field)
+    if key is None:
+        return exc
+    note = " (sample_period = 1 / simulation.sample_rate_hz)" if "sample_period" in reason else ""
+    return _core.ParameterError(f"{key}: {reason}{note}", key, reason + note)
 
 
 __all__ = ["DERIVED", "ENGINE_KEYS", "KEYS", "build_config", "move_speeds_dps", "scenario_error"]
