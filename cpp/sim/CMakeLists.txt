@@ -4,11 +4,14 @@ find_package(SUNDIALS REQUIRED)
 
 add_library(predstop_sim STATIC
   src/angle_disturbance.cpp
+  src/blend_trim.cpp
   src/brake_supervision.cpp
   src/current_sensor.cpp
   src/delay_line.cpp
   src/drive.cpp
+  src/drive_identification.cpp
   src/experiment.cpp
+  src/experiment_config.cpp
   src/integrator.cpp
   src/magnet_decoding.cpp
   src/magnet_field.cpp
@@ -18,7 +21,9 @@ add_library(predstop_sim STATIC
   src/open_loop.cpp
   src/plant.cpp
   src/replay.cpp
+  src/selected_controller.cpp
   src/sensor.cpp
+  src/stop_loop.cpp
   src/sundials.cpp)
 add_library(predstop::sim ALIAS predstop_sim)
 set_target_properties(predstop_sim PROPERTIES

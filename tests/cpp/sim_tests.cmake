@@ -11,6 +11,7 @@ if(TARGET predstop::sim)
   predstop_add_gtest(test_sim_moves test_sim_moves.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_blend test_sim_blend.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_replay test_sim_replay.cpp LIBS predstop::sim)
+  predstop_add_gtest(test_sim_stop_loop test_sim_stop_loop.cpp LIBS predstop::sim)
   # Replaces malloc for the whole binary, so it lives in a binary of its own.
   predstop_add_malloc_counting_gtest(test_sim_allocation test_sim_allocation.cpp LIBS predstop::sim)
 endif()

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "predstop/sim/errors.hpp"
+#include "predstop/sim/experiment.hpp"
 #include "predstop/sim/replay.hpp"
 
 namespace {

@@ -6,7 +6,11 @@
 #include <string>
 
 #include "predstop/event_time.hpp"
+#include "predstop/sim/drive.hpp"
 #include "predstop/sim/errors.hpp"
+#include "predstop/sim/selected_controller.hpp"
+#include "predstop/sim/selected_observer.hpp"
+#include "predstop/sim/stop_loop.hpp"
 
 namespace predstop::sim {
 
@@ -25,9 +29,9 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
   if (field && (log.bx == nullptr || log.by == nullptr))
     throw ConfigError("log.bx: bx and by are given together");
   if (!field && log.angle_rad == nullptr) throw ConfigError("log.angle_rad: no angle and no field");
-  // The engine's preparation (experiment-owned fields copied in) and validation.
-  const Experiment engine(config);
-  const ExperimentConfig& c = engine.config();
+  // The engine's validation and preparation (experiment-owned fields copied in).
+  validate(config);
+  const ExperimentConfig c = prepared(config);
 
   MagnetDecoder<double> decoder;
   if (field) {
@@ -37,12 +41,12 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
   }
   SelectedObserver observer;  // the engine's choice
   observer.configure(c.observer_kind, c.observer, c.kalman, c.current_observer);
-  PredictiveStop<double> predictive;
-  predictive.configure(c.predictive);
-  DriveAwareStop<double> drive_aware;
-  DriveAwareStopParams<double> dp = drive_aware_params(c);
-  drive_aware.configure(dp);
-  const bool drive_model = c.predictor == PredictorKind::DriveModel;
+  SelectedController controller;  // the engine's selection: the predictive stop's predictor
+  controller.select(c);
+  ControllerSettings settings;
+  settings.predictive = c.predictive;
+  settings.drive_aware = drive_aware_params(c);
+  controller.configure(settings);
   // The drive's own PI rebuilds the integrator (and, without a logged reference, the ramp).
   SpeedDrive drive(c.drive, c.plant, c.simulation.sample_period_s);
   drive.reset();
@@ -59,17 +63,16 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
   const double target = c.target_rad;
   const double direction = target != 0.0 ? (target > 0.0 ? 1.0 : -1.0)
                                           : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
-  bool armed = false;
-  bool latched = false;
-  bool actuated = false;
-  double actuation_time = kNaN;
+  StopLoop loop;
+  loop.begin(controller.traits().stop_based, direction, c.drive.stop_arm_speed_rad_s,
+             c.drive.dead_time_s);
   // The voltage the replayed drive applied since the last sample (the engine's, as its PI sees
   // the same estimates); NaN before its first update and once the bridge is off.
   double applied_voltage = kNaN;
 
   for (std::size_t k = 0; k < n; ++k) {
     const double t = log.time_s[k];
-    if (latched && !actuated && actuation_time <= t) actuated = true;
+    if (loop.due(t)) loop.set_actuated();
     double angle = kNaN;
     std::uint32_t flags = 0;
     if (field) {
@@ -84,37 +87,16 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
     observer.update(t, flags == 0 ? angle : kNaN, current, applied_voltage);
     const Estimate<double> est = observer.estimate();
     const bool fault = observer.faulted();
-    if (!armed && (fault || direction * est.speed > c.drive.stop_arm_speed_rad_s)) armed = true;
-    Estimate<double> seen = est;
-    if (fault) seen.angle = seen.speed = seen.acceleration = kNaN;
-
-    Command<double> cmd{};
-    StopPhase phase = StopPhase::Driving;
-    if (armed) {
-      if (drive_model) {
-        DriveSignals<double> signals;
-        signals.speed_reference = drive.reference();
-        signals.integral = drive.integral();
-        signals.current = current;
-        signals.disturbance = observer.disturbance();
-        cmd = drive_aware.step(seen, signals);
-        phase = drive_aware.phase();
-      } else {
-        cmd = predictive.step(seen);
-        phase = predictive.phase();
-      }
-    }
-    const bool is_stop = cmd.kind == CommandKind::Brake || cmd.kind == CommandKind::Hold;
-    if (!latched && is_stop) {
-      latched = true;
-      r.command_time_s = (std::isfinite(cmd.fire_time) && cmd.fire_time > t) ? cmd.fire_time : t;
+    const StopStep step = loop.step(controller, t, est, fault, drive_signals(drive, current, observer));
+    const Command<double>& cmd = step.command;
+    if (step.latched_now) {
+      r.command_time_s = loop.fire_time();
       r.command_rest_angle_rad = cmd.predicted_stop_angle;
       r.command_sample = static_cast<std::ptrdiff_t>(k);
-      actuation_time = r.command_time_s + c.drive.dead_time_s;
-      if (actuation_time <= t) actuated = true;
+      if (loop.due(t)) loop.set_actuated();
     }
     applied_voltage = kNaN;
-    if (!actuated) {
+    if (!loop.actuated()) {
       if (log.speed_reference_rad_s != nullptr) {
         const double reference = log.speed_reference_rad_s[k];
         if (std::isfinite(reference)) {
@@ -129,9 +111,10 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
     }
 
     // A prediction is shown once armed: a Brake, or a Drive whose command instant lies ahead.
-    const bool predicted = armed && (is_stop || (cmd.kind == CommandKind::Drive && cmd.fire_time > t));
+    const bool predicted =
+        loop.armed() && (step.stop || (cmd.kind == CommandKind::Drive && cmd.fire_time > t));
     const EventTime<double> event =
-        solve_event_time(seen.angle, seen.speed, seen.acceleration, target);
+        solve_event_time(step.seen.angle, step.seen.speed, step.seen.acceleration, target);
     r.theta_est_rad.push_back(est.angle);
     r.omega_est_rad_s.push_back(est.speed);
     r.alpha_est_rad_s2.push_back(est.acceleration);
@@ -140,11 +123,11 @@ ReplayResult replay(const ExperimentConfig& config, const ReplayLog& log,
     r.rest_angle_rad.push_back(predicted ? cmd.predicted_stop_angle : kNaN);
     r.angle_rad.push_back(angle);
     r.command_kind.push_back(static_cast<std::uint8_t>(cmd.kind));
-    r.phase.push_back(static_cast<std::uint8_t>(phase));
+    r.phase.push_back(static_cast<std::uint8_t>(step.phase));
     r.decoder_flags.push_back(flags);
-    if (std::isnan(r.fault_time_s) && (fault || phase == StopPhase::Fault)) r.fault_time_s = t;
+    if (std::isnan(r.fault_time_s) && (fault || step.phase == StopPhase::Fault)) r.fault_time_s = t;
   }
-  r.fault_status = drive_model ? drive_aware.fault_reason() : predictive.fault_reason();
+  r.fault_status = controller.fault_reason();
   return r;
 }
 

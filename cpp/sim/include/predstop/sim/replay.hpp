@@ -4,10 +4,10 @@
 //! and entirely in C++ (DESIGN §6 "Recorded logs"): the decoder (when raw field samples bx, by are
 //! given, else the recorded angle), the configured observer, and the predictive stop with the
 //! configuration's controller belief (constant-speed, eq. 12–16, or drive-aware). It runs the
-//! same per-sample rules as the experiment engine (experiment.hpp): the stop is armed once ω̂
-//! points towards the target faster than drive.stop_arm_speed_rad_s, a flagged or non-finite
-//! sample faults the observer and the controller sees a non-finite estimate from then on, the
-//! first Brake command is latched.
+//! experiment engine's per-sample stop loop (stop_loop.hpp) on the engine's selected controller
+//! (selected_controller.hpp): the stop is armed once ω̂ points towards the target faster than
+//! drive.stop_arm_speed_rad_s, a flagged or non-finite sample faults the observer and the
+//! controller sees a non-finite estimate from then on, the first Brake command is latched.
 //!
 //! What the drive knows (for the drive-aware stop): the speed reference of its last update is
 //! the log's reference one sample back (the engine's stop sees drive.reference() before the
@@ -22,7 +22,8 @@
 #include <vector>
 
 #include "predstop/magnet_decoder.hpp"
-#include "predstop/sim/experiment.hpp"
+#include "predstop/sim/errors.hpp"
+#include "predstop/sim/experiment_config.hpp"
 
 namespace predstop::sim {
 

@@ -1,0 +1,51 @@
+#pragma once
+//! \file blend_trim.hpp
+//! The engine's per-sample blend landing (predictive mode "blend", blend_landing.hpp): from the
+//! actuation the motor trims the landing onto the target. It reads an observer of its own, a
+//! current-input observer that takes the landing model's brake torque as an input (T_b(t)/K_t
+//! along the motion taken off the measured current, eq. 12), and keeps the trim's own travel
+//! (its torque over the model's J, held over each sample), which the brake monitor takes off the
+//! measured angle so that the motor's share never makes a healthy brake look weak.
+
+#include "predstop/blend_landing.hpp"
+#include "predstop/current_observer.hpp"
+#include "predstop/types.hpp"
+
+namespace predstop::sim {
+
+class BlendTrim {
+ public:
+  //! A move's start: the landing and its observer (validated by the caller), K_t [N·m/A].
+  void configure(const BlendLandingParams<double>& landing,
+                 const CurrentObserverParams<double>& observer, double torque_constant) noexcept;
+  //! The stop acts at t [s], moving along `direction` (±1).
+  void start(double t, double direction) noexcept { landing_.start(t, direction); }
+  //! The motor's trim is in effect.
+  bool landing() const noexcept { return landing_.landing(); }
+  //! At the start of a sample: the trim's travel over the last sample of Ts [s].
+  void advance(double ts) noexcept;
+  //! The landing observer's sample: `angle` NaN when flagged, the measured current [A], the
+  //! move's direction ±1.
+  void observe(double t, double angle, double current, double direction) noexcept;
+  //! The trim's command for the sample (flagged: the sample's decoder flags were set) and the
+  //! landing's speed estimate the drive's torque loop runs on.
+  struct Trim {
+    Command<double> command;
+    double speed;
+  };
+  Trim step(bool flagged) noexcept;
+  //! The trim's travel so far [rad].
+  double travel() const noexcept { return travel_.angle; }
+  bool faulted() const noexcept { return landing_.faulted(); }
+  Status fault_reason() const noexcept { return landing_.fault_reason(); }
+
+ private:
+  BlendLanding<double> landing_{};
+  CurrentObserver<double> observer_{};  // the landing's θ̂, ω̂ during braking
+  double torque_constant_{1.0};
+  struct {
+    double angle{0}, speed{0}, acceleration{0};
+  } travel_;
+};
+
+}  // namespace predstop::sim
