@@ -1,5 +1,6 @@
 // Bindings of the drive-aware parts of the core: the drive model's parameters, the current-input
-// observer and the drive-aware stop's parameters (double precision). No logic of their own.
+// observer, and the drive-aware stop with its parameters and drive signals (double precision).
+// No logic of their own.
 #include <limits>
 
 #include <pybind11/pybind11.h>
@@ -91,6 +92,60 @@ void bind_drive(py::module_& m) {
       .def_property_readonly("current_bias", &CO::current_bias,
                              "b̂, the measured current's excess over the voltage model [A]")
       .def_property_readonly("faulted", &CO::faulted);
+
+  using DS = DriveSignals<double>;
+  py::class_<DS>(m, "DriveSignals", "what the drive knows at a sample, before its update (SI units)")
+      .def(py::init<>())
+      .def(py::init([](double speed_reference, double integral, double current, double disturbance) {
+             return DS{speed_reference, integral, current, disturbance};
+           }),
+           py::arg("speed_reference"), py::arg("integral") = 0.0, py::arg("current") = 0.0,
+           py::arg("disturbance") = 0.0)
+      .def_readwrite("speed_reference", &DS::speed_reference,
+                     "ramped speed reference of the drive's last update [rad/s]")
+      .def_readwrite("integral", &DS::integral, "PI integrator of the speed loop [V]")
+      .def_readwrite("current", &DS::current, "measured motor current at this sample [A]")
+      .def_readwrite("disturbance", &DS::disturbance,
+                     "unexplained acceleration, e.g. the current observer's d̂ [rad/s²]");
+
+  using DP = DriveAwareStopParams<double>;
+  py::class_<DP>(m, "DriveAwareStopParams",
+                 "drive-aware stop: the braking belief and the drive's loop through the dead time")
+      .def(py::init<>())
+      .def_readwrite("stop", &DP::stop,
+                     "PredictiveStopParams: target, J, T_b, T_c, B, T_L, τ_d, τ_b, Ts, rest speed, "
+                     "fire_time_filter (use_acceleration unused)")
+      .def_readwrite("drive", &DP::drive,
+                     "DriveModelParams: motor, supply, PI gains, cruise speed, ramp (mechanics and Ts "
+                     "from stop)")
+      .def_readwrite("horizon", &DP::horizon,
+                     "look-ahead beyond the next sample for the averaged command instant [s]")
+      .def_readwrite("average_delay", &DP::average_delay,
+                     "T_a: the command instant's average starts T_a after the first prediction [s]");
+
+  using DA = DriveAwareStop<double>;
+  py::class_<DA>(m, "DriveAwareStop",
+                 "predictive stop that predicts the drive's own loop through the dead time (eq. 12–16)")
+      .def(py::init([](const DP& p) {
+             DA stop;
+             raise_if_error(stop.configure(p), "DriveAwareStopParams");
+             return stop;
+           }),
+           py::arg("params"))
+      .def(
+          "configure",
+          [](DA& self, const DP& p) { raise_if_error(self.configure(p), "DriveAwareStopParams"); },
+          py::arg("params"))
+      .def("reset", &DA::reset)
+      .def("set_target", &DA::set_target, py::arg("target"))
+      .def("step", &DA::step, py::arg("estimate"), py::arg("drive"))
+      .def_property_readonly("phase", &DA::phase)
+      .def_property_readonly("fault_reason", &DA::fault_reason)
+      .def_property_readonly("onset_speed", &DA::onset_speed,
+                             "predicted speed at the stop's onset, fire time + τ_d [rad/s]; NaN before")
+      .def_property_readonly("onset_kick", &DA::onset_kick,
+                             "the onset's kick of the current's decay [rad]; NaN before")
+      .def_property_readonly("params", &DA::params);
 }
 
 }  // namespace predstop::bindings

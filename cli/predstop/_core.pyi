@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     pass
 class SimulationError(RuntimeError):
@@ -1684,6 +1684,119 @@ class CurrentObserver:
         """
     @property
     def faulted(self) -> bool:
+        ...
+class DriveSignals:
+    """
+    what the drive knows at a sample, before its update (SI units)
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, speed_reference: typing.SupportsFloat | typing.SupportsIndex, integral: typing.SupportsFloat | typing.SupportsIndex = 0.0, current: typing.SupportsFloat | typing.SupportsIndex = 0.0, disturbance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def current(self) -> float:
+        """
+        measured motor current at this sample [A]
+        """
+    @current.setter
+    def current(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def disturbance(self) -> float:
+        """
+        unexplained acceleration, e.g. the current observer's d̂ [rad/s²]
+        """
+    @disturbance.setter
+    def disturbance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def integral(self) -> float:
+        """
+        PI integrator of the speed loop [V]
+        """
+    @integral.setter
+    def integral(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_reference(self) -> float:
+        """
+        ramped speed reference of the drive's last update [rad/s]
+        """
+    @speed_reference.setter
+    def speed_reference(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class DriveAwareStopParams:
+    """
+    drive-aware stop: the braking belief and the drive's loop through the dead time
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def average_delay(self) -> float:
+        """
+        T_a: the command instant's average starts T_a after the first prediction [s]
+        """
+    @average_delay.setter
+    def average_delay(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drive(self) -> DriveModelParams:
+        """
+        DriveModelParams: motor, supply, PI gains, cruise speed, ramp (mechanics and Ts from stop)
+        """
+    @drive.setter
+    def drive(self, arg0: DriveModelParams) -> None:
+        ...
+    @property
+    def horizon(self) -> float:
+        """
+        look-ahead beyond the next sample for the averaged command instant [s]
+        """
+    @horizon.setter
+    def horizon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop(self) -> PredictiveStopParams:
+        """
+        PredictiveStopParams: target, J, T_b, T_c, B, T_L, τ_d, τ_b, Ts, rest speed, fire_time_filter (use_acceleration unused)
+        """
+    @stop.setter
+    def stop(self, arg0: PredictiveStopParams) -> None:
+        ...
+class DriveAwareStop:
+    """
+    predictive stop that predicts the drive's own loop through the dead time (eq. 12–16)
+    """
+    def __init__(self, params: DriveAwareStopParams) -> None:
+        ...
+    def configure(self, params: DriveAwareStopParams) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def set_target(self, target: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def step(self, estimate: Estimate, drive: DriveSignals) -> Command:
+        ...
+    @property
+    def fault_reason(self) -> Status:
+        ...
+    @property
+    def onset_kick(self) -> float:
+        """
+        the onset's kick of the current's decay [rad]; NaN before
+        """
+    @property
+    def onset_speed(self) -> float:
+        """
+        predicted speed at the stop's onset, fire time + τ_d [rad/s]; NaN before
+        """
+    @property
+    def params(self) -> DriveAwareStopParams:
+        ...
+    @property
+    def phase(self) -> StopPhase:
         ...
 class BrakingModel:
     """

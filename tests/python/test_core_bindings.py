@@ -115,3 +115,55 @@ def test_pid_bindings_saturate():
         cmd = pid.step(_core.Estimate(time=k * 1e-3, angle=0.0))
     assert cmd.speed_reference == pytest.approx(p.output_limit)
     assert abs(pid.integral) <= p.output_limit
+
+
+def paper_drive_aware() -> "_core.DriveAwareStopParams":
+    """The engine's drive-aware stop on `paper`: its belief and the drive's own settings."""
+    c = _core.ExperimentConfig()
+    p = _core.DriveAwareStopParams()
+    p.stop = c.predictive
+    p.drive = c.drive_model
+    p.drive.cruise_speed = c.drive.cruise_speed_rad_s
+    p.drive.start_acceleration = c.drive.start_acceleration_rad_s2
+    p.drive.speed_kp = c.drive.speed_kp_v_s_per_rad
+    p.drive.speed_ki = c.drive.speed_ki_v_per_rad
+    p.drive.supply_voltage = c.drive.supply_voltage_v
+    p.horizon = c.prediction_horizon_s
+    p.average_delay = c.fire_time_average_delay_s
+    return p
+
+
+def cruising(stop: "_core.DriveAwareStop", t: float, angle: float, speed: float) -> "_core.Command":
+    est = _core.Estimate()
+    est.time, est.angle, est.speed = t, angle, speed
+    # At cruise: the reference is reached, the PI holds the voltage that balances friction.
+    return stop.step(est, _core.DriveSignals(speed, 0.05, 0.1))
+
+
+def test_drive_aware_stop_predicts_the_drive_then_brakes():
+    p = paper_drive_aware()
+    stop = _core.DriveAwareStop(p)
+    speed = p.drive.cruise_speed
+    assert math.isnan(stop.onset_speed)
+    far = cruising(stop, 0.0, 0.2, speed)
+    assert far.kind == _core.CommandKind.DRIVE
+    assert far.fire_time > 0.0  # the command instant lies ahead
+    assert stop.onset_speed == pytest.approx(speed, rel=0.2)  # the drive holds its cruise
+    assert stop.phase == _core.StopPhase.DRIVING
+    near = cruising(stop, 1e-3, p.stop.target, speed)  # on the target: too late, brake now
+    assert near.kind == _core.CommandKind.BRAKE
+    assert stop.phase in (_core.StopPhase.STOP_SCHEDULED, _core.StopPhase.BRAKING)
+    assert stop.params.stop.target == p.stop.target
+
+
+def test_drive_aware_stop_nan_estimate_faults_and_bad_params_name_the_field():
+    stop = _core.DriveAwareStop(paper_drive_aware())
+    est = _core.Estimate()
+    est.angle = float("nan")
+    assert stop.step(est, _core.DriveSignals(0.0)).kind == _core.CommandKind.BRAKE
+    assert stop.phase == _core.StopPhase.FAULT
+    assert stop.fault_reason != _core.Status.OK
+    p = paper_drive_aware()
+    p.drive.resistance = 0.0
+    with pytest.raises(predstop.ParameterError, match="resistance"):
+        _core.DriveAwareStop(p)
