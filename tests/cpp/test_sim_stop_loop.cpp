@@ -29,6 +29,13 @@ ps::ControllerSettings settings_of(const ps::ExperimentConfig& config) {
   return s;
 }
 
+// The paper's predictive stop with the constant-speed predictor, configured.
+void select_constant_speed(ps::ExperimentConfig& c, ps::SelectedController& controller) {
+  c.predictor = ps::PredictorKind::ConstantSpeed;
+  controller.select(c);
+  controller.configure(settings_of(c));
+}
+
 TEST(SimStopLoop, TraitsFollowTheConfiguredKinds) {
   ps::ExperimentConfig c;
   ps::SelectedController controller;
@@ -62,10 +69,8 @@ TEST(SimStopLoop, TraitsFollowTheConfiguredKinds) {
 
 TEST(SimStopLoop, ArmsOnlyTowardsTheTargetAndLatchesTheFirstStop) {
   ps::ExperimentConfig c;
-  c.predictor = ps::PredictorKind::ConstantSpeed;
   ps::SelectedController controller;
-  controller.select(c);
-  controller.configure(settings_of(c));
+  select_constant_speed(c, controller);
   ps::StopLoop loop;
   const double arm_speed = 0.05;  // [rad/s]
   const double dead_time = 0.02;  // [s]
@@ -111,10 +116,8 @@ TEST(SimStopLoop, ArmsOnlyTowardsTheTargetAndLatchesTheFirstStop) {
 
 TEST(SimStopLoop, AFaultArmsAndHidesTheEstimate) {
   ps::ExperimentConfig c;
-  c.predictor = ps::PredictorKind::ConstantSpeed;
   ps::SelectedController controller;
-  controller.select(c);
-  controller.configure(settings_of(c));
+  select_constant_speed(c, controller);
   ps::StopLoop loop;
   loop.begin(true, 1.0, 0.05, 0.02);
   const ps::StopStep s =

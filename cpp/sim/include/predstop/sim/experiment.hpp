@@ -49,6 +49,13 @@
 //! simulation.sample_period_s into the controller and observer parameters (their own
 //! target/sample_period fields are ignored).
 //! A default-constructed ExperimentConfig is the reference scenario `paper` (paper.hpp).
+//!
+//! Parts: the configuration and its validation (experiment_config.hpp); the controller the
+//! configuration selects (selected_controller.hpp) and the per-sample stop loop arm → step →
+//! latch (stop_loop.hpp), both shared with the replay (replay.hpp); the per-sample components
+//! the move's loop calls in a fixed order — the drive identification (drive_identification.hpp),
+//! the blend landing (blend_trim.hpp), the brake supervision (brake_supervision.hpp) and the
+//! braking learner's recording.
 
 
 #include <cstdint>
@@ -297,8 +304,9 @@ class Experiment {
   DriveSignals<double> stop_signals_{};
   bool stop_motion_saved_{false};
   //! The drive's acceleration through the dead time and the onset kick of the stop recorded
-  //! last, predicted again with the model `identified` in its move (drive_id_.apply()); false
-  //! when there is nothing to re-predict (no drive-aware stop) or the model does not configure.
+  //! last, predicted again with the model `identified` in its move (DriveIdentifier::apply());
+  //! false when there is nothing to re-predict (no drive-aware stop) or the model does not
+  //! configure.
   bool repredict_drive_motion(const PredictiveStopParams<double>& identified,
                               const MoveSetup& move, double& acceleration,
                               double& kick) const noexcept;
