@@ -95,7 +95,8 @@ def main() -> None:
     Exit codes: 0 success; 1 a claim of `reproduce` failed (or aborted);
     2 usage or input error (one line naming the key, value or file);
     3 `run`/`compare`: a run did not end in a clean stop (its status is
-      not_stopped, fault:<reason> or brake_fault; the results are printed).
+      following_error, not_stopped, fault:<reason> or brake_fault; the
+      results are printed); `replay`: the replayed controller faulted.
     """
 
 
@@ -122,7 +123,7 @@ def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, contro
         mode: str | None, csv_path: Path | None, as_json: bool, moves: int | None,
         moves_csv: Path | None) -> None:
     """Run one closed-loop simulation and print its stop metrics and status (stopped,
-    not_stopped, fault:<reason>, brake_fault). With --moves N (or motion.moves) the run is N
+    following_error, not_stopped, fault:<reason>, brake_fault). With --moves N (or motion.moves) the run is N
     consecutive moves; the metrics are the last move's, "moves" lists every move. Exit code 3
     when the status is not stopped."""
     from predstop import experiments
