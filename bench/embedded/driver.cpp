@@ -41,6 +41,11 @@ float f32(std::uint32_t bits) noexcept {
   std::memcpy(&x, &bits, sizeof x);
   return x;
 }
+//! An instant as float seconds (the replayed moves are seconds long: no resolution lost).
+float seconds_f(const predstop::Time<float>& t) noexcept {
+  return static_cast<float>(t.whole()) + t.fraction();
+}
+
 std::uint32_t bits_of(float x) noexcept {
   std::uint32_t b;
   std::memcpy(&b, &x, sizeof b);
@@ -244,7 +249,8 @@ void stop_sample(std::uint32_t id, int k, predstop::PredictiveStop<float>& stop,
       .tag('S').u(id).u(static_cast<std::uint32_t>(k))
       .u(static_cast<std::uint32_t>(cmd.kind)).u(static_cast<std::uint32_t>(cmd.status))
       .u(static_cast<std::uint32_t>(stop.phase()))
-      .f(est.time).f(cmd.fire_time).f(cmd.predicted_stop_angle).f(cmd.predicted_overshoot)
+      .f(seconds_f(est.time)).f(seconds_f(cmd.fire_time))
+      .f(cmd.predicted_stop_angle).f(cmd.predicted_overshoot)
       .send();
 }
 

@@ -78,7 +78,8 @@ int main() {
     const predstop::Estimate<float> e = sample_observe(t, r.angle);
     const predstop::Command<float> cmd = sample_stop(e);
     if (cmd.kind == predstop::CommandKind::Brake) {
-      g_timer.compare = cmd.fire_time;
+      // t < 1 s here: the instant as float seconds (a drive would compare ticks)
+      g_timer.compare = static_cast<float>(cmd.fire_time.whole()) + cmd.fire_time.fraction();
       g_timer.armed = 1;
     }
     const float nc = c * cr - s * sr;

@@ -19,7 +19,7 @@ int main() {
     const predstop::Command<float> cmd = stop.step({t, speed * t, speed, 0.0f});
     if (cmd.kind == predstop::CommandKind::Brake) {
       std::printf("brake command at t = %.6f s (angle %.4f rad)\n", double(cmd.fire_time),
-                  double(speed * cmd.fire_time));
+                  double(speed) * double(cmd.fire_time));
       return 0;
     }
   }

@@ -68,4 +68,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sim_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/magnet_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/embedded_tests.cmake)
 predstop_add_gtest(test_brake_monitor test_brake_monitor.cpp)
+predstop_add_gtest(test_time_resolution test_time_resolution.cpp)
 

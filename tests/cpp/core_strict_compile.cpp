@@ -72,7 +72,7 @@ int exercise() {
     cutoff.update(t, k < 20 ? Scalar(0.2) : Scalar(0));
   }
   if (!cutoff.detected()) return 1;
-  (void)learner.observe_dead_time(cutoff.cutoff_time(), cutoff.cutoff_std());
+  (void)learner.observe_dead_time(cutoff.dead_time(), cutoff.cutoff_std());
   (void)learner.finish_stop(Scalar(0.07));
   (void)correction.update(Scalar(1.5), Scalar(1.49));
   if (!(learner.model().deceleration > Scalar(0)) || !(drive_id.inertia() > Scalar(0))) return 1;

@@ -132,7 +132,7 @@ TYPED_TEST(BrakeMonitorTest, AHealthyBrakePassesAndTheStopEndsAtRest) {
       stop.speed0 = w0;
       stop.drive_accel = accel;
       const auto c = run(m, stop);
-      EXPECT_EQ(c.status, Status::Ok) << w0 << " " << accel << " at " << c.fault_time;
+      EXPECT_EQ(c.status, Status::Ok) << w0 << " " << accel << " at " << predstop::seconds_of(c.fault_time);
       EXPECT_EQ(c.phase, BrakeMonitorPhase::Stopped) << w0 << " " << accel;
       EXPECT_FALSE(c.motor_braking);
     }
@@ -264,7 +264,7 @@ TYPED_TEST(BrakeMonitorTest, FrictionCountsAndAStopBeforeTheFirstJudgementPasses
   with_friction.friction = 60.0;  // 72 of the expected 100 rad/s²
   with_friction.speed0 = 6.0;
   const auto c = run(f, with_friction);
-  EXPECT_EQ(c.status, Status::Ok) << predstop::status_message(c.status) << " " << c.fault_time << " "
+  EXPECT_EQ(c.status, Status::Ok) << predstop::status_message(c.status) << " " << predstop::seconds_of(c.fault_time) << " "
                                   << c.measured_deceleration;
   EXPECT_NEAR(double(c.measured_deceleration), 60.0 + 0.3 * kDecel, 2e-3 * kDecel);
 }
@@ -347,7 +347,13 @@ TYPED_TEST(BrakeMonitorTest, SamplesThatCannotBeJudgedLatchAFault) {
     m.arm(S(0));
     ASSERT_EQ(m.update({S(0.001), S(0), S(2), S(0)}).status, Status::Ok);
     Estimate<S> bad{S(0.002), S(0.002), S(2), S(0)};
-    (which == 0 ? bad.speed : which == 1 ? bad.angle : bad.time) = nan;
+    if (which == 0) {
+      bad.speed = nan;
+    } else if (which == 1) {
+      bad.angle = nan;
+    } else {
+      bad.time = nan;
+    }
     const auto c = m.update(bad);
     EXPECT_EQ(c.status, Status::NonFiniteMeasurement) << which;
     EXPECT_EQ(c.phase, BrakeMonitorPhase::Fault);

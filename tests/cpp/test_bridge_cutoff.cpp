@@ -53,9 +53,9 @@ TEST(BridgeCutoff, DatesTheCutWithinItsSigmaAtAnyPhaseAndSign) {
       ++detected;
       EXPECT_GT(d.cutoff_std(), 0.0);
       EXPECT_LT(d.cutoff_std(), 0.4 * kTs);
-      worst_z = std::max(worst_z, std::abs(d.cutoff_time() - t_cut) / d.cutoff_std());
-      EXPECT_NEAR(d.cutoff_time(), t_cut, 0.5 * kTs) << level << " " << phase;
-      EXPECT_DOUBLE_EQ(d.dead_time(), d.cutoff_time() - 0.5);  // armed at the command, 0.5 s
+      worst_z = std::max(worst_z, std::abs(predstop::seconds_of(d.cutoff_time()) - t_cut) / d.cutoff_std());
+      EXPECT_NEAR(predstop::seconds_of(d.cutoff_time()), t_cut, 0.5 * kTs) << level << " " << phase;
+      EXPECT_DOUBLE_EQ(d.dead_time(), predstop::seconds_of(d.cutoff_time()) - 0.5);  // armed at the command, 0.5 s
     }
   }
   EXPECT_GE(detected, 26);  // of 30: a cut just before a sample may be passed over
@@ -95,7 +95,7 @@ TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
   d.arm(0.0);
   for (int k = 0; k < 50; ++k) d.update(k * kTs, k < 20 ? 0.1 : 0.0);
   EXPECT_FALSE(d.detected());
-  EXPECT_TRUE(std::isnan(d.cutoff_time()));
+  EXPECT_TRUE(std::isnan(predstop::seconds_of(d.cutoff_time())));
   EXPECT_TRUE(std::isnan(d.dead_time()));
   // Configured, with NaN samples in between: still dated right.
   ASSERT_EQ(d.configure(BridgeCutoffParams<double>{}), Status::Ok);
@@ -105,8 +105,8 @@ TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
     d.update(k * kTs, k < 20 ? 0.1 : 0.0);
   }
   ASSERT_TRUE(d.detected());
-  EXPECT_GT(d.cutoff_time(), 19e-3);
-  EXPECT_LT(d.cutoff_time(), 20e-3);
+  EXPECT_GT(predstop::seconds_of(d.cutoff_time()), 19e-3);
+  EXPECT_LT(predstop::seconds_of(d.cutoff_time()), 20e-3);
 }
 
 TEST(BridgeCutoff, FloatFindsTheSameCut) {
@@ -120,7 +120,7 @@ TEST(BridgeCutoff, FloatFindsTheSameCut) {
     f.update(static_cast<float>(t), static_cast<float>(i));
   }
   ASSERT_TRUE(f.detected());
-  EXPECT_NEAR(f.cutoff_time(), t_cut, 3.0 * f.cutoff_std());
+  EXPECT_NEAR(predstop::seconds_of(f.cutoff_time()), t_cut, 3.0 * f.cutoff_std());
   EXPECT_LT(f.cutoff_std(), 0.2 * kTs);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -149,9 +150,8 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
     const Scalar v = truth.drive_update(s);
     if (c.kind == CommandKind::Brake) {
       // The drive runs on through the dead time from the fire instant, then the brake model.
-      const Scalar fire = c.fire_time;
-      const Scalar actuation = fire + p.stop.dead_time;
-      Scalar now = t;
+      const Scalar actuation = elapsed<Scalar>(c.fire_time, est.time) + p.stop.dead_time;  // after t
+      Scalar now = Scalar(0);
       Scalar volts = v;
       while (now + Scalar(ts) <= actuation) {
         truth.propagate_sample(s, volts);
@@ -209,9 +209,9 @@ TEST(FireTimeAverage, IsThePlainMeanOfTheFirstPredictions) {
   EXPECT_DOUBLE_EQ(a.update(2.0, w), 1.5);
   EXPECT_DOUBLE_EQ(a.update(6.0, w), 3.0);
   for (int n = 4; n <= 10; ++n) a.update(3.0, w);
-  EXPECT_DOUBLE_EQ(a.average, 3.0);
+  EXPECT_DOUBLE_EQ(a.origin + a.average, 3.0);  // kept relative to ⌊first prediction⌋
   a.update(14.0, w);  // 11th: 1/11 < w, the exponential weight
-  EXPECT_DOUBLE_EQ(a.average, 3.0 + w * 11.0);
+  EXPECT_DOUBLE_EQ(a.origin + a.average, 3.0 + w * 11.0);
   a.reset();
   EXPECT_EQ(a.update(-5.0, w), -5.0);  // a new move starts afresh
   EXPECT_DOUBLE_EQ(a.update(-3.0, w), -4.0);
@@ -294,7 +294,7 @@ TEST(DriveAwareStop, AbsurdFiniteSignalsFaultInsteadOfANonFiniteCommand) {
   p.stop.target = 100.0f;
   ASSERT_EQ(stop.configure(p), Status::Ok);
   const Command<float> c = stop.step({0.0f, 0.0f, 1.0f, 0.0f}, {1.0f, 0.0f, 1e30f, 0.0f});
-  EXPECT_TRUE(std::isfinite(c.fire_time));
+  EXPECT_TRUE(is_finite(c.fire_time));
   EXPECT_TRUE(std::isfinite(c.predicted_stop_angle));
   EXPECT_EQ(c.kind, CommandKind::Brake);
   EXPECT_EQ(stop.phase(), StopPhase::Fault);

@@ -131,12 +131,12 @@ void run_all_steps() {
     for (int k = 0; k < kCalls; ++k) {
       const Scalar t = Scalar(k) * Scalar(1e-3);
       const Estimate<Scalar> est{t, Scalar(2.5) * t, Scalar(2.5), Scalar(0.1)};
-      sink += predictive.step(est).fire_time;
+      sink += predstop::elapsed<Scalar>(predictive.step(est).fire_time, est.time);
       const DriveSignals<Scalar> drive{Scalar(2.5), Scalar(0.05), Scalar(0.1), Scalar(0)};
-      sink += drive_aware.step(est, drive).fire_time;
+      sink += predstop::elapsed<Scalar>(drive_aware.step(est, drive).fire_time, est.time);
       current_observer.update(t, est.angle, Scalar(0.1));
       sink += current_observer.estimate().speed;
-      sink += reactive.step(est).fire_time;
+      sink += predstop::elapsed<Scalar>(reactive.step(est).fire_time, est.time);
       sink += pid.step(est).speed_reference;
       sink += ramp.step(est).speed_reference;
       sink += blend.step(est).torque_reference + blend.brake_torque_at(t);
@@ -164,7 +164,7 @@ void run_all_steps() {
         (void)learner.add_sample(u, Scalar(2.4) * u - Scalar(15) * u * u);
         cutoff.update(u, phase < 20 ? Scalar(0.1) : Scalar(0));
         if (phase == 30 && cutoff.detected())
-          (void)learner.observe_dead_time(cutoff.cutoff_time(), cutoff.cutoff_std());
+          (void)learner.observe_dead_time(cutoff.dead_time(), cutoff.cutoff_std());
       }
       if (phase == 100) {
         (void)learner.finish_stop(Scalar(0.1));

@@ -33,14 +33,14 @@ TYPED_TEST_SUITE(NumericRobustness, Scalars);
 
 template <class Scalar>
 bool finite_command(const predstop::Command<Scalar>& c) {
-  return std::isfinite(c.fire_time) && std::isfinite(c.speed_reference) &&
+  return predstop::is_finite(c.fire_time) && std::isfinite(c.speed_reference) &&
          std::isfinite(c.torque_reference) && std::isfinite(c.predicted_stop_angle) &&
          std::isfinite(c.predicted_overshoot);
 }
 
 template <class Scalar>
 bool finite_estimate(const Estimate<Scalar>& e) {
-  return std::isfinite(e.time) && std::isfinite(e.angle) && std::isfinite(e.speed) &&
+  return predstop::is_finite(e.time) && std::isfinite(e.angle) && std::isfinite(e.speed) &&
          std::isfinite(e.acceleration);
 }
 
@@ -214,7 +214,8 @@ TYPED_TEST(NumericRobustness, PredictiveStopIsNeverDrivingOnANaNPrediction) {
   EXPECT_TRUE(finite_command(out));
   EXPECT_EQ(out.status, Status::Ok);
   EXPECT_EQ(out.kind, CommandKind::Drive);
-  EXPECT_GT(double(out.fire_time), 1e20);  // the command instant lies >= 1e30 s ahead
+  // The command instant lies >= 1e30 s ahead (float's Time saturates at 2^30 s, 34 years).
+  EXPECT_GT(double(out.fire_time), sizeof(S) == sizeof(double) ? 1e20 : 1e9);
 }
 
 // Finding 11: PredictiveStop with acceleration = −max gave non-finite outputs with Ok.

@@ -169,7 +169,7 @@ TYPED_TEST(PredictiveStopTest, StateMachineRunsToStopped) {
   auto cmd = ctrl.step({S(fire + 1e-3), S(1), S(2.5), S(0)});
   EXPECT_EQ(ctrl.phase(), StopPhase::Braking);
   EXPECT_EQ(cmd.kind, CommandKind::Brake);
-  EXPECT_NEAR(cmd.fire_time, S(fire), S(1e-6));
+  EXPECT_NEAR(predstop::seconds_of(cmd.fire_time), S(fire), S(1e-6));
   cmd = ctrl.step({S(fire + 0.2), S(1), S(0), S(0)});
   EXPECT_EQ(ctrl.phase(), StopPhase::Stopped);
   EXPECT_EQ(cmd.kind, CommandKind::Hold);
@@ -239,7 +239,7 @@ TYPED_TEST(PredictiveStopTest, NonFiniteMeasurementFaultsAndBrakes) {
     const auto cmd = c2.step({S(0.002), bad, S(2.5), S(0)});
     EXPECT_EQ(cmd.status, Status::Fault);
     EXPECT_EQ(cmd.kind, CommandKind::Brake);
-    EXPECT_TRUE(std::isfinite(cmd.fire_time));
+    EXPECT_TRUE(predstop::is_finite(cmd.fire_time));
     EXPECT_TRUE(std::isfinite(cmd.predicted_stop_angle));
     EXPECT_EQ(cmd.fire_time, S(0.001));  // the last finite sample instant
     EXPECT_EQ(c2.phase(), StopPhase::Fault);

@@ -82,7 +82,7 @@ TYPED_TEST(ReactiveStopTest, FaultsOnNonFiniteAndBadParameters) {
   const auto cmd = ctrl.step({S(0.01), S(0.2), std::numeric_limits<S>::quiet_NaN(), S(0)});
   EXPECT_EQ(cmd.kind, CommandKind::Brake);
   EXPECT_EQ(cmd.status, Status::Fault);
-  EXPECT_TRUE(std::isfinite(cmd.fire_time));
+  EXPECT_TRUE(predstop::is_finite(cmd.fire_time));
   EXPECT_EQ(ctrl.phase(), StopPhase::Fault);
 }
 

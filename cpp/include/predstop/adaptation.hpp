@@ -272,7 +272,7 @@ class BrakingLearner {
   //! the motor current's decay adds once the bridge is switched off at the brake's onset
   //! (K_t·i·L/(R·J), signed; DriveAwareStop::onset_kick()): the stop predicts it, so the fit must
   //! too, or it is learned as brake lag. Non-finite input → NonFiniteSample and nothing is recorded.
-  Status begin_stop(Scalar command_time, Scalar angle, Scalar speed,
+  Status begin_stop(Time<Scalar> command_time, Scalar angle, Scalar speed,
                     Scalar acceleration = Scalar(0), Scalar kick = Scalar(0)) noexcept {
     recording_ = false;
     count_ = 0;
@@ -320,7 +320,7 @@ class BrakingLearner {
   //! One angle sample of the braking phase (from the command until rest). Prefer the measured
   //! angle: an observer's θ̂ lags while the deceleration changes and biases τ_d. A sample with
   //! flags != 0 or a non-finite value is not recorded (Fault / NonFiniteSample).
-  Status add_sample(Scalar time, Scalar angle, std::uint8_t flags = 0) noexcept {
+  Status add_sample(Time<Scalar> time, Scalar angle, std::uint8_t flags = 0) noexcept {
     if (!recording_) return Status::NotConfigured;
     if (flags != 0 || !is_finite(time) || !is_finite(angle)) {
       ++fit_.faults;
@@ -330,7 +330,7 @@ class BrakingLearner {
       ++fit_.dropped;
       return Status::Ok;
     }
-    times_[static_cast<std::size_t>(count_)] = time - command_time_;
+    times_[static_cast<std::size_t>(count_)] = elapsed<Scalar>(time, command_time_);
     angles_[static_cast<std::size_t>(count_)] = angle - command_angle_;
     ++count_;
     return Status::Ok;
@@ -367,6 +367,10 @@ class BrakingLearner {
   //! Stops that updated the belief.
   int stops() const noexcept { return stops_; }
   const BrakingFit<Scalar>& last_fit() const noexcept { return fit_; }
+  //! Samples recorded in this stop, and the i-th one's time since the command [s] (0 <= i <
+  //! recorded(); kept relative, so a float build resolves them at any uptime).
+  int recorded() const noexcept { return count_; }
+  Scalar sample_time(int i) const noexcept { return times_[static_cast<std::size_t>(i)]; }
   const BrakingLearnerParams<Scalar>& params() const noexcept { return params_; }
 
   //! The belief for the next stop: carried_model() with the carried trend, a + ȧ (in the band).
@@ -769,7 +773,7 @@ class BrakingLearner {
   std::array<Scalar, Capacity + 2> rm_{};
   std::array<std::array<Scalar, kParams>, Capacity + 2> jac_{};
   BrakingFit<Scalar> fit_{};
-  Scalar command_time_{0};
+  Time<Scalar> command_time_{};
   Scalar command_angle_{0};
   Scalar command_speed_{0};
   Scalar command_acceleration_{0};  // the drive's, along the motion, until the brake acts

@@ -75,10 +75,10 @@ class BlendLanding {
     phase_ = Phase::Idle;
     fault_reason_ = configured_ ? Status::Ok : Status::NotConfigured;
     direction_ = Scalar(0);
-    actuation_time_ = Scalar(0);
+    actuation_time_ = Time<Scalar>{};
     required_deceleration_ = Scalar(0);
     trim_ = Scalar(0);
-    last_time_ = Scalar(0);
+    last_time_ = Time<Scalar>{};
     filtering_ = false;
     torque_ = Scalar(0);
   }
@@ -96,7 +96,7 @@ class BlendLanding {
 
   //! The brake acts from `actuation_time` [s]; the move goes in `direction` (±1). A direction
   //! that is not ±1, or a time that is not finite, latches the fault.
-  void start(Scalar actuation_time, Scalar direction) noexcept {
+  void start(Time<Scalar> actuation_time, Scalar direction) noexcept {
     if (phase_ == Phase::Fault) return;
     if (!configured_ || !is_finite(actuation_time) ||
         (direction != Scalar(1) && direction != Scalar(-1))) {
@@ -169,7 +169,7 @@ class BlendLanding {
     extra = extra > a_max ? a_max : (extra < -a_max ? -a_max : extra);
     // d̂ low-passed over T_f (the first sample passes as it is): its sample noise, not a_req's
     // correction, is what the trim should not follow.
-    const Scalar dt = est.time > last_time_ ? est.time - last_time_ : Scalar(0);
+    const Scalar dt = est.time > last_time_ ? elapsed<Scalar>(est.time, last_time_) : Scalar(0);
     const Scalar k = filtering_ && params_.filter_time > Scalar(0)
                          ? dt / (params_.filter_time + dt)
                          : Scalar(1);
@@ -193,9 +193,9 @@ class BlendLanding {
 
   //! The model's brake torque at `time` while landing, T_b·(1 − e^{−(t − t_a)/τ_b}) (eq. 12),
   //! against the motion; 0 before the actuation and when not landing [N·m].
-  Scalar brake_torque_at(Scalar time) const noexcept {
+  Scalar brake_torque_at(Time<Scalar> time) const noexcept {
     if (phase_ != Phase::Landing || !is_finite(time)) return Scalar(0);
-    const Scalar since = time - actuation_time_;
+    const Scalar since = elapsed<Scalar>(time, actuation_time_);
     if (since <= Scalar(0)) return Scalar(0);
     if (params_.brake_lag <= Scalar(0) || since >= Scalar(50) * params_.brake_lag)
       return params_.brake_torque;
@@ -227,10 +227,10 @@ class BlendLanding {
   Phase phase_{Phase::Idle};
   Status fault_reason_{Status::NotConfigured};
   Scalar direction_{0};
-  Scalar actuation_time_{0};
+  Time<Scalar> actuation_time_{};
   Scalar required_deceleration_{0};
   Scalar trim_{0};       // low-passed deceleration the motor adds [rad/s²]
-  Scalar last_time_{0};  // instant of the last landing sample [s]
+  Time<Scalar> last_time_{};  // instant of the last landing sample [s]
   bool filtering_{false};
   Scalar torque_{0};
 };

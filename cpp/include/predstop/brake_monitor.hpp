@@ -106,7 +106,7 @@ struct BrakeCheck {
   Scalar required_deceleration{0};   //!< fraction × a_e [rad/s²]
   Scalar deceleration_std{0};        //!< σ_b of measured_deceleration (angle_noise > 0) [rad/s²]
   Scalar fitted_speed{0};            //!< speed along the motion of the fit, last judgement [rad/s]
-  Scalar fault_time{0};              //!< sample instant the fault was detected [s]
+  Time<Scalar> fault_time{};         //!< sample instant the fault was detected [s]
 };
 
 template <class Scalar>
@@ -122,8 +122,8 @@ class BrakeMonitor {
   //! Back to Idle (e.g. for the next move); the history is dropped.
   void reset() noexcept {
     check_ = BrakeCheck<Scalar>{};
-    command_time_ = Scalar(0);
-    last_time_ = Scalar(0);
+    command_time_ = Time<Scalar>{};
+    last_time_ = Time<Scalar>{};
     has_sample_ = false;
     fit_open_ = false;
     history_count_ = 0;
@@ -133,7 +133,7 @@ class BrakeMonitor {
 
   //! The brake command was issued at `command_time` [s] (the controller's fire time).
   //! Ignored once armed; a non-finite instant latches NonFiniteMeasurement.
-  void arm(Scalar command_time) noexcept {
+  void arm(Time<Scalar> command_time) noexcept {
     if (check_.phase != BrakeMonitorPhase::Idle) return;
     if (!configured_) {
       latch(Status::NotConfigured, last_time_);
@@ -156,7 +156,7 @@ class BrakeMonitor {
     if (!is_finite(est.time) || !is_finite(est.angle) || !is_finite(est.speed))
       return latch(Status::NonFiniteMeasurement, last_time_);
     if (has_sample_ && est.time < last_time_) return latch(Status::NonIncreasingTime, last_time_);
-    const Scalar dt = has_sample_ ? est.time - last_time_ : Scalar(0);
+    const Scalar dt = has_sample_ ? elapsed<Scalar>(est.time, last_time_) : Scalar(0);
     has_sample_ = true;
     last_time_ = est.time;
     if (check_.phase == BrakeMonitorPhase::Stopped) return check_;
@@ -170,7 +170,7 @@ class BrakeMonitor {
     }
     if (!fit_open_) open_fit(est.speed);
     add(est.time, est.angle);
-    const Scalar u = est.time - command_time_;
+    const Scalar u = elapsed<Scalar>(est.time, command_time_);
     if (u < params_.dead_time + params_.brake_lag + params_.window) return check_;
     Scalar decel = 0;
     Scalar speed = 0;
@@ -206,7 +206,7 @@ class BrakeMonitor {
   using Matrix = Eigen::Matrix<Scalar, kFit, kFit>;
   using Vector = Eigen::Matrix<Scalar, kFit, 1>;
 
-  void remember(Scalar t, Scalar angle) noexcept {
+  void remember(Time<Scalar> t, Scalar angle) noexcept {
     history_time_[history_next_] = t;
     history_angle_[history_next_] = angle;
     history_next_ = (history_next_ + 1) % kBrakeMonitorHistory;
@@ -229,7 +229,7 @@ class BrakeMonitor {
                               kBrakeMonitorHistory;
     for (std::size_t i = 0; i < history_count_; ++i) {
       const std::size_t k = (first + i) % kBrakeMonitorHistory;
-      if (history_time_[k] >= command_time_ - params_.history)
+      if (history_time_[k] >= after<Scalar>(command_time_, -params_.history))
         add(history_time_[k], history_angle_[k]);
     }
   }
@@ -248,10 +248,10 @@ class BrakeMonitor {
     return x;
   }
 
-  void add(Scalar t, Scalar angle) noexcept {
+  void add(Time<Scalar> t, Scalar angle) noexcept {
     const Scalar along = check_.direction * angle;
     if (samples_ == 0) reference_angle_ = along;
-    const Scalar u = t - command_time_;
+    const Scalar u = elapsed<Scalar>(t, command_time_);
     const Scalar s = u > params_.dead_time ? u - params_.dead_time : Scalar(0);
     // The known coasting deceleration moved to the measured side.
     const Scalar y = along - reference_angle_ + Scalar(0.5) * params_.coast_deceleration * s * s;
@@ -288,7 +288,7 @@ class BrakeMonitor {
     return is_finite(decel) && is_finite(speed) && is_finite(deviation);
   }
 
-  BrakeCheck<Scalar> latch(Status s, Scalar t) noexcept {
+  BrakeCheck<Scalar> latch(Status s, Time<Scalar> t) noexcept {
     check_.status = s;
     check_.phase = BrakeMonitorPhase::Fault;
     check_.fault_time = t;
@@ -297,11 +297,11 @@ class BrakeMonitor {
 
   BrakeMonitorParams<Scalar> params_{};
   BrakeCheck<Scalar> check_{};
-  Scalar command_time_{0};     // t_c [s]
-  Scalar last_time_{0};        // last finite sample instant [s]
+  Time<Scalar> command_time_{};  // t_c [s]
+  Time<Scalar> last_time_{};     // last finite sample instant [s]
   Scalar scale_{1};            // T = τ_d + τ_b + T_w, the fit's time scale [s]
   Scalar reference_angle_{0};  // d·θ of the first sample in the fit [rad]
-  std::array<Scalar, kBrakeMonitorHistory> history_time_{};
+  std::array<Time<Scalar>, kBrakeMonitorHistory> history_time_{};
   std::array<Scalar, kBrakeMonitorHistory> history_angle_{};
   std::size_t history_count_{0};
   std::size_t history_next_{0};

@@ -59,16 +59,17 @@ class BridgeCutoff {
   }
 
   //! Look for the cut-off in the samples after `command_time` [s] (a new stop).
-  void arm(Scalar command_time) noexcept {
+  void arm(Time<Scalar> command_time) noexcept {
     command_time_ = command_time;
-    on_time_ = on_current_ = candidate_ = candidate_std_ = nan();
+    on_time_ = candidate_ = Time<Scalar>(nan());
+    on_current_ = candidate_std_ = nan();
     on_run_ = 0;
     confirmed_ = 0;
     detected_ = false;
   }
 
   //! One sample of the measured current [A] at `time` [s]. Non-finite samples are skipped.
-  void update(Scalar time, Scalar current) noexcept {
+  void update(Time<Scalar> time, Scalar current) noexcept {
     if (!configured_ || detected_ || !is_finite(time) || !is_finite(current)) return;
     const Scalar noise = params_.current_noise_std;
     const Scalar low = params_.current_offset + Scalar(3) * noise;
@@ -79,12 +80,12 @@ class BridgeCutoff {
         if (++confirmed_ >= params_.confirm_samples) detected_ = true;
         return;
       }
-      candidate_ = nan();  // a dip of the driven current
+      candidate_ = Time<Scalar>(nan());  // a dip of the driven current
     }
     const bool same_sign = (current > Scalar(0)) == (on_current_ > Scalar(0));
     // Right after a run of samples above `high` (the drive on), after the command.
     const bool next = is_finite(on_time_) &&
-                      time - on_time_ < Scalar(1.5) * params_.sample_period &&
+                      elapsed<Scalar>(time, on_time_) < Scalar(1.5) * params_.sample_period &&
                       on_run_ >= params_.on_samples && time > command_time_;
     // A drop beyond the noise of two samples: the decay (a cut just before a sample leaves it
     // above `high`).
@@ -99,7 +100,7 @@ class BridgeCutoff {
     // Below `high` without a run before it, or a fall within the noise (the driven current
     // falling on its own, or a cut too close before the sample to tell): the run starts again.
     if (!next || (mag >= low && !dropped)) {
-      on_time_ = nan();
+      on_time_ = Time<Scalar>(nan());
       on_run_ = 0;
       return;
     }
@@ -107,16 +108,17 @@ class BridgeCutoff {
     const Scalar on = std::abs(on_current_);
     if (same_sign && mag > Scalar(2) * noise) {  // caught in the decay: t_a = t − τ_e·ln(i_on/i)
       const Scalar back = tau * std::log(on / mag);
-      candidate_ = time - (back < time - on_time_ ? back : time - on_time_);
+      const Scalar gap = elapsed<Scalar>(time, on_time_);  // since the last sample on [s]
+      candidate_ = after<Scalar>(time, -(back < gap ? back : gap));
       // σ of ln(i_on/i) from the noise of both samples, at most the uniform one of (t_on, t].
       const Scalar s = tau * noise * std::sqrt(Scalar(1) / (mag * mag) + Scalar(1) / (on * on));
-      const Scalar uniform = (time - on_time_) / std::sqrt(Scalar(12));
+      const Scalar uniform = gap / std::sqrt(Scalar(12));
       candidate_std_ = s < uniform ? s : uniform;
     } else {  // decayed below the noise: t_a in (t_on, t − τ_e·ln(i_on/2σ)]
-      Scalar latest = time - tau * std::log(on / (Scalar(2) * noise));
+      Time<Scalar> latest = after<Scalar>(time, -tau * std::log(on / (Scalar(2) * noise)));
       if (latest < on_time_) latest = on_time_;
-      candidate_ = Scalar(0.5) * (on_time_ + latest);
-      candidate_std_ = (latest - on_time_) / std::sqrt(Scalar(12));
+      candidate_ = midpoint<Scalar>(on_time_, latest);
+      candidate_std_ = elapsed<Scalar>(latest, on_time_) / std::sqrt(Scalar(12));
     }
     const Scalar floor = Scalar(0.05) * tau;  // the model's own error (e.g. τ_e belief)
     if (candidate_std_ < floor) candidate_std_ = floor;
@@ -126,10 +128,12 @@ class BridgeCutoff {
 
   bool detected() const noexcept { return detected_; }
   //! The cut-off instant [s] (NaN until detected()).
-  Scalar cutoff_time() const noexcept { return detected_ ? candidate_ : nan(); }
+  Time<Scalar> cutoff_time() const noexcept { return detected_ ? candidate_ : Time<Scalar>(nan()); }
   //! The dead time the cut-off shows: cutoff_time() − the armed command instant (>= 0, the cut
   //! is never dated before it) [s]; NaN until detected(). One dead time for bridge and brake.
-  Scalar dead_time() const noexcept { return detected_ ? candidate_ - command_time_ : nan(); }
+  Scalar dead_time() const noexcept {
+    return detected_ ? elapsed<Scalar>(candidate_, command_time_) : nan();
+  }
   //! σ of the cut-off instant [s] (NaN until detected()).
   Scalar cutoff_std() const noexcept { return detected_ ? candidate_std_ : nan(); }
   const BridgeCutoffParams<Scalar>& params() const noexcept { return params_; }
@@ -138,10 +142,10 @@ class BridgeCutoff {
   static constexpr Scalar nan() noexcept { return std::numeric_limits<Scalar>::quiet_NaN(); }
 
   BridgeCutoffParams<Scalar> params_{};
-  Scalar command_time_{0};
-  Scalar on_time_{0};
+  Time<Scalar> command_time_{};
+  Time<Scalar> on_time_{};
   Scalar on_current_{0};
-  Scalar candidate_{0};
+  Time<Scalar> candidate_{};  // the cut-off instant [s]
   Scalar candidate_std_{0};
   int on_run_{0};
   int confirmed_{0};

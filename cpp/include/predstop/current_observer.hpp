@@ -174,8 +174,8 @@ class CurrentObserver {
     moving_ = false;
     held_ = false;
     broken_away_ = false;
-    breakaway_time_ = Scalar(0);
-    moving_since_ = Scalar(0);
+    breakaway_time_ = Time<Scalar>{};
+    moving_since_ = Time<Scalar>{};
     pair_bandwidth_ = configured_ ? params_.bandwidth : Scalar(0);
     innovation_mean_ = innovation_power_ = innovation_weight_ = Scalar(0);
     if (configured_) gains(params_.bandwidth, params_.disturbance_bandwidth);  // until it moves
@@ -187,7 +187,7 @@ class CurrentObserver {
   //! finite, latches a fault (Status::Fault, last finite estimate kept). A time that does not
   //! increase skips the sample (Status::NonIncreasingTime); after max_consecutive_outliers such
   //! samples in a row the observer re-initializes on the next one, so it never freezes.
-  Status update(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+  Status update(Time<Scalar> time, Scalar measured_angle, Scalar measured_current) noexcept {
     return update(time, measured_angle, measured_current,
                   std::numeric_limits<Scalar>::quiet_NaN());
   }
@@ -195,7 +195,7 @@ class CurrentObserver {
   //! The same with the voltage the drive applied to the motor since the last sample [V] (NaN:
   //! none known, e.g. the bridge off: the measured current alone, as above); it is used when
   //! current_correction_bandwidth > 0. An infinite voltage latches the fault.
-  Status update(Scalar time, Scalar measured_angle, Scalar measured_current,
+  Status update(Time<Scalar> time, Scalar measured_angle, Scalar measured_current,
                 Scalar applied_voltage) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle) ||
         !is_finite(measured_current) || std::isinf(applied_voltage)) {
@@ -205,7 +205,8 @@ class CurrentObserver {
     // A finite but huge current, angle, voltage or latency can overflow the state or its
     // extrapolation: keep the last finite estimate and latch the fault, as the tracking
     // observer does.
-    const Scalar saved[6] = {time_, angle_, speed_, disturbance_, current_, current_bias_};
+    const Time<Scalar> saved_time = time_;
+    const Scalar saved[5] = {angle_, speed_, disturbance_, current_, current_bias_};
     const bool was_initialized = initialized_;
     const Status status = observe(time, measured_angle, measured_current, applied_voltage);
     const Estimate<Scalar> e = estimate();
@@ -213,12 +214,12 @@ class CurrentObserver {
         is_finite(current_bias_) && is_finite(e.angle) && is_finite(e.speed) &&
         is_finite(e.acceleration))
       return status;
-    time_ = saved[0];
-    angle_ = saved[1];
-    speed_ = saved[2];
-    disturbance_ = saved[3];
-    current_ = saved[4];
-    current_bias_ = saved[5];
+    time_ = saved_time;
+    angle_ = saved[0];
+    speed_ = saved[1];
+    disturbance_ = saved[2];
+    current_ = saved[3];
+    current_bias_ = saved[4];
     initialized_ = was_initialized;
     faulted_ = true;
     return Status::Fault;
@@ -247,7 +248,7 @@ class CurrentObserver {
 
  private:
   //! (Re-)initialize on a measurement at rest (as after reset()).
-  Status start(Scalar time, Scalar measured_angle, Scalar measured_current) noexcept {
+  Status start(Time<Scalar> time, Scalar measured_angle, Scalar measured_current) noexcept {
     time_ = time;
     angle_ = measured_angle;
     current_ = measured_current;
@@ -259,7 +260,7 @@ class CurrentObserver {
   }
 
   //! The observer step proper (prediction, gate, correction).
-  Status observe(Scalar time, Scalar measured_angle, Scalar measured_current,
+  Status observe(Time<Scalar> time, Scalar measured_angle, Scalar measured_current,
                  Scalar applied_voltage) noexcept {
     if (!initialized_) return start(time, measured_angle, measured_current);
     if (!(time > time_)) {
@@ -356,7 +357,7 @@ class CurrentObserver {
   //! disturbance_bandwidth (narrowing it from bw as well, over 0.1 s, was worse on every
   //! acceptance sweep of the envelope: p99 0.069–0.117° → 0.082–0.154°). Returns whether the
   //! gains must follow (narrowing configured, and the pair's pole moved or came back).
-  bool narrow(Scalar time) noexcept {
+  bool narrow(Time<Scalar> time) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     if (!(p.cruise_bandwidth > Scalar(0))) return false;
     if (std::abs(speed_) < p.stick_speed) {
@@ -369,7 +370,7 @@ class CurrentObserver {
       moving_ = true;
       moving_since_ = time;
     }
-    const Scalar tau = time - moving_since_;
+    const Scalar tau = elapsed<Scalar>(time, moving_since_);
     pair_bandwidth_ =
         p.cruise_bandwidth + (p.bandwidth - p.cruise_bandwidth) * std::exp(-tau / p.narrowing_time);
     return true;
@@ -377,7 +378,7 @@ class CurrentObserver {
 
   //! Whether d̂ is held this sample: the shaft has broken away (not stuck), and |ω̂| < ω_h or
   //! less than T_h has passed since the breakaway (the first sample not stuck).
-  bool holds_disturbance(Scalar current, Scalar time) noexcept {
+  bool holds_disturbance(Scalar current, Time<Scalar> time) noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     const Scalar drive = p.torque_constant * current - p.load_torque;
     if (std::abs(speed_) < p.stick_speed && std::abs(drive) <= breakaway_torque(p)) {
@@ -389,7 +390,7 @@ class CurrentObserver {
       breakaway_time_ = time;
     }
     const bool slow = p.disturbance_hold_speed > Scalar(0) && std::abs(speed_) < p.disturbance_hold_speed;
-    return slow || time - breakaway_time_ < p.disturbance_hold_time;
+    return slow || elapsed<Scalar>(time, breakaway_time_) < p.disturbance_hold_time;
   }
 
   //! The (θ, ω) pair's gains for a double pole at p = e^{−bw·Ts} with d̂ held (k3 = 0).
@@ -436,7 +437,7 @@ class CurrentObserver {
 
   CurrentObserverParams<Scalar> params_{};
   Scalar k1_{0}, k2_{0}, k3_{0};
-  Scalar moving_since_{0};  // instant |ω̂| last rose to stick_speed [s]
+  Time<Scalar> moving_since_{};  // instant |ω̂| last rose to stick_speed [s]
   Scalar pair_bandwidth_{0};      // bw(τ) of the angle/speed pair now [rad/s]
   Scalar innovation_mean_{0};     // m, the innovations' mean over kInnovationWindow [rad]
   Scalar innovation_power_{0};    // ⟨e²⟩ over kInnovationWindow [rad²]
@@ -444,9 +445,9 @@ class CurrentObserver {
   bool moving_{false};
   bool held_{false};  // d̂ was held on the last sample
   bool broken_away_{false};   // the shaft has not been stuck since breakaway_time_
-  Scalar breakaway_time_{0};  // first sample of this motion that was not stuck [s]
+  Time<Scalar> breakaway_time_{};  // first sample of this motion that was not stuck [s]
   detail::CurrentPath<Scalar> path_{};  // the current's path over a sample (τ_e, Ts)
-  Scalar time_{0};
+  Time<Scalar> time_{};
   Scalar angle_{0};
   Scalar speed_{0};
   Scalar disturbance_{0};

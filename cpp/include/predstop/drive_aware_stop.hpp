@@ -151,7 +151,7 @@ class DriveAwareStop {
     const Scalar move = life_.move_direction(target, est.angle);
     const Scalar dir = sign(est.speed);
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
-    const Scalar t = est.time;
+    const Time<Scalar> t = est.time;
     if (!predicting_) {
       predicting_ = true;
       first_prediction_ = t;
@@ -191,14 +191,15 @@ class DriveAwareStop {
       // The command instant was passed about late/|ω| ago: average that instant.
       const Scalar w = std::abs(onset_speed_);
       const Scalar passed = w > Scalar(0) ? late / w : Scalar(0);
-      return decide(t, t - passed, stop_now, late);
+      return decide(t, after<Scalar>(t, -passed), stop_now, late);
     }
     const Scalar at_next = miss(ts);
     if (!is_finite(at_next)) return life_.numeric_fault();
     if (at_next >= Scalar(0))
-      return decide(t, t + root_in_sample(miss, late, at_next, ts), stop_now, late);
+      return decide(t, after<Scalar>(t, root_in_sample(miss, late, at_next, ts)), stop_now,
+                    late);
     // Only the averaged instant needs it far ahead; otherwise extrapolate from the window.
-    Scalar fire = t;
+    Time<Scalar> fire = t;
     const bool within = look_ahead(second, v_second, at_next, t, ts, dir, target,
                                    smoothing ? horizon_samples_ : 0, fire);
     if (!is_finite(fire)) return life_.numeric_fault();
@@ -229,11 +230,12 @@ class DriveAwareStop {
  private:
   static constexpr int kMaxRootIterations = 16;
 
-  Command<Scalar> decide(Scalar t, Scalar fire, Scalar stop_now, Scalar late) noexcept {
-    if (t - first_prediction_ < params_.average_delay) average_.reset();  // not yet averaged
-    const Scalar when = params_.stop.fire_time_filter > Scalar(0)
-                            ? average_.update(fire, fire_weight_)
-                            : fire;
+  Command<Scalar> decide(Time<Scalar> t, Time<Scalar> fire, Scalar stop_now, Scalar late) noexcept {
+    // not yet averaged
+    if (elapsed<Scalar>(t, first_prediction_) < params_.average_delay) average_.reset();
+    const Time<Scalar> when = params_.stop.fire_time_filter > Scalar(0)
+                                  ? average_.update(fire, fire_weight_)
+                                  : fire;
     Command<Scalar> out;
     out.kind = CommandKind::Drive;
     detail::decide_fire(out, life_, t, when, params_.stop.sample_period, params_.stop.target,
@@ -272,20 +274,21 @@ class DriveAwareStop {
   //! The command instant beyond the next sample (into `fire`): the model runs on sample by
   //! sample (actuation at whole samples) until the rest angle reaches the target or `samples`
   //! end; linear in between (true), extrapolated at the predicted speed past them (false).
-  bool look_ahead(DriveState<Scalar> s, Scalar v, Scalar miss_next, Scalar t, Scalar ts,
-                  Scalar dir, Scalar target, int samples, Scalar& fire) const noexcept {
+  bool look_ahead(DriveState<Scalar> s, Scalar v, Scalar miss_next, Time<Scalar> t, Scalar ts,
+                  Scalar dir, Scalar target, int samples, Time<Scalar>& fire) const noexcept {
     const Scalar td = params_.stop.dead_time;
-    Scalar t_prev = t + ts + td;  // actuation instant of firing at the next sample
+    // actuation instant of firing at the next sample
+    Time<Scalar> t_prev = after<Scalar>(after<Scalar>(t, ts), td);
     Scalar g_prev = miss_next;
-    Scalar t_a = t + static_cast<Scalar>(whole_samples_ + 1) * ts;
+    Time<Scalar> t_a = after<Scalar>(t, static_cast<Scalar>(whole_samples_ + 1) * ts);
     for (int k = 0; k < samples; ++k) {
       model_.propagate_sample(s, v);
-      t_a += ts;
+      t_a = after<Scalar>(t_a, ts);
       const Scalar g = dir * (rest_angle(s) - target);
       if (g >= Scalar(0)) {
         const Scalar span = g - g_prev;
         const Scalar frac = span > Scalar(0) ? -g_prev / span : Scalar(1);
-        fire = t_prev + frac * (t_a - t_prev) - td;
+        fire = after<Scalar>(after<Scalar>(t_prev, frac * elapsed<Scalar>(t_a, t_prev)), -td);
         return true;
       }
       if (dir * s.speed <= Scalar(0)) break;  // the model stops before the target
@@ -295,7 +298,7 @@ class DriveAwareStop {
     }
     const Scalar w = std::abs(s.speed);
     const Scalar ahead = w > Scalar(0) ? -g_prev / w : Scalar(0);
-    fire = t_prev + ahead - td;
+    fire = after<Scalar>(after<Scalar>(t_prev, ahead), -td);
     return false;
   }
 
@@ -305,7 +308,7 @@ class DriveAwareStop {
   detail::StopLifecycle<Scalar> life_{};
   detail::FireTimeAverage<Scalar> average_{};
   bool predicting_{false};      // this move has made its first prediction
-  Scalar first_prediction_{0};  // instant of that prediction [s]
+  Time<Scalar> first_prediction_{};  // instant of that prediction [s]
   int whole_samples_{0};           // ⌊τ_d/Ts⌋
   Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
   int horizon_samples_{0};

@@ -78,13 +78,13 @@ class KalmanObserver {
   //! (Status::NonIncreasingTime), and after max_consecutive_outliers such samples in a row the
   //! filter re-initializes on the next one (a forward time glitch or a clock reset: the estimate
   //! never freezes). noexcept, allocation-free.
-  Status update(Scalar time, Scalar measured_angle) noexcept {
+  Status update(Time<Scalar> time, Scalar measured_angle) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle)) {
       faulted_ = true;
       return Status::Fault;
     }
     if (!initialized_) return start(time, measured_angle, x_(1));
-    const Scalar dt = time - time_;
+    const Scalar dt = elapsed<Scalar>(time, time_);
     if (!(dt > Scalar(0))) {
       if (stale_ < params_.max_consecutive_outliers) {
         ++stale_;
@@ -138,12 +138,12 @@ class KalmanObserver {
         .asDiagonal();
   }
 
-  Estimate<Scalar> extrapolate(Scalar time, const Vector3& x) const noexcept {
+  Estimate<Scalar> extrapolate(Time<Scalar> time, const Vector3& x) const noexcept {
     return detail::extrapolated_over_latency(time, x(0), x(1), x(2), params_.latency);
   }
 
   //! (Re-)initialize on a measurement: θ = measured, ω = speed, α = 0, the prior covariance.
-  Status start(Scalar time, Scalar measured_angle, Scalar speed) noexcept {
+  Status start(Time<Scalar> time, Scalar measured_angle, Scalar speed) noexcept {
     outliers_ = 0;
     stale_ = 0;
     const Status s = commit(time, Vector3(measured_angle, speed, Scalar(0)), prior_sqrt(),
@@ -154,7 +154,7 @@ class KalmanObserver {
 
   //! Adopt a new state only when it, its covariance and its extrapolation are finite; otherwise
   //! latch the fault and keep the last finite estimate.
-  Status commit(Scalar time, const Vector3& x, const Matrix3& sq, Status status) noexcept {
+  Status commit(Time<Scalar> time, const Vector3& x, const Matrix3& sq, Status status) noexcept {
     const Matrix3 p = sq * sq.transpose();
     const Estimate<Scalar> e = extrapolate(time, x);
     if (!x.allFinite() || !p.allFinite() || !is_finite(e.angle) || !is_finite(e.speed)) {
@@ -226,7 +226,7 @@ class KalmanObserver {
   Vector3 x_{Vector3::Zero()};
   Matrix3 S_{Matrix3::Identity()};  // square root of the covariance, P = S·Sᵀ
   Matrix3 P_{Matrix3::Identity()};
-  Scalar time_{0};
+  Time<Scalar> time_{};
   int outliers_{0};
   int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};

@@ -77,7 +77,7 @@ class TrackingObserver {
   //! One sample with the (unwrapped) measured angle taken `latency` before `time`.
   //! Non-finite input, or input so large that the estimate would not be finite, latches a fault
   //! and returns Status::Fault with the last finite estimate.
-  Status update(Scalar time, Scalar measured_angle) noexcept {
+  Status update(Time<Scalar> time, Scalar measured_angle) noexcept {
     if (!configured_ || faulted_ || !is_finite(time) || !is_finite(measured_angle)) {
       faulted_ = true;
       return Status::Fault;
@@ -87,10 +87,10 @@ class TrackingObserver {
     if (is_finite(angle_) && is_finite(speed_) && is_finite(acceleration_) &&
         is_finite(e.angle) && is_finite(e.speed))
       return status;
-    time_ = saved_[0];  // overflow: back to the last finite estimate, latched fault
-    angle_ = saved_[1];
-    speed_ = saved_[2];
-    acceleration_ = saved_[3];
+    time_ = saved_time_;  // overflow: back to the last finite estimate, latched fault
+    angle_ = saved_[0];
+    speed_ = saved_[1];
+    acceleration_ = saved_[2];
     faulted_ = true;
     return Status::Fault;
   }
@@ -108,11 +108,11 @@ class TrackingObserver {
 
  private:
   //! The observer step proper (prediction, gate, correction, acceleration filter).
-  Status track(Scalar time, Scalar measured_angle) noexcept {
-    saved_[0] = time_;
-    saved_[1] = angle_;
-    saved_[2] = speed_;
-    saved_[3] = acceleration_;
+  Status track(Time<Scalar> time, Scalar measured_angle) noexcept {
+    saved_time_ = time_;
+    saved_[0] = angle_;
+    saved_[1] = speed_;
+    saved_[2] = acceleration_;
     time_ = time;
     if (!initialized_) {
       angle_ = measured_angle;
@@ -148,8 +148,9 @@ class TrackingObserver {
   Scalar speed_gain_{0};   // ki·Ts = bw²·Ts [1/s]
   Scalar filter_keep_{0};  // tf/(tf + Ts) [1]
   Scalar filter_gain_{0};  // 1/(tf + Ts) [1/s]
-  Scalar saved_[4]{};  // time, angle, speed, acceleration before the step in progress
-  Scalar time_{0};
+  Time<Scalar> saved_time_{};  // time, angle, speed, acceleration before the step in progress
+  Scalar saved_[3]{};
+  Time<Scalar> time_{};
   Scalar angle_{0};
   Scalar speed_{0};
   Scalar acceleration_{0};

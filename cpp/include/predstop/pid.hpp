@@ -65,7 +65,7 @@ class Pid {
         !is_finite(est.speed) || !is_finite(est.acceleration)) {
       faulted_ = true;
       out.kind = CommandKind::Brake;
-      out.fire_time = is_finite(est.time) ? est.time : Scalar(0);
+      out.fire_time = is_finite(est.time) ? est.time : Time<Scalar>{};
       out.status = Status::Fault;
       return out;
     }

@@ -111,7 +111,7 @@ class PredictiveStop {
     const Scalar dir = w > Scalar(0) ? Scalar(1) : (w < Scalar(0) ? Scalar(-1) : Scalar(0));
     // Not approaching (at rest, or moving away while starting): nothing to predict yet.
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
-    const Scalar t = est.time;
+    const Time<Scalar> t = est.time;
 
     // Rest angle if braking now; at or past the target → too close to stop: brake now.
     const ReachTerms now = reach_terms(w, acc);
@@ -126,7 +126,8 @@ class PredictiveStop {
         return out;
       }
       // The command angle was passed late/|ω| ago (exact at constant ω): average that instant.
-      detail::decide_fire(out, life_, t, average_.update(t - late / std::abs(w), fire_weight_),
+      const Time<Scalar> passed = after<Scalar>(t, -late / std::abs(w));
+      detail::decide_fire(out, life_, t, average_.update(passed, fire_weight_),
                           params_.sample_period, params_.target, stop_now, late);
       return out;
     }
@@ -161,7 +162,8 @@ class PredictiveStop {
     }
 
     // eq. 16: t_cmd = t_c − τ_d (the delay is inside reach())
-    detail::decide_fire(out, life_, t, smoothing ? average_.update(t + tau, fire_weight_) : t + tau,
+    const Time<Scalar> fire = after<Scalar>(t, tau);
+    detail::decide_fire(out, life_, t, smoothing ? average_.update(fire, fire_weight_) : fire,
                         params_.sample_period, params_.target, stop_now, late);
     return out;
   }

@@ -79,12 +79,12 @@ class RampStop {
       const bool due = ev.status == Status::AlreadyPassed ||
                        (ev.status == Status::Ok && ev.tau < params_.sample_period);
       if (!due) {
-        if (ev.status == Status::Ok) out.fire_time = est.time + ev.tau;
+        if (ev.status == Status::Ok) out.fire_time = after<Scalar>(est.time, ev.tau);
         return out;
       }
       direction_ = dir;
       ramp_start_speed_ = std::abs(est.speed);
-      life_.fire_time = est.time + (ev.status == Status::Ok ? ev.tau : Scalar(0));
+      life_.fire_time = after<Scalar>(est.time, ev.status == Status::Ok ? ev.tau : Scalar(0));
       life_.predicted_stop_angle = params_.target;
       life_.phase = StopPhase::Braking;
     }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "predstop/time.hpp"
+
 // The core detects NaN and Inf inputs (a lost sensor, a broken estimate) and latches a fault
 // that brakes. -ffast-math and -ffinite-math-only let the compiler assume there are none and
 // delete those checks (a NaN measurement then no longer brakes): refuse to build under them.
@@ -269,7 +271,7 @@ constexpr const char* status_field(Status s) noexcept {
 //! Shaft state estimate at one sample, as delivered by the decoder + observer.
 template <class Scalar>
 struct Estimate {
-  Scalar time{0};          //!< sample instant t [s]
+  Time<Scalar> time{};     //!< sample instant t [s] (time.hpp: whole seconds + fraction in float)
   Scalar angle{0};         //!< θ, unwrapped [rad]
   Scalar speed{0};         //!< ω [rad/s]
   Scalar acceleration{0};  //!< ε (α) [rad/s²]; 0 if unknown
@@ -309,7 +311,7 @@ constexpr const char* phase_name(StopPhase p) noexcept {
 template <class Scalar>
 struct Command {
   CommandKind kind{CommandKind::Drive};
-  Scalar fire_time{0};            //!< absolute instant to issue the brake command [s] (Brake)
+  Time<Scalar> fire_time{};       //!< absolute instant to issue the brake command [s] (Brake)
   Scalar speed_reference{0};      //!< speed reference [rad/s] (SpeedReference)
   Scalar torque_reference{0};     //!< torque reference (TorqueReference) or feed-forward
                                   //!< added to the speed loop (SpeedReference) [N·m]

@@ -4,14 +4,18 @@
 //! the predicted command instant, and the decision brake now / schedule inside this sample /
 //! keep driving.
 
+#include <cmath>
+
 #include "predstop/detail/stop_lifecycle.hpp"
+#include "predstop/time.hpp"
 #include "predstop/types.hpp"
 
 namespace predstop::detail {
 
 template <class Scalar>
 struct FireTimeAverage {
-  Scalar average{0};    // t̄, the averaged command instant [s]
+  Time<Scalar> origin{};  // whole second at or before the move's first prediction [s]
+  Scalar average{0};    // t̄ − origin, the averaged command instant [s]
   bool running{false};  // t̄ holds a prediction of the current move
   int count{0};         // predictions averaged in this move (saturates)
 
@@ -21,17 +25,21 @@ struct FireTimeAverage {
   //! plain mean of the first ones, then the exponential average (Ts/(T_f + Ts) is fixed at
   //! configure). Started at w = Ts/(T_f + Ts) instead, the first prediction kept the weight
   //! e^(−Δt/T_f) (0.19 after a 0.1 s horizon, ~3 samples' worth) for a single noisy sample.
-  Scalar update(Scalar predicted, Scalar weight) noexcept {
+  //! The average is kept relative to a whole second of the move (exact in double), so that a
+  //! float build averages instants of the move's size, not the clock's.
+  Time<Scalar> update(Time<Scalar> predicted, Scalar weight) noexcept {
     if (!running) {
-      average = predicted;
+      origin = whole_second<Scalar>(predicted);
+      average = elapsed<Scalar>(predicted, origin);
       running = true;
       count = 1;
-      return average;
+      return after<Scalar>(origin, average);
     }
     if (count < kMeanSamples) ++count;
     const Scalar mean_weight = Scalar(1) / Scalar(count);
-    average += (mean_weight > weight ? mean_weight : weight) * (predicted - average);
-    return average;
+    average += (mean_weight > weight ? mean_weight : weight) *
+               (elapsed<Scalar>(predicted, origin) - average);
+    return after<Scalar>(origin, average);
   }
 
   static constexpr int kMeanSamples = 1 << 20;  // n stops counting here (1/n ≈ 1e-6, so w = Ts/(T_f + Ts) unless T_f > 1e6 Ts)
@@ -41,12 +49,13 @@ struct FireTimeAverage {
 //! braking now; schedule it when due before the next sample; else keep driving.
 //! The answer is built in `out` (a Drive command on entry), so no Command is copied.
 template <class Scalar>
-inline void decide_fire(Command<Scalar>& out, StopLifecycle<Scalar>& life, Scalar t, Scalar fire,
+inline void decide_fire(Command<Scalar>& out, StopLifecycle<Scalar>& life, Time<Scalar> t,
+                        Time<Scalar> fire,
                         Scalar sample_period, Scalar target, Scalar stop_now,
                         Scalar late) noexcept {
   if (fire < t) {
     out = life.schedule(t, t, stop_now, late > Scalar(0) ? late : Scalar(0));
-  } else if (fire < t + sample_period) {
+  } else if (fire < after<Scalar>(t, sample_period)) {
     out = life.schedule(t, fire, target, 0);
   } else {  // the command instant lies beyond the next sample: keep driving
     out.fire_time = fire;

@@ -8,8 +8,8 @@
 namespace predstop::detail {
 
 template <class Scalar>
-constexpr Estimate<Scalar> extrapolated_over_latency(Scalar time, Scalar angle, Scalar speed,
-                                                     Scalar acceleration,
+constexpr Estimate<Scalar> extrapolated_over_latency(Time<Scalar> time, Scalar angle,
+                                                     Scalar speed, Scalar acceleration,
                                                      Scalar latency) noexcept {
   Estimate<Scalar> e;
   e.time = time;

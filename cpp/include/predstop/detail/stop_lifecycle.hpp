@@ -13,8 +13,8 @@ template <class Scalar>
 struct StopLifecycle {
   StopPhase phase{StopPhase::Driving};
   Status fault_reason{Status::Ok};
-  Scalar fire_time{0};             // instant the brake command was (or will be) issued [s]
-  Scalar last_time{0};             // last finite sample instant [s]
+  Time<Scalar> fire_time{};        // instant the brake command was (or will be) issued [s]
+  Time<Scalar> last_time{};        // last finite sample instant [s]
   Scalar last_angle{0};            // angle of the last finite sample [rad]
   Scalar predicted_stop_angle{0};  // [rad]
   Scalar predicted_overshoot{0};   // [rad]
@@ -61,7 +61,8 @@ struct StopLifecycle {
   }
 
   //! Schedule the brake command at `when` (>= now). The controller reports the prediction.
-  Command<Scalar> schedule(Scalar now, Scalar when, Scalar stop_angle, Scalar overshoot) noexcept {
+  Command<Scalar> schedule(Time<Scalar> now, Time<Scalar> when, Scalar stop_angle,
+                           Scalar overshoot) noexcept {
     fire_time = when > now ? when : now;
     predicted_stop_angle = stop_angle;
     predicted_overshoot = overshoot;
