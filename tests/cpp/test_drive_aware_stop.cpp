@@ -166,6 +166,61 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
   return NAN;
 }
 
+// The firing sample's root search (Illinois regula falsi, at most kMaxRootIterations): the miss
+// of the rest angle at the instant it returns, the landing error it leaves with an exact model,
+// over the moves above. Returns the worst [rad]; counts the searches and those that used every
+// iteration.
+template <class Scalar>
+double worst_root_miss(int& searches, int& capped) {
+  double worst = 0;
+  for (double ts : {1e-3, 4e-3, 2.5e-4}) {
+    for (double target : {0.1, 0.5, 2.0, 8.0}) {
+      for (double cruise : {1.0, 4.0, 7.0}) {
+        DriveAwareStopParams<Scalar> p;
+        p.stop.target = Scalar(target);
+        p.stop.sample_period = Scalar(ts);
+        p.stop.coulomb_torque = Scalar(2e-3);
+        p.stop.viscous_coefficient = Scalar(1e-5);
+        p.stop.brake_lag = Scalar(5e-3);
+        p.drive.cruise_speed = Scalar(cruise);
+        DriveAwareStop<Scalar> stop;
+        EXPECT_EQ(stop.configure(p), Status::Ok);
+        DriveModel<Scalar> truth;
+        EXPECT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+        DriveState<Scalar> s{};
+        for (int k = 0; k < 200000; ++k) {
+          const Estimate<Scalar> est{Scalar(k) * Scalar(ts), s.angle, s.speed,
+                                     truth.acceleration(s)};
+          const Command<Scalar> c = stop.step(est, {s.reference, s.integral, s.current, Scalar(0)});
+          if (stop.root_iterations() > 0) {
+            ++searches;
+            capped += stop.root_iterations() == DriveAwareStop<Scalar>::kMaxRootIterations;
+            EXPECT_GE(stop.root_miss(), Scalar(0));  // never early
+            worst = std::max(worst, double(stop.root_miss()));
+          }
+          if (c.kind == CommandKind::Brake) break;
+          truth.propagate_sample(s, truth.drive_update(s));
+        }
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(DriveAwareStop, TheFiringSamplesRootSearchCostsUnderATenThousandthOfADegree) {
+  const double bound = 1e-4 * M_PI / 180;  // 1e-4° [rad]
+  int searches_d = 0, capped_d = 0, searches_f = 0, capped_f = 0;
+  const double d = worst_root_miss<double>(searches_d, capped_d);
+  const double f = worst_root_miss<float>(searches_f, capped_f);
+  std::printf("root search: double %d searches, %d at the cap, worst miss %.2e deg; "
+              "float %d searches, %d at the cap, worst miss %.2e deg\n",
+              searches_d, capped_d, d * 180 / M_PI, searches_f, capped_f, f * 180 / M_PI);
+  EXPECT_GE(searches_d, 30);  // at most one firing sample per move (36), the rest brake at once
+  EXPECT_GE(searches_f, 30);
+  EXPECT_LT(d, bound);
+  EXPECT_LT(f, bound);
+}
+
 TEST(DriveAwareStop, LandsOnTheTargetAtCruiseDuringTheRampAndOnShortMoves) {
   for (double ts : {1e-3, 4e-3, 2.5e-4}) {
     for (double target : {0.1, 0.5, 2.0, 8.0}) {

@@ -142,6 +142,7 @@ class DriveAwareStop {
   //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free.
   Command<Scalar> step(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive) noexcept {
     Command<Scalar> out;
+    root_iterations_ = 0;
     if (life_.pre_step(est, configured_, params_.stop.rest_speed, out)) return out;
     if (!is_finite(drive.speed_reference) || !is_finite(drive.integral) ||
         !is_finite(drive.current) || !is_finite(drive.disturbance))
@@ -226,10 +227,14 @@ class DriveAwareStop {
   Scalar onset_kick() const noexcept { return onset_kick_; }
   const DriveAwareStopParams<Scalar>& params() const noexcept { return params_; }
   const DriveModel<Scalar>& model() const noexcept { return model_; }
-
- private:
+  //! Iterations the last step()'s in-sample root search took (0: none ran; at most
+  //! kMaxRootIterations) and the miss of the rest angle past the target at the instant it
+  //! returned [rad], >= 0: the landing error the search leaves (the model being exact).
+  int root_iterations() const noexcept { return root_iterations_; }
+  Scalar root_miss() const noexcept { return root_miss_; }
   static constexpr int kMaxRootIterations = 16;
 
+ private:
   Command<Scalar> decide(Time<Scalar> t, Time<Scalar> fire, Scalar stop_now, Scalar late) noexcept {
     // not yet averaged
     if (elapsed<Scalar>(t, first_prediction_) < params_.average_delay) average_.reset();
@@ -247,11 +252,13 @@ class DriveAwareStop {
 
   //! Illinois regula falsi for miss(δ) = 0 on [0, Ts], miss(0) = g0 < 0 <= g1 = miss(Ts).
   template <class Miss>
-  static Scalar root_in_sample(const Miss& miss, Scalar g0, Scalar g1, Scalar ts) noexcept {
+  Scalar root_in_sample(const Miss& miss, Scalar g0, Scalar g1, Scalar ts) noexcept {
     Scalar lo = Scalar(0), hi = ts, glo = g0, ghi = g1;
+    root_miss_ = g1;  // the true miss at hi (ghi is halved by the Illinois step)
     int side = 0;
     const Scalar tolerance = Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ts;
-    for (int iter = 0; iter < kMaxRootIterations && hi - lo > tolerance; ++iter) {
+    int iter = 0;
+    for (; iter < kMaxRootIterations && hi - lo > tolerance; ++iter) {
       const Scalar span = ghi - glo;
       Scalar mid = span > Scalar(0) ? lo - glo * (hi - lo) / span : Scalar(0.5) * (lo + hi);
       if (!(mid > lo && mid < hi)) mid = Scalar(0.5) * (lo + hi);
@@ -264,10 +271,12 @@ class DriveAwareStop {
       } else {
         hi = mid;
         ghi = g;
+        root_miss_ = g;
         if (side == 1) glo *= Scalar(0.5);
         side = 1;
       }
     }
+    root_iterations_ = iter > 0 ? iter : 1;
     return hi;  // the earliest instant known not to be early
   }
 
@@ -315,6 +324,8 @@ class DriveAwareStop {
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
   Scalar onset_speed_{std::numeric_limits<Scalar>::quiet_NaN()};  // see onset_speed()
   Scalar onset_kick_{std::numeric_limits<Scalar>::quiet_NaN()};   // see onset_kick()
+  int root_iterations_{0};   // see root_iterations()
+  Scalar root_miss_{0};      // see root_miss() [rad]
   bool configured_{false};
 };
 
