@@ -61,8 +61,9 @@ struct Shaft {
 };
 
 struct SimTimer {  // the drive's one-shot timer
+  float now = 0;   // the simulation's clock at the current sample [s]
   float at = -1;   // armed instant [s] (< 0: idle)
-  void arm(float at_s) { at = at_s; }
+  void arm(float delay_s) { at = now + delay_s; }
 };
 
 struct SimBrake {  // the drive's brake output
@@ -136,6 +137,7 @@ int main() {
     const float t = static_cast<float>(k) * kTs;
     field.to(shaft.angle);
     brake.now = t;
+    timer.now = t;
     loop.on_sample(t, kB0 * field.c, kB0 * field.s);  // the sampling interrupt
     const float next = static_cast<float>(k + 1) * kTs;
     float now = t;

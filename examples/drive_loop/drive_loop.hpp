@@ -6,7 +6,8 @@
 //! (eq. 16). A flagged field reading (magnet lost, NaN) or a faulted observer is passed on as a
 //! non-finite angle: the stop latches its fault and commands the brake now (Status::Fault).
 //!
-//! OneShotTimer: arm(at_s) schedules one call of DriveLoop::on_timer() at at_s [s].
+//! OneShotTimer: arm(delay_s) schedules one call of DriveLoop::on_timer() delay_s [s] after the
+//!               sample instant (a delay, as a timer counts: no float instant of the clock).
 //! BrakeOutput:  engage() switches the bridge off and releases the brake.
 //! Both are the drive's hardware; the example (drive_loop.cpp) simulates them.
 
@@ -39,8 +40,9 @@ class DriveLoop {
     return s;
   }
 
-  //! The sampling interrupt, every Ts: t [s] the sample instant, bx, by the field channels.
-  void on_sample(float t, float bx, float by) noexcept {
+  //! The sampling interrupt, every Ts: t [s] the sample instant (the drive's clock, e.g.
+  //! Time<float>::from_ticks of its counter), bx, by the field channels.
+  void on_sample(predstop::Time<float> t, float bx, float by) noexcept {
     const predstop::MagnetReading<float> reading = decoder_.decode(bx, by);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     observer_.update(t, reading.ok() ? reading.angle : nan);
@@ -51,7 +53,7 @@ class DriveLoop {
     if (commanded_ || cmd.kind == predstop::CommandKind::Drive) return;
     commanded_ = true;  // Brake (or Hold): issue it once, at its exact instant
     if (cmd.fire_time > t) {
-      timer_.arm(cmd.fire_time);
+      timer_.arm(predstop::elapsed<float>(cmd.fire_time, t));
     } else {
       brake_.engage();
     }
