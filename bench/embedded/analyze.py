@@ -50,14 +50,17 @@ CATEGORIES = {
 }
 
 # Targets of the issue (instructions per call at -O2; bytes), and the regression bound CI holds
-# them to. The non-finite input/output guards of the core's hardening (every output checked, the
+# them to. Time<float> (whole seconds + fraction, so that the float core keeps its sample period
+# at any uptime) raised the stop's step from 324 to 571 instructions driving and 419 to 708
+# firing, the observer's update from 97 to 124, the stack to 420 B and the image to 13.4 KB: the
+# bounds below follow that measurement; making the instants cheaper is open work. The non-finite input/output guards of the core's hardening (every output checked, the
 # observer's state saved to roll back a non-finite update) cost instructions the targets did not
 # foresee: the CI bounds are the measured counts of the hardened core plus a small margin, and
 # the targets are recorded as missed ("met": false) in results.json and RESULTS.md.
 BOUNDS = [
-    ("predictive_stop.step", "drive", 300, "driving, eq. 15 (ε = 0: the paper's predictor)", 330),
-    ("predictive_stop.step", "fire", 400, "the firing sample", 440),
-    ("tracking_observer.update", None, 60, "tracking observer update", 110),
+    ("predictive_stop.step", "drive", 300, "driving, eq. 15 (ε = 0: the paper's predictor)", 600),
+    ("predictive_stop.step", "fire", 400, "the firing sample", 740),
+    ("tracking_observer.update", None, 60, "tracking observer update", 135),
     ("decoder.decode", None, 350, "decoder decode", 380),
 ]
 # Recorded, with the reason the issue's 300 is not met (README "On a microcontroller").
@@ -473,18 +476,18 @@ def main() -> int:
                      [v["stack_bytes_worst"] for k, v in stop.items() if k != "drive_newton"])
     targets.append({"name": "stack of decode/update/step (ε = 0, fire, braking, fault) <= 256 B",
                     "measured": core_stack, "bound": STACK_TARGET, "met": core_stack <= STACK_TARGET,
-                    "ci_bound": 320})
+                    "ci_bound": 440})
     newton_stack = stop["drive_newton"]["stack_bytes_worst"]
     targets.append({"name": "stack of step, driving with ε ≠ 0 (Newton fallback nests a frame) <= 256 B",
                     "measured": newton_stack, "bound": STACK_TARGET,
-                    "met": newton_stack <= STACK_TARGET, "ci_bound": 360})
+                    "met": newton_stack <= STACK_TARGET, "ci_bound": 420})
     targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
                     "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
-                    "ci_bound": 10240})
+                    "ci_bound": 14336})
     core_text = image["classes_text_union"]
     targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
                     "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET,
-                    "ci_bound": 10240})
+                    "ci_bound": 13312})
     for t in targets:
         limit = t.get("ci_bound", t["bound"])
         if t["measured"] > limit:
