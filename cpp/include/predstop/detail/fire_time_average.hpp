@@ -5,6 +5,7 @@
 //! keep driving.
 
 #include <cmath>
+#include <type_traits>
 
 #include "predstop/detail/stop_lifecycle.hpp"
 #include "predstop/time.hpp"
@@ -14,7 +15,7 @@ namespace predstop::detail {
 
 template <class Scalar>
 struct FireTimeAverage {
-  Time<Scalar> origin{};  // whole second at or before the move's first prediction [s]
+  Time<Scalar> origin{};  // float: whole second at or before the move's first prediction [s]
   Scalar average{0};    // t̄ − origin, the averaged command instant [s]
   bool running{false};  // t̄ holds a prediction of the current move
   int count{0};         // predictions averaged in this move (saturates)
@@ -25,11 +26,17 @@ struct FireTimeAverage {
   //! plain mean of the first ones, then the exponential average (Ts/(T_f + Ts) is fixed at
   //! configure). Started at w = Ts/(T_f + Ts) instead, the first prediction kept the weight
   //! e^(−Δt/T_f) (0.19 after a 0.1 s horizon, ~3 samples' worth) for a single noisy sample.
-  //! The average is kept relative to a whole second of the move (exact in double), so that a
-  //! float build averages instants of the move's size, not the clock's.
+  //! In float the average is kept relative to a whole second of the move, so that it averages
+  //! instants of the move's size, not the clock's.
   Time<Scalar> update(Time<Scalar> predicted, Scalar weight) noexcept {
     if (!running) {
-      origin = whole_second<Scalar>(predicted);
+      // A double resolves any instant: its origin stays 0 and its arithmetic that of a plain
+      // clock. A float keeps its average relative to the move's whole second.
+      if constexpr (std::is_same_v<Time<Scalar>, Scalar>) {
+        origin = Time<Scalar>{};
+      } else {
+        origin = whole_second<Scalar>(predicted);
+      }
       average = elapsed<Scalar>(predicted, origin);
       running = true;
       count = 1;
