@@ -127,6 +127,11 @@ bool finite(S x) {
 }
 
 template <class S>
+bool finite(const SplitTime<S>& t) {  // an instant of the float build (time.hpp)
+  return is_finite(t);
+}
+
+template <class S>
 bool finite_command(const Command<S>& c) {
   return finite(c.fire_time) && finite(c.speed_reference) && finite(c.torque_reference) &&
          finite(c.predicted_stop_angle) && finite(c.predicted_overshoot);

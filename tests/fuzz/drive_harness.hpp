@@ -211,7 +211,7 @@ struct CurrentObserverUnderTest {
   Estimate<S> estimate() const { return o.estimate(); }
   bool faulted() const { return o.faulted(); }
 
-  Status update(S time, S angle) {
+  Status update(Time<S> time, S angle) {
     const S i = r.chance(24) ? r.scalar<S>() : current;
     const S v = r.chance(24) ? r.scalar<S>() : voltage;
     const Status s = o.update(time, angle, i, v);
