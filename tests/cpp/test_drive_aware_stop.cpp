@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -149,9 +150,8 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
     const Scalar v = truth.drive_update(s);
     if (c.kind == CommandKind::Brake) {
       // The drive runs on through the dead time from the fire instant, then the brake model.
-      const Scalar fire = c.fire_time;
-      const Scalar actuation = fire + p.stop.dead_time;
-      Scalar now = t;
+      const Scalar actuation = elapsed<Scalar>(c.fire_time, est.time) + p.stop.dead_time;  // after t
+      Scalar now = Scalar(0);
       Scalar volts = v;
       while (now + Scalar(ts) <= actuation) {
         truth.propagate_sample(s, volts);
@@ -164,6 +164,61 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
     truth.propagate_sample(s, v);
   }
   return NAN;
+}
+
+// The firing sample's root search (Illinois regula falsi, at most kMaxRootIterations): the miss
+// of the rest angle at the instant it returns, the landing error it leaves with an exact model,
+// over the moves above. Returns the worst [rad]; counts the searches and those that used every
+// iteration.
+template <class Scalar>
+double worst_root_miss(int& searches, int& capped) {
+  double worst = 0;
+  for (double ts : {1e-3, 4e-3, 2.5e-4}) {
+    for (double target : {0.1, 0.5, 2.0, 8.0}) {
+      for (double cruise : {1.0, 4.0, 7.0}) {
+        DriveAwareStopParams<Scalar> p;
+        p.stop.target = Scalar(target);
+        p.stop.sample_period = Scalar(ts);
+        p.stop.coulomb_torque = Scalar(2e-3);
+        p.stop.viscous_coefficient = Scalar(1e-5);
+        p.stop.brake_lag = Scalar(5e-3);
+        p.drive.cruise_speed = Scalar(cruise);
+        DriveAwareStop<Scalar> stop;
+        EXPECT_EQ(stop.configure(p), Status::Ok);
+        DriveModel<Scalar> truth;
+        EXPECT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+        DriveState<Scalar> s{};
+        for (int k = 0; k < 200000; ++k) {
+          const Estimate<Scalar> est{Scalar(k) * Scalar(ts), s.angle, s.speed,
+                                     truth.acceleration(s)};
+          const Command<Scalar> c = stop.step(est, {s.reference, s.integral, s.current, Scalar(0)});
+          if (stop.root_iterations() > 0) {
+            ++searches;
+            capped += stop.root_iterations() == DriveAwareStop<Scalar>::kMaxRootIterations;
+            EXPECT_GE(stop.root_miss(), Scalar(0));  // never early
+            worst = std::max(worst, double(stop.root_miss()));
+          }
+          if (c.kind == CommandKind::Brake) break;
+          truth.propagate_sample(s, truth.drive_update(s));
+        }
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(DriveAwareStop, TheFiringSamplesRootSearchCostsUnderATenThousandthOfADegree) {
+  const double bound = 1e-4 * M_PI / 180;  // 1e-4° [rad]
+  int searches_d = 0, capped_d = 0, searches_f = 0, capped_f = 0;
+  const double d = worst_root_miss<double>(searches_d, capped_d);
+  const double f = worst_root_miss<float>(searches_f, capped_f);
+  std::printf("root search: double %d searches, %d at the cap, worst miss %.2e deg; "
+              "float %d searches, %d at the cap, worst miss %.2e deg\n",
+              searches_d, capped_d, d * 180 / M_PI, searches_f, capped_f, f * 180 / M_PI);
+  EXPECT_GE(searches_d, 30);  // at most one firing sample per move (36), the rest brake at once
+  EXPECT_GE(searches_f, 30);
+  EXPECT_LT(d, bound);
+  EXPECT_LT(f, bound);
 }
 
 TEST(DriveAwareStop, LandsOnTheTargetAtCruiseDuringTheRampAndOnShortMoves) {
@@ -209,9 +264,9 @@ TEST(FireTimeAverage, IsThePlainMeanOfTheFirstPredictions) {
   EXPECT_DOUBLE_EQ(a.update(2.0, w), 1.5);
   EXPECT_DOUBLE_EQ(a.update(6.0, w), 3.0);
   for (int n = 4; n <= 10; ++n) a.update(3.0, w);
-  EXPECT_DOUBLE_EQ(a.average, 3.0);
+  EXPECT_DOUBLE_EQ(a.origin + a.average, 3.0);  // kept relative to ⌊first prediction⌋
   a.update(14.0, w);  // 11th: 1/11 < w, the exponential weight
-  EXPECT_DOUBLE_EQ(a.average, 3.0 + w * 11.0);
+  EXPECT_DOUBLE_EQ(a.origin + a.average, 3.0 + w * 11.0);
   a.reset();
   EXPECT_EQ(a.update(-5.0, w), -5.0);  // a new move starts afresh
   EXPECT_DOUBLE_EQ(a.update(-3.0, w), -4.0);
@@ -339,7 +394,7 @@ TEST(DriveAwareStop, AbsurdFiniteSignalsFaultInsteadOfANonFiniteCommand) {
   p.stop.target = 100.0f;
   ASSERT_EQ(stop.configure(p), Status::Ok);
   const Command<float> c = stop.step({0.0f, 0.0f, 1.0f, 0.0f}, {1.0f, 0.0f, 1e30f, 0.0f});
-  EXPECT_TRUE(std::isfinite(c.fire_time));
+  EXPECT_TRUE(is_finite(c.fire_time));
   EXPECT_TRUE(std::isfinite(c.predicted_stop_angle));
   EXPECT_EQ(c.kind, CommandKind::Brake);
   EXPECT_EQ(stop.phase(), StopPhase::Fault);

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "predstop/detail/status_table.hpp"
+#include "predstop/time.hpp"
 
 // The core detects NaN and Inf inputs (a lost sensor, a broken estimate) and latches a fault
 // that brakes. -ffast-math and -ffinite-math-only let the compiler assume there are none and
@@ -81,7 +82,7 @@ constexpr const char* status_reason(Status s) noexcept {
 //! Shaft state estimate at one sample, as delivered by the decoder + observer.
 template <class Scalar>
 struct Estimate {
-  Scalar time{0};          //!< sample instant t [s]
+  Time<Scalar> time{};     //!< sample instant t [s] (time.hpp: whole seconds + fraction in float)
   Scalar angle{0};         //!< θ, unwrapped [rad]
   Scalar speed{0};         //!< ω [rad/s]
   Scalar acceleration{0};  //!< ε (α) [rad/s²]; 0 if unknown
@@ -121,7 +122,7 @@ constexpr const char* phase_name(StopPhase p) noexcept {
 template <class Scalar>
 struct Command {
   CommandKind kind{CommandKind::Drive};
-  Scalar fire_time{0};            //!< absolute instant to issue the brake command [s] (Brake)
+  Time<Scalar> fire_time{};       //!< absolute instant to issue the brake command [s] (Brake)
   Scalar speed_reference{0};      //!< speed reference [rad/s] (SpeedReference)
   Scalar torque_reference{0};     //!< torque reference (TorqueReference) or feed-forward
                                   //!< added to the speed loop (SpeedReference) [N·m]
