@@ -60,7 +60,8 @@ CATEGORIES = {
 BOUNDS = [
     ("predictive_stop.step", "drive", 300, "driving, eq. 15 (ε = 0: the paper's predictor)", 600),
     ("predictive_stop.step", "fire", 400, "the firing sample", 740),
-    ("tracking_observer.update", None, 60, "tracking observer update", 135),
+    # 141 measured once the update also skips a time that does not increase (NonIncreasingTime)
+    ("tracking_observer.update", None, 60, "tracking observer update", 150),
     ("decoder.decode", None, 350, "decoder decode", 380),
 ]
 # Recorded, with the reason the 300 is not met (docs/embedded.md).

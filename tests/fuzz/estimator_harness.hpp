@@ -383,7 +383,9 @@ void run_learner(Report& rep, Reader& r) {
     const S ckick = r.chance(8) ? r.scalar<S>() : S(0);  // the current's kick at the onset
     const Status bs = l.begin_stop(ct, ca, cw, cacc, ckick);
     if (!configured) rep.check(bs == Status::NotConfigured, "learner: unconfigured begin_stop");
-    else if (!finite(ct) || !finite(ca) || !finite(cw) || cw == S(0) || !finite(cacc) ||
+    // The learner sees the instant as a Time<S>: in the float build one beyond ±2³⁰ s (a random
+    // huge float) is not a finite instant (time.hpp), whatever the float itself is.
+    else if (!finite(Time<S>(ct)) || !finite(ca) || !finite(cw) || cw == S(0) || !finite(cacc) ||
              !finite(ckick))
       rep.check(bs == Status::NonFiniteSample, "learner: non-finite begin_stop accepted");
     else rep.check(bs == Status::Ok, "learner: valid begin_stop refused");
@@ -405,7 +407,7 @@ void run_learner(Report& rep, Reader& r) {
       const Status as = l.add_sample(st, sa, flags);
       if (bs != Status::Ok) rep.check(as == Status::NotConfigured, "learner: sample while idle");
       else if (flags != 0) rep.check(as == Status::Fault, "learner: flagged sample not Fault");
-      else if (!finite(st) || !finite(sa))
+      else if (!finite(Time<S>(st)) || !finite(sa))
         rep.check(as == Status::NonFiniteSample, "learner: non-finite sample accepted");
       else rep.check(as == Status::Ok, "learner: valid sample refused");
     }
