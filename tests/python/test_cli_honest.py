@@ -13,28 +13,13 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
+from cli_errors import one_line_error
 
 from predstop import experiments, reach
 from predstop.cli import main
 from predstop.scenario import load_scenario
 
 EXE = str(Path(sys.executable).with_name("predstop"))
-
-
-@pytest.fixture()
-def runner():
-    return CliRunner()
-
-
-def one_line_error(result, *named):
-    """Exit code 2, exactly one non-empty line of output, naming each of `named`."""
-    assert result.exit_code == 2, result.output
-    assert "Traceback" not in result.output
-    lines = [line for line in result.output.splitlines() if line.strip()]
-    assert len(lines) == 1, result.output
-    for text in named:
-        assert text in lines[0], lines[0]
-    return lines[0]
 
 
 # --- rows 1–2: a move that did not reach its target ------------------------------------------

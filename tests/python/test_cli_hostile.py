@@ -15,30 +15,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
+from cli_errors import one_line_error
 
 from predstop import engine_config, experiments
 from predstop.calibration import Calibration
 from predstop.cli import main
 from predstop.metrics import StopMetrics
 from predstop.sweep import MAX_RUNS, format_summary
-
-
-@pytest.fixture()
-def runner():
-    return CliRunner()
-
-
-def one_line_error(result, *named):
-    """Exit code 2, exactly one non-empty line of output, naming each of `named`."""
-    assert result.exit_code == 2, result.output
-    assert "Traceback" not in result.output
-    lines = [line for line in result.output.splitlines() if line.strip()]
-    assert len(lines) == 1, result.output
-    for text in named:
-        assert text in lines[0], lines[0]
-    assert len(lines[0]) < 400, lines[0]
-    return lines[0]
 
 
 # --- scenario values -------------------------------------------------------------------------
