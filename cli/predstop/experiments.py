@@ -24,7 +24,6 @@ from predstop.reach import FOLLOWING_ERROR, reached, target_band_rad
 from predstop.scenario import Scenario
 
 RAD = math.pi / 180.0
-_scenario_error = scenario_error  # the name replay.py and identify.py use
 
 
 def build_mpc(scenario: Scenario) -> MpcController:
@@ -139,7 +138,7 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
     try:
         experiment = _core.Experiment(cfg)
     except _core.ParameterError as exc:
-        raise _scenario_error(exc) from None
+        raise scenario_error(exc) from None
     raw = experiment.run(mpc)
     arrays = {k: np.asarray(v) for k, v in raw.items() if isinstance(v, np.ndarray)}
     moves = tuple(move_rows(raw["moves"])) if scenario["motion.moves"] > 1 else ()

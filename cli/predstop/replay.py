@@ -24,7 +24,7 @@ import numpy as np
 
 from predstop import _core
 from predstop.calibration_files import read_calibration
-from predstop.experiments import _scenario_error, build_config
+from predstop.engine_config import build_config, scenario_error
 from predstop.output import write_columns_csv
 from predstop.errors import ScenarioError
 from predstop.scenario import Scenario
@@ -164,7 +164,7 @@ def replay(scenario: Scenario, input_path: Path, calibration_path: Path | None =
         raw = _core.replay(cfg, t, angle_rad=angle, bx=bx, by=by, current_a=current,
                            speed_reference_rad_s=reference, decoder=decoder)
     except _core.ParameterError as exc:
-        raise _scenario_error(exc) from None
+        raise scenario_error(exc) from None
 
     target_deg = cfg.target_rad * DEG
     command_time = float(raw["command_time_s"])

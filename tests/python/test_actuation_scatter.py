@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from predstop import _core, experiments
+from predstop import _core, engine_config, experiments
 from predstop.cli import main
 from predstop.errors import ScenarioError
 from predstop.scenario import builtin_names, load_scenario
@@ -84,7 +84,7 @@ def test_the_engine_refuses_them_too_and_the_cli_names_the_scenario_key():
     try:
         _core.Experiment(cfg)
     except _core.ParameterError as exc:
-        renamed = str(experiments._scenario_error(exc))
+        renamed = str(engine_config.scenario_error(exc))
     assert renamed.startswith("brake.torque_std_pct: ")
 
 

@@ -7,14 +7,9 @@ import math
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from predstop.cli import main
 
-
-@pytest.fixture()
-def runner():
-    return CliRunner()
 
 
 def invoke(runner, args):

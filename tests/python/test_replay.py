@@ -9,17 +9,12 @@ import math
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from predstop.calibration import Calibration
 from predstop.cli import main
 
 SAMPLE_S = 1e-3  # paper's Ts [s]
 
-
-@pytest.fixture()
-def runner():
-    return CliRunner()
 
 
 def invoke(runner, args):

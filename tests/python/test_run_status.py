@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from predstop import _core, experiments
 from predstop.cli import EXIT_NOT_STOPPED, main
@@ -25,10 +24,6 @@ FIELD_LOSS = ["--set", "magnet.model=harmonic", "--set", "magnet.field_loss_time
 WEAK_BRAKE = ["--set", "brake.torque_nm=1e-6", "--set", "plant.coulomb_torque_nm=0",
               "--set", "plant.static_torque_nm=0", "--set", "brake.monitor=off"]
 
-
-@pytest.fixture()
-def runner():
-    return CliRunner()
 
 
 def _json(result):
