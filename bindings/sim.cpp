@@ -498,6 +498,29 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("torque_per_kelvin", &AS::torque_per_kelvin,
                      "relative torque loss per kelvin of the lining's rise, in [0, 1] [1/K]");
 
+  using CB = ps::ControllerBelief;
+  py::class_<CB>(m, "ControllerBelief",
+                 "what the controller believes about the plant; the engine derives the models of "
+                 "`predictive`, `current_observer`, `drive_model` and `ramp` from it")
+      .def(py::init<>())
+      .def_readwrite("inertia_kgm2", &CB::inertia_kgm2, "J [kg·m²]")
+      .def_readwrite("brake_torque_nm", &CB::brake_torque_nm, "T_b at full torque [N·m]")
+      .def_readwrite("dead_time_s", &CB::dead_time_s, "τ_d, command → brake [s]")
+      .def_readwrite("brake_lag_s", &CB::brake_lag_s, "τ_b, first-order torque rise [s]")
+      .def_readwrite("coulomb_torque_nm", &CB::coulomb_torque_nm, "T_c [N·m]")
+      .def_readwrite("viscous_nm_s_per_rad", &CB::viscous_nm_s_per_rad, "B [N·m·s/rad]")
+      .def_readwrite("static_torque_nm", &CB::static_torque_nm,
+                     "T_s, breakaway torque (current observer; <= T_c: Coulomb only) [N·m]")
+      .def_readwrite("stribeck_speed_rad_s", &CB::stribeck_speed_rad_s, "ω_s [rad/s]")
+      .def_readwrite("load_torque_nm", &CB::load_torque_nm,
+                     "T_L, constant load; > 0 opposes motion along +θ [N·m]")
+      .def_readwrite("rest_compliance_rad_per_nm", &CB::rest_compliance_rad_per_nm,
+                     "spring-back at rest per braking torque [rad/(N·m)]")
+      .def_readwrite("resistance_ohm", &CB::resistance_ohm, "R [Ω]")
+      .def_readwrite("inductance_h", &CB::inductance_h, "L [H]")
+      .def_readwrite("torque_constant_nm_per_a", &CB::torque_constant_nm_per_a, "K_t [N·m/A]")
+      .def_readwrite("back_emf_v_s_per_rad", &CB::back_emf_v_s_per_rad, "K_e [V·s/rad]");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -506,6 +529,9 @@ void bind_experiment(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("target_rad", &EC::target_rad, "θ_ref of the move from rest at 0 [rad]")
       .def_readwrite("plant", &EC::plant, "true plant")
+      .def_readwrite("belief", &EC::belief,
+                     "ControllerBelief: the controller's model of the plant (the model fields of "
+                     "predictive, current_observer, drive_model and ramp are derived from it)")
       .def_readwrite("drive", &EC::drive)
       .def_readwrite("sensor", &EC::sensor)
       .def_readwrite("current_sensor", &EC::current_sensor, "CurrentSensorParams")
@@ -518,13 +544,13 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("current_observer", &EC::current_observer,
                      "CurrentObserverParams (observer_kind = CURRENT)")
       .def_readwrite("controller", &EC::controller, "which controller runs")
-      .def_readwrite("predictive", &EC::predictive, "PredictiveStopParams: belief of the drive")
+      .def_readwrite("predictive", &EC::predictive, "PredictiveStopParams (its model fields come from `belief`)")
       .def_readwrite("predictor", &EC::predictor,
                      "PredictorKind: CONSTANT_SPEED (eq. 15–16) or DRIVE_MODEL (drive-aware)")
       .def_readwrite("drive_model", &EC::drive_model,
-                     "DriveModelParams: motor belief of the drive-aware stop (its cruise speed, "
-                     "ramp, PI gains and supply are copied from `drive`, the mechanics from "
-                     "`predictive`)")
+                     "DriveModelParams: the drive-aware stop's motor model (R, L, K_t, K_e from "
+                     "`belief`; cruise speed, ramp, PI gains and supply from `drive`, the "
+                     "mechanics from `predictive`)")
       .def_readwrite("prediction_horizon_s", &EC::prediction_horizon_s,
                      "drive-aware stop: look-ahead of the averaged command instant [s]")
       .def_readwrite("fire_time_average_delay_s", &EC::fire_time_average_delay_s,
@@ -593,9 +619,13 @@ void bind_experiment(py::module_& m) {
       .def_property_readonly("calibration", &ps::Experiment::calibration,
                              "CalibrationFit of the magnet decoder in use (residuals 0 unless "
                              "calibration_source = FIT)");
+  m.def("prepared", &ps::prepared, py::arg("config"),
+        "the configuration as the engine runs it: the controller's belief in every model "
+        "(predictive, current_observer, drive_model, ramp), the target and Ts in the controllers "
+        "and observers, the drive's settings in the drive-aware stop's loop model");
   m.def("bridge_cutoff_params", &ps::bridge_cutoff_params, py::arg("config"),
         "the bridge cut-off detector's settings the engine's learner uses for `config` "
-        "(L/R of the drive model, the current sensor's noise and offset, Ts)");
+        "(L/R of the belief, the current sensor's noise and offset, Ts)");
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 import predstop.experiments as experiments
+from predstop import _core
 import predstop.scenario as scenario_mod
 from predstop.calibration import calibrate
 
@@ -108,7 +109,7 @@ def emit_array(name: str, values: np.ndarray) -> str:
 def main() -> None:
     rng = np.random.default_rng(SEED)
     sc = scenario_mod.load_scenario("paper")
-    cfg = experiments.build_config(sc, "predictive", "brake")
+    cfg = _core.prepared(experiments.build_config(sc, "predictive", "brake"))  # the belief applied
     result = experiments.run(sc, "predictive", "brake")
     t = np.asarray(result.arrays["t_s"])
     theta = np.asarray(result.arrays["theta_rad"])

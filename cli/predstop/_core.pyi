@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerBelief', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'prepared', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     """
     An invalid parameter: .field names it (for the engine, its dotted path in the engine's
@@ -3794,6 +3794,124 @@ class BlendParams:
     @observer_bandwidth_rad_s.setter
     def observer_bandwidth_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class ControllerBelief:
+    """
+    what the controller believes about the plant; the engine derives the models of `predictive`, `current_observer`, `drive_model` and `ramp` from it
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def back_emf_v_s_per_rad(self) -> float:
+        """
+        K_e [V·s/rad]
+        """
+    @back_emf_v_s_per_rad.setter
+    def back_emf_v_s_per_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_lag_s(self) -> float:
+        """
+        τ_b, first-order torque rise [s]
+        """
+    @brake_lag_s.setter
+    def brake_lag_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_torque_nm(self) -> float:
+        """
+        T_b at full torque [N·m]
+        """
+    @brake_torque_nm.setter
+    def brake_torque_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coulomb_torque_nm(self) -> float:
+        """
+        T_c [N·m]
+        """
+    @coulomb_torque_nm.setter
+    def coulomb_torque_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_time_s(self) -> float:
+        """
+        τ_d, command → brake [s]
+        """
+    @dead_time_s.setter
+    def dead_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inductance_h(self) -> float:
+        """
+        L [H]
+        """
+    @inductance_h.setter
+    def inductance_h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia_kgm2(self) -> float:
+        """
+        J [kg·m²]
+        """
+    @inertia_kgm2.setter
+    def inertia_kgm2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def load_torque_nm(self) -> float:
+        """
+        T_L, constant load; > 0 opposes motion along +θ [N·m]
+        """
+    @load_torque_nm.setter
+    def load_torque_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resistance_ohm(self) -> float:
+        """
+        R [Ω]
+        """
+    @resistance_ohm.setter
+    def resistance_ohm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_compliance_rad_per_nm(self) -> float:
+        """
+        spring-back at rest per braking torque [rad/(N·m)]
+        """
+    @rest_compliance_rad_per_nm.setter
+    def rest_compliance_rad_per_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def static_torque_nm(self) -> float:
+        """
+        T_s, breakaway torque (current observer; <= T_c: Coulomb only) [N·m]
+        """
+    @static_torque_nm.setter
+    def static_torque_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stribeck_speed_rad_s(self) -> float:
+        """
+        ω_s [rad/s]
+        """
+    @stribeck_speed_rad_s.setter
+    def stribeck_speed_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torque_constant_nm_per_a(self) -> float:
+        """
+        K_t [N·m/A]
+        """
+    @torque_constant_nm_per_a.setter
+    def torque_constant_nm_per_a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous_nm_s_per_rad(self) -> float:
+        """
+        B [N·m·s/rad]
+        """
+    @viscous_nm_s_per_rad.setter
+    def viscous_nm_s_per_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -3818,6 +3936,14 @@ class ExperimentConfig:
         """
     @adaptation.setter
     def adaptation(self, arg0: AdaptationParams) -> None:
+        ...
+    @property
+    def belief(self) -> ControllerBelief:
+        """
+        ControllerBelief: the controller's model of the plant (the model fields of predictive, current_observer, drive_model and ramp are derived from it)
+        """
+    @belief.setter
+    def belief(self, arg0: ControllerBelief) -> None:
         ...
     @property
     def blend(self) -> BlendParams:
@@ -3862,7 +3988,7 @@ class ExperimentConfig:
     @property
     def drive_model(self) -> DriveModelParams:
         """
-        DriveModelParams: motor belief of the drive-aware stop (its cruise speed, ramp, PI gains and supply are copied from `drive`, the mechanics from `predictive`)
+        DriveModelParams: the drive-aware stop's motor model (R, L, K_t, K_e from `belief`; cruise speed, ramp, PI gains and supply from `drive`, the mechanics from `predictive`)
         """
     @drive_model.setter
     def drive_model(self, arg0: DriveModelParams) -> None:
@@ -3926,7 +4052,7 @@ class ExperimentConfig:
     @property
     def predictive(self) -> PredictiveStopParams:
         """
-        PredictiveStopParams: belief of the drive
+        PredictiveStopParams (its model fields come from `belief`)
         """
     @predictive.setter
     def predictive(self, arg0: PredictiveStopParams) -> None:
@@ -4045,11 +4171,15 @@ def braking_model_of(params: PredictiveStopParams, direction: typing.SupportsFlo
     """
 def bridge_cutoff_params(config: ExperimentConfig) -> BridgeCutoffParams:
     """
-    the bridge cut-off detector's settings the engine's learner uses for `config` (L/R of the drive model, the current sensor's noise and offset, Ts)
+    the bridge cut-off detector's settings the engine's learner uses for `config` (L/R of the belief, the current sensor's noise and offset, Ts)
     """
 def calibrate(bx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], by: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> CalibrationFit:
     """
     ellipse + harmonic fit of a slow turn → CalibrationFit (check .status)
+    """
+def prepared(config: ExperimentConfig) -> ExperimentConfig:
+    """
+    the configuration as the engine runs it: the controller's belief in every model (predictive, current_observer, drive_model, ramp), the target and Ts in the controllers and observers, the drive's settings in the drive-aware stop's loop model
     """
 def replay(config: ExperimentConfig, time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angle_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, bx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, by: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, current_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, speed_reference_rad_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, decoder: MagnetDecoderParams | None = None) -> dict:
     """

@@ -152,8 +152,6 @@ DERIVED: tuple[Derived, ...] = (
             lambda s, c: (s["observer.kalman_noise_deg_rms"] * RAD) ** 2),
     Derived("kalman.outlier_gate", "observer.outlier_gate_deg",
             lambda s, c: s["observer.outlier_gate_deg"] / s["observer.kalman_noise_deg_rms"]),
-    Derived("current_observer.electrical_time_constant", "motor.inductance_h",  # nameplate L/R
-            lambda s, c: s["motor.inductance_h"] / s["motor.resistance_ohm"]),
     Derived("pid.output_limit", "motion.speed_dps", lambda s, c: abs(s["motion.speed_dps"]) * RAD),
     Derived("simulation.duration_s", "simulation.duration_s", lambda s, c: run_duration_s(s)),
     Derived("simulation.sample_period_s", "simulation.sample_rate_hz",

@@ -450,7 +450,7 @@ def identify(inputs: Sequence[Path | str], base: str = DEFAULT_SCENARIO) -> Iden
         raise InputError("identify: no input log given")
     scenario = load_scenario(base)
     config = build_config(scenario, "predictive", "brake")
-    pred = config.predictive
+    pred = _core.prepared(config).predictive  # the belief's braking model
     stops: list[StopLog] = []
     for path in inputs:
         stops.extend(read_stops(Path(path)))

@@ -7,6 +7,7 @@ add_library(predstop_sim STATIC
   src/angle_disturbance.cpp
   src/blend_trim.cpp
   src/brake_supervision.cpp
+  src/controller_belief.cpp
   src/current_sensor.cpp
   src/delay_line.cpp
   src/drive.cpp

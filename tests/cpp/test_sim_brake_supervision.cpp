@@ -188,10 +188,10 @@ TEST(BrakeSupervision, BadParametersNameTheField) {
       config_error([](ps::ExperimentConfig& c) { c.plant.brake_delivered_fraction = -0.1; }),
       "plant.brake_delivered_fraction: must be finite and >= 0 [1]");
   // A belief whose load outweighs brake and friction expects no deceleration at all (the
-  // reactive stop does not check the predictive belief itself).
+  // reactive stop does not check the belief's load against its brake itself).
   const auto loaded = [](ps::ExperimentConfig& c) {
     c.controller = ps::ControllerKind::Reactive;
-    c.predictive.load_torque = -1.0;
+    c.belief.load_torque_nm = -1.0;
   };
   EXPECT_EQ(config_error(loaded).rfind("brake_monitor.expected_deceleration", 0), 0u)
       << config_error(loaded);

@@ -317,18 +317,23 @@ TEST(Validation, ErrorsNameTheField) {
        "observer.latency: "},
       {[](ps::ExperimentConfig& c) { c.current_observer.bandwidth = 0.0; },
        "current_observer.bandwidth: "},
-      {[](ps::ExperimentConfig& c) { c.current_observer.torque_constant = -1.0; },
-       "current_observer.torque_constant: "},
-      {[](ps::ExperimentConfig& c) { c.drive_model.resistance = 0.0; },
-       "drive_model.resistance: "},
-      {[](ps::ExperimentConfig& c) { c.drive_model.back_emf = NAN; }, "drive_model.back_emf: "},
+      {[](ps::ExperimentConfig& c) { c.belief.torque_constant_nm_per_a = -1.0; },
+       "belief.torque_constant_nm_per_a: "},
+      {[](ps::ExperimentConfig& c) { c.belief.resistance_ohm = 0.0; }, "belief.resistance_ohm: "},
+      {[](ps::ExperimentConfig& c) { c.belief.back_emf_v_s_per_rad = NAN; },
+       "belief.back_emf_v_s_per_rad: "},
+      {[](ps::ExperimentConfig& c) { c.belief.stribeck_speed_rad_s = 0.0; },
+       "belief.stribeck_speed_rad_s: "},
       {[](ps::ExperimentConfig& c) { c.prediction_horizon_s = -1.0; }, "drive_model.horizon: "},
       {[](ps::ExperimentConfig& c) { c.current_sensor.full_scale_a = 0.0; },
        "current_sensor.full_scale_a: "},
-      {[](ps::ExperimentConfig& c) { c.predictive.inertia = 0.0; }, "predictive.inertia: "},
-      {[](ps::ExperimentConfig& c) { c.predictive.brake_torque = -1.0; },
-       "predictive.brake_torque: "},
-      {[](ps::ExperimentConfig& c) { c.predictive.load_torque = 1.0; }, "predictive.load_torque: "},
+      {[](ps::ExperimentConfig& c) { c.belief.inertia_kgm2 = 0.0; }, "belief.inertia_kgm2: "},
+      {[](ps::ExperimentConfig& c) { c.belief.brake_torque_nm = -1.0; }, "belief.brake_torque_nm: "},
+      // A rule of the predictive stop's that joins several belief fields names the belief field.
+      {[](ps::ExperimentConfig& c) { c.belief.load_torque_nm = 1.0; },
+       "belief.load_torque_nm: "},
+      {[](ps::ExperimentConfig& c) { c.belief.rest_compliance_rad_per_nm = 1e3; },
+       "belief.rest_compliance_rad_per_nm: "},
       {[](ps::ExperimentConfig& c) { c.predictive.rest_speed = NAN; }, "predictive.rest_speed: "},
       {[](ps::ExperimentConfig& c) {
          c.controller = ps::ControllerKind::Reactive;
@@ -356,14 +361,14 @@ TEST(Validation, ErrorsNameTheField) {
     EXPECT_EQ(message.rfind(c.field, 0), 0u) << "expected '" << c.field << "…', got '" << message
                                             << "'";
   }
-  // Only the selected controller is checked (the brake monitor, on by default, expects the
-  // predictive belief of the brake for every controller: off here).
+  // Only the selected controller is checked (the belief is every controller's: always checked).
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) {
               c.controller = ps::ControllerKind::Reactive;
-              c.brake_monitor.monitor = false;
-              c.predictive.inertia = 0.0;
+              c.predictive.rest_speed = NAN;
             }),
             "");
+  // The components' own model fields are derived from the belief, not read.
+  EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.predictive.inertia = 0.0; }), "");
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.ramp.deceleration = 0.0; }), "");
 }
 

@@ -210,7 +210,7 @@ TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThe
   const ps::Result r = e.run();
   ASSERT_EQ(r.moves.size(), 4u);
   const double j = c.plant.inertia_kgm2;
-  EXPECT_DOUBLE_EQ(r.moves[0].model_inertia_kgm2, c.predictive.inertia);  // the nominal belief
+  EXPECT_DOUBLE_EQ(r.moves[0].model_inertia_kgm2, c.belief.inertia_kgm2);  // the nominal belief
   for (std::size_t m = 1; m < 4; ++m) {
     // Each move uses the identification after the one before.
     EXPECT_DOUBLE_EQ(r.moves[m].model_inertia_kgm2, r.moves[m - 1].identified_inertia_kgm2);
@@ -225,7 +225,7 @@ TEST(SimMoves, DriveIdentificationFindsTheInertiaAndTheLoadAndTheNextMovesUseThe
   c.adaptation.identify_drive = false;
   ps::Experiment plain(c);
   const ps::Result n = plain.run();
-  EXPECT_DOUBLE_EQ(n.moves[3].model_inertia_kgm2, c.predictive.inertia);
+  EXPECT_DOUBLE_EQ(n.moves[3].model_inertia_kgm2, c.belief.inertia_kgm2);
   EXPECT_TRUE(std::isnan(n.moves[3].identified_inertia_kgm2));
   // The short fast moves land closer with the identified mechanics.
   EXPECT_LT(worst_late_error(r, 2), worst_late_error(n, 2));

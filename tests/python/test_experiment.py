@@ -34,11 +34,19 @@ def test_default_config_is_the_paper_scenario():
     assert math.degrees(c.sensor.white_noise_rms_rad) == pytest.approx(0.05)
     assert math.degrees(c.target_rad) == pytest.approx(90.0)
     assert c.controller == _core.ControllerKind.PREDICTIVE
-    # The predictive controller believes the true brake, delays and Coulomb friction.
-    assert c.predictive.brake_torque == c.plant.brake_torque_nm
-    assert c.predictive.dead_time == c.drive.dead_time_s
-    assert c.predictive.brake_lag == c.plant.brake_lag_s
-    assert c.predictive.coulomb_torque == c.plant.coulomb_torque_nm
+    # The controller believes the true brake, delays and Coulomb friction; the engine's
+    # components take their models from that belief.
+    assert c.belief.brake_torque_nm == c.plant.brake_torque_nm
+    assert c.belief.dead_time_s == c.drive.dead_time_s
+    assert c.belief.brake_lag_s == c.plant.brake_lag_s
+    assert c.belief.coulomb_torque_nm == c.plant.coulomb_torque_nm
+    c.belief.inertia_kgm2 = 6e-4
+    c.belief.inductance_h = 1e-3
+    p = _core.prepared(c)
+    assert p.predictive.inertia == p.current_observer.inertia == p.ramp.inertia == 6e-4
+    assert p.drive_model.inductance == 1e-3
+    assert p.current_observer.electrical_time_constant == pytest.approx(1e-3 / c.belief.resistance_ohm)
+    assert _core.Experiment(c).config.predictive.inertia == 6e-4
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -80,7 +88,7 @@ def test_ramp_mode_tracks_the_ramp_and_ends_on_target(seed):
 
 def test_ramp_config_defaults_and_validation():
     c = _core.ExperimentConfig()
-    assert c.ramp.inertia == c.plant.inertia_kgm2
+    assert _core.prepared(c).ramp.inertia == c.belief.inertia_kgm2 == c.plant.inertia_kgm2
     assert c.ramp.rest_speed == c.predictive.rest_speed
     assert c.ramp.deceleration == pytest.approx(7.0)
     assert c.ramp.final_band == pytest.approx(0.1)
@@ -200,9 +208,10 @@ def test_same_seed_identical_different_seed_different():
     ("simulation.sample_period_s", 0.0, "simulation.sample_period_s"),
     ("simulation.max_steps", 0, "simulation.max_steps"),
     ("current_observer.bandwidth", 1e4, "current_observer.bandwidth"),
-    ("drive_model.inductance", 0.0, "drive_model.inductance"),
+    ("belief.inductance_h", 0.0, "belief.inductance_h"),
     ("current_sensor.offset_a", math.inf, "current_sensor.offset_a"),
-    ("predictive.dead_time", -0.1, "predictive.dead_time"),
+    ("belief.dead_time_s", -0.1, "belief.dead_time_s"),
+    ("predictive.rest_speed", -0.1, "predictive.rest_speed"),
     ("target_rad", math.inf, "config.target_rad"),
 ])
 def test_bad_config_raises_parameter_error_naming_the_field(path, value, field):
@@ -230,11 +239,17 @@ def test_bad_config_raises_parameter_error_naming_the_field(path, value, field):
     ("adaptation.learner.iterations", 0, "adaptation.learner.iterations", "must be in [1, 100]",
      None),
     # A core message naming two fields: .field is the first, the message is unchanged.
-    ("predictive.viscous_coefficient", -1.0, "predictive.coulomb_torque", "must be finite and >= 0",
-     "predictive.coulomb_torque/viscous_coefficient: must be finite and >= 0"),
+    ("ramp.hold_band", -1.0, "ramp.final_band", "must be finite and > 0 [rad]",
+     "ramp.final_band/hold_band: must be finite and > 0 [rad]"),
+    # A rule joining several belief fields: the belief field, the component's rule.
+    ("belief.load_torque_nm", 0.05, "belief.load_torque_nm",
+     "must be finite with |load_torque| < brake_torque + coulomb_torque (the brake must hold the load) [N*m]",
+     None),
 ])
 def test_engine_error_carries_the_engine_field_and_the_reason(path, value, field, reason, message):
     config = _core.ExperimentConfig()
+    if path.startswith("ramp."):
+        config.controller = _core.ControllerKind.RAMP
     *parents, leaf = path.split(".")
     obj = config
     for name in parents:

@@ -155,13 +155,15 @@ def test_current_observer_drive_predictor_and_current_sensor_keys_reach_the_engi
     assert cfg.observer_kind == _core.ObserverKind.CURRENT
     assert cfg.predictor == _core.PredictorKind.DRIVE_MODEL
     assert cfg.current_observer.bandwidth == 45.0
-    assert cfg.current_observer.inertia == 5.5e-4  # the controller's belief, not the plant
-    assert cfg.current_observer.torque_constant == sc["motor.torque_constant_nm_per_a"]
+    assert cfg.belief.inertia_kgm2 == 5.5e-4  # the controller's belief, not the plant
+    run_as = _core.prepared(cfg)  # the engine's components take their models from it
+    assert run_as.current_observer.inertia == run_as.predictive.inertia == 5.5e-4
+    assert run_as.current_observer.torque_constant == sc["motor.torque_constant_nm_per_a"]
     assert math.isclose(cfg.current_observer.latency, sc["sensor.latency_s"])
     assert (cfg.current_sensor.white_noise_rms_a, cfg.current_sensor.offset_a) == (0.01, -0.001)
     assert (cfg.current_sensor.adc_bits, cfg.current_sensor.full_scale_a) == (10, 3.0)
     assert cfg.prediction_horizon_s == 0.05
-    assert cfg.drive_model.resistance == sc["motor.resistance_ohm"]
+    assert run_as.drive_model.resistance == sc["motor.resistance_ohm"]
     r = _core.Experiment(cfg).run()
     assert r["settled"]
     # The measured current carries the offset and the noise of the sensor.

@@ -55,6 +55,14 @@ constexpr double kMaxSamples = 1e7;  // a run's buffers stay below ~1 GB
 // "<prefix>.<field>: …" for a core configure status (the core message starts with the field).
 [[noreturn]] void fail_core(const std::string& prefix, Status s) { throw ConfigError(prefix, s); }
 
+// The same for a component whose model comes from the belief: a model field's rule (one that
+// joins several fields, e.g. a load the brake cannot hold) names the belief field behind it.
+[[noreturn]] void fail_model(const std::string& prefix, Status s) {
+  if (const std::string field = belief_field(status_field(s)); !field.empty())
+    throw ConfigError(field, status_reason(s));
+  fail_core(prefix, s);
+}
+
 // "<field>: <component>.<status message>": a core status of `component` caused by `field`.
 [[noreturn]] void fail_core_from(const std::string& field, const std::string& component, Status s) {
   throw ConfigError(field, component + "." + status_message(s));
@@ -108,6 +116,10 @@ int move_count(const MoveSequenceParams& q) noexcept {
 
 ExperimentConfig prepared(const ExperimentConfig& c) {
   ExperimentConfig out = c;
+  apply_belief(c.belief, out.predictive);
+  apply_belief(c.belief, out.current_observer);
+  apply_belief(c.belief, out.drive_model);
+  apply_belief(c.belief, out.ramp);
   const double ts = c.simulation.sample_period_s;
   out.observer.sample_period = ts;
   out.current_observer.sample_period = ts;
@@ -139,15 +151,15 @@ double sample_angle_noise_rad(const SensorParams& s) noexcept {
 }
 
 BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
-  const PredictiveStopParams<double>& b = c.predictive;
+  const ControllerBelief& b = c.belief;
   const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
                                                : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
   BrakeExpectation e;
   // T_L > 0 opposes motion along +θ: it helps the brake when moving that way.
   e.deceleration_rad_s2 =
-      (b.brake_torque + b.coulomb_torque + direction * b.load_torque) / b.inertia;
-  e.coast_deceleration_rad_s2 = (b.coulomb_torque + direction * b.load_torque) / b.inertia;
-  e.brake_lag_s = b.brake_lag;
+      (b.brake_torque_nm + b.coulomb_torque_nm + direction * b.load_torque_nm) / b.inertia_kgm2;
+  e.coast_deceleration_rad_s2 = (b.coulomb_torque_nm + direction * b.load_torque_nm) / b.inertia_kgm2;
+  e.brake_lag_s = b.brake_lag_s;
   e.sample_period_s = c.simulation.sample_period_s;
   e.latency_s = c.observer.latency;
   e.angle_noise_rad = sample_angle_noise_rad(c.sensor);
@@ -206,7 +218,7 @@ double current_sample_noise_a(const CurrentSensorParams& cs) noexcept {
 
 BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& c) noexcept {
   BridgeCutoffParams<double> p;
-  p.electrical_time_constant = c.drive_model.inductance / c.drive_model.resistance;
+  p.electrical_time_constant = c.belief.inductance_h / c.belief.resistance_ohm;
   p.current_noise_std = current_sample_noise_a(c.current_sensor);
   p.current_offset = std::abs(c.current_sensor.offset_a);
   p.sample_period = c.simulation.sample_period_s;
@@ -219,18 +231,18 @@ BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& c) noexc
 //! of its own (the engine passes K_t·i through the identification observer), λ from the memory.
 DriveIdentifierParams<double> drive_identifier_params(const ExperimentConfig& c) noexcept {
   DriveIdentifierParams<double> p = c.adaptation.identifier;
-  const PredictiveStopParams<double>& m = c.predictive;
-  const double scale = p.inertia_prior > 0.0 ? m.inertia / p.inertia_prior : 1.0;
-  p.inertia_prior = m.inertia;
+  const ControllerBelief& m = c.belief;
+  const double scale = p.inertia_prior > 0.0 ? m.inertia_kgm2 / p.inertia_prior : 1.0;
+  p.inertia_prior = m.inertia_kgm2;
   p.inertia_prior_std *= scale;
   p.inertia_min *= scale;
   p.inertia_max *= scale;
   const double direction = c.target_rad < 0.0 ? -1.0 : 1.0;
-  const double resisting = m.coulomb_torque +
-                           m.viscous_coefficient * std::abs(c.drive.cruise_speed_rad_s) +
-                           direction * m.load_torque;
+  const double resisting = m.coulomb_torque_nm +
+                           m.viscous_nm_s_per_rad * std::abs(c.drive.cruise_speed_rad_s) +
+                           direction * m.load_torque_nm;
   p.resisting_prior = std::clamp(resisting, p.resisting_min, p.resisting_max);
-  p.torque_constant = c.current_observer.torque_constant;
+  p.torque_constant = m.torque_constant_nm_per_a;
   p.current_noise_std = current_sample_noise_a(c.current_sensor);
   p.acceleration_noise_std =
       acceleration_noise_gain(identification_observer_params(c)) * sample_angle_noise_rad(c.sensor);
@@ -249,6 +261,7 @@ void validate(const ExperimentConfig& config) {
   validate(config.current_sensor, "current_sensor");
   validate_simulation(config.simulation);
   validate_sequence(config.sequence, config.simulation);
+  validate(config.belief);
   const ExperimentConfig c = prepared(config);
   if (c.controller == ControllerKind::Callback && move_count(c.sequence) > 1)
     check::fail("sequence", "moves", "a callback controller runs one move");
@@ -268,7 +281,7 @@ void validate(const ExperimentConfig& config) {
       break;
     case ObserverKind::Current:
       if (const Status s = predstop::validate(c.current_observer); s != Status::Ok)
-        fail_core("current_observer", s);
+        fail_model("current_observer", s);
       break;
     default:
       throw ConfigError("observer_kind", "unknown observer kind");
@@ -276,10 +289,10 @@ void validate(const ExperimentConfig& config) {
   switch (c.controller) {
     case ControllerKind::Predictive:
       if (const Status s = predstop::validate(c.predictive); s != Status::Ok)
-        fail_core("predictive", s);
+        fail_model("predictive", s);
       if (c.predictor == PredictorKind::DriveModel) {
         DriveAwareStopParams<double> d = drive_aware_params(c);
-        if (const Status s = predstop::validate(d); s != Status::Ok) fail_core("drive_model", s);
+        if (const Status s = predstop::validate(d); s != Status::Ok) fail_model("drive_model", s);
         for (const double v : c.sequence.cruise_speeds_rad_s) {  // each move's drive loop
           d.drive.cruise_speed = std::abs(v);
           if (const Status s = predstop::validate(d); s != Status::Ok)
@@ -297,7 +310,7 @@ void validate(const ExperimentConfig& config) {
       if (const Status s = predstop::validate(c.pid); s != Status::Ok) fail_core("pid", s);
       break;
     case ControllerKind::Ramp:
-      if (const Status s = predstop::validate(c.ramp); s != Status::Ok) fail_core("ramp", s);
+      if (const Status s = predstop::validate(c.ramp); s != Status::Ok) fail_model("ramp", s);
       break;
     case ControllerKind::Callback:
       break;

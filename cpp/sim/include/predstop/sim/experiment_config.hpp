@@ -26,6 +26,7 @@
 #include "predstop/reactive_stop.hpp"
 #include "predstop/sim/actuation_scatter.hpp"
 #include "predstop/sim/brake_supervision.hpp"
+#include "predstop/sim/controller_belief.hpp"
 #include "predstop/sim/current_sensor.hpp"
 #include "predstop/sim/drive.hpp"
 #include "predstop/sim/paper.hpp"
@@ -101,8 +102,9 @@ inline constexpr ObserverKind paper_observer_kind = ObserverKind::Current;
 //! The predictor on `paper`: the drive-aware stop.
 inline constexpr PredictorKind paper_predictor = PredictorKind::DriveModel;
 
-//! The current-input observer on `paper`: the true motor constants and friction, bandwidth
-//! paper::current_observer_bandwidth_rad_s, latency compensation matched to the sensor.
+//! The current-input observer on `paper`: the default belief's motor constants and friction
+//! (the true ones), bandwidth paper::current_observer_bandwidth_rad_s, latency compensation
+//! matched to the sensor.
 inline CurrentObserverParams<double> paper_current_observer() {
   CurrentObserverParams<double> o;
   o.bandwidth = paper::current_observer_bandwidth_rad_s;
@@ -115,28 +117,16 @@ inline CurrentObserverParams<double> paper_current_observer() {
   o.current_correction_bandwidth = paper::current_observer_correction_bandwidth_rad_s;
   o.sample_period = paper::sample_period_s;
   o.latency = paper::sensor_latency_s;
-  o.inertia = paper::inertia_kgm2;
-  o.torque_constant = paper::torque_constant_nm_per_a;
-  o.coulomb_torque = paper::coulomb_torque_nm;
-  o.viscous_coefficient = paper::viscous_nm_s_per_rad;
-  o.static_torque = paper::static_torque_nm;
-  o.stribeck_speed = paper::stribeck_speed_rad_s;
-  o.load_torque = paper::load_torque_nm;
-  o.electrical_time_constant = paper::inductance_h / paper::resistance_ohm;
-  o.resistance = paper::resistance_ohm;
-  o.back_emf = paper::back_emf_v_s_per_rad;
+  apply_belief(ControllerBelief{}, o);
   return o;
 }
 
-//! The drive-aware stop's belief of the motor on `paper` (nameplate R, L, K_t, K_e). The
-//! drive's own settings (cruise speed, ramp, PI gains, supply, Ts) and the mechanics are copied
-//! in by the experiment from DriveParams and the predictive parameters.
+//! The drive-aware stop's motor model on `paper`: the default belief's nameplate R, L, K_t, K_e.
+//! The drive's own settings (cruise speed, ramp, PI gains, supply, Ts) and the mechanics are
+//! copied in by the experiment from DriveParams and the predictive parameters.
 inline DriveModelParams<double> paper_drive_model() {
   DriveModelParams<double> d;
-  d.resistance = paper::resistance_ohm;
-  d.inductance = paper::inductance_h;
-  d.torque_constant = paper::torque_constant_nm_per_a;
-  d.back_emf = paper::back_emf_v_s_per_rad;
+  apply_belief(ControllerBelief{}, d);
   return d;
 }
 
@@ -164,26 +154,19 @@ inline BrakingLearnerParams<double> paper_learner() {
   return p;
 }
 
-//! The predictive controller's belief on `paper`: the true inertia, brake torque, dead time, lag,
-//! Coulomb and viscous friction, the spring-back at rest, and the averaged command instant
+//! The predictive controller on `paper`: the default belief (the true inertia, brake torque,
+//! dead time, lag, Coulomb and viscous friction, the spring-back at rest), the averaged command instant
 //! (paper::predictive_fire_time_filter_s). The acceleration term of eq. 8 stays off: after the
 //! start ramp the observer's ε̂ decays with its slow mode (≈ acceleration_filter_time), and on
 //! shorter or heavier moves (paper-fast, heavy) that stale ε̂ would bias the stop by degrees.
 inline PredictiveStopParams<double> paper_predictive() {
   PredictiveStopParams<double> p;
   p.target = paper::target_rad;
-  p.inertia = paper::inertia_kgm2;
-  p.brake_torque = paper::brake_torque_nm;
-  p.coulomb_torque = paper::coulomb_torque_nm;
-  p.viscous_coefficient = paper::viscous_nm_s_per_rad;
-  p.load_torque = paper::load_torque_nm;
-  p.dead_time = paper::dead_time_s;
-  p.brake_lag = paper::brake_lag_s;
+  apply_belief(ControllerBelief{}, p);
   p.sample_period = paper::sample_period_s;
   p.rest_speed = paper::controller_rest_speed_rad_s;
   p.use_acceleration = false;
   p.fire_time_filter = paper::predictive_fire_time_filter_s;
-  p.rest_compliance = paper::predictive_rest_compliance_rad_per_nm;
   return p;
 }
 
@@ -211,7 +194,7 @@ inline RampStopParams<double> paper_ramp() {
   RampStopParams<double> p;
   p.target = paper::target_rad;
   p.deceleration = paper::ramp_deceleration_rad_s2;
-  p.inertia = paper::inertia_kgm2;
+  apply_belief(ControllerBelief{}, p);
   p.sample_period = paper::sample_period_s;
   p.final_band = paper::ramp_final_band_rad;
   p.hold_band = paper::ramp_hold_band_rad;
@@ -304,6 +287,9 @@ struct AdaptationParams {
 struct ExperimentConfig {
   double target_rad{paper::target_rad};  //!< θ_ref of the move, from rest at θ = 0 [rad]
   PlantParams plant{};                   //!< the true plant
+  //! what the controller believes about the plant: prepared() derives the model fields of
+  //! `predictive`, `current_observer`, `drive_model` and `ramp` from it (their own are ignored)
+  ControllerBelief belief{};
   DriveParams drive{};
   SensorParams sensor{};
   CurrentSensorParams current_sensor{};  //!< the drive's motor-current measurement
@@ -326,7 +312,7 @@ struct ExperimentConfig {
   PidParams<double> pid{paper_pid()};                           //!< for controller = Pid
   SimulationParams simulation{};
   //! Deceleration monitoring of the latched stop (SS1) and motor braking on a BrakeFault; its
-  //! expectation is the `predictive` belief (brake_expectation())
+  //! expectation is the controller's belief (brake_expectation())
   BrakeSupervisionParams brake_monitor{};
   MoveSequenceParams sequence{};  //!< one move by default
   AdaptationParams adaptation{};  //!< off by default
@@ -336,12 +322,12 @@ struct ExperimentConfig {
 };
 
 //! What the drive's brake monitor expects of a stop (brake_supervision.hpp): a_e = (T_b + T_c +
-//! d·T_L)/J and τ_b of the controller's belief (`predictive`, also for the other controllers),
+//! d·T_L)/J and τ_b of the controller's belief (also for the controllers that do not model it),
 //! d the direction of the move; Ts, and the measurement latency of `observer`.
 BrakeExpectation brake_expectation(const ExperimentConfig& config) noexcept;
 
-//! The bridge cut-off detector's settings the engine's learner uses: τ_e = L/R of the drive
-//! model, the current sensor's noise (white and quantization) and offset, Ts.
+//! The bridge cut-off detector's settings the engine's learner uses: τ_e = L/R of the belief,
+//! the current sensor's noise (white and quantization) and offset, Ts.
 BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& config) noexcept;
 
 //! Throws ConfigError naming the first bad field, e.g. "plant.inertia_kgm2: must be finite and > 0
@@ -352,8 +338,9 @@ void validate(const ExperimentConfig& config);
 int move_count(const MoveSequenceParams& sequence) noexcept;
 
 //! The configuration with the experiment-owned fields copied into the core parameters: the
-//! target and Ts into the controllers and observers, the drive's own settings into the
-//! drive-aware stop's loop model.
+//! controller's belief into every model (apply_belief, controller_belief.hpp), the target and
+//! Ts into the controllers and observers, the drive's own settings into the drive-aware stop's
+//! loop model.
 ExperimentConfig prepared(const ExperimentConfig& config);
 
 //! The drive-aware stop's parameters of a configuration (before the move's target and belief).
