@@ -68,6 +68,7 @@ py::dict result_dict(const ps::Result& r) {
   d["stop_time_s"] = r.stop_time_s;
   d["overshoot_rad"] = r.overshoot_rad;
   d["final_error_rad"] = r.final_error_rad;
+  d["predicted_error_std_rad"] = r.predicted_error_std_rad;
   d["ramp_start_time_s"] = r.ramp_start_time_s;
   d["friction_work_j"] = r.friction_work_j;
   d["brake_work_j"] = r.brake_work_j;
@@ -100,6 +101,7 @@ py::dict result_dict(const ps::Result& r) {
     x["stop_time_s"] = mv.stop_time_s;
     x["overshoot_rad"] = mv.overshoot_rad;
     x["final_error_rad"] = mv.final_error_rad;
+    x["predicted_error_std_rad"] = mv.predicted_error_std_rad;
     x["at_rest"] = mv.at_rest;
     x["fault_time_s"] = mv.fault_time_s;
     x["fault_status"] = mv.fault_status;
@@ -498,6 +500,18 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("torque_per_kelvin", &AS::torque_per_kelvin,
                      "relative torque loss per kelvin of the lining's rise, in [0, 1] [1/K]");
 
+  using SB = ps::ScatterBelief;
+  py::class_<SB>(m, "ScatterBelief",
+                 "the stop-to-stop scatter of the actuation the controller believes, for the "
+                 "predicted landing band (predicted_error_std_rad); all zero by default")
+      .def(py::init<>())
+      .def_readwrite("dead_time_std_s", &SB::dead_time_std_s,
+                     "σ of the dead time, <= predictive.dead_time [s]")
+      .def_readwrite("brake_torque_std", &SB::brake_torque_std,
+                     "σ of the brake torque relative to T_b, <= 1 [1]")
+      .def_readwrite("brake_lag_std_s", &SB::brake_lag_std_s,
+                     "σ of the brake lag, <= predictive.brake_lag [s]");
+
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
                  "closed-loop experiment; the default is the reference scenario `paper`. The "
@@ -519,6 +533,8 @@ void bind_experiment(py::module_& m) {
                      "CurrentObserverParams (observer_kind = CURRENT)")
       .def_readwrite("controller", &EC::controller, "which controller runs")
       .def_readwrite("predictive", &EC::predictive, "PredictiveStopParams: belief of the drive")
+      .def_readwrite("scatter_belief", &EC::scatter_belief,
+                     "ScatterBelief: the actuation's spread the predictive stop's band believes")
       .def_readwrite("predictor", &EC::predictor,
                      "PredictorKind: CONSTANT_SPEED (eq. 15–16) or DRIVE_MODEL (drive-aware)")
       .def_readwrite("drive_model", &EC::drive_model,
@@ -572,13 +588,13 @@ void bind_experiment(py::module_& m) {
           "theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, "
           "theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
-          "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
+          "stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, "
           "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, "
           "brake_fault_time_s, brake_measured_deceleration_rad_s2, "
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,

@@ -3794,6 +3794,36 @@ class BlendParams:
     @observer_bandwidth_rad_s.setter
     def observer_bandwidth_rad_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class ScatterBelief:
+    """
+    the stop-to-stop scatter of the actuation the controller believes, for the predicted landing band (predicted_error_std_rad); all zero by default
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def brake_lag_std_s(self) -> float:
+        """
+        σ of the brake lag, <= predictive.brake_lag [s]
+        """
+    @brake_lag_std_s.setter
+    def brake_lag_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_torque_std(self) -> float:
+        """
+        σ of the brake torque relative to T_b, <= 1 [1]
+        """
+    @brake_torque_std.setter
+    def brake_torque_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_time_std_s(self) -> float:
+        """
+        σ of the dead time, <= predictive.dead_time [s]
+        """
+    @dead_time_std_s.setter
+    def dead_time_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ExperimentConfig:
     """
     closed-loop experiment; the default is the reference scenario `paper`. The experiment copies target_rad and simulation.sample_period_s into the controller and observer parameters.
@@ -3930,6 +3960,14 @@ class ExperimentConfig:
         """
     @predictive.setter
     def predictive(self, arg0: PredictiveStopParams) -> None:
+        ...
+    @property
+    def scatter_belief(self) -> ScatterBelief:
+        """
+        ScatterBelief: the actuation's spread the predictive stop's band believes
+        """
+    @scatter_belief.setter
+    def scatter_belief(self, arg0: ScatterBelief) -> None:
         ...
     @property
     def predictor(self) -> PredictorKind:

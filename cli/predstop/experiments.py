@@ -60,11 +60,17 @@ class RunResult:
     # (1-based) that came to rest outside their own
     target_band_deg: tuple[float, float] = (math.nan, math.nan)
     following_error_moves: tuple[int, ...] = ()
+    # σ of the landing the stop predicted at its command (the last move's) [deg]; NaN when the
+    # controller's landing is no prediction of its own (reactive, PID, ramp, blend, MPC)
+    predicted_error_std_deg: float = math.nan
 
     def summary(self) -> dict[str, Any]:
-        """Flat metrics dict (JSON-ready)."""
+        """Flat metrics dict (JSON-ready); predicted_error_std_deg beside final_error_deg."""
         out: dict[str, Any] = {"controller": self.controller, "mode": self.mode}
-        out.update(self.metrics.as_dict())
+        for key, value in self.metrics.as_dict().items():
+            out[key] = value
+            if key == "final_error_deg":
+                out["predicted_error_std_deg"] = _finite(self.predicted_error_std_deg)
         out["status"] = self.status
         out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
         out.update(self.extras)
@@ -174,7 +180,8 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
         status = FOLLOWING_ERROR
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
                      target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time, moves=moves,
-                     target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed)
+                     target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed,
+                     predicted_error_std_deg=float(raw["predicted_error_std_rad"]) / RAD)
 
 
 def judge_reach(scenario: Scenario, moves: Sequence[Mapping[str, Any]], theta_rad: np.ndarray,
@@ -201,8 +208,8 @@ def _finite(x: float, scale: float = 1.0) -> float | None:
 
 def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
-    final_error_deg, overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's
-    start), the true brake torque and load of the move (drift), the true actuation of its stop
+    final_error_deg, predicted_error_std_deg (the band the stop predicted at its command, 1σ),
+    overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's start), the true brake torque and load of the move (drift), the true actuation of its stop
     (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
     the actuation scatter), and the braking model: the belief
     the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
@@ -214,6 +221,7 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "move": int(m["move"]),
             "target_deg": float(m["target_rad"]) * deg,
             "final_error_deg": _finite(m["final_error_rad"], deg),
+            "predicted_error_std_deg": _finite(m["predicted_error_std_rad"], deg),
             "overshoot_deg": float(m["overshoot_rad"]) * deg,
             "at_rest": bool(m["at_rest"]),
             "command_time_s": _finite(m["command_time_s"]),
@@ -303,7 +311,7 @@ def compare(scenario: Scenario, controllers: Sequence[str], mode: str | None = N
     return [run(scenario, c, mode) for c in controllers]
 
 
-RESULT_KEYS = ("controller", "overshoot_deg", "final_error_deg", "settle_time_s", "command_time_s",
+RESULT_KEYS = ("controller", "overshoot_deg", "final_error_deg", "predicted_error_std_deg", "settle_time_s", "command_time_s",
                "stop_time_s", "speed_tracking_error_pct")
 
 

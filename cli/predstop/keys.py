@@ -458,6 +458,17 @@ SCHEMA: tuple[Key, ...] = (
     _k('controller', 'model_brake_lag_s', float, 's',
        "controller's belief of τ_b",
        0.005, engine=('predictive.brake_lag',), **NONNEG),
+    # the stop-to-stop scatter of the actuation the controller believes (commissioned), for the
+    # predicted landing band predicted_error_std_deg (landing_band.hpp); 0: a brake that repeats itself
+    _k('controller', 'model_dead_time_std_s', float, 's',
+       "controller's belief of the dead time's σ from stop to stop (predicted landing band), <= model_dead_time_s",
+       0.0, engine=('scatter_belief.dead_time_std_s',), **NONNEG),
+    _k('controller', 'model_brake_torque_std_pct', float, '%',
+       "controller's belief of the brake torque's σ from stop to stop, % of T_b (predicted landing band)",
+       0.0, engine=('scatter_belief.brake_torque_std',), si=PCT, minimum=0.0, maximum=100.0),
+    _k('controller', 'model_brake_lag_std_s', float, 's',
+       "controller's belief of the brake lag's σ from stop to stop (predicted landing band), <= model_brake_lag_s",
+       0.0, engine=('scatter_belief.brake_lag_std_s',), **NONNEG),
     _k('controller', 'model_coulomb_torque_nm', float, 'N·m',
        "controller's belief of T_c",
        0.002, engine=('predictive.coulomb_torque', 'current_observer.coulomb_torque'), **NONNEG),

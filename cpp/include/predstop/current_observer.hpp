@@ -154,6 +154,14 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
 //! exact as with the triple pole (p99 0.94° against 0.92°; 5.2° with the slow pole alone).
 inline constexpr double kInnovationWindow = 0.1;
 
+//! The correction gains a current-input observer applies to the innovation e = θ_m − θ̂.
+template <class Scalar>
+struct CurrentObserverGains {
+  Scalar angle{0};        //!< k1 [1]
+  Scalar speed{0};        //!< k2 [1/s]
+  Scalar disturbance{0};  //!< k3 [1/s²]
+};
+
 template <class Scalar>
 class CurrentObserver {
  public:
@@ -250,6 +258,8 @@ class CurrentObserver {
   bool faulted() const noexcept { return faulted_; }
   bool initialized() const noexcept { return initialized_; }
   const CurrentObserverParams<Scalar>& params() const noexcept { return params_; }
+  //! The gains of the last correction (k3 = 0 while d̂ is held).
+  CurrentObserverGains<Scalar> correction_gains() const noexcept { return {k1_, k2_, k3_}; }
 
  private:
   //! (Re-)initialize on a measurement at rest (as after reset()).

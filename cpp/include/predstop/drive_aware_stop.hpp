@@ -232,6 +232,9 @@ class DriveAwareStop {
   Scalar onset_kick() const noexcept { return onset_kick_; }
   const DriveAwareStopParams<Scalar>& params() const noexcept { return params_; }
   const DriveModel<Scalar>& model() const noexcept { return model_; }
+  //! The braking part of the prediction, from the actuation on (the stop's belief with zero dead
+  //! time): its reach() from onset_speed() + onset_kick() is the travel after the actuation.
+  const PredictiveStop<Scalar>& braking() const noexcept { return brake_; }
   //! Iterations the last step()'s in-sample root search took (0: none ran; at most
   //! kMaxRootIterations) and the miss of the rest angle past the target at the instant it
   //! returned [rad], >= 0: the landing error the search leaves (the model being exact).

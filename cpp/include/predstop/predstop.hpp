@@ -16,6 +16,8 @@
 #include "predstop/observer.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/current_observer.hpp"
+#include "predstop/estimate_covariance.hpp"
+#include "predstop/landing_band.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/calibration.hpp"
 #include "predstop/identification.hpp"

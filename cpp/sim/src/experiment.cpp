@@ -169,7 +169,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
     begin_move(move);
     // The last move's scalars only: each move latches its own stop.
     r.brake_fire_time_s = r.actuation_time_s = r.stop_time_s = r.ramp_start_time_s = kNaN;
-    r.final_error_rad = kNaN;
+    r.final_error_rad = r.predicted_error_std_rad = kNaN;
     r.settled = false;
     run_move(move, t0, r);
     MoveResult& out = r.moves.back();
@@ -262,6 +262,7 @@ void Experiment::begin_move(const MoveSetup& move) {
   learner_.set_viscous_rate(move.predictive.viscous_coefficient / move.predictive.inertia);
   stop_recorded_ = false;
   stop_motion_saved_ = false;
+  predicted_error_std_ = kNaN;
   rest_angle_sum_ = 0.0;
   rest_angle_count_ = 0;
 }
@@ -373,8 +374,37 @@ void Experiment::actuate(const MoveSetup& move, double actuation_time) {
   if (controller_.traits().blends) blend_.start(actuation_time, move.direction);
 }
 
+double Experiment::predicted_error_std(const MoveSetup& move,
+                                       const Estimate<double>& est) const noexcept {
+  LandingSensitivity<double> s;
+  if (observer_.faulted() || controller_.fault_reason() != Status::Ok ||
+      !controller_.landing_sensitivity(est, s))
+    return kNaN;
+  LandingUncertainty<double> u;
+  // (a) the estimate (θ̂, ω̂): the Kalman filter's covariance, or the fixed-gain observer's under
+  // the sensor's white angle noise (one sample's σ: noise and quantization)
+  const double noise = sample_angle_noise_rad(config_.sensor);
+  u.estimate = observer_.covariance(noise * noise);
+  // (b) the braking model: once the learner has set it, its posterior; the commissioned model
+  // before (its own uncertainty is what the commissioned scatter states, below). The drive-aware
+  // stop carries the current observer's d̂ through the dead time: an acceleration the model does
+  // not explain, taken as uncertain by its own size.
+  const ControllerTraits& traits = controller_.traits();
+  if (traits.learns_braking && learner_.stops() > 0) u.model = learner_.covariance();
+  if (traits.drive_aware) u.disturbance_std = std::abs(observer_.disturbance());
+  // (c) the stop-to-stop scatter of the actuation the controller believes: σ_a/a from the
+  // torque's through the brake's share of the deceleration, T_b/(T_b + T_c ± T_L)
+  const ScatterBelief& b = config_.scatter_belief;
+  u.spread.dead_time_std = b.dead_time_std_s;
+  u.spread.deceleration_rel_std = b.brake_torque_std * brake_share_of(move.predictive, move.direction);
+  u.spread.brake_lag_std = b.brake_lag_std_s;
+  return landing_error_std(s, u);
+}
+
 void Experiment::record_stop(const MoveSetup& move, const Estimate<double>& est, double t,
                              double current, Result& r) {
+  predicted_error_std_ = predicted_error_std(move, est);
+  r.predicted_error_std_rad = predicted_error_std_;
   r.brake_fire_time_s = loop_.fire_time();
   actuation_ = scatter_.draw(r.brake_fire_time_s, move.direction, plant_.params().brake_torque_nm,
                              plant_.y(kBrakeWork));
@@ -513,6 +543,7 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
   }
   mr.samples = r.t_s.size() - mr.first_sample;
   mr.command_time_s = r.brake_fire_time_s - t0;
+  mr.predicted_error_std_rad = predicted_error_std_;
   mr.stop_time_s = r.stop_time_s - t0;
   mr.overshoot_rad = state.overshoot;
   mr.final_error_rad = r.final_error_rad;

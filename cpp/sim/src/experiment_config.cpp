@@ -277,6 +277,7 @@ void validate(const ExperimentConfig& config) {
     case ControllerKind::Predictive:
       if (const Status s = predstop::validate(c.predictive); s != Status::Ok)
         fail_core("predictive", s);
+      validate(c.scatter_belief, c.predictive.dead_time, c.predictive.brake_lag);
       if (c.predictor == PredictorKind::DriveModel) {
         DriveAwareStopParams<double> d = drive_aware_params(c);
         if (const Status s = predstop::validate(d); s != Status::Ok) fail_core("drive_model", s);
@@ -332,6 +333,19 @@ void validate(const ExperimentConfig& config) {
       if (const Status s = predstop::validate(bridge_cutoff_params(c)); s != Status::Ok)
         fail_core("adaptation.bridge_cutoff", s);
   }
+}
+
+void validate(const ScatterBelief& b, double dead_time_s, double brake_lag_s,
+              const std::string& prefix) {
+  check::non_negative(b.dead_time_std_s, prefix, "dead_time_std_s", "s");
+  if (b.dead_time_std_s > dead_time_s)
+    check::fail(prefix, "dead_time_std_s", "must be <= the believed dead time [s]");
+  check::non_negative(b.brake_torque_std, prefix, "brake_torque_std", "1");
+  if (b.brake_torque_std > 1.0)
+    check::fail(prefix, "brake_torque_std", "must be <= 1 (σ at most the mean torque) [1]");
+  check::non_negative(b.brake_lag_std_s, prefix, "brake_lag_std_s", "s");
+  if (b.brake_lag_std_s > brake_lag_s)
+    check::fail(prefix, "brake_lag_std_s", "must be <= the believed brake lag [s]");
 }
 
 DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexcept {

@@ -65,6 +65,20 @@ StopPhase SelectedController::phase(const Command<double>& command, bool latched
   }
 }
 
+bool SelectedController::landing_sensitivity(const Estimate<double>& est,
+                                             LandingSensitivity<double>& out) const noexcept {
+  if (traits_.blends) return false;
+  switch (active_) {
+    case Active::ConstantSpeed: {
+      const double acc = predictive_.params().use_acceleration ? est.acceleration : 0.0;
+      out = predstop::landing_sensitivity(predictive_, est.speed, acc);
+      return true;
+    }
+    case Active::DriveAware: out = predstop::landing_sensitivity(drive_aware_); return true;
+    default: return false;
+  }
+}
+
 Status SelectedController::fault_reason() const noexcept {
   switch (active_) {
     case Active::ConstantSpeed: return predictive_.fault_reason();

@@ -103,6 +103,10 @@ struct MoveResult {
   //! commanded to the brake [N·m], lining ΔT [K]; NaN without a stop
   ActuationDraw actuation{kNaN, kNaN, kNaN, kNaN};
   double command_time_s{kNaN};   //!< fire time of the stop, from the move's start; NaN without
+  //! σ of the landing the stop predicted at its command (landing_band.hpp) [rad]; NaN when the
+  //! landing is no prediction of the controller's (reactive, PID, ramp, blend, callback), without
+  //! a stop, or after a fault
+  double predicted_error_std_rad{kNaN};
   double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
   double overshoot_rad{0.0};     //!< largest excursion past θ_ref along the move, >= 0 [rad]
   double final_error_rad{kNaN};  //!< θ_end − θ_ref once at rest, else NaN [rad]
@@ -154,6 +158,8 @@ struct Result {
   double stop_time_s{kNaN};        //!< start of the final rest; NaN if moving at the end
   double overshoot_rad{0.0};       //!< largest excursion past θ_ref along the motion, >= 0
   double final_error_rad{kNaN};    //!< θ_end − θ_ref once at rest, else NaN
+  //! σ of the last move's landing its stop predicted at the command [rad] (MoveResult), else NaN
+  double predicted_error_std_rad{kNaN};
   //! controller = Ramp: first sample with a SpeedReference command (the ramp start), else NaN
   double ramp_start_time_s{kNaN};
   double friction_work_j{0.0};  //!< ∫T_f ω dt over the run
@@ -258,6 +264,9 @@ class Experiment {
   //! The sample's stop was latched: the learner's braking phase starts (on the measured angle).
   void record_stop(const MoveSetup& move, const Estimate<double>& est, double t, double current,
                    Result& r);
+  //! σ of the landing the stop predicts at the command from `est` (landing_band.hpp) [rad]; NaN
+  //! when the controller's landing is no prediction of its own, or after a fault.
+  double predicted_error_std(const MoveSetup& move, const Estimate<double>& est) const noexcept;
   //! The learner's braking samples, and the bridge's cut-off dating the actuation.
   void record_braking(double t, const Measurement& meas, bool fault, double current, Result& r);
   //! The drive's voltage over the sample: its speed loop before the actuation, then motor
@@ -297,6 +306,7 @@ class Experiment {
   BrakeSupervision supervision_{};  // deceleration monitoring + motor braking (SS1)
   ActuationScatter scatter_{};      // each stop's true τ_d, τ_b, T_b
   ActuationDraw actuation_{};       // the latched stop's draw
+  double predicted_error_std_{0.0};  // the latched stop's band [rad] (NaN: none)
   BrakingLearner<double, kLearnerCapacity> learner_{};
   BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
   TerminalCorrection<double> terminal_{};

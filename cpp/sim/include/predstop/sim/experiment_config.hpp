@@ -9,6 +9,7 @@
 //! target/sample_period fields are ignored).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "predstop/adaptation.hpp"
@@ -301,6 +302,15 @@ struct AdaptationParams {
   bool bridge_cutoff{true};
 };
 
+//! The stop-to-stop scatter of the actuation the controller believes (commissioned), for the
+//! predicted landing band (landing_band.hpp); 0 = a brake that repeats itself (the default). Not
+//! the plant's scatter (actuation_scatter): on `field` the two are set equal.
+struct ScatterBelief {
+  double dead_time_std_s{0.0};   //!< σ of the dead time τ_d [s]
+  double brake_torque_std{0.0};  //!< σ of the brake torque relative to T_b, <= 1 [1]
+  double brake_lag_std_s{0.0};   //!< σ of the brake lag τ_b [s]
+};
+
 struct ExperimentConfig {
   double target_rad{paper::target_rad};  //!< θ_ref of the move, from rest at θ = 0 [rad]
   PlantParams plant{};                   //!< the true plant
@@ -314,6 +324,9 @@ struct ExperimentConfig {
   CurrentObserverParams<double> current_observer{paper_current_observer()};
   ControllerKind controller{ControllerKind::Predictive};
   PredictiveStopParams<double> predictive{paper_predictive()};  //!< for controller = Predictive
+  //! the spread of the actuation the predictive stop's band believes (controller = Predictive;
+  //! validated for it only)
+  ScatterBelief scatter_belief{};
   PredictorKind predictor{paper_predictor};  //!< constant-speed (eq. 15–16) or drive-aware
   //! predictor = DriveModel: the motor belief; cruise speed, ramp, PI gains, supply come from
   //! `drive`, the mechanics and Ts from `predictive`
@@ -347,6 +360,11 @@ BridgeCutoffParams<double> bridge_cutoff_params(const ExperimentConfig& config) 
 //! Throws ConfigError naming the first bad field, e.g. "plant.inertia_kgm2: must be finite and > 0
 //! [kg*m^2]". Only the selected controller's and observer's parameters are checked.
 void validate(const ExperimentConfig& config);
+
+//! Throws ConfigError naming the first bad field as "<prefix>.<field>"; the σ of dead time and lag
+//! may not exceed the believed means `dead_time_s` and `brake_lag_s` (predictive).
+void validate(const ScatterBelief& belief, double dead_time_s, double brake_lag_s,
+              const std::string& prefix = "scatter_belief");
 
 //! Number of moves of a sequence: targets_rad's size when given, else `moves`.
 int move_count(const MoveSequenceParams& sequence) noexcept;

@@ -12,6 +12,7 @@
 #include <functional>
 
 #include "predstop/drive_aware_stop.hpp"
+#include "predstop/landing_band.hpp"
 #include "predstop/pid.hpp"
 #include "predstop/predictive_stop.hpp"
 #include "predstop/ramp_stop.hpp"
@@ -67,6 +68,12 @@ class SelectedController {
   //! unless traits().drive_aware).
   double onset_speed() const noexcept { return drive_aware_.onset_speed(); }
   double onset_kick() const noexcept { return drive_aware_.onset_kick(); }
+  //! The sensitivities of the landing the predictive stop predicted at its last step from `est`
+  //! (landing_band.hpp) into `out`; false for a controller whose landing is not its prediction
+  //! (reactive, PID, ramp, callback, and the predictive stop in mode "blend", whose trim closes
+  //! the loop after the actuation).
+  bool landing_sensitivity(const Estimate<double>& est,
+                           LandingSensitivity<double>& out) const noexcept;
 
  private:
   enum class Active : std::uint8_t { ConstantSpeed, DriveAware, Reactive, Ramp, Pid, Callback };

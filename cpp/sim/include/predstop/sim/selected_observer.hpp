@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "predstop/current_observer.hpp"
+#include "predstop/estimate_covariance.hpp"
 #include "predstop/kalman_observer.hpp"
 #include "predstop/observer.hpp"
 
@@ -57,6 +58,17 @@ struct SelectedObserver {
       case ObserverKind::Current: return current.faulted();
       case ObserverKind::Tracking:
       default: return tracking.faulted();
+    }
+  }
+  //! Covariance of the estimate (estimate_covariance.hpp): the Kalman filter's own; the
+  //! fixed-gain observers' steady state under white angle noise of variance `angle_noise_var`
+  //! [rad²].
+  EstimateCovariance<double> covariance(double angle_noise_var) const noexcept {
+    switch (kind) {
+      case ObserverKind::Kalman: return estimate_covariance(kalman);
+      case ObserverKind::Current: return estimate_covariance(current, angle_noise_var);
+      case ObserverKind::Tracking:
+      default: return estimate_covariance(tracking, angle_noise_var);
     }
   }
   //! d̂, the acceleration the current observer's motor model misses; the others know none.
