@@ -151,11 +151,11 @@ def main() -> None:
     }
     (HERE / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
     # Keep the sections bench/embedded/run, bench/sweep_throughput.py,
-    # bench/adaptation_acceptance.py and bench/envelope_results.py write (between their markers)
-    # across regenerations.
+    # bench/adaptation_acceptance.py, bench/envelope_results.py and bench/band_calibration.py write
+    # (between their markers) across regenerations.
     old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
     kept = ""
-    for marker in ("embedded", "sweep", "adaptation", "envelope"):
+    for marker in ("embedded", "sweep", "adaptation", "envelope", "band"):
         begin, end = old.find(f"<!-- {marker}:begin"), old.find(f"<!-- {marker}:end -->")
         section = old[begin:end + len(f"<!-- {marker}:end -->\n")] if 0 <= begin < end else ""
         kept += ("\n" + section) if section else ""
