@@ -68,6 +68,7 @@ py::dict result_dict(const ps::Result& r) {
   d["stop_time_s"] = r.stop_time_s;
   d["overshoot_rad"] = r.overshoot_rad;
   d["final_error_rad"] = r.final_error_rad;
+  d["predicted_error_std_rad"] = r.predicted_error_std_rad;
   d["ramp_start_time_s"] = r.ramp_start_time_s;
   d["friction_work_j"] = r.friction_work_j;
   d["brake_work_j"] = r.brake_work_j;
@@ -100,6 +101,7 @@ py::dict result_dict(const ps::Result& r) {
     x["stop_time_s"] = mv.stop_time_s;
     x["overshoot_rad"] = mv.overshoot_rad;
     x["final_error_rad"] = mv.final_error_rad;
+    x["predicted_error_std_rad"] = mv.predicted_error_std_rad;
     x["at_rest"] = mv.at_rest;
     x["fault_time_s"] = mv.fault_time_s;
     x["fault_status"] = mv.fault_status;
@@ -519,7 +521,13 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("resistance_ohm", &CB::resistance_ohm, "R [Ω]")
       .def_readwrite("inductance_h", &CB::inductance_h, "L [H]")
       .def_readwrite("torque_constant_nm_per_a", &CB::torque_constant_nm_per_a, "K_t [N·m/A]")
-      .def_readwrite("back_emf_v_s_per_rad", &CB::back_emf_v_s_per_rad, "K_e [V·s/rad]");
+      .def_readwrite("back_emf_v_s_per_rad", &CB::back_emf_v_s_per_rad, "K_e [V·s/rad]")
+      .def_readwrite("dead_time_std_s", &CB::dead_time_std_s,
+                     "believed stop-to-stop σ of τ_d (the landing band), <= dead_time_s [s]")
+      .def_readwrite("brake_torque_std", &CB::brake_torque_std,
+                     "believed stop-to-stop σ of T_b relative to it, <= 1 [1]")
+      .def_readwrite("brake_lag_std_s", &CB::brake_lag_std_s,
+                     "believed stop-to-stop σ of τ_b, <= brake_lag_s [s]");
 
   using EC = ps::ExperimentConfig;
   py::class_<EC>(m, "ExperimentConfig",
@@ -598,13 +606,13 @@ void bind_experiment(py::module_& m) {
           "theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, "
           "theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, "
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
-          "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
+          "stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, "
           "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, "
           "brake_fault_time_s, brake_measured_deceleration_rad_s2, "
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,

@@ -22,6 +22,15 @@ void validate(const ControllerBelief& b) {
   check::positive(b.inductance_h, p, "inductance_h", "H");
   check::positive(b.torque_constant_nm_per_a, p, "torque_constant_nm_per_a", "N*m/A");
   check::positive(b.back_emf_v_s_per_rad, p, "back_emf_v_s_per_rad", "V*s/rad");
+  check::non_negative(b.dead_time_std_s, p, "dead_time_std_s", "s");
+  if (b.dead_time_std_s > b.dead_time_s)
+    check::fail(p, "dead_time_std_s", "must be <= the believed dead time [s]");
+  check::non_negative(b.brake_torque_std, p, "brake_torque_std", "1");
+  if (b.brake_torque_std > 1.0)
+    check::fail(p, "brake_torque_std", "must be <= 1 (σ at most the mean torque) [1]");
+  check::non_negative(b.brake_lag_std_s, p, "brake_lag_std_s", "s");
+  if (b.brake_lag_std_s > b.brake_lag_s)
+    check::fail(p, "brake_lag_std_s", "must be <= the believed brake lag [s]");
 }
 
 std::string belief_field(const std::string& component_field) {

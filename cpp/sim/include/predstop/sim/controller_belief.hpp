@@ -37,6 +37,12 @@ struct ControllerBelief {
   double inductance_h{paper::inductance_h};                          //!< L [H]
   double torque_constant_nm_per_a{paper::torque_constant_nm_per_a};  //!< K_t [N·m/A]
   double back_emf_v_s_per_rad{paper::back_emf_v_s_per_rad};          //!< K_e [V·s/rad]
+  //! The stop-to-stop scatter of the actuation believed (commissioned), for the predicted
+  //! landing band (landing_band.hpp); 0 = a brake that repeats itself (`paper`). Not the plant's
+  //! scatter (ActuationScatterParams): on `field` the two are set equal.
+  double dead_time_std_s{0.0};   //!< σ of τ_d, <= dead_time_s [s]
+  double brake_torque_std{0.0};  //!< σ of T_b relative to it, <= 1 [1]
+  double brake_lag_std_s{0.0};   //!< σ of τ_b, <= brake_lag_s [s]
 };
 
 //! The predictive stop's model: J, T_b, T_c, B, T_L, τ_d, τ_b, C (eq. 12–16).

@@ -9,6 +9,7 @@
 //! target/sample_period fields are ignored).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "predstop/adaptation.hpp"
