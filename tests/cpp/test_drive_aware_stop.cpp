@@ -221,6 +221,87 @@ TEST(DriveAwareStop, TheFiringSamplesRootSearchCostsUnderATenThousandthOfADegree
   EXPECT_LT(f, bound);
 }
 
+// The look-ahead's response tables (detail/drive_response.hpp) against the model run sample by
+// sample (use_closed_form(false)): two stops fed the same noisy estimates and drive signals of a
+// closed loop, over sample periods, targets, cruise speeds and a disturbance d̂, give the same
+// command on every sample (the instant to 1e-9 s in double: rounding, the tables' sums instead of
+// the samples' steps), and the tables answer most driving samples.
+template <class Scalar>
+void compare_closed_form(double tolerance_s, int& compared, int& tabled) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (double ts : {1e-3, 4e-3}) {
+    for (double target : {0.1, 0.5, 2.0, -3.0}) {
+      for (double cruise : {1.0, 4.0, 7.0}) {
+        for (double d : {0.0, -1.5}) {
+          DriveAwareStopParams<Scalar> p;
+          p.stop.target = Scalar(target);
+          p.stop.sample_period = Scalar(ts);
+          p.stop.coulomb_torque = Scalar(2e-3);
+          p.stop.viscous_coefficient = Scalar(1e-5);
+          p.stop.brake_lag = Scalar(5e-3);
+          p.stop.dead_time = Scalar(0.0205);  // a phase inside the sample: the sub-steps too
+          p.stop.fire_time_filter = Scalar(0.06);
+          p.average_delay = Scalar(0.03);  // the average starts past the dither (below)
+          p.drive.cruise_speed = Scalar(target < 0 ? -cruise : cruise);
+          DriveAwareStop<Scalar> fast, slow;
+          ASSERT_EQ(fast.configure(p), Status::Ok);
+          ASSERT_EQ(slow.configure(p), Status::Ok);
+          slow.use_closed_form(false);
+          EXPECT_TRUE(fast.closed_form_ready());
+          DriveModel<Scalar> truth;
+          ASSERT_EQ(truth.configure(drive_model_of(p)), Status::Ok);
+          DriveState<Scalar> s{};
+          for (int k = 0; k < 200000; ++k) {
+            const Estimate<Scalar> est{Scalar(k) * Scalar(ts), s.angle + Scalar(2e-4 * noise(rng)),
+                                       s.speed + Scalar(5e-3 * noise(rng)), truth.acceleration(s)};
+            const DriveSignals<Scalar> sig{s.reference, s.integral,
+                                           s.current + Scalar(1e-3 * noise(rng)), Scalar(d)};
+            const Command<Scalar> a = fast.step(est, sig);
+            const Command<Scalar> b = slow.step(est, sig);
+            EXPECT_EQ(a.kind, b.kind);
+            if (a.kind != b.kind) return;
+            // In the move's first milliseconds (ω < 0.2 rad/s here) the stepped model's ω dithers
+            // through 0 with its Coulomb term while the tables keep the motion's sign: far from
+            // the target, predictions past the horizon (not averaged), no command.
+            const bool started = std::abs(double(s.speed)) >= 0.2;
+            if (started && is_finite(b.fire_time)) {
+              compared += fast.closed_form_ready();
+              // per rad of the angle's magnitude, per rad/s (the rounding of θ, as an instant)
+              EXPECT_NEAR(elapsed<Scalar>(a.fire_time, b.fire_time), 0.0,
+                          tolerance_s * std::max(1.0, std::abs(target)) / cruise)
+                  << ts << " " << target << " " << cruise << " " << d << " k " << k;
+            }
+            if (started) {
+              EXPECT_NEAR(double(fast.onset_speed()), double(slow.onset_speed()), 1e3 * tolerance_s);
+            }
+            if (a.kind != CommandKind::Drive) {
+              tabled += fast.closed_form_steps();
+              EXPECT_EQ(slow.closed_form_steps(), 0);
+              break;
+            }
+            truth.propagate_sample(s, truth.drive_update(s));
+            s.disturbance = Scalar(d);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(DriveAwareStop, TheResponseTablesPredictAsTheModelSampleBySample) {
+  int compared = 0, tabled = 0;
+  compare_closed_form<double>(1e-9, compared, tabled);
+  std::printf("double: %d commands compared, %d look-aheads from the tables\n", compared, tabled);
+  EXPECT_GT(tabled, compared / 2);
+  compared = tabled = 0;
+  // float: the stepped model rounds θ on each of its ~120 samples (6e-8 rad each at 0.5 rad,
+  // 1.2e-7 per rad), ~1.5e-5 s of instant per rad at 1 rad/s; the table rounds once.
+  compare_closed_form<float>(2e-5, compared, tabled);
+  std::printf("float: %d commands compared, %d look-aheads from the tables\n", compared, tabled);
+  EXPECT_GT(tabled, compared / 2);
+}
+
 TEST(DriveAwareStop, LandsOnTheTargetAtCruiseDuringTheRampAndOnShortMoves) {
   for (double ts : {1e-3, 4e-3, 2.5e-4}) {
     for (double target : {0.1, 0.5, 2.0, 8.0}) {
@@ -303,15 +384,23 @@ TEST(DriveAwareStop, OnsetSpeedIsTheDrivesSpeedOneDeadTimeLater) {
     ASSERT_EQ(stop.step({t, s.angle, s.speed, alpha}, {s.reference, s.integral, s.current, 0.0}).kind,
               CommandKind::Drive);
     DriveState<double> ahead = s;
-    for (int j = 0; j < dead_samples; ++j) truth.propagate_sample(ahead, truth.drive_update(ahead));
-    if (s.speed > 0.0) {
+    bool turns = false;  // the model's speed crosses zero (its Coulomb term flips) on the way
+    for (int j = 0; j < dead_samples; ++j) {
+      truth.propagate_sample(ahead, truth.drive_update(ahead));
+      turns = turns || !(ahead.speed > 0.0);
+    }
+    // The stop's closed form keeps the friction's sign of the motion (drive_response.hpp): in
+    // the move's first milliseconds, where the model's ω (< 0.05 rad/s) dithers through 0 with
+    // its Coulomb term, the stepped truth is another model.
+    if (s.speed > 0.0 && !turns) {
       EXPECT_NEAR(stop.onset_speed(), ahead.speed, 1e-9) << t;
       // ... and the kick of the current's decay there, K_t·i·L/(R·J) (rest_angle() adds it).
       const DriveModelParams<double>& d = stop.model().params();
       EXPECT_NEAR(stop.onset_kick(),
                   d.torque_constant * ahead.current * d.inductance / (d.resistance * d.inertia),
                   1e-9) << t;
-      EXPECT_DOUBLE_EQ(stop.onset_kick(), stop.kick(ahead));
+      // the same to rounding (the table's sums, not the samples' steps)
+      EXPECT_NEAR(stop.onset_kick(), stop.kick(ahead), 1e-12 * std::abs(stop.onset_kick()));
       worst_tangent = std::max(worst_tangent, std::abs(s.speed + alpha * p.stop.dead_time - ahead.speed));
     }
     truth.propagate_sample(s, truth.drive_update(s));

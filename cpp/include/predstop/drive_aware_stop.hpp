@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/detail/drive_response.hpp"
 #include "predstop/detail/fire_time_average.hpp"
 #include "predstop/detail/stop_lifecycle.hpp"
 #include "predstop/detail/validate.hpp"
@@ -104,6 +105,7 @@ class DriveAwareStop {
       if (dead_time_phase_ < Scalar(0)) dead_time_phase_ = Scalar(0);
       horizon_samples_ = static_cast<int>(std::ceil(params_.horizon / ts));
       fire_weight_ = ts / (params_.stop.fire_time_filter + ts);
+      configure_tables();
     }
     reset();
     return s;
@@ -115,6 +117,8 @@ class DriveAwareStop {
     predicting_ = false;
     average_.reset();
     onset_speed_ = onset_kick_ = std::numeric_limits<Scalar>::quiet_NaN();
+    hint_ = 0;
+    closed_form_steps_ = 0;
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -123,6 +127,7 @@ class DriveAwareStop {
     params_.stop.target = target;
     brake_.set_target(target);
     average_.reset();
+    hint_ = 0;
   }
 
   //! Rest angle when the bridge is switched off and the brake commanded at state `a` [rad]: the
@@ -168,11 +173,31 @@ class DriveAwareStop {
     // that hold the actuation instants of firing now (t + τ_d) and at the next sample.
     DriveState<Scalar> s{est.angle, est.speed, drive.current, drive.speed_reference,
                          drive.integral, drive.disturbance};
-    for (int j = 0; j < whole_samples_; ++j) model_.propagate_sample(s, model_.drive_update(s));
+    // In the linear regime (detail/drive_response.hpp: the bridge cannot saturate over the
+    // dead time and the look-ahead), the state one dead time ahead from the window's table;
+    // else (or when the model's speed has turned by then) sample by sample.
+    bool closed_form = false;
+    if (closed_form_enabled_ && tables_ready_) {
+      const detail::DriveResponseInput<Scalar> in = window_.input(s, dir);
+      if (window_.linear(in)) {
+        const int w = whole_samples_;
+        DriveState<Scalar> a = s;
+        a.angle = window_.value(w, 0, in);
+        a.speed = window_.value(w, 1, in);
+        a.current = window_.value(w, 2, in);
+        a.integral = window_.value(w, 3, in);
+        a.reference = window_.reference_after(w, in);
+        closed_form = dir * a.speed > Scalar(0);
+        if (closed_form) s = a;
+      }
+    }
+    if (!closed_form)
+      for (int j = 0; j < whole_samples_; ++j) model_.propagate_sample(s, model_.drive_update(s));
     DriveState<Scalar> first = s;
     const Scalar v_first = model_.drive_update(first);
     DriveState<Scalar> second = first;
     model_.propagate_sample(second, v_first);
+    const DriveState<Scalar> second_before_update = second;
     const Scalar v_second = model_.drive_update(second);
 
     // Signed miss of the rest angle past the target when firing at t + delta, delta ∈ [0, Ts].
@@ -184,8 +209,9 @@ class DriveAwareStop {
       return dir * (rest_angle(a) - target);
     };
 
-    const Scalar late = miss(Scalar(0));
+    // The actuation state of firing now (dead_time_phase_ < Ts: inside the first interval).
     const DriveState<Scalar> onset = model_.state_after(first, v_first, dead_time_phase_);
+    const Scalar late = dir * (rest_angle(onset) - target);  // miss(0)
     onset_speed_ = onset.speed;
     onset_kick_ = kick(onset);
     // Finite but absurd signals (e.g. a current of 1e30 A) can overflow the model: fault, brake.
@@ -206,8 +232,14 @@ class DriveAwareStop {
                     late);
     // Only the averaged instant needs it far ahead; otherwise extrapolate from the window.
     Time<Scalar> fire = t;
-    const bool within = look_ahead(second, v_second, at_next, t, ts, dir, target,
-                                   smoothing ? horizon_samples_ : 0, fire);
+    int found = kFallBack;
+    if (closed_form && smoothing && horizon_samples_ > 0)
+      found = look_ahead_closed_form(second_before_update, at_next, t, ts, dir, target, fire);
+    closed_form_steps_ += found != kFallBack;
+    const bool within = found != kFallBack
+                            ? found == kWithin
+                            : look_ahead(second, v_second, at_next, t, ts, dir, target,
+                                         smoothing ? horizon_samples_ : 0, fire);
     if (!is_finite(fire)) return life_.numeric_fault();
     if (!within) {
       // An extrapolation past the horizon (at the speed the model reaches there) is no
@@ -239,6 +271,18 @@ class DriveAwareStop {
   Scalar root_miss() const noexcept { return root_miss_; }
   static constexpr int kMaxRootIterations = 16;
 
+  //! Capacity of the response tables (detail/drive_response.hpp) [samples]: a dead time of more
+  //! than kMaxDeadTimeSamples·Ts or a horizon of more than kMaxLookAheadSamples·Ts is predicted
+  //! sample by sample, as is any state outside the linear regime.
+  static constexpr int kMaxDeadTimeSamples = 64;
+  static constexpr int kMaxLookAheadSamples = 128;
+  //! false: always predict sample by sample (the reference the tables are tested against).
+  void use_closed_form(bool on) noexcept { closed_form_enabled_ = on; }
+  //! The tables were built at configure (the sizes fit and the model is finite).
+  bool closed_form_ready() const noexcept { return tables_ready_; }
+  //! Driving samples of this move whose look-ahead came from the table (not sample by sample).
+  int closed_form_steps() const noexcept { return closed_form_steps_; }
+
  private:
   Command<Scalar> decide(Time<Scalar> t, Time<Scalar> fire, Scalar stop_now, Scalar late) noexcept {
     // not yet averaged
@@ -255,15 +299,117 @@ class DriveAwareStop {
     return life_.checked(out);
   }
 
+  static constexpr int kFallBack = 0;   // look_ahead_closed_form(): not in the regime
+  static constexpr int kWithin = 1;     // the instant lies within the horizon
+  static constexpr int kBeyond = 2;     // extrapolated past the horizon
+
+  //! The response tables of the window (θ, ω, i, I one dead time ahead) and of the look-ahead
+  //! (θ, ω and ω + kick k samples beyond the next sample), and the regime's bound over both.
+  void configure_tables() noexcept {
+    Eigen::Matrix<Scalar, 4, 4> all = Eigen::Matrix<Scalar, 4, 4>::Identity();
+    Eigen::Matrix<Scalar, 3, 4> look = Eigen::Matrix<Scalar, 3, 4>::Zero();
+    look(0, 0) = look(1, 1) = look(2, 1) = Scalar(1);
+    look(2, 2) = kick_per_ampere();
+    const int h = horizon_samples_;
+    tables_ready_ = whole_samples_ <= kMaxDeadTimeSamples && h <= kMaxLookAheadSamples &&
+                    window_.configure(model_, all, whole_samples_, whole_samples_ + h + 1) &&
+                    look_.configure(model_, look, h, h);
+  }
+
+  //! K_t·L/(R·J): kick() per ampere [rad/s/A].
+  Scalar kick_per_ampere() const noexcept {
+    const DriveModelParams<Scalar>& d = model_.params();
+    return d.torque_constant * d.inductance / (d.resistance * d.inertia);
+  }
+
+  //! look_ahead() from the table: with g_k = dir·(θ_k + reach(ω_k + kick_k) − θ_ref) of the
+  //! state k samples after `from` (the state of the next sample, before its update) and
+  //! g_0 = miss_next, the first k with g_k >= 0 by bisection on [0, horizon] (a warm start at
+  //! the previous sample's k − 1 first): g rises with k while the shaft advances faster than
+  //! its reach shrinks, i.e. unless the drive decelerates at more than the brake does. Checks
+  //! the model's speed at the samples it answers from (kFallBack when it has turned).
+  int look_ahead_closed_form(const DriveState<Scalar>& from, Scalar miss_next, Time<Scalar> t,
+                             Scalar ts, Scalar dir, Scalar target, Time<Scalar>& fire) noexcept {
+    const int n = horizon_samples_;
+    const detail::DriveResponseInput<Scalar> in = look_.input(from, dir);
+    auto miss_at = [&](int k) noexcept {
+      return dir * (look_.value(k, 0, in) + brake_.reach(look_.value(k, 2, in), Scalar(0)) -
+                    target);
+    };
+    auto moving_at = [&](int k) noexcept { return dir * look_.value(k, 1, in) > Scalar(0); };
+    const Scalar td = params_.stop.dead_time;
+    const Scalar from_time = static_cast<Scalar>(whole_samples_ + 1) * ts;  // `from` after t
+    int lo = 0, hi = -1;  // g_lo < 0 <= g_hi
+    Scalar g_lo = miss_next, g_hi = Scalar(0);
+    const int guess = hint_ - 1;
+    hint_ = 0;
+    if (guess >= 1 && guess <= n) {
+      const Scalar g = miss_at(guess);
+      if (g >= Scalar(0)) {
+        hi = guess;
+        g_hi = g;
+        if (guess > 1) {
+          const Scalar before = miss_at(guess - 1);
+          if (before >= Scalar(0)) {
+            hi = guess - 1;
+            g_hi = before;
+          } else {
+            lo = guess - 1;
+            g_lo = before;
+          }
+        }
+      } else {
+        lo = guess;
+        g_lo = g;
+      }
+    }
+    if (hi < 0) {
+      const Scalar g = miss_at(n);
+      if (!(g >= Scalar(0))) {  // beyond the horizon: extrapolated at the speed there
+        if (!moving_at(n)) return kFallBack;
+        const Scalar w = std::abs(look_.value(n, 1, in));
+        fire = after<Scalar>(t, from_time + static_cast<Scalar>(n) * ts - g / w - td);
+        return kBeyond;
+      }
+      hi = n;
+      g_hi = g;
+    }
+    while (hi - lo > 1) {
+      const int mid = lo + (hi - lo) / 2;
+      const Scalar g = miss_at(mid);
+      if (g >= Scalar(0)) {
+        hi = mid;
+        g_hi = g;
+      } else {
+        lo = mid;
+        g_lo = g;
+      }
+    }
+    if (lo >= 1 && !moving_at(lo)) return kFallBack;
+    hint_ = hi;
+    // linear between the actuation instants of the two samples, as look_ahead()
+    const Scalar previous = lo == 0 ? ts + td : from_time + static_cast<Scalar>(lo) * ts;
+    const Scalar actuation = from_time + static_cast<Scalar>(hi) * ts;
+    const Scalar span = g_hi - g_lo;
+    const Scalar frac = span > Scalar(0) ? -g_lo / span : Scalar(1);
+    fire = after<Scalar>(t, previous + frac * (actuation - previous) - td);
+    return kWithin;
+  }
+
   //! Illinois regula falsi for miss(δ) = 0 on [0, Ts], miss(0) = g0 < 0 <= g1 = miss(Ts).
   template <class Miss>
   Scalar root_in_sample(const Miss& miss, Scalar g0, Scalar g1, Scalar ts) noexcept {
     Scalar lo = Scalar(0), hi = ts, glo = g0, ghi = g1;
     root_miss_ = g1;  // the true miss at hi (ghi is halved by the Illinois step)
     int side = 0;
-    const Scalar tolerance = Scalar(64) * std::numeric_limits<Scalar>::epsilon() * ts;
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    const Scalar tolerance = Scalar(64) * eps * ts;
+    // Done once the miss at hi is within the rounding of the rest angle (an ulp of the target):
+    // the bracket cannot shrink further on a function evaluated to that precision.
+    const Scalar target = std::abs(params_.stop.target);
+    const Scalar resolution = eps * (target > Scalar(1) ? target : Scalar(1));
     int iter = 0;
-    for (; iter < kMaxRootIterations && hi - lo > tolerance; ++iter) {
+    for (; iter < kMaxRootIterations && hi - lo > tolerance && root_miss_ > resolution; ++iter) {
       const Scalar span = ghi - glo;
       Scalar mid = span > Scalar(0) ? lo - glo * (hi - lo) / span : Scalar(0.5) * (lo + hi);
       if (!(mid > lo && mid < hi)) mid = Scalar(0.5) * (lo + hi);
@@ -331,6 +477,12 @@ class DriveAwareStop {
   Scalar onset_kick_{std::numeric_limits<Scalar>::quiet_NaN()};   // see onset_kick()
   int root_iterations_{0};   // see root_iterations()
   Scalar root_miss_{0};      // see root_miss() [rad]
+  detail::DriveResponse<Scalar, 4, kMaxDeadTimeSamples> window_{};  // (θ, ω, i, I) at τ_d
+  detail::DriveResponse<Scalar, 3, kMaxLookAheadSamples> look_{};  // (θ, ω, ω + kick) ahead
+  int hint_{0};               // the last sample's crossing in look_ (0: none)
+  int closed_form_steps_{0};  // see closed_form_steps()
+  bool tables_ready_{false};
+  bool closed_form_enabled_{true};
   bool configured_{false};
 };
 

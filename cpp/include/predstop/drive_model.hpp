@@ -81,6 +81,10 @@ class DriveModel {
     if (s != Status::Ok) return s;
     discretize(params_.sample_period, phi_, gamma_);
     discretize(params_.sample_period / Scalar(kSubsteps), phi_sub_, gamma_sub_);
+    // The transitions over j sub-steps (j = 1 … kSubsteps − 1): state_after() jumps there.
+    for (int j = 1; j < kSubsteps; ++j)
+      discretize(params_.sample_period * Scalar(j) / Scalar(kSubsteps), phi_subs_[j - 1],
+                 gamma_subs_[j - 1]);
     return s;
   }
 
@@ -116,11 +120,19 @@ class DriveModel {
     // below would take substeps for a zero offset).
     if (!(offset > Scalar(0))) return s;
     const Scalar h = params_.sample_period / Scalar(kSubsteps);
-    Scalar rest = offset;
-    int guard = 0;
-    while (rest >= h && guard++ < kSubsteps) {
-      propagate_substep(s, v);
-      rest -= h;
+    // Whole sub-steps in one jump (the transition over j·Ts/kSubsteps, precomputed), at most
+    // kSubsteps of them (a whole sample).
+    const Scalar whole = std::floor(offset / h);
+    int n = whole < Scalar(kSubsteps) ? static_cast<int>(whole) : kSubsteps;
+    Scalar rest = offset - static_cast<Scalar>(n) * h;
+    if (rest < Scalar(0) && n > 0) {  // offset/h rounded up to a whole number
+      --n;
+      rest += h;
+    }
+    if (n == kSubsteps) {
+      propagate_sample(s, v);
+    } else if (n > 0) {
+      propagate(s, v, phi_subs_[n - 1], gamma_subs_[n - 1]);
     }
     if (rest <= Scalar(0)) return s;
     DriveState<Scalar> next = s;
@@ -145,6 +157,29 @@ class DriveModel {
             p.coulomb_torque * sign(s.speed) - p.load_torque) /
                p.inertia +
            s.disturbance;
+  }
+
+  //! The closed loop over one sample while the bridge does not saturate (|V| <= V_s, the PI's
+  //! integrator inside ±V_s) and ω keeps its sign: with y = (θ, ω, i, I) before the drive's
+  //! update, r' the reference of that update and a_ext = d − (T_c sgn ω + T_L)/J,
+  //!   y⁺ = A y + b r' + c a_ext,
+  //! V = (K_e + k_p) r' − k_p ω + I and I⁺ = I + k_i T_s (r' − ω) (drive_update()), then the
+  //! zero-order-hold transition of (θ, ω, i) (propagate_sample()). Exactly drive_update() then
+  //! propagate_sample() in that regime (up to rounding).
+  void closed_loop(Eigen::Matrix<Scalar, 4, 4>& a, Eigen::Matrix<Scalar, 4, 1>& b,
+                   Eigen::Matrix<Scalar, 4, 1>& c) const noexcept {
+    const DriveModelParams<Scalar>& p = params_;
+    const Scalar kts = p.speed_ki * p.sample_period;
+    a.setZero();
+    a.template block<3, 3>(0, 0) = phi_;
+    a.template block<3, 1>(0, 1) -= p.speed_kp * gamma_.col(0);  // V's −k_p ω
+    a.template block<3, 1>(0, 3) = gamma_.col(0);                // V's I
+    a(3, 1) = -kts;
+    a(3, 3) = Scalar(1);
+    b.template head<3>() = (p.back_emf + p.speed_kp) * gamma_.col(0);
+    b(3) = kts;
+    c.template head<3>() = gamma_.col(1);
+    c(3) = Scalar(0);
   }
 
   const DriveModelParams<Scalar>& params() const noexcept { return params_; }
@@ -193,6 +228,8 @@ class DriveModel {
   Matrix32 gamma_{Matrix32::Zero()};
   Matrix3 phi_sub_{Matrix3::Identity()};
   Matrix32 gamma_sub_{Matrix32::Zero()};
+  Matrix3 phi_subs_[kSubsteps - 1]{};   // over j·Ts/kSubsteps, j = 1 … kSubsteps − 1
+  Matrix32 gamma_subs_[kSubsteps - 1]{};
   bool configured_{false};
 };
 
