@@ -49,3 +49,6 @@ predstop_m4f_image(predstop_fw_minimal minimal.cpp)
 # The drive-integration example, cross-compiled.
 predstop_m4f_image(predstop_drive_loop ${PREDSTOP_ROOT}/examples/drive_loop/drive_loop.cpp)
 target_include_directories(predstop_drive_loop PRIVATE ${PREDSTOP_ROOT}/examples/drive_loop)
+# The default chain (current observer, drive-aware stop, speed PI, brake monitor, identification
+# front end) on five replayed paper runs: its counts per call and sample, and its image size.
+predstop_m4f_image(predstop_fw_chain chain.cpp)

@@ -12,6 +12,8 @@ system python3). Steps:
      that does use double math (double_control.cpp) must find them (the check can fail).
   4. sizes of the minimal image (decoder + observer + predictive stop), per class through the
      call graph, and its painted-stack high-water mark; the drive-loop example's run.
+  5. the default chain (predstop_fw_chain.elf, chain.cpp): each call of the chain per sample and
+     phase, the whole chain per sample, its code size, checked against CHAIN_BOUNDS.
 Writes results.json (and with --markdown, the embedded section of bench/RESULTS.md); exits 1
 when a check fails, listing each failure.
 """
@@ -423,6 +425,135 @@ def atomic_write(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+# --- the default chain (chain.cpp): CurrentObserver → DriveAwareStop, speed PI, brake monitor,
+# identification front end, on five replayed paper runs ----------------------------------------
+CHAIN_CALLS = {0: "current_observer.update", 1: "identification (observer + 2 filters + DriveIdentifier)",
+               2: "drive_aware_stop.step", 3: "brake_monitor (safety observer + BrakeMonitor::update)",
+               4: "speed_pi (DriveModel::drive_update)"}
+CHAIN_CATEGORIES = {0: "driving, instant past the horizon", 1: "driving, within the horizon",
+                    2: "firing sample", 3: "scheduled/braking/stopped", 10: "not armed",
+                    11: "armed, checking", 12: "first sample after arming", 20: "every sample"}
+CHAIN_PHASES = {0: "driving (past the horizon)", 1: "driving (within the horizon)", 2: "firing sample",
+                3: "after the command"}
+CHAIN_SAMPLE_ROOTS = ["call_observe", "call_identify", "call_stop", "call_monitor", "call_speed_pi"]
+CHAIN_ROOTS = CHAIN_SAMPLE_ROOTS + ["run_case"]  # + configure (and the bench's replay loop)
+# Acceptance of the issue (instructions, bytes) and the CI bound just above the measured values.
+CHAIN_BOUNDS = [
+    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2150),
+    ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 2900),
+    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4700),
+    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 16500),
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 47000),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 24000),
+]
+
+
+def chain_measurements(elf: Path) -> tuple[dict, list[str]]:
+    rc, out = qemu(elf)
+    if rc != 0 or "done" not in out:
+        raise SystemExit(f"{elf.name} failed under QEMU (exit {rc}):\n{out[-2000:]}")
+    calib, rows, high_water = {}, [], None
+    for line in out.splitlines():
+        f = line.split()
+        if not f:
+            continue
+        if f[0] == "K":
+            calib[int(f[1])] = int(f[2])
+        elif f[0] == "N":
+            rows.append(tuple(int(x) for x in f[1:7]))
+        elif f[0] == "H":
+            high_water = int(f[1])
+    failures = []
+    ratio = Fraction(2 ** ICOUNT_SHIFT * 25_000_000, 10 ** 9)
+    overhead = round(Fraction(calib[0]) / ratio)
+    if round(Fraction(calib[200]) / ratio) - overhead != 200:
+        failures.append("chain counter calibration: the 200-NOP block does not count 200 instructions")
+    by: dict[str, dict[str, list]] = {}
+    stacks: dict[tuple, int] = {}
+    per_sample: dict[tuple, int] = {}
+    phase: dict[tuple, int] = {}
+    for call, cat, ticks, stack, case, k in rows:
+        n = round(Fraction(ticks) / ratio) - overhead
+        name, cname = CHAIN_CALLS[call], CHAIN_CATEGORIES[cat]
+        by.setdefault(name, {}).setdefault(cname, []).append(n)
+        stacks[(name, cname)] = max(stacks.get((name, cname), 0), stack)
+        per_sample[(case, k)] = per_sample.get((case, k), 0) + n
+        if call == 2:
+            phase[(case, k)] = cat
+
+    def stats(values: list[int]) -> dict:
+        return {"instructions_worst": max(values), "instructions_typical": int(statistics.median(values)),
+                "instructions_best": min(values), "calls": len(values)}
+
+    calls = {name: {cname: {**stats(v), "stack_bytes_worst": stacks[(name, cname)]}
+                    for cname, v in sorted(cats.items())} for name, cats in by.items()}
+    totals: dict[str, list[int]] = {}
+    for key, n in per_sample.items():
+        totals.setdefault(CHAIN_PHASES[phase[key]], []).append(n)
+    chain = {name: stats(v) for name, v in sorted(totals.items())}
+    graph, fsize = disassembly(elf)
+    funcs = reachable(graph, find_roots(graph, CHAIN_ROOTS))
+    code = sum(fsize.get(f, 0) for f in funcs)
+    sample_code = sum(fsize.get(f, 0) for f in reachable(graph, find_roots(graph, CHAIN_SAMPLE_ROOTS)))
+    stop = calls["drive_aware_stop.step"]
+    measured = {
+        "stop_driving": max(stop[CHAIN_CATEGORIES[c]]["instructions_worst"] for c in (0, 1)),
+        "stop_fire": stop[CHAIN_CATEGORIES[2]]["instructions_worst"],
+        "chain_driving": max(chain[CHAIN_PHASES[c]]["instructions_worst"] for c in (0, 1, 2)),
+        "chain_all": max(v["instructions_worst"] for v in chain.values()),
+        "chain_text": code,
+        "chain_sample_text": sample_code,
+    }
+    targets = []
+    for what, key, bound, ci_bound in CHAIN_BOUNDS:
+        targets.append({"name": what, "measured": measured[key], "bound": bound,
+                        "met": measured[key] <= bound, "ci_bound": ci_bound})
+        if measured[key] > ci_bound:
+            failures.append(f"bound exceeded: {what}: {measured[key]} > {ci_bound}")
+    return {"inputs": "five replayed `predstop run` paper runs (bench/embedded/make_chain_inputs.py): "
+                      "paper, 400 °/s 360°, 40 °/s 30°, 300 °/s 10° (fires in the start ramp), reverse",
+            "calls": calls, "per_sample_by_phase": chain, "targets": targets,
+            "image": {**sizes(elf), "stack_high_water": high_water, "code_reachable": code,
+                      "code_reachable_per_sample_calls": sample_code,
+                      "note": "the image's text also holds the replayed inputs; code_reachable is the "
+                              "chain's own code (its calls and configure, libm included)"}}, failures
+
+
+def chain_markdown(chain: dict) -> str:
+    lines = ["<!-- default-chain:begin (bash bench/embedded/run writes this section) -->",
+             "## The default chain on a Cortex-M4F (QEMU mps2-an386, exact instruction counts)", "",
+             f"Generated by `bash bench/embedded/run`. Inputs: {chain['inputs']}; `paper` parameters "
+             "(drive_aware_params, the current observer, the brake monitor); the engine's call order.", "",
+             "| call | input | worst | typical | stack [B] | calls |", "|---|---|---|---|---|---|"]
+    for name, cats in chain["calls"].items():
+        for cat, v in cats.items():
+            lines.append(f"| {name} | {cat} | {v['instructions_worst']} | {v['instructions_typical']} | "
+                         f"{v['stack_bytes_worst']} | {v['calls']} |")
+    lines += ["", "| whole chain per sample | worst | typical | samples |", "|---|---|---|---|"]
+    for name, v in chain["per_sample_by_phase"].items():
+        lines.append(f"| {name} | {v['instructions_worst']} | {v['instructions_typical']} | {v['calls']} |")
+    img = chain["image"]
+    lines += ["", f"Default-chain code (reachable from its calls and configure, libm included): "
+              f"{img['code_reachable']} B, of which the per-sample calls {img['code_reachable_per_sample_calls']} B; the image (with its replayed inputs): text {img['text']} B, "
+              f"data {img['data']} B, bss {img['bss']} B, stack high-water {img['stack_high_water']} B.", "",
+              "| target | measured | bound | met |", "|---|---|---|---|"]
+    for t in chain["targets"]:
+        lines.append(f"| {t['name']} | {t['measured']} | {t['bound']} | {'yes' if t['met'] else 'NO'} |")
+    lines.append("<!-- default-chain:end -->")
+    return "\n".join(lines) + "\n"
+
+
+def write_chain_section(path: Path, section: str) -> None:
+    text = path.read_text() if path.exists() else ""
+    begin = text.find("<!-- default-chain:begin")
+    end = text.find("<!-- default-chain:end -->")
+    if begin >= 0 and end >= 0:
+        text = text[:begin] + section + text[end + len("<!-- default-chain:end -->\n"):]
+    else:
+        text = text.rstrip("\n") + "\n\n" + section
+    atomic_write(path, text)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build-dir", type=Path, required=True, help="the cross build directory")
@@ -494,6 +625,9 @@ def main() -> int:
         if t["measured"] > limit:
             failures.append(f"bound exceeded: {t['name']}: {t['measured']} > {limit}")
 
+    chain, f = chain_measurements(b / "predstop_fw_chain.elf")
+    failures += f
+
     results = {
         "generated_by": "bash bench/embedded/run",
         "board": "qemu-system-arm -M mps2-an386 (Cortex-M4F, FPv4-SP)",
@@ -512,12 +646,14 @@ def main() -> int:
         "host_agreement": agreement,
         "double_check": doubles,
         "drive_loop_example": loop_out.strip().splitlines(),
+        "default_chain": chain,
     }
     args.json.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(args.json, json.dumps(results, indent=2, ensure_ascii=False) + "\n")
     if args.markdown:
         write_section(args.markdown, markdown(results))
-    for t in targets:
+        write_chain_section(args.markdown, chain_markdown(chain))
+    for t in targets + chain["targets"]:
         print(f"{'met ' if t['met'] else 'MISS'} {t['name']}: {t['measured']} (bound {t['bound']})")
     print(f"host vs target: {agreement['lines_compared']} lines, {agreement['lines_bit_identical']} "
           f"bit-identical, {agreement['discrete_mismatches']} discrete mismatches")

@@ -11,9 +11,22 @@
 //! including the motor current's decay after the bridge is switched off. The instant is found
 //! inside the sample (regula falsi on the model's sub-sampled trajectory), so the accuracy does not
 //! depend on Ts; a move too short to stop on the target brakes at once and reports the overshoot.
-//! Cost per sample: τ_d/Ts + 2 model samples and two rest-angle evaluations, plus the look-ahead
-//! of the averaged command instant (bounded by `horizon`) when fire_time_filter > 0; validate()
-//! bounds τ_d/Ts and horizon/Ts to 1e6 samples each.
+//!
+//! Cost per sample, constant: the drive's loop is linear between its samples while the bridge
+//! does not saturate and ω keeps its sign (DriveModel::closed_loop), so the state k samples
+//! ahead is a response table (detail/drive_response.hpp: A^k, the step and ramp responses,
+//! the start ramp's end by superposition) tabulated at configure. The state one dead time ahead
+//! (eq. 16's t + τ_d) is one table row; the look-ahead of the averaged command instant finds
+//! the first k with g_k = θ_k + reach_b(ω_k + kick_k) − θ_ref >= 0 (eq. 13/16) from the last
+//! sample's k − 1 outwards, then by bisection: O(log horizon) rest-angle evaluations, typically
+//! two, instead of horizon/Ts. Whether the regime holds over the dead time and the horizon is
+//! bounded from the present state (|V| and |I| inside ±V_s on every sample); outside it, past
+//! the tables' capacity (kMaxDeadTimeSamples, kMaxLookAheadSamples), when the model's speed has
+//! turned at a sample the tables answer from, or with use_closed_form(false), the model runs
+//! sample by sample as before: τ_d/Ts + 2 model samples plus up to horizon/Ts more. The tables
+//! keep the Coulomb term's sign of the motion: in a move's first milliseconds, where the stepped
+//! model's ω (a few 0.01 rad/s) dithers through 0, the two differ (far from any command).
+//! validate() bounds τ_d/Ts and horizon/Ts to 1e6 samples each.
 
 #include <cmath>
 #include <limits>
@@ -98,11 +111,14 @@ class DriveAwareStop {
       const Scalar ts = params_.stop.sample_period;
       whole_samples_ = static_cast<int>(std::floor(params_.stop.dead_time / ts));
       dead_time_phase_ = params_.stop.dead_time - static_cast<Scalar>(whole_samples_) * ts;
-      if (dead_time_phase_ >= ts) {
+      // A phase within rounding of a whole sample is one (τ_d = 20 Ts in float gives
+      // ⌊τ_d/Ts⌋ = 19 and a phase of Ts − 1 ulp: the sub-steps of a whole sample per miss()).
+      const Scalar snap = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * params_.stop.dead_time;
+      if (dead_time_phase_ >= ts - snap) {
         dead_time_phase_ -= ts;
         ++whole_samples_;
       }
-      if (dead_time_phase_ < Scalar(0)) dead_time_phase_ = Scalar(0);
+      if (dead_time_phase_ <= snap) dead_time_phase_ = Scalar(0);
       horizon_samples_ = static_cast<int>(std::ceil(params_.horizon / ts));
       fire_weight_ = ts / (params_.stop.fire_time_filter + ts);
       configure_tables();
@@ -324,8 +340,8 @@ class DriveAwareStop {
 
   //! look_ahead() from the table: with g_k = dir·(θ_k + reach(ω_k + kick_k) − θ_ref) of the
   //! state k samples after `from` (the state of the next sample, before its update) and
-  //! g_0 = miss_next, the first k with g_k >= 0 by bisection on [0, horizon] (a warm start at
-  //! the previous sample's k − 1 first): g rises with k while the shaft advances faster than
+  //! g_0 = miss_next, the first k with g_k >= 0: from the previous sample's k − 1 (or the
+  //! horizon's end) outwards to a bracket, then bisection: g rises with k while the shaft advances faster than
   //! its reach shrinks, i.e. unless the drive decelerates at more than the brake does. Checks
   //! the model's speed at the samples it answers from (kFallBack when it has turned).
   int look_ahead_closed_form(const DriveState<Scalar>& from, Scalar miss_next, Time<Scalar> t,
@@ -341,6 +357,8 @@ class DriveAwareStop {
     const Scalar from_time = static_cast<Scalar>(whole_samples_ + 1) * ts;  // `from` after t
     int lo = 0, hi = -1;  // g_lo < 0 <= g_hi
     Scalar g_lo = miss_next, g_hi = Scalar(0);
+    // The crossing of the last sample, one sample nearer now (past the horizon: at its end);
+    // from there outwards in steps 1, 2, 4 … to a bracket, then bisection.
     const int guess = hint_ - 1;
     hint_ = 0;
     if (guess >= 1 && guess <= n) {
@@ -348,27 +366,38 @@ class DriveAwareStop {
       if (g >= Scalar(0)) {
         hi = guess;
         g_hi = g;
-        if (guess > 1) {
-          const Scalar before = miss_at(guess - 1);
-          if (before >= Scalar(0)) {
-            hi = guess - 1;
-            g_hi = before;
-          } else {
-            lo = guess - 1;
+        for (int step = 1; hi - step >= 1; step *= 2) {
+          const Scalar before = miss_at(hi - step);
+          if (before < Scalar(0)) {
+            lo = hi - step;
             g_lo = before;
+            break;
           }
+          hi -= step;
+          g_hi = before;
         }
       } else {
         lo = guess;
         g_lo = g;
+        for (int step = 1; lo + step < n; step *= 2) {
+          const Scalar later = miss_at(lo + step);
+          if (later >= Scalar(0)) {
+            hi = lo + step;
+            g_hi = later;
+            break;
+          }
+          lo += step;
+          g_lo = later;
+        }
       }
     }
     if (hi < 0) {
-      const Scalar g = miss_at(n);
+      const Scalar g = lo == n ? g_lo : miss_at(n);
       if (!(g >= Scalar(0))) {  // beyond the horizon: extrapolated at the speed there
         if (!moving_at(n)) return kFallBack;
         const Scalar w = std::abs(look_.value(n, 1, in));
         fire = after<Scalar>(t, from_time + static_cast<Scalar>(n) * ts - g / w - td);
+        hint_ = n + 1;  // the next sample looks at the horizon's end first
         return kBeyond;
       }
       hi = n;

@@ -137,7 +137,9 @@ class DriveResponse {
     in.gap = std::abs(gap);
     in.ramp = gap > Scalar(0) ? step : (gap < Scalar(0) ? -step : Scalar(0));
     const Scalar ramp_updates = in.gap / step;  // p
-    if (ramp_updates < static_cast<Scalar>(Capacity + 1)) {
+    if (in.gap == Scalar(0)) {
+      in.ramp_samples = 0;  // at the cruise speed (in.ramp = 0)
+    } else if (ramp_updates < static_cast<Scalar>(Capacity + 1)) {
       in.ramp_samples = static_cast<int>(std::floor(ramp_updates));
       in.ramp_fraction = ramp_updates - static_cast<Scalar>(in.ramp_samples);
     } else {
