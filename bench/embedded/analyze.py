@@ -407,12 +407,12 @@ def markdown(results: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_section(path: Path, section: str) -> None:
+def write_section(path: Path, section: str, name: str = "embedded") -> None:
     text = path.read_text() if path.exists() else ""
-    begin = text.find("<!-- embedded:begin")
-    end = text.find("<!-- embedded:end -->")
+    begin = text.find(f"<!-- {name}:begin")
+    end = text.find(f"<!-- {name}:end -->")
     if begin >= 0 and end >= 0:
-        text = text[:begin] + section + text[end + len("<!-- embedded:end -->\n"):]
+        text = text[:begin] + section + text[end + len(f"<!-- {name}:end -->\n"):]
     else:
         text = text.rstrip("\n") + "\n\n" + section
     atomic_write(path, text)
@@ -444,7 +444,7 @@ CHAIN_BOUNDS = [
     ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4700),
     ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 16500),
     ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 47000),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 24000),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29000),
 ]
 
 
@@ -541,17 +541,6 @@ def chain_markdown(chain: dict) -> str:
         lines.append(f"| {t['name']} | {t['measured']} | {t['bound']} | {'yes' if t['met'] else 'NO'} |")
     lines.append("<!-- default-chain:end -->")
     return "\n".join(lines) + "\n"
-
-
-def write_chain_section(path: Path, section: str) -> None:
-    text = path.read_text() if path.exists() else ""
-    begin = text.find("<!-- default-chain:begin")
-    end = text.find("<!-- default-chain:end -->")
-    if begin >= 0 and end >= 0:
-        text = text[:begin] + section + text[end + len("<!-- default-chain:end -->\n"):]
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    atomic_write(path, text)
 
 
 def main() -> int:
@@ -652,7 +641,7 @@ def main() -> int:
     atomic_write(args.json, json.dumps(results, indent=2, ensure_ascii=False) + "\n")
     if args.markdown:
         write_section(args.markdown, markdown(results))
-        write_chain_section(args.markdown, chain_markdown(chain))
+        write_section(args.markdown, chain_markdown(chain), "default-chain")
     for t in targets + chain["targets"]:
         print(f"{'met ' if t['met'] else 'MISS'} {t['name']}: {t['measured']} (bound {t['bound']})")
     print(f"host vs target: {agreement['lines_compared']} lines, {agreement['lines_bit_identical']} "

@@ -166,6 +166,19 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
   return NAN;
 }
 
+// The stops' parameters of the closed loops below: the paper drive with friction and brake lag.
+template <class Scalar>
+DriveAwareStopParams<Scalar> loop_params(double target, double cruise, double ts) {
+  DriveAwareStopParams<Scalar> p;
+  p.stop.target = Scalar(target);
+  p.stop.sample_period = Scalar(ts);
+  p.stop.coulomb_torque = Scalar(2e-3);
+  p.stop.viscous_coefficient = Scalar(1e-5);
+  p.stop.brake_lag = Scalar(5e-3);
+  p.drive.cruise_speed = Scalar(cruise);
+  return p;
+}
+
 // The firing sample's root search (Illinois regula falsi, at most kMaxRootIterations): the miss
 // of the rest angle at the instant it returns, the landing error it leaves with an exact model,
 // over the moves above. Returns the worst [rad]; counts the searches and those that used every
@@ -176,13 +189,7 @@ double worst_root_miss(int& searches, int& capped) {
   for (double ts : {1e-3, 4e-3, 2.5e-4}) {
     for (double target : {0.1, 0.5, 2.0, 8.0}) {
       for (double cruise : {1.0, 4.0, 7.0}) {
-        DriveAwareStopParams<Scalar> p;
-        p.stop.target = Scalar(target);
-        p.stop.sample_period = Scalar(ts);
-        p.stop.coulomb_torque = Scalar(2e-3);
-        p.stop.viscous_coefficient = Scalar(1e-5);
-        p.stop.brake_lag = Scalar(5e-3);
-        p.drive.cruise_speed = Scalar(cruise);
+        const DriveAwareStopParams<Scalar> p = loop_params<Scalar>(target, cruise, ts);
         DriveAwareStop<Scalar> stop;
         EXPECT_EQ(stop.configure(p), Status::Ok);
         DriveModel<Scalar> truth;
@@ -234,16 +241,11 @@ void compare_closed_form(double tolerance_s, int& compared, int& tabled) {
     for (double target : {0.1, 0.5, 2.0, -3.0}) {
       for (double cruise : {1.0, 4.0, 7.0}) {
         for (double d : {0.0, -1.5}) {
-          DriveAwareStopParams<Scalar> p;
-          p.stop.target = Scalar(target);
-          p.stop.sample_period = Scalar(ts);
-          p.stop.coulomb_torque = Scalar(2e-3);
-          p.stop.viscous_coefficient = Scalar(1e-5);
-          p.stop.brake_lag = Scalar(5e-3);
+          DriveAwareStopParams<Scalar> p =
+              loop_params<Scalar>(target, target < 0 ? -cruise : cruise, ts);
           p.stop.dead_time = Scalar(0.0205);  // a phase inside the sample: the sub-steps too
           p.stop.fire_time_filter = Scalar(0.06);
           p.average_delay = Scalar(0.03);  // the average starts past the dither (below)
-          p.drive.cruise_speed = Scalar(target < 0 ? -cruise : cruise);
           DriveAwareStop<Scalar> fast, slow;
           ASSERT_EQ(fast.configure(p), Status::Ok);
           ASSERT_EQ(slow.configure(p), Status::Ok);
