@@ -271,7 +271,8 @@ void bind_controllers(py::module_& m) {
       .def_readwrite("kd", &IP::kd, "[1]")
       .def_readwrite("derivative_filter_time", &IP::derivative_filter_time, "[s]")
       .def_readwrite("output_limit", &IP::output_limit, "[rad/s]")
-      .def_readwrite("sample_period", &IP::sample_period, "[s]");
+      .def_readwrite("sample_period", &IP::sample_period, "[s]")
+      .def_readwrite("deadband", &IP::deadband, "δ, position error the P and I terms ignore [rad]");
   py::class_<Pid<double>> pid(m, "Pid", "position PID → speed reference");
   bind_controller_common<Pid<double>, IP>(pid, "PidParams");
   pid.def_property_readonly("integral", &Pid<double>::integral)

@@ -81,6 +81,30 @@ TYPED_TEST(PidTest, DerivativeFilterIsFirstOrder) {
   EXPECT_NEAR(pid.filtered_rate(), S(2), S(1e-4));
 }
 
+// Within ±δ of the target the P and I terms see no error (the output stays 0 on a shaft at rest
+// in the band); outside it they see |e| − δ, so the output is continuous at the band's edge.
+TYPED_TEST(PidTest, DeadbandShrinksTheErrorContinuously) {
+  using S = TypeParam;
+  auto p = params<S>();
+  p.kd = S(0);
+  p.deadband = S(0.01);
+  for (const S angle : {S(0.995), S(1.005), S(1.0)}) {  // |e| <= δ
+    Pid<S> pid;
+    p.target = S(1);
+    ASSERT_EQ(pid.configure(p), Status::Ok);
+    for (int k = 0; k < 10; ++k)
+      EXPECT_EQ(pid.step({S(k) * S(1e-3), angle, S(0), S(0)}).speed_reference, S(0));
+    EXPECT_EQ(pid.integral(), S(0));
+  }
+  Pid<S> pid;
+  p.target = S(1);
+  p.ki = S(0);
+  ASSERT_EQ(pid.configure(p), Status::Ok);
+  // e = 0.05 rad: the P term sees 0.04 rad, kp·0.04 = 0.8 rad/s (1.0 rad/s without the band).
+  EXPECT_NEAR(pid.step({S(0), S(0.95), S(0), S(0)}).speed_reference, S(0.8), S(1e-5));
+  EXPECT_NEAR(pid.step({S(1e-3), S(1.05), S(0), S(0)}).speed_reference, S(-0.8), S(1e-5));
+}
+
 TYPED_TEST(PidTest, BadInputFaultsAndBadParametersAreNamed) {
   using S = TypeParam;
   Pid<S> pid;
@@ -93,6 +117,11 @@ TYPED_TEST(PidTest, BadInputFaultsAndBadParametersAreNamed) {
   p = params<S>();
   p.sample_period = std::numeric_limits<S>::quiet_NaN();
   EXPECT_EQ(pid.configure(p), Status::InvalidSamplePeriod);
+  p = params<S>();
+  p.deadband = S(-1e-3);
+  EXPECT_EQ(pid.configure(p), Status::InvalidDeadband);
+  p.deadband = std::numeric_limits<S>::infinity();
+  EXPECT_EQ(pid.configure(p), Status::InvalidDeadband);
   p = params<S>();
   ASSERT_EQ(pid.configure(p), Status::Ok);
   const auto cmd = pid.step({S(0), std::numeric_limits<S>::infinity(), S(0), S(0)});

@@ -3,7 +3,9 @@
 //! Position PID baseline: u = kp·e + ki∫e dt − kd·dθ_f/dt, with the derivative taken on the
 //! filtered measurement (no derivative kick on a setpoint step), output saturation and
 //! conditional-integration anti-windup. The output is a speed reference [rad/s] for the drive's
-//! speed loop (cascade position → speed), clamped to ±output_limit.
+//! speed loop (cascade position → speed), clamped to ±output_limit. A dead band δ shrinks the
+//! error the P and I terms see, e_δ = sgn(e)·max(|e| − δ, 0) (continuous at ±δ), so that the
+//! angle noise at rest does not make the loop hunt.
 
 #include <cmath>
 
@@ -21,6 +23,7 @@ struct PidParams {
   Scalar derivative_filter_time{Scalar(2e-3)};  //!< first-order filter on dθ/dt [s]
   Scalar output_limit{Scalar(2.5)};     //!< |u| limit (max speed reference) [rad/s]
   Scalar sample_period{Scalar(1e-3)};   //!< Ts [s]
+  Scalar deadband{0};                   //!< δ, position error the P and I terms ignore [rad]
 };
 
 template <class Scalar>
@@ -32,6 +35,7 @@ inline Status validate(const PidParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.derivative_filter_time)) return Status::InvalidFilterTime;
   if (!detail::finite_positive(p.output_limit)) return Status::InvalidOutputLimit;
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
+  if (!detail::finite_non_negative(p.deadband)) return Status::InvalidDeadband;
   return Status::Ok;
 }
 
@@ -70,7 +74,10 @@ class Pid {
       return out;
     }
     const Scalar ts = params_.sample_period;
-    const Scalar error = params_.target - est.angle;
+    const Scalar raw_error = params_.target - est.angle;
+    const Scalar outside = std::abs(raw_error) - params_.deadband;
+    const Scalar error = outside > Scalar(0) ? std::copysign(outside, raw_error)
+                                             : (is_finite(raw_error) ? Scalar(0) : raw_error);
     // Derivative on measurement, backward-Euler first-order filter: Tf·ḋ + d = dθ/dt.
     Scalar derivative = derivative_;
     if (has_previous_) {

@@ -170,5 +170,7 @@
     "min_samples: must be >= 6")                                                                   \
   X(InvalidBrakeShare, invalid_brake_share, "brake_share",                                         \
     "brake_share: must be in [0, 1]")                                                              \
+  X(InvalidDeadband, invalid_deadband, "deadband",                                                 \
+    "deadband: must be finite and >= 0 [rad]")                                                     \
   /* new rows go above this line */
 // clang-format on
