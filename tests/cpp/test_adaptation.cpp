@@ -141,6 +141,9 @@ BrakingLearnerParams<Scalar> nominal_params(double share) {
   p.drift_std = BrakingModel<Scalar>{Scalar(0), Scalar(0), Scalar(0)};  // a constant plant
   p.trend_prior_std = Scalar(0);
   p.trend_drift_std = Scalar(0);
+  // The synthetic brake repeats itself exactly from stop to stop: a spread far below any the
+  // stops could resolve (the default prior is a datasheet-scale spread, ScatterTests below).
+  p.scatter_prior = predstop::BrakingScatter<Scalar>{Scalar(1e-9), Scalar(1e-9), 2};
   return p;
 }
 
@@ -197,6 +200,7 @@ TEST(BrakingLearner, RecoversAKnownBrakeFloat) { recovers_a_known_brake<float>()
 TEST(BrakingLearner, ExactTransientGivesBackItsParameters) {
   // Noiseless samples of the model itself, far from the prior: the fit must converge onto them.
   BrakingLearnerParams<double> p;
+  p.scatter_prior = predstop::BrakingScatter<double>{1e-9, 1e-9, 2};  // a brake that repeats itself
   p.angle_noise_std = 1e-7;
   BrakingLearner<double, 512> learner;
   ASSERT_EQ(learner.configure(p), Status::Ok);

@@ -9,13 +9,14 @@
 //! band, and can be reset, frozen and inspected. TerminalCorrection is the simple baseline: a
 //! per-stop aim offset learned from the final error. Never used during a stop; allocation-free.
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "predstop/detail/significance_gate.hpp"
+#include "predstop/detail/small_spd.hpp"
 #include "predstop/detail/validate.hpp"
 #include "predstop/kinematics.hpp"
 #include "predstop/predictive_stop.hpp"
@@ -76,6 +77,21 @@ inline PredictiveStopParams<Scalar> with_braking_model(PredictiveStopParams<Scal
   return p;
 }
 
+//! The brake's stop-to-stop spread for one direction of motion, as the learner has measured it.
+//! Covers the actuation's repeatability from one stop to the next (what the belief's mean cannot
+//! predict), not the uncertainty of the mean itself (BrakingLearner::std_dev).
+template <class Scalar>
+struct BrakingScatter {
+  //! [s], 1σ stop-to-stop of the delay before the brake decelerates, τ_d + (a_b/a)·τ_b: the
+  //! travel a landing sees from timing is ω·(τ_d + (a_b/a)·τ_b) (travel_during_brake_lag); one
+  //! stop's angles separate τ_d from τ_b only with an observed dead time, their sum always.
+  Scalar dead_time_std{0};
+  //! [1], 1σ relative stop-to-stop spread of the braking deceleration a (a torque spread s_T
+  //! of the brake alone shows as (a_b/a)·s_T).
+  Scalar deceleration_rel_std{0};
+  int stops{0};  //!< stops that entered the estimate (in the prior: the stops it counts as)
+};
+
 //! Settings of the braking learner. Units: a [rad/s²], τ [s], angles [rad], speeds [rad/s].
 template <class Scalar>
 struct BrakingLearnerParams {
@@ -112,6 +128,15 @@ struct BrakingLearnerParams {
   Scalar settle_prior_std{0};
   Scalar rest_angle_std{Scalar(5e-4)};     //!< σ of the final rest angle given (0: not used) [rad]
   Scalar robust_threshold{Scalar(3)};      //!< Huber threshold in σ: spikes are down-weighted [1]
+  //! The brake's stop-to-stop spread (1σ) believed before the first stop, and how many stops
+  //! that guess counts as (BrakingScatter). Datasheet scale by default: a spring-applied brake's
+  //! engagement delay and torque are "mean values, subject to variation"; 0.5 ms of delay and
+  //! 3 % of deceleration are the `field` scenario's assumptions. The learned spread replaces it
+  //! as stops arrive (BrakingLearner::scatter).
+  BrakingScatter<Scalar> scatter_prior{Scalar(5e-4), Scalar(0.03), 2};
+  //! The spread's memory [stops]: the accumulated weight is capped there, so a spread that
+  //! changes (a lining that wears) is followed over about that many stops.
+  Scalar scatter_memory{Scalar(50)};
   int iterations{30};                      //!< Levenberg–Marquardt iterations per stop
   int min_samples{8};                      //!< fewer braking samples: the stop is not used
 };
@@ -151,6 +176,12 @@ inline Status validate(const BrakingLearnerParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.trend_drift_std) || !variance_ok(p.trend_prior_std) ||
       !variance_ok(p.trend_drift_std))
     return Status::InvalidProcessNoise;
+  if (!detail::finite_positive(p.scatter_prior.dead_time_std) ||
+      !detail::finite_positive(p.scatter_prior.deceleration_rel_std) ||
+      !variance_ok(p.scatter_prior.dead_time_std) || p.scatter_prior.deceleration_rel_std >= Scalar(1) ||
+      p.scatter_prior.stops < 1 || !is_finite(p.scatter_memory) ||
+      !(p.scatter_memory >= Scalar(p.scatter_prior.stops)))
+    return Status::InvalidCovarianceBound;
   if (!(p.brake_share >= Scalar(0) && p.brake_share <= Scalar(1))) return Status::InvalidBrakeShare;
   if (!detail::finite_non_negative(p.viscous_rate)) return Status::InvalidFriction;
   if (!detail::finite_positive(p.angle_noise_std) || !detail::finite_non_negative(p.rest_angle_std) ||
@@ -184,40 +215,60 @@ struct BrakingFit {
   Scalar noise_ratio{1};          //!< √(χ²/dof): > 1 widens this stop's uncertainty [1]
   //! lag-1 autocorrelation ρ of the angle residuals (in [0, 0.9]): (1+ρ)/(1−ρ) widens it too [1]
   Scalar residual_correlation{0};
-  BrakingModel<Scalar> fitted{};  //!< the posterior mean after this stop (before band clamp)
+  BrakingModel<Scalar> fitted{};  //!< this stop's own model, the fit's posterior mean (in the band)
   BrakingModel<Scalar> alone_std{};  //!< σ this stop alone would give (no prior): what it tells
   Scalar command_angle{0};        //!< fitted angle at the command [rad]
   Scalar command_speed{0};        //!< fitted speed at the command (signed) [rad/s]
   Scalar predicted_rest{0};       //!< rest angle of the fitted model [rad]
   Scalar settle{0};               //!< spring-back once at rest, against the motion (settle_prior_std) [rad]
+  //! This stop against the belief, in σ of what a stop of the learned spread would differ by:
+  //! the delay τ_d + (a_b/a)·τ_b and the deceleration a (0: the stop told nothing about it) [1]
+  Scalar delay_z{0};
+  Scalar deceleration_z{0};
+  //! Weight of this stop in the belief: 1, or robust_threshold/z for an outlier stop (Huber) [1]
+  Scalar stop_weight{1};
 };
 
-//! Learns the braking model from whole stops. Capacity = braking samples kept per stop.
+//! Learns the braking model from whole stops, per direction of motion. Capacity = braking
+//! samples kept per stop, the drive's choice: the learner's memory is 2·Capacity·sizeof(Scalar)
+//! (the samples' times and angles: 8 B per sample in float, 16 B in double; 1 s at 1 kHz in float
+//! = 8 KB) plus a fixed part of about 100 Scalars for both directions' beliefs and the last fit.
+//! A stop longer than Capacity samples keeps its first Capacity (BrakingFit::dropped).
 template <class Scalar, int Capacity = 512>
 class BrakingLearner {
+  static_assert(Capacity >= 1, "a learner keeps at least one sample per stop");
+
  public:
   static constexpr int kModel = 3;   // a, τ_d, τ_b
   static constexpr int kParams = 6;  // + angle and speed at the command, spring-back (nuisance)
   using ModelMatrix = Eigen::Matrix<Scalar, kModel, kModel>;
   using ModelVector = Eigen::Matrix<Scalar, kModel, 1>;
 
-  //! Validate and adopt settings; starts from the prior. Not real-time.
+  //! Validate and adopt settings; starts from the prior (both directions). Not real-time.
   Status configure(const BrakingLearnerParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
+    priors_[0] = priors_[1] = params_.prior;
     reset();
     return s;
   }
 
+  //! The prior of one direction of motion (+1: along +θ, −1: along −θ), e.g. a commissioned
+  //! load that helps one direction and resists the other (braking_model_of(p, direction)); that
+  //! direction's belief restarts from it. Outside the band → InvalidPlausibilityBand.
+  Status set_prior(int direction, const BrakingModel<Scalar>& prior) noexcept {
+    BrakingLearnerParams<Scalar> p = params_;
+    p.prior = prior;
+    if (const Status s = validate(p); s != Status::Ok) return s;
+    priors_[index(direction)] = prior;
+    reset_direction(index(direction));
+    return Status::Ok;
+  }
+
   //! Back to the prior (e.g. a brake was replaced); settings stay.
   void reset() noexcept {
-    mean_ << params_.prior.deceleration, params_.prior.dead_time, params_.prior.brake_lag;
-    cov_.setZero();
-    cov_.diagonal() << sq(params_.prior_std.deceleration), sq(params_.prior_std.dead_time),
-        sq(params_.prior_std.brake_lag);
-    trend_ = Scalar(0);
-    trend_var_ = sq(params_.trend_prior_std);
-    trend_cov_.setZero();
-    stops_ = 0;
+    reset_direction(0);
+    reset_direction(1);
+    last_ = 0;
     recording_ = false;
     count_ = 0;
     fit_ = BrakingFit<Scalar>{};
@@ -265,7 +316,8 @@ class BrakingLearner {
 
   //! Start recording a stop: the instant the brake command was issued [s] and the estimated
   //! angle [rad], (signed) speed [rad/s] and (signed) acceleration [rad/s²] at that instant; the
-  //! sign of the speed is the direction of the move. The acceleration is what the drive keeps
+  //! sign of the speed is the direction of the move (the belief it updates). The acceleration is
+  //! what the drive keeps
   //! producing until the brake acts (a speed loop still settling): without it the extra travel
   //! and the higher speed at the brake's onset would be learned as dead time. `kick` is the speed
   //! the motor current's decay adds once the bridge is switched off at the brake's onset
@@ -286,6 +338,7 @@ class BrakingLearner {
     command_acceleration_ = speed < Scalar(0) ? -acceleration : acceleration;  // along the motion
     command_kick_ = speed < Scalar(0) ? -kick : kick;
     observed_dead_time_std_ = Scalar(0);
+    last_ = speed < Scalar(0) ? 1 : 0;
     recording_ = true;
     return Status::Ok;
   }
@@ -335,10 +388,12 @@ class BrakingLearner {
     return Status::Ok;
   }
 
-  //! End of the stop: fit its braking phase and (unless frozen) update the belief. rest_angle is
-  //! the final rest angle [rad] (NaN: not used). Returns the fit's status (TooFewSamples when the
-  //! stop cannot tell anything: the belief stays). Not real-time (≈ iterations·6·samples model
-  //! evaluations), allocation-free.
+  //! End of the stop: fit its braking phase and (unless frozen) update the belief of its
+  //! direction, mean and spread. rest_angle is the final rest angle [rad] (NaN: not used).
+  //! Returns the fit's status (TooFewSamples when the stop cannot tell anything: the belief
+  //! stays). Not real-time, but bounded: at most `iterations` Levenberg–Marquardt steps of one
+  //! pass over the samples each (five exponentials per braking sample), no heap, < 1 KB of stack
+  //! in float (docs/embedded.md has the counts on a Cortex-M4F).
   Status finish_stop(Scalar rest_angle) noexcept {
     if (!recording_) return Status::NotConfigured;
     recording_ = false;
@@ -349,22 +404,42 @@ class BrakingLearner {
     return fit(use_rest);
   }
 
-  //! Current belief (inside the plausibility band).
-  BrakingModel<Scalar> model() const noexcept {
-    return BrakingModel<Scalar>{mean_(0), mean_(1), mean_(2)};
+  //! Current belief of a direction of motion (+1 / −1; inside the plausibility band); without a
+  //! direction, that of the last stop begun (+1 before any).
+  BrakingModel<Scalar> model(int direction) const noexcept {
+    return model_of(belief_[index(direction)].mean);
   }
-  //! Standard deviation of each estimate (√ of the covariance diagonal).
-  BrakingModel<Scalar> std_dev() const noexcept {
-    return BrakingModel<Scalar>{std::sqrt(cov_(0, 0)), std::sqrt(cov_(1, 1)),
-                                std::sqrt(cov_(2, 2))};
+  BrakingModel<Scalar> model() const noexcept { return model_of(belief_[last_].mean); }
+  //! Standard deviation of each estimate of the mean (√ of the covariance diagonal).
+  BrakingModel<Scalar> std_dev(int direction) const noexcept {
+    return std_of(belief_[index(direction)].cov);
+  }
+  BrakingModel<Scalar> std_dev() const noexcept { return std_of(belief_[last_].cov); }
+  //! The brake's learned stop-to-stop spread for a direction (+1 / −1): what one stop differs
+  //! from the mean by, beside the mean's own uncertainty std_dev().
+  BrakingScatter<Scalar> scatter(int direction) const noexcept {
+    const Belief& b = belief_[index(direction)];
+    return BrakingScatter<Scalar>{std::sqrt(b.delay.var), std::sqrt(b.decel.var), b.scatter_stops};
   }
   //! The learned trend of a per stop [rad/s² per stop] and its σ (0 without a trend prior).
-  Scalar trend() const noexcept { return trend_; }
-  Scalar trend_std() const noexcept { return std::sqrt(trend_var_); }
+  Scalar trend(int direction) const noexcept { return belief_[index(direction)].trend; }
+  Scalar trend() const noexcept { return belief_[last_].trend; }
+  Scalar trend_std(int direction) const noexcept {
+    return std::sqrt(belief_[index(direction)].trend_var);
+  }
+  Scalar trend_std() const noexcept { return std::sqrt(belief_[last_].trend_var); }
   //! Covariance of (a [rad/s²], τ_d [s], τ_b [s]).
-  const ModelMatrix& covariance() const noexcept { return cov_; }
-  //! Stops that updated the belief.
-  int stops() const noexcept { return stops_; }
+  const ModelMatrix& covariance(int direction) const noexcept {
+    return belief_[index(direction)].cov;
+  }
+  const ModelMatrix& covariance() const noexcept { return belief_[last_].cov; }
+  //! Stops that updated the belief of a direction; without one, of both.
+  int stops(int direction) const noexcept { return belief_[index(direction)].stops; }
+  int stops() const noexcept { return belief_[0].stops + belief_[1].stops; }
+  //! The prior of a direction (BrakingLearnerParams::prior unless set_prior() changed it).
+  const BrakingModel<Scalar>& prior(int direction) const noexcept {
+    return priors_[index(direction)];
+  }
   const BrakingFit<Scalar>& last_fit() const noexcept { return fit_; }
   //! Samples recorded in this stop, and the i-th one's time since the command [s] (0 <= i <
   //! recorded(); kept relative, so a float build resolves them at any uptime).
@@ -372,22 +447,25 @@ class BrakingLearner {
   Scalar sample_time(int i) const noexcept { return times_[static_cast<std::size_t>(i)]; }
   const BrakingLearnerParams<Scalar>& params() const noexcept { return params_; }
 
-  //! The belief for the next stop: carried_model() with the carried trend, a + ȧ (in the band).
-  BrakingModel<Scalar> predicted_model() const noexcept {
-    BrakingModel<Scalar> m = carried_model();
+  //! The belief for the next stop along `direction`: carried_model() with the carried trend,
+  //! a + ȧ (in the band); without a direction, the last stop's.
+  BrakingModel<Scalar> predicted_model(int direction) const noexcept {
+    const int i = index(direction);
+    BrakingModel<Scalar> m = carried_model(direction);
     if (!frozen_) {
-      const Scalar a = m.deceleration + carried_trend();
+      const Scalar a = m.deceleration + carried_trend(belief_[i]);
       const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
       m.deceleration = a < lo ? lo : (a > hi ? hi : a);
     }
     return m;
   }
+  BrakingModel<Scalar> predicted_model() const noexcept { return predicted_model(direction_of(last_)); }
 
-  //! The controller's parameters with the belief for the next stop (predicted_model(), see
-  //! with_braking_model()).
+  //! The controller's parameters with the belief for the next stop along dir (predicted_model(),
+  //! see with_braking_model()).
   PredictiveStopParams<Scalar> apply(const PredictiveStopParams<Scalar>& p,
                                      Scalar dir) const noexcept {
-    return with_braking_model(p, predicted_model(), dir);
+    return with_braking_model(p, predicted_model(dir < Scalar(0) ? -1 : 1), dir);
   }
 
   //! Speed magnitude when the brake acts, after the dead time τ_d at the drive's acceleration
@@ -402,23 +480,23 @@ class BrakingLearner {
   //! The trend carried into the next stop: ȧ where it stands out of its σ, shrunk towards 0
   //! where it does not (z = |ȧ|/σ_ȧ: none at z <= kTrendGate, all from 2·kTrendGate on). A trend
   //! still within its noise, carried forward, is noise on a constant plant.
-  Scalar carried_trend() const noexcept {
-    const Scalar sd = std::sqrt(trend_var_);
-    if (!(sd > Scalar(0))) return trend_;
-    return detail::gated_share(std::abs(trend_) / sd, Scalar(kTrendGate)) * trend_;
+  Scalar carried_trend(int direction) const noexcept {
+    return carried_trend(belief_[index(direction)]);
   }
+  Scalar carried_trend() const noexcept { return carried_trend(belief_[last_]); }
 
   //! The learned model carried into the next stop: the prior plus the learned change, where that
   //! change stands out of the belief's own uncertainty (z = Mahalanobis distance of model() from
   //! the prior under covariance(); gated_share with kModelGate). On a plant that equals the
   //! commissioned model, the belief's noise then stays out of the stop.
-  BrakingModel<Scalar> carried_model() const noexcept {
-    const ModelVector prior(params_.prior.deceleration, params_.prior.dead_time,
-                            params_.prior.brake_lag);
-    const ModelVector m =
-        detail::gated_estimate<Scalar, kModel>(prior, mean_, cov_, Scalar(kModelGate));
-    return BrakingModel<Scalar>{m(0), m(1), m(2)};
+  BrakingModel<Scalar> carried_model(int direction) const noexcept {
+    const int i = index(direction);
+    const ModelVector prior(priors_[i].deceleration, priors_[i].dead_time, priors_[i].brake_lag);
+    const ModelVector m = detail::gated_estimate<Scalar, kModel>(prior, belief_[i].mean,
+                                                                 belief_[i].cov, Scalar(kModelGate));
+    return model_of(m);
   }
+  BrakingModel<Scalar> carried_model() const noexcept { return carried_model(direction_of(last_)); }
 
   //! Travel since the command at time s after it for a model x = (a, τ_d, τ_b, ·, w0) [rad]:
   //! the drive's motion until the brake acts (speed w0, acceleration along the motion), then the
@@ -427,14 +505,10 @@ class BrakingLearner {
   static Scalar travel(Scalar s, Scalar a, Scalar td, Scalar tb, Scalar w0, Scalar share,
                        Scalar stop_time, Scalar drive_acceleration = Scalar(0),
                        Scalar kick = Scalar(0), Scalar viscous_rate = Scalar(0)) noexcept {
-    const auto driven = [&](Scalar u) {  // a decelerating drive comes to rest on its own
-      if (drive_acceleration < Scalar(0) && w0 + drive_acceleration * u < Scalar(0))
-        return w0 * w0 / (Scalar(-2) * drive_acceleration);
-      return travel_during_delay(w0, drive_acceleration, u);
-    };
-    if (s <= td) return driven(s);
+    if (s <= td) return driven(w0, drive_acceleration, s);
     const Scalar w1 = onset_speed(w0, td, drive_acceleration, kick);
-    return driven(td) + brake_transient(w1, share * a, a, tb, s - td, stop_time).travel -
+    return driven(w0, drive_acceleration, td) +
+           brake_transient(w1, share * a, a, tb, s - td, stop_time).travel -
            brake_transient_viscous_loss(w1, share * a, a, tb, viscous_rate, s - td, stop_time);
   }
 
@@ -443,11 +517,116 @@ class BrakingLearner {
   using Matrix = Eigen::Matrix<Scalar, kParams, kParams>;
   static constexpr Scalar sq(Scalar x) noexcept { return x * x; }
 
+  //! Finite-difference step of the Jacobian, in σ of the prior along each parameter [1].
+  static constexpr Scalar kStep = Scalar(1e-3);
+  //! The spread's residuals are winsorized at kScatterClip σ (z² → min(z², c²)) and divided by
+  //! kScatterClipMean = E[min(z², c²)] of a unit normal, (2Φ(c) − 1) − 2cφ(c) + 2c²(1 − Φ(c)),
+  //! so the estimate stays unbiased on normal scatter. c = 2 bounds what one glitch stop adds:
+  //! at most (c²/E − 1) = 3.3 stop-variances, +8 % on σ after 20 stops (c = 3: +18 %), for an
+  //! efficiency of 88 % of the plain variance on normal scatter (σ's standard error at 20 stops
+  //! 17 % instead of 16 %).
+  static constexpr Scalar kScatterClip = Scalar(2);
+  static constexpr Scalar kScatterClipMean = Scalar(0.920536);
+  //! Memory of the stops' mean deviation from the predicted belief [stops]. A plant that changes
+  //! faster than the belief's drift (a brake fading 2 % per stop) puts every stop on the same
+  //! side of the prediction: measured about zero, that lag would be learned as spread, the
+  //! wider spread would slow the mean further and the lag grow (a fade learned as 11 % spread of
+  //! a after 20 stops). Measured about the recent stops' own mean, the spread is what differs
+  //! from stop to stop only; 10 stops: a lag that lasts longer than a few stops.
+  static constexpr Scalar kBiasMemory = Scalar(10);
+
   struct Point {
     Scalar a, td, tb, w0;  // model (w0 = speed magnitude at the command)
     Scalar theta0;         // angle offset at the command (relative to the given angle)
     Scalar settle;         // spring-back once at rest, against the motion [rad]
   };
+
+  //! A model point ready to be evaluated at any sample: its brake transient's duration, the
+  //! onset speed, and the travel through the dead time and once at rest (spring-back apart).
+  struct Eval {
+    Point q;
+    Scalar us;         // stop_time(q)
+    Scalar w1;         // onset speed
+    Scalar driven_td;  // travel through the dead time
+    Scalar rest;       // travel once the transient has ended, without the spring-back
+  };
+
+  //! The last exponential of the transient evaluated, by (u, τ_b): models that differ only in a
+  //! or w0 share it at a sample (lagged_travel), bit for bit.
+  struct ExpCache {
+    Scalar u{-1}, lag{-1}, em1{0};
+  };
+
+  //! A learned stop-to-stop spread: its variance and the stops' mean deviation from the
+  //! predicted belief, each with its accumulated weight (in stops; the prior's included).
+  struct Spread {
+    Scalar var{0};
+    Scalar weight{0};
+    Scalar bias{0};
+    Scalar bias_weight{1};  // a bias of 0 believed as one stop
+  };
+
+  //! The belief of one direction of motion.
+  struct Belief {
+    ModelVector mean{ModelVector::Zero()};
+    ModelMatrix cov{ModelMatrix::Identity()};
+    Scalar trend{0};                             // ȧ per stop
+    Scalar trend_var{0};
+    ModelVector trend_cov{ModelVector::Zero()};  // cov(ȧ, model)
+    Spread delay{};  // τ_d + share·τ_b [s]
+    Spread decel{};  // a, relative [1]
+    int stops{0};
+    int scatter_stops{0};
+  };
+
+  //! What one stop says about one projection cᵀ(a, τ_d, τ_b) of the model.
+  struct Projection {
+    bool informative{false};
+    Scalar spread{0};     // s = cᵀSc, the spread's variance the fit assumed
+    Scalar deviation{0};  // the stop's own value less the predicted mean
+    Scalar variance{0};   // variance of that deviation, V = p + s + r
+    Scalar z{0};          // the deviation less the recent stops' mean, in σ (robust())
+  };
+
+  static int index(int direction) noexcept { return direction < 0 ? 1 : 0; }
+  static int direction_of(int i) noexcept { return i == 1 ? -1 : 1; }
+  static BrakingModel<Scalar> model_of(const ModelVector& m) noexcept {
+    return BrakingModel<Scalar>{m(0), m(1), m(2)};
+  }
+  static BrakingModel<Scalar> std_of(const ModelMatrix& c) noexcept {
+    return BrakingModel<Scalar>{std::sqrt(c(0, 0)), std::sqrt(c(1, 1)), std::sqrt(c(2, 2))};
+  }
+
+  void reset_direction(int i) noexcept {
+    Belief& b = belief_[i];
+    const BrakingModel<Scalar>& p = priors_[i];
+    b.mean << p.deceleration, p.dead_time, p.brake_lag;
+    b.cov.setZero();
+    b.cov.diagonal() << sq(params_.prior_std.deceleration), sq(params_.prior_std.dead_time),
+        sq(params_.prior_std.brake_lag);
+    b.trend = Scalar(0);
+    b.trend_var = sq(params_.trend_prior_std);
+    b.trend_cov.setZero();
+    b.delay = Spread{sq(params_.scatter_prior.dead_time_std), Scalar(params_.scatter_prior.stops)};
+    b.decel = Spread{sq(params_.scatter_prior.deceleration_rel_std),
+                     Scalar(params_.scatter_prior.stops)};
+    b.stops = 0;
+    b.scatter_stops = 0;
+  }
+
+  Scalar carried_trend(const Belief& b) const noexcept {
+    const Scalar sd = std::sqrt(b.trend_var);
+    if (!(sd > Scalar(0))) return b.trend;
+    return detail::gated_share(std::abs(b.trend) / sd, Scalar(kTrendGate)) * b.trend;
+  }
+
+  //! The drive's travel through the dead time u <= τ_d (a decelerating drive comes to rest on
+  //! its own) [rad].
+  static Scalar driven(Scalar w0, Scalar drive_acceleration, Scalar u) noexcept {
+    if (drive_acceleration < Scalar(0) && w0 + drive_acceleration * u < Scalar(0))
+      return w0 * w0 / (Scalar(-2) * drive_acceleration);
+    return travel_during_delay(w0, drive_acceleration, u);
+  }
 
   Point point_of(const Vector& x) const noexcept {
     return Point{x(0), x(1), x(2), x(4), x(3), x(5)};
@@ -462,43 +641,61 @@ class BrakingLearner {
     if (x(4) < Scalar(1e-6)) x(4) = Scalar(1e-6);
   }
 
-  //! The model's travel from the command `time` later, spring-back included, along the motion;
-  //! us = stop_time(q) [rad].
-  Scalar model_travel(const Point& q, Scalar us, Scalar time) const noexcept {
-    const Scalar back = time >= q.td + us ? q.settle : Scalar(0);
-    return travel(time, q.a, q.td, q.tb, q.w0, params_.brake_share, us, command_acceleration_,
-                  command_kick_, params_.viscous_rate) -
-           back;
-  }
-
-  //! The model's brake transient duration from the onset to rest (the onset one τ_d after the
-  //! command, with the drive's acceleration and kick through the dead time) [s].
-  Scalar stop_time(const Point& q) const noexcept {
-    return brake_transient_stop_time(onset_speed(q.w0, q.td, command_acceleration_, command_kick_),
-                                     params_.brake_share * q.a, q.a, q.tb);
-  }
-
-  //! The model's travel from the command to rest, spring-back included [rad].
-  Scalar rest_travel(const Point& q, Scalar us) const noexcept {
-    return model_travel(q, us, q.td + us + Scalar(1));
-  }
-
-  //! Travel of the model at every sample, plus the rest travel: residuals into r.
-  template <class Out>
-  void residuals(const Point& q, bool use_rest, Out& r) const noexcept {
-    const Scalar us = stop_time(q);
-    const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
-    const Scalar inv = Scalar(1) / params_.angle_noise_std;
-    for (int k = 0; k < count_; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      r[i] = (angles_[i] - (q.theta0 + dir * model_travel(q, us, times_[i]))) * inv;
+  //! The transient's travel v after the onset, before its rest instant, less the viscous loss
+  //! (travel()'s terms, with the exponential from or into the cache) [rad].
+  Scalar transient(const Eval& e, Scalar v, ExpCache& cache) const noexcept {
+    if (!(e.w1 > Scalar(0))) return Scalar(0);
+    const Scalar lag = e.q.tb;
+    if (!(v == cache.u && lag == cache.lag)) {
+      cache.u = v;
+      cache.lag = lag;
+      cache.em1 = detail::lag_expm1(lag, v);
     }
-    if (use_rest)
-      r[static_cast<std::size_t>(count_)] =
-          (rest_ - (q.theta0 + dir * rest_travel(q, us))) / params_.rest_angle_std;
-    if (observed_dead_time_std_ > Scalar(0))
-      r[static_cast<std::size_t>(count_ + (use_rest ? 1 : 0))] =
-          (observed_dead_time_ - q.td) / observed_dead_time_std_;
+    const Scalar ab = params_.brake_share * e.q.a;
+    const Scalar b = params_.viscous_rate;
+    const Scalar loss = b > Scalar(0)
+                            ? detail::lagged_viscous_loss(e.w1, ab, e.q.a, lag, b, v, cache.em1)
+                            : Scalar(0);
+    return detail::lagged_travel(e.w1, ab, e.q.a, lag, v, cache.em1) - loss;
+  }
+
+  Eval prepare(const Vector& x) const noexcept {
+    Eval e;
+    e.q = point_of(x);
+    e.w1 = onset_speed(e.q.w0, e.q.td, command_acceleration_, command_kick_);
+    e.us = brake_transient_stop_time(e.w1, params_.brake_share * e.q.a, e.q.a, e.q.tb);
+    e.driven_td = driven(e.q.w0, command_acceleration_, e.q.td);
+    ExpCache none;
+    e.rest = e.driven_td + transient(e, e.us, none);
+    return e;
+  }
+
+  //! The model's travel from the command at time s later, spring-back included, along the
+  //! motion (travel() less the spring-back once at rest) [rad].
+  Scalar model_travel(const Eval& e, Scalar s, ExpCache& cache) const noexcept {
+    const Scalar back = s >= e.q.td + e.us ? e.q.settle : Scalar(0);
+    if (s <= e.q.td) return driven(e.q.w0, command_acceleration_, s) - back;
+    const Scalar u = s - e.q.td;
+    if (u >= e.us) return e.rest - back;
+    return e.driven_td + transient(e, u, cache) - back;
+  }
+
+  //! Rows of the fit: the samples, the rest angle, the observed dead time.
+  int rows(bool use_rest) const noexcept {
+    return count_ + (use_rest ? 1 : 0) + (observed_dead_time_std_ > Scalar(0) ? 1 : 0);
+  }
+
+  //! Normalized residual of row k at model point e.
+  Scalar residual(const Eval& e, int k, bool use_rest, ExpCache& cache) const noexcept {
+    const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
+    if (k < count_) {
+      const auto i = static_cast<std::size_t>(k);
+      return (angles_[i] - (e.q.theta0 + dir * model_travel(e, times_[i], cache))) /
+             params_.angle_noise_std;
+    }
+    if (use_rest && k == count_)
+      return (rest_ - (e.q.theta0 + dir * (e.rest - e.q.settle))) / params_.rest_angle_std;
+    return (observed_dead_time_ - e.q.td) / observed_dead_time_std_;
   }
 
   //! Robust (Huber) weight of a normalized residual.
@@ -508,19 +705,128 @@ class BrakingLearner {
     return m <= c ? Scalar(1) : c / m;
   }
 
+  //! The Huber-weighted information Σ w·j jᵀ and gradient Σ w·r·j of the rows at x, j = ∂r/∂x:
+  //! central differences (steps h) in a, τ_d, τ_b and w0 (the model has a kink at τ_d), exact
+  //! columns for the angle offset and the spring-back, in which the residuals are linear.
+  void information(const Vector& x, const Vector& h, bool use_rest, int n, Matrix& info,
+                   Vector& grad) const noexcept {
+    constexpr int kVaried[4] = {0, 4, 1, 2};  // a and w0 first: they share the base's exponential
+    Eval points[9];
+    points[0] = prepare(x);
+    for (int v = 0; v < 4; ++v) {
+      Vector xp = x, xm = x;
+      xp(kVaried[v]) += h(kVaried[v]);
+      xm(kVaried[v]) -= h(kVaried[v]);
+      clamp(xp);
+      clamp(xm);
+      points[1 + 2 * v] = prepare(xp);
+      points[2 + 2 * v] = prepare(xm);
+    }
+    const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
+    info.setZero();
+    grad.setZero();
+    for (int k = 0; k < n; ++k) {
+      ExpCache cache;
+      const Scalar r = residual(points[0], k, use_rest, cache);
+      Vector j = Vector::Zero();
+      for (int v = 0; v < 4; ++v) {
+        const int p = kVaried[v];
+        const Scalar rp = residual(points[1 + 2 * v], k, use_rest, cache);
+        const Scalar rm = residual(points[2 + 2 * v], k, use_rest, cache);
+        j(p) = (rp - rm) / (Scalar(2) * h(p));
+      }
+      if (k < count_) {
+        j(3) = Scalar(-1) / params_.angle_noise_std;
+        const auto i = static_cast<std::size_t>(k);
+        if (times_[i] >= points[0].q.td + points[0].us) j(5) = dir / params_.angle_noise_std;
+      } else if (use_rest && k == count_) {
+        j(3) = Scalar(-1) / params_.rest_angle_std;
+        j(5) = dir / params_.rest_angle_std;
+      }
+      const Scalar w = huber(r);
+      for (int a = 0; a < kParams; ++a) {
+        grad(a) += w * j(a) * r;
+        for (int b = 0; b <= a; ++b) info(a, b) += w * j(a) * j(b);
+      }
+    }
+    for (int a = 0; a < kParams; ++a)
+      for (int b = a + 1; b < kParams; ++b) info(a, b) = info(b, a);
+  }
+
+  //! The learned spread as a covariance of the stop's own (a, τ_d, τ_b) about the mean: the
+  //! delay's on τ_d (the angles see τ_d + share·τ_b), the deceleration's relative to a.
+  static ModelMatrix spread_matrix(const Belief& b, Scalar a) noexcept {
+    ModelMatrix s = ModelMatrix::Zero();
+    s(0, 0) = b.decel.var * a * a;
+    s(1, 1) = b.delay.var;
+    return s;
+  }
+
+  //! One stop against the belief along c: innovation ν = cᵀ(x − m) of variance
+  //! cᵀ(P + S − Q)c (P the predicted mean's covariance, S the spread, Q the stop's posterior).
+  //! The stop's own value then lies ν·(p + s)/(p + s − q) from the predicted mean, with the
+  //! variance V = (p + s)²/(p + s − q) = p + s + r (r: what the stop alone resolves).
+  static Projection project(const ModelVector& c, const ModelMatrix& p, const ModelMatrix& s,
+                            const ModelMatrix& q, const ModelVector& innovation) noexcept {
+    Projection out;
+    const Scalar pc = c.dot(p * c), sc = c.dot(s * c), qc = c.dot(q * c);
+    const Scalar den = pc + sc - qc;
+    // A stop whose posterior is its prior along c (q ≈ p + s) says nothing about it.
+    if (!(den > Scalar(1e-3) * (pc + sc)) || !is_finite(den)) return out;
+    out.informative = true;
+    out.spread = sc;
+    out.deviation = c.dot(innovation) * (pc + sc) / den;
+    out.variance = sq(pc + sc) / den;
+    return out;
+  }
+
+  //! z of a projection about the recent stops' mean deviation (bias, in the projection's units
+  //! `scale`), its variance widened by that mean's own uncertainty 1/bias_weight.
+  static void robust(Projection& pr, const Spread& sp, Scalar scale) noexcept {
+    if (!pr.informative) return;
+    const Scalar v = pr.variance * (Scalar(1) + Scalar(1) / sp.bias_weight);
+    pr.z = (pr.deviation - sp.bias * scale) / std::sqrt(v);
+  }
+
+  //! Update a spread by one stop. What the stop alone says the spread's variance is:
+  //! s + V·(min(z², c²)/E − 1) (winsorized at kScatterClip); it counts as min(1, (s_ref/V)²)
+  //! stops (s_ref the larger of the current and the prior spread: a stop whose own noise or the
+  //! mean's uncertainty swamps the spread tells little about it), the accumulated weight capped
+  //! at scatter_memory. The mean deviation follows with kBiasMemory, each deviation clipped at
+  //! kScatterClip σ. `scale` converts to the spread's units (a² for the relative one).
+  void update_spread(Spread& sp, Scalar prior_var, const Projection& pr, Scalar scale) const noexcept {
+    if (!pr.informative || !is_finite(pr.z)) return;
+    const Scalar ref = sp.var > prior_var ? sp.var : prior_var;
+    const Scalar v = pr.variance / sq(scale);
+    const Scalar u = v <= ref ? Scalar(1) : sq(ref / v);
+    const Scalar z2 = pr.z * pr.z < sq(kScatterClip) ? pr.z * pr.z : sq(kScatterClip);
+    const Scalar sample = (pr.spread + pr.variance * (z2 / kScatterClipMean - Scalar(1))) / sq(scale);
+    Scalar next = (sp.weight * sp.var + u * sample) / (sp.weight + u);
+    if (!(next > Scalar(0))) next = Scalar(0);
+    const Scalar zc = pr.z < -kScatterClip ? -kScatterClip : (pr.z > kScatterClip ? kScatterClip : pr.z);
+    const Scalar dev = sp.bias + zc * std::sqrt(v * (Scalar(1) + Scalar(1) / sp.bias_weight));
+    const Scalar bias = (sp.bias_weight * sp.bias + u * dev) / (sp.bias_weight + u);
+    if (!is_finite(next) || !is_finite(bias)) return;
+    sp.var = next;
+    sp.weight = sp.weight + u < params_.scatter_memory ? sp.weight + u : params_.scatter_memory;
+    sp.bias = bias;
+    sp.bias_weight = sp.bias_weight + u < kBiasMemory ? sp.bias_weight + u : kBiasMemory;
+  }
+
   Status fit(bool use_rest) noexcept {
+    Belief& b = belief_[last_];
     // Predict: the plant may have drifted since the last stop (random walk), bounded by the prior.
-    ModelMatrix prior_cov = cov_;
-    ModelVector prior_mean = mean_;
-    ModelVector trend_cov = trend_cov_;  // cov(ȧ, model) after the prediction
-    Scalar trend_var = trend_var_;
+    ModelMatrix prior_cov = b.cov;
+    ModelVector prior_mean = b.mean;
+    ModelVector trend_cov = b.trend_cov;  // cov(ȧ, model) after the prediction
+    Scalar trend_var = b.trend_var;
     if (!frozen_) {
       // The trend: a ← a + ȧ (F = [I e₀; 0 1]), then its own random walk.
-      prior_mean(0) += carried_trend();
-      prior_cov.col(0) += trend_cov_;
-      prior_cov.row(0) += trend_cov_.transpose();
-      prior_cov(0, 0) += trend_var_;
-      trend_cov(0) += trend_var_;
+      prior_mean(0) += carried_trend(b);
+      prior_cov.col(0) += b.trend_cov;
+      prior_cov.row(0) += b.trend_cov.transpose();
+      prior_cov(0, 0) += b.trend_var;
+      trend_cov(0) += b.trend_var;
       trend_var += sq(params_.trend_drift_std);
       const Scalar lo = params_.lower.deceleration, hi = params_.upper.deceleration;
       prior_mean(0) = prior_mean(0) < lo ? lo : (prior_mean(0) > hi ? hi : prior_mean(0));
@@ -529,8 +835,12 @@ class BrakingLearner {
       prior_cov(2, 2) += sq(params_.drift_std.brake_lag);
       bound(prior_cov);
     }
+    // This stop's own (a, τ_d, τ_b) scatter about the mean by the learned spread S: its prior is
+    // N(m, P + S), and the mean learns from it through the gain P (P + S)⁻¹ (below), so a
+    // learner fed scattered stops does not chase each one.
+    const ModelMatrix spread = spread_matrix(b, prior_mean(0));
     Matrix p0 = Matrix::Zero();
-    p0.template topLeftCorner<kModel, kModel>() = prior_cov;
+    p0.template topLeftCorner<kModel, kModel>() = prior_cov + spread;
     p0(3, 3) = sq(params_.angle_prior_std);
     p0(4, 4) = sq(params_.speed_prior_std);
     // No spring-back fitted: a σ far below any travel keeps it at 0 (and P₀ positive definite).
@@ -539,59 +849,43 @@ class BrakingLearner {
     Vector m0;
     m0 << prior_mean(0), prior_mean(1), prior_mean(2), Scalar(0), std::abs(command_speed_), Scalar(0);
     // Whitening x = m0 + L z with L Lᵀ = P₀: the prior term is |z|² and the steps well scaled.
-    const Eigen::LLT<Matrix> llt(p0);
-    if (llt.info() != Eigen::Success) return fit_.status = Status::InvalidCovarianceBound;
-    const Matrix l = llt.matrixL();
-    const int n = count_ + (use_rest ? 1 : 0) + (observed_dead_time_std_ > Scalar(0) ? 1 : 0);
+    Matrix l;
+    if (!detail::cholesky<Scalar, kParams>(p0, l)) return fit_.status = Status::InvalidCovarianceBound;
+    Vector h;
+    for (int j = 0; j < kParams; ++j) h(j) = kStep * std::sqrt(p0(j, j));
+    const int n = rows(use_rest);
     Vector z = Vector::Zero();
     Vector x = m0;
     Scalar cost = objective(z, x, use_rest, n);
-    Matrix h = Matrix::Identity();
     Scalar lm_damping = Scalar(1e-3);
+    // Converged when the robust cost falls by less than this share of it (1e-7; in float a few
+    // ulp, not a decrease the precision cannot show).
+    const Scalar tolerance = Scalar(1e-7) > Scalar(16) * std::numeric_limits<Scalar>::epsilon()
+                                 ? Scalar(1e-7)
+                                 : Scalar(16) * std::numeric_limits<Scalar>::epsilon();
     int iter = 0;
+    Matrix hx;  // data information in x (Huber-weighted Σ jjᵀ)
+    Vector gx;
     for (; iter < params_.iterations; ++iter) {
-      // Jacobian of the residuals in z by central differences (the model has a kink at τ_d).
-      Vector g = z;  // gradient of ½(|W r|² + |z|²)
-      h.setIdentity();
-      eval(x, use_rest, r0_);
-      for (int j = 0; j < kParams; ++j) {
-        const Scalar step = Scalar(1e-3);
-        Vector xp = x + l.col(j) * step;
-        Vector xm = x - l.col(j) * step;
-        clamp(xp);
-        clamp(xm);
-        eval(xp, use_rest, rp_);
-        eval(xm, use_rest, rm_);
-        for (int k = 0; k < n; ++k) {
-          const auto i = static_cast<std::size_t>(k);
-          jac_[i][static_cast<std::size_t>(j)] = (rp_[i] - rm_[i]) / (Scalar(2) * step);
-        }
-      }
-      for (int k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        const Scalar w = huber(r0_[i]);
-        for (int a = 0; a < kParams; ++a) {
-          const Scalar ja = jac_[i][static_cast<std::size_t>(a)];
-          g(a) += w * ja * r0_[i];
-          for (int b = 0; b <= a; ++b) h(a, b) += w * ja * jac_[i][static_cast<std::size_t>(b)];
-        }
-      }
-      for (int a = 0; a < kParams; ++a)
-        for (int b = a + 1; b < kParams; ++b) h(a, b) = h(b, a);
+      information(x, h, use_rest, n, hx, gx);
+      // In z: g = z + Lᵀ gx (the gradient of ½(|W r|² + |z|²)), H = I + Lᵀ Hx L.
+      const Vector g = z + l.transpose() * gx;
+      const Matrix hz = (l.transpose() * hx * l).eval() + Matrix::Identity();
       // Levenberg–Marquardt: damp towards gradient descent until the robust cost drops.
       bool improved = false;
       bool moved = false;
       for (int attempt = 0; attempt < 12; ++attempt) {
-        Matrix damped = h;
+        Matrix damped = hz;
         damped.diagonal() *= Scalar(1) + lm_damping;
-        const Vector delta = -damped.ldlt().solve(g);
-        if (!delta.allFinite()) break;
+        Vector delta = -g;
+        if (!detail::spd_solve<Scalar, kParams>(damped, delta) || !delta.allFinite()) break;
         Vector xc = m0 + l * (z + delta);
         clamp(xc);  // a step past the band ends on its edge; z follows the clamped model
-        const Vector zc = l.template triangularView<Eigen::Lower>().solve(xc - m0);
+        Vector zc = xc - m0;
+        detail::solve_lower<Scalar, kParams>(l, zc);
         const Scalar c = objective(zc, xc, use_rest, n);
         if (c < cost) {
-          improved = (cost - c) > Scalar(1e-7) * (Scalar(1) + cost);
+          improved = (cost - c) > tolerance * (Scalar(1) + cost);
           z = zc;
           x = xc;
           cost = c;
@@ -604,69 +898,65 @@ class BrakingLearner {
       if (!moved || !improved) break;
     }
     // Final information at the solution, and the goodness of fit: χ²/dof > 1 widens the stop.
-    eval(x, use_rest, r0_);
     // Sums relative to the largest residual: a spike of 1e30 rad would overflow Σ r² (an Inf
     // residual_rms or noise_ratio from finite samples).
+    const Eval at = prepare(x);
     Scalar peak = 0;
     Scalar angle_peak = 0;
     for (int k = 0; k < n; ++k) {
-      const Scalar m = std::abs(r0_[static_cast<std::size_t>(k)]);
+      ExpCache cache;
+      const Scalar m = std::abs(residual(at, k, use_rest, cache));
       if (m > peak) peak = m;
       if (k < count_ && m > angle_peak) angle_peak = m;
     }
     Scalar chi2 = 0;      // Σ w·r²/peak
     Scalar angle_ss = 0;  // Σ (r/angle_peak)²
+    Scalar lag1 = 0;      // Σ r_k r_{k+1}/angle_peak² over the angle samples
+    Scalar previous = 0;
     for (int k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      if (peak > Scalar(0)) chi2 += huber(r0_[i]) * r0_[i] * (r0_[i] / peak);
-      if (k < count_ && angle_peak > Scalar(0)) angle_ss += sq(r0_[i] / angle_peak);
+      ExpCache cache;
+      const Scalar r = residual(at, k, use_rest, cache);
+      if (peak > Scalar(0)) chi2 += huber(r) * r * (r / peak);
+      if (k < count_ && angle_peak > Scalar(0)) {
+        angle_ss += sq(r / angle_peak);
+        if (k > 0) lag1 += (previous / angle_peak) * (r / angle_peak);
+        previous = r;
+      }
     }
     const int dof = n > kParams ? n - kParams : 1;
     Scalar ratio = std::sqrt(chi2 / Scalar(dof)) * std::sqrt(peak);
     if (!(ratio > Scalar(1))) ratio = Scalar(1);
-    Matrix info = Matrix::Zero();  // data information in z (without the prior's identity)
-    for (int j = 0; j < kParams; ++j) {
-      Vector xp = x + l.col(j) * Scalar(1e-3);
-      Vector xm = x - l.col(j) * Scalar(1e-3);
-      clamp(xp);
-      clamp(xm);
-      eval(xp, use_rest, rp_);
-      eval(xm, use_rest, rm_);
-      for (int k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        jac_[i][static_cast<std::size_t>(j)] = (rp_[i] - rm_[i]) / Scalar(2e-3);
-      }
-    }
-    for (int k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      const Scalar w = huber(r0_[i]);
-      for (int a = 0; a < kParams; ++a)
-        for (int b = 0; b < kParams; ++b)
-          info(a, b) += w * jac_[i][static_cast<std::size_t>(a)] * jac_[i][static_cast<std::size_t>(b)];
-    }
+    information(x, h, use_rest, n, hx, gx);
     // Serially correlated residuals (coloured sensor noise, quantization along a smooth path)
     // carry fewer independent samples than they count: the AR(1) variance factor (1+ρ)/(1−ρ)
     // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
-    const Scalar rho = residual_correlation(angle_peak, angle_ss);
+    const Scalar rho = residual_correlation(angle_peak, angle_ss, lag1);
     fit_.residual_correlation = rho;
-    info /= ratio * ratio * ((Scalar(1) + rho) / (Scalar(1) - rho));
-    const Matrix post_z = (info + Matrix::Identity()).inverse();
-    Matrix post = l * post_z * l.transpose();
-    post = Scalar(0.5) * (post + post.transpose()).eval();
+    hx /= ratio * ratio * ((Scalar(1) + rho) / (Scalar(1) - rho));
+    Matrix post;
+    {
+      Matrix post_z;
+      const Matrix info_z = (l.transpose() * hx * l).eval() + Matrix::Identity();
+      if (!detail::spd_inverse<Scalar, kParams>(info_z, post_z))
+        return fit_.status = Status::NonFiniteSample;
+      post = (l * post_z * l.transpose()).eval();
+      post = Scalar(0.5) * (post + post.transpose()).eval();
+    }
     // What this stop alone tells: the data information with only the nuisance priors.
     {
-      const Matrix info_x = l.transpose().inverse() * info * l.inverse();
-      Matrix alone = info_x;
+      Matrix alone = hx;
       alone(3, 3) += Scalar(1) / p0(3, 3);
       alone(4, 4) += Scalar(1) / p0(4, 4);
       alone(5, 5) += Scalar(1) / p0(5, 5);
       for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
-      const Matrix alone_cov = alone.inverse();
+      Matrix alone_cov;
+      const bool ok = detail::spd_inverse<Scalar, kParams>(alone, alone_cov);
       // A stop that says nothing about a direction (one that ends before the brake acts) leaves
-      // `alone` singular where the 1e-12 is below the resolution (float), and the inverse NaN:
-      // report the σ that regularization stands for, 1e6 prior σ.
+      // `alone` singular where the 1e-12 is below the resolution (float): report the σ that
+      // regularization stands for, 1e6 prior σ.
       const auto alone_std = [&](int a) {
-        const Scalar v = std::sqrt(std::abs(alone_cov(a, a)));
+        const Scalar v = ok ? std::sqrt(std::abs(alone_cov(a, a)))
+                               : std::numeric_limits<Scalar>::quiet_NaN();
         return is_finite(v) ? v : Scalar(1e6) * std::sqrt(p0(a, a));
       };
       fit_.alone_std = BrakingModel<Scalar>{alone_std(0), alone_std(1), alone_std(2)};
@@ -679,49 +969,85 @@ class BrakingLearner {
     fit_.command_angle = command_angle_ + x(3);
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
     fit_.command_speed = dir * x(4);
-    {
-      const Point q = point_of(x);
-      fit_.settle = q.settle;
-      fit_.predicted_rest = fit_.command_angle + dir * rest_travel(q, stop_time(q));
-    }
+    fit_.settle = at.q.settle;
+    fit_.predicted_rest = fit_.command_angle + dir * (at.rest - at.q.settle);
     // An absurd but finite stop (a speed of 1e154 rad/s travels past the largest double) fits
     // to a non-finite rest: it says nothing and the belief stays.
     const bool finite_fit = is_finite(fit_.predicted_rest) && is_finite(fit_.command_angle) &&
                             is_finite(fit_.residual_rms) && is_finite(fit_.noise_ratio);
     if (!x.allFinite() || !post.allFinite() || !finite_fit)
       return fit_.status = Status::NonFiniteSample;
+    // The stop against the belief: its delay τ_d + share·τ_b and its deceleration, each in σ of
+    // what a stop differs from the predicted mean by (P + S − Q).
+    const ModelVector xm = x.template head<kModel>();
+    const ModelMatrix q = post.template topLeftCorner<kModel, kModel>();
+    const ModelVector innovation = xm - prior_mean;
+    Projection delay =
+        project(ModelVector(Scalar(0), Scalar(1), params_.brake_share), prior_cov, spread, q, innovation);
+    Projection decel =
+        project(ModelVector(Scalar(1), Scalar(0), Scalar(0)), prior_cov, spread, q, innovation);
+    robust(delay, b.delay, Scalar(1));
+    robust(decel, b.decel, prior_mean(0));
+    fit_.delay_z = delay.z;
+    fit_.deceleration_z = decel.z;
+    // Robust to a glitch stop (Huber on the stop, as on each sample): beyond robust_threshold σ
+    // its weight falls as c/z, so whatever its size it moves the mean by at most c σ of a stop
+    // times the gain, and its spread sample is winsorized at kScatterClip σ. A gate that
+    // rejected it outright would also reject a brake that really changed; this one follows that
+    // at c σ per stop.
+    const Scalar zmax = std::abs(delay.z) > std::abs(decel.z) ? std::abs(delay.z) : std::abs(decel.z);
+    const Scalar weight = huber(zmax);
+    fit_.stop_weight = weight;
     if (!frozen_) {
-      mean_ = x.template head<kModel>();
-      cov_ = post.template topLeftCorner<kModel, kModel>();
-      bound(cov_);
+      // The mean, m + w·G·(x − m) with G = P (P + S)⁻¹, and P − w·G (P + S − Q) Gᵀ: the
+      // Gaussian conditioning of the mean on a stop whose own model scatters by S about it.
+      const ModelMatrix ps = prior_cov + spread;
+      ModelMatrix gt;  // Gᵀ = (P + S)⁻¹ P
+      for (int j = 0; j < kModel; ++j) {
+        ModelVector col = prior_cov.col(j);
+        if (!detail::spd_solve<Scalar, kModel>(ps, col)) return fit_.status = Status::InvalidCovarianceBound;
+        gt.col(j) = col;
+      }
+      const ModelMatrix gain = gt.transpose();
+      ModelVector mean = prior_mean + weight * (gain * innovation);
+      ModelMatrix cov = prior_cov - weight * (gain * (ps - q) * gt).eval();
+      cov = Scalar(0.5) * (cov + cov.transpose()).eval();
+      const auto c = [](Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); };
+      mean(0) = c(mean(0), params_.lower.deceleration, params_.upper.deceleration);
+      mean(1) = c(mean(1), params_.lower.dead_time, params_.upper.dead_time);
+      mean(2) = c(mean(2), params_.lower.brake_lag, params_.upper.brake_lag);
+      if (!mean.allFinite() || !cov.allFinite()) return fit_.status = Status::NonFiniteSample;
+      b.mean = mean;
+      b.cov = cov;
+      bound(b.cov);
       if (trend_var > Scalar(0)) {  // the trend from the model's change (Gaussian conditioning)
-        const Eigen::LDLT<ModelMatrix> prior_ldlt(prior_cov);
-        const ModelVector gain = prior_ldlt.solve(trend_cov);  // Kᵀ = P_mm⁻¹ c
-        const ModelVector innovation = mean_ - prior_mean;
-        const Scalar t = trend_ + gain.dot(innovation);
-        Scalar v = trend_var - gain.dot((prior_cov - cov_) * gain);
+        ModelVector tgain = trend_cov;  // Kᵀ = P_mm⁻¹ c
+        const bool solved = detail::spd_solve<Scalar, kModel>(prior_cov, tgain);
+        const ModelVector change = b.mean - prior_mean;
+        const Scalar t = b.trend + tgain.dot(change);
+        Scalar v = trend_var - tgain.dot((prior_cov - b.cov) * tgain);
         const Scalar ceiling = sq(params_.trend_prior_std) + sq(params_.trend_drift_std);
         if (!(v > Scalar(0))) v = std::numeric_limits<Scalar>::min();
         if (v > ceiling) v = ceiling;
-        if (is_finite(t) && gain.allFinite()) {
-          trend_ = t;
-          trend_var_ = v;
-          trend_cov_ = cov_ * gain;
+        if (solved && is_finite(t) && tgain.allFinite()) {
+          b.trend = t;
+          b.trend_var = v;
+          b.trend_cov = b.cov * tgain;
         }
       }
-      ++stops_;
+      // The spread, from what this stop alone says about it (project()).
+      update_spread(b.delay, sq(params_.scatter_prior.dead_time_std), delay, Scalar(1));
+      update_spread(b.decel, sq(params_.scatter_prior.deceleration_rel_std), decel, prior_mean(0));
+      if (delay.informative || decel.informative) ++b.scatter_stops;
+      ++b.stops;
     }
     return fit_.status = Status::Ok;
   }
 
-  //! Lag-1 autocorrelation of the angle residuals in r0_, clamped to [0, 0.9]; angle_ss is
-  //! their Σ (r/angle_peak)², as fit() already summed it.
-  Scalar residual_correlation(Scalar angle_peak, Scalar angle_ss) const noexcept {
+  //! Lag-1 autocorrelation of the angle residuals, clamped to [0, 0.9], from their Σ
+  //! (r/angle_peak)² and Σ r_k r_{k+1}/angle_peak².
+  static Scalar residual_correlation(Scalar angle_peak, Scalar angle_ss, Scalar lag1) noexcept {
     if (!(angle_peak > Scalar(0)) || !(angle_ss > Scalar(0))) return Scalar(0);
-    Scalar lag1 = 0;
-    for (int k = 0; k + 1 < count_; ++k)
-      lag1 += (r0_[static_cast<std::size_t>(k)] / angle_peak) *
-              (r0_[static_cast<std::size_t>(k + 1)] / angle_peak);
     const Scalar rho = lag1 / angle_ss;
     if (!(rho > Scalar(0))) return Scalar(0);
     return rho > Scalar(0.9) ? Scalar(0.9) : rho;
@@ -742,35 +1068,24 @@ class BrakingLearner {
     }
   }
 
-  template <class Buffer>
-  void eval(const Vector& x, bool use_rest, Buffer& r) const noexcept {
-    residuals(point_of(x), use_rest, r);
-  }
-
-  Scalar objective(const Vector& z, const Vector& x, bool use_rest, int n) noexcept {
-    eval(x, use_rest, r0_);
+  Scalar objective(const Vector& z, const Vector& x, bool use_rest, int n) const noexcept {
+    const Eval e = prepare(x);
     Scalar c = z.squaredNorm();
     const Scalar t = params_.robust_threshold;
     for (int k = 0; k < n; ++k) {
-      const Scalar m = std::abs(r0_[static_cast<std::size_t>(k)]);
+      ExpCache cache;
+      const Scalar m = std::abs(residual(e, k, use_rest, cache));
       c += m <= t ? m * m : Scalar(2) * t * m - t * t;  // Huber loss (×2)
     }
     return c;
   }
 
   BrakingLearnerParams<Scalar> params_{};
-  ModelVector mean_{ModelVector::Zero()};
-  ModelMatrix cov_{ModelMatrix::Identity()};
-  Scalar trend_{0};                                 // ȧ per stop
-  Scalar trend_var_{0};
-  ModelVector trend_cov_{ModelVector::Zero()};      // cov(ȧ, model)
+  BrakingModel<Scalar> priors_[2]{};  // per direction: [0] along +θ, [1] along −θ
+  Belief belief_[2]{};
+  int last_{0};                       // direction index of the last stop begun
   std::array<Scalar, Capacity> times_{};
   std::array<Scalar, Capacity> angles_{};
-  // Residuals: the samples, the rest angle, the observed dead time.
-  std::array<Scalar, Capacity + 2> r0_{};
-  std::array<Scalar, Capacity + 2> rp_{};
-  std::array<Scalar, Capacity + 2> rm_{};
-  std::array<std::array<Scalar, kParams>, Capacity + 2> jac_{};
   BrakingFit<Scalar> fit_{};
   Time<Scalar> command_time_{};
   Scalar command_angle_{0};
@@ -781,7 +1096,6 @@ class BrakingLearner {
   Scalar observed_dead_time_std_{0};  // 0: no observation this stop
   Scalar rest_{0};
   int count_{0};
-  int stops_{0};
   bool recording_{false};
   bool configured_{false};
   bool frozen_{false};

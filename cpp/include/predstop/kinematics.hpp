@@ -133,6 +133,37 @@ inline Scalar travel_during_brake_lag(Scalar speed, Scalar a_brake, Scalar a_tot
   return extra > Scalar(0) ? extra : Scalar(0);
 }
 
+namespace detail {
+
+//! e^{−v/τ_b} − 1 of the lagged brake transient's travel terms (0 without a lag) [1].
+template <class Scalar>
+inline Scalar lag_expm1(Scalar lag, Scalar v) noexcept {
+  return lag > Scalar(0) ? std::expm1(-v / lag) : Scalar(0);
+}
+
+//! The lagged brake transient's travel at v <= its rest instant, from speed magnitude w, with
+//! em1 = lag_expm1(τ_b, v) given (one exponential shared by travel and viscous loss, and by
+//! models that differ only in a or ω0): ω0 v − ½ a_total v² + a_b τ_b (v + τ_b·em1), >= 0 [rad].
+template <class Scalar>
+inline Scalar lagged_travel(Scalar w, Scalar a_brake, Scalar a_total, Scalar lag, Scalar v,
+                            Scalar em1) noexcept {
+  Scalar travel = w * v - Scalar(0.5) * a_total * v * v;
+  if (lag > Scalar(0)) travel += a_brake * lag * (v + lag * em1);
+  return travel > Scalar(0) ? travel : Scalar(0);
+}
+
+//! brake_transient_viscous_loss at v <= the rest instant with em1 = lag_expm1(τ_b, v) given:
+//! b·[ω0 v²/2 − a_total v³/6 + a_b τ_b (v²/2 − τ_b v − τ_b² em1)], >= 0 [rad].
+template <class Scalar>
+inline Scalar lagged_viscous_loss(Scalar w, Scalar a_brake, Scalar a_total, Scalar lag,
+                                  Scalar viscous_rate, Scalar v, Scalar em1) noexcept {
+  Scalar sum = Scalar(0.5) * w * v * v - a_total * v * v * v / Scalar(6);
+  if (lag > Scalar(0)) sum += a_brake * lag * (Scalar(0.5) * v * v - lag * v - lag * lag * em1);
+  return sum > Scalar(0) ? viscous_rate * sum : Scalar(0);
+}
+
+}  // namespace detail
+
 //! Travel and speed of a lagged brake transient: the brake starts to act at u = 0 from speed
 //! magnitude ω0 > 0 with the deceleration a(u) = a_c + a_b(1 − e^{−u/τ_b}), a_c = a_total − a_b
 //! acting at once (friction, load) and the brake's part a_b lagging (the model of
@@ -193,9 +224,7 @@ inline BrakeTransientPoint<Scalar> brake_transient(Scalar speed, Scalar a_brake,
     return out;
   }
   const Scalar v = u < stop_time ? u : stop_time;
-  Scalar travel = w * v - Scalar(0.5) * a_total * v * v;
-  if (lag > Scalar(0)) travel += a_brake * lag * (v + lag * std::expm1(-v / lag));
-  out.travel = travel > Scalar(0) ? travel : Scalar(0);
+  out.travel = detail::lagged_travel(w, a_brake, a_total, lag, v, detail::lag_expm1(lag, v));
   out.speed = u < stop_time ? brake_transient_speed(w, a_brake, a_total, lag, u) : Scalar(0);
   if (out.speed < Scalar(0)) out.speed = Scalar(0);
   return out;
@@ -213,10 +242,8 @@ inline Scalar brake_transient_viscous_loss(Scalar speed, Scalar a_brake, Scalar 
   const Scalar w = std::abs(speed);
   if (u <= Scalar(0) || w <= Scalar(0) || !(viscous_rate > Scalar(0))) return Scalar(0);
   const Scalar v = u < stop_time ? u : stop_time;
-  Scalar sum = Scalar(0.5) * w * v * v - a_total * v * v * v / Scalar(6);
-  if (lag > Scalar(0))
-    sum += a_brake * lag * (Scalar(0.5) * v * v - lag * v - lag * lag * std::expm1(-v / lag));
-  return sum > Scalar(0) ? viscous_rate * sum : Scalar(0);
+  return detail::lagged_viscous_loss(w, a_brake, a_total, lag, viscous_rate, v,
+                                     detail::lag_expm1(lag, v));
 }
 
 //! Point of the lagged brake transient at u [s] (the rest instant computed here).

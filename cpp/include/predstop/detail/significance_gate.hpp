@@ -5,9 +5,10 @@
 //! its model, adaptation.hpp) and the drive identification (identification.hpp): on a plant that
 //! equals the commissioned model, an estimator's noise then stays out of the stop.
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <cmath>
 
+#include "predstop/detail/small_spd.hpp"
 #include "predstop/types.hpp"
 
 namespace predstop::detail {
@@ -26,10 +27,11 @@ inline Scalar gated_share(Scalar z, Scalar gate) noexcept {
 template <class Scalar, int N>
 inline Scalar gated_share(const Eigen::Matrix<Scalar, N, 1>& change,
                           const Eigen::Matrix<Scalar, N, N>& covariance, Scalar gate) noexcept {
-  const Eigen::LDLT<Eigen::Matrix<Scalar, N, N>> ldlt(covariance);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > Scalar(0)))
-    return Scalar(1);
-  const Scalar z2 = change.dot(ldlt.solve(change));
+  Eigen::Matrix<Scalar, N, N> l;  // by hand (small_spd.hpp): no Eigen decomposition, no heap
+  if (!cholesky<Scalar, N>(covariance, l)) return Scalar(1);
+  Eigen::Matrix<Scalar, N, 1> w = change;
+  solve_lower<Scalar, N>(l, w);  // z² = |L⁻¹Δ|²
+  const Scalar z2 = w.squaredNorm();
   if (!is_finite(z2) || z2 < Scalar(0)) return Scalar(1);
   return gated_share(std::sqrt(z2), gate);
 }
