@@ -49,3 +49,5 @@ predstop_m4f_image(predstop_fw_minimal minimal.cpp)
 # The drive-integration example, cross-compiled.
 predstop_m4f_image(predstop_drive_loop ${PREDSTOP_ROOT}/examples/drive_loop/drive_loop.cpp)
 target_include_directories(predstop_drive_loop PRIVATE ${PREDSTOP_ROOT}/examples/drive_loop)
+# The braking learner alone (its finish_stop() measured per stop; its text and bss are its own).
+predstop_m4f_image(predstop_fw_learner learner.cpp)

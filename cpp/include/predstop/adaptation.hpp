@@ -517,8 +517,6 @@ class BrakingLearner {
   using Matrix = Eigen::Matrix<Scalar, kParams, kParams>;
   static constexpr Scalar sq(Scalar x) noexcept { return x * x; }
 
-  //! Finite-difference step of the Jacobian, in σ of the prior along each parameter [1].
-  static constexpr Scalar kStep = Scalar(1e-3);
   //! The spread's residuals are winsorized at kScatterClip σ (z² → min(z², c²)) and divided by
   //! kScatterClipMean = E[min(z², c²)] of a unit normal, (2Φ(c) − 1) − 2cφ(c) + 2c²(1 − Φ(c)),
   //! so the estimate stays unbiased on normal scatter. c = 2 bounds what one glitch stop adds:
@@ -549,12 +547,17 @@ class BrakingLearner {
     Scalar w1;         // onset speed
     Scalar driven_td;  // travel through the dead time
     Scalar rest;       // travel once the transient has ended, without the spring-back
+    Scalar em1_us;     // lag_expm1(τ_b, u_s)
   };
 
-  //! The last exponential of the transient evaluated, by (u, τ_b): models that differ only in a
-  //! or w0 share it at a sample (lagged_travel), bit for bit.
+  //! The transient's exponential along one pass over the samples: em1 = e^{−u/τ_b} − 1 at the
+  //! last u, and at the next one u + Δ from the ratio over the step, em1' = em1 + r + em1·r with
+  //! r = e^{−Δ/τ_b} − 1 (no cancellation: every term has one sign), so a pass evaluates one
+  //! exponential per change of step instead of one per sample (its rounding grows by about an
+  //! ulp per sample: 3e-5 relative after 250 float samples, far below the angle noise).
   struct ExpCache {
     Scalar u{-1}, lag{-1}, em1{0};
+    Scalar step{-1}, ratio{0};
   };
 
   //! A learned stop-to-stop spread: its variance and the stops' mean deviation from the
@@ -647,9 +650,22 @@ class BrakingLearner {
     if (!(e.w1 > Scalar(0))) return Scalar(0);
     const Scalar lag = e.q.tb;
     if (!(v == cache.u && lag == cache.lag)) {
+      const Scalar step = v - cache.u;
+      if (lag == cache.lag && lag > Scalar(0) && step > Scalar(0)) {
+        // Steps equal within 1e-4 share the ratio: float sample times differ by their rounding
+        // (7e-6 of a 1 ms step at 0.1 s); the ratio's error, ≤ 1e-4·Δ/τ_b per step, stays
+        // below 1e-8 rad of travel over a stop.
+        if (!(std::abs(step - cache.step) <= Scalar(1e-4) * step)) {
+          cache.step = step;
+          cache.ratio = detail::lag_expm1(lag, step);
+        }
+        cache.em1 = cache.em1 + cache.ratio + cache.em1 * cache.ratio;
+      } else {
+        cache.em1 = detail::lag_expm1(lag, v);
+        cache.step = Scalar(-1);
+      }
       cache.u = v;
       cache.lag = lag;
-      cache.em1 = detail::lag_expm1(lag, v);
     }
     const Scalar ab = params_.brake_share * e.q.a;
     const Scalar b = params_.viscous_rate;
@@ -667,6 +683,7 @@ class BrakingLearner {
     e.driven_td = driven(e.q.w0, command_acceleration_, e.q.td);
     ExpCache none;
     e.rest = e.driven_td + transient(e, e.us, none);
+    e.em1_us = none.em1;
     return e;
   }
 
@@ -705,52 +722,122 @@ class BrakingLearner {
     return m <= c ? Scalar(1) : c / m;
   }
 
-  //! The Huber-weighted information Σ w·j jᵀ and gradient Σ w·r·j of the rows at x, j = ∂r/∂x:
-  //! central differences (steps h) in a, τ_d, τ_b and w0 (the model has a kink at τ_d), exact
-  //! columns for the angle offset and the spring-back, in which the residuals are linear.
-  void information(const Vector& x, const Vector& h, bool use_rest, int n, Matrix& info,
-                   Vector& grad) const noexcept {
-    constexpr int kVaried[4] = {0, 4, 1, 2};  // a and w0 first: they share the base's exponential
-    Eval points[9];
-    points[0] = prepare(x);
-    for (int v = 0; v < 4; ++v) {
-      Vector xp = x, xm = x;
-      xp(kVaried[v]) += h(kVaried[v]);
-      xm(kVaried[v]) -= h(kVaried[v]);
-      clamp(xp);
-      clamp(xm);
-      points[1 + 2 * v] = prepare(xp);
-      points[2 + 2 * v] = prepare(xm);
+  //! ∂M/∂(a, τ_d, τ_b, w0) of the model's travel M at time s after the command, for point e
+  //! whose transient's exponential at s (if s falls within it) is in `cache`. Analytic: with
+  //! v = s − τ_d within the transient, T(v) = w1 v − ½a v² + a_b τ_b (v + τ_b(e^{−v/τ_b} − 1)),
+  //! ∂T/∂v = ω(v); once at rest v = u_s, where ω(u_s) = 0 (its own shift drops out), and the
+  //! viscous loss L (∂L/∂v = b·T) follows u_s through u_s' = −(∂ω/∂x)/(∂ω/∂v). The drive's
+  //! travel through τ_d, D = w0 τ_d + ½α τ_d², and w1 = w0 + α τ_d + kick complete it.
+  void travel_gradient(const Eval& e, Scalar s, const ExpCache& cache, Scalar out[4]) const noexcept {
+    const Scalar acc = command_acceleration_;
+    const Scalar w0 = e.q.w0, td = e.q.td;
+    out[0] = out[1] = out[2] = out[3] = Scalar(0);  // a, τ_d, τ_b, w0
+    const bool drive_stops = acc < Scalar(0) && w0 + acc * (s <= td ? s : td) < Scalar(0);
+    if (s <= td) {
+      out[3] = drive_stops ? w0 / -acc : s;
+      return;
     }
+    out[1] = drive_stops ? Scalar(0) : w0 + acc * td;  // ∂D/∂τ_d
+    out[3] = drive_stops ? w0 / -acc : td;               // ∂D/∂w0
+    if (!(e.w1 > Scalar(0))) return;
+    const Scalar u = s - td;
+    const bool resting = u >= e.us;
+    const Scalar v = resting ? e.us : u;
+    const Scalar tau = e.q.tb, a = e.q.a, share = params_.brake_share, ab = share * a;
+    Scalar em1 = Scalar(0);
+    if (tau > Scalar(0))
+      em1 = resting ? e.em1_us
+                    : (cache.u == v && cache.lag == tau ? cache.em1 : detail::lag_expm1(tau, v));
+    const Scalar ex = tau > Scalar(0) ? em1 + Scalar(1) : Scalar(0);  // e^{−v/τ_b}
+    const Scalar b = params_.viscous_rate;
+    // T's and L's partial derivatives at fixed v.
+    Scalar t_a = -Scalar(0.5) * v * v + share * tau * (v + tau * em1);
+    Scalar t_tau = ab * (v + Scalar(2) * tau * em1 + v * ex);
+    Scalar t_w1 = v;
+    if (b > Scalar(0)) {
+      t_a -= b * (-v * v * v / Scalar(6) + share * tau * (Scalar(0.5) * v * v - tau * v - tau * tau * em1));
+      t_tau -= b * ab * (Scalar(0.5) * v * v - Scalar(2) * tau * v - Scalar(3) * tau * tau * em1 - tau * v * ex);
+      t_w1 -= b * Scalar(0.5) * v * v;
+    }
+    Scalar dv_a = 0, dv_tau = 0, dv_w1 = 0, dv_td = -1;  // ∂v/∂x
+    Scalar m_v = Scalar(0);                                // ∂(T − L)/∂v
+    if (resting) {
+      // u_s(a, τ_b, w1) from ω(u_s) = 0.
+      const Scalar dw_dv = -a + ab * ex;
+      if (dw_dv < Scalar(0)) {
+        dv_a = -(-v + share * tau * (Scalar(1) - ex)) / dw_dv;
+        dv_tau = -(ab * ((Scalar(1) - ex) - (tau > Scalar(0) ? v / tau : Scalar(0)) * ex)) / dw_dv;
+        dv_w1 = Scalar(-1) / dw_dv;
+      }
+      dv_td = 0;
+      // ω(u_s) = 0: only the viscous loss moves with v.
+      if (b > Scalar(0)) m_v = -b * (e.w1 * v - Scalar(0.5) * a * v * v + ab * tau * (v + tau * em1));
+    } else {
+      m_v = e.w1 - a * v - ab * tau * em1;  // ω(v)
+      if (b > Scalar(0)) m_v -= b * (e.w1 * v - Scalar(0.5) * a * v * v + ab * tau * (v + tau * em1));
+    }
+    const Scalar dw1_td = acc;  // ∂w1/∂τ_d, ∂w1/∂w0 = 1
+    const Scalar m_w1 = t_w1 + m_v * dv_w1;
+    out[0] += t_a + m_v * dv_a;
+    out[2] += t_tau + m_v * dv_tau;
+    out[1] += m_w1 * dw1_td + m_v * dv_td;
+    out[3] += m_w1;
+  }
+
+  //! One pass over the rows at (z, x): returns the robust cost |z|² + Σ Huber loss (×2), and
+  //! gives the Huber-weighted information Σ w·j jᵀ and gradient Σ w·r·j in x, j = ∂r/∂x
+  //! (travel_gradient; the angle offset and the spring-back enter linearly), and the largest
+  //! |r| of all rows and of the angle samples (peaks).
+  Scalar information(const Vector& z, const Vector& x, bool use_rest, int n, Matrix& info,
+                     Vector& grad, Scalar peaks[2]) const noexcept {
+    const Eval e = prepare(x);
     const Scalar dir = command_speed_ < Scalar(0) ? Scalar(-1) : Scalar(1);
+    const Scalar t = params_.robust_threshold;
+    Scalar cost = z.squaredNorm();
+    peaks[0] = peaks[1] = Scalar(0);
     info.setZero();
     grad.setZero();
+    ExpCache cache;  // one pass: the exponential follows the samples
     for (int k = 0; k < n; ++k) {
-      ExpCache cache;
-      const Scalar r = residual(points[0], k, use_rest, cache);
+      const Scalar r = residual(e, k, use_rest, cache);
+      const Scalar m = std::abs(r);
+      cost += m <= t ? m * m : Scalar(2) * t * m - t * t;  // Huber loss (×2)
+      if (m > peaks[0]) peaks[0] = m;
+      if (k < count_ && m > peaks[1]) peaks[1] = m;
       Vector j = Vector::Zero();
-      for (int v = 0; v < 4; ++v) {
-        const int p = kVaried[v];
-        const Scalar rp = residual(points[1 + 2 * v], k, use_rest, cache);
-        const Scalar rm = residual(points[2 + 2 * v], k, use_rest, cache);
-        j(p) = (rp - rm) / (Scalar(2) * h(p));
-      }
-      if (k < count_) {
-        j(3) = Scalar(-1) / params_.angle_noise_std;
-        const auto i = static_cast<std::size_t>(k);
-        if (times_[i] >= points[0].q.td + points[0].us) j(5) = dir / params_.angle_noise_std;
-      } else if (use_rest && k == count_) {
-        j(3) = Scalar(-1) / params_.rest_angle_std;
-        j(5) = dir / params_.rest_angle_std;
+      if (k <= count_ && (k < count_ || use_rest)) {
+        const bool sample = k < count_;
+        const Scalar inv = Scalar(1) / (sample ? params_.angle_noise_std : params_.rest_angle_std);
+        const Scalar s = sample ? times_[static_cast<std::size_t>(k)] : e.q.td + e.us + Scalar(1);
+        Scalar g[4];
+        travel_gradient(e, s, cache, g);
+        j(0) = -dir * inv * g[0];
+        j(1) = -dir * inv * g[1];
+        j(2) = -dir * inv * g[2];
+        j(4) = -dir * inv * g[3];
+        j(3) = -inv;
+        if (!sample || s >= e.q.td + e.us) j(5) = dir * inv;
+      } else {
+        j(1) = Scalar(-1) / observed_dead_time_std_;
       }
       const Scalar w = huber(r);
       for (int a = 0; a < kParams; ++a) {
-        grad(a) += w * j(a) * r;
-        for (int b = 0; b <= a; ++b) info(a, b) += w * j(a) * j(b);
+        const Scalar wa = w * j(a);
+        grad(a) += wa * r;
+        for (int b = 0; b <= a; ++b) info(a, b) += wa * j(b);
       }
     }
     for (int a = 0; a < kParams; ++a)
       for (int b = a + 1; b < kParams; ++b) info(a, b) = info(b, a);
+    return cost;
+  }
+
+  //! hz ← Lᵀ hx L + I, the information in the whitened z (scratch: storage for hx L).
+  static void whitened_information(const Matrix& hx, const Matrix& l, Matrix& scratch,
+                                   Matrix& hz) noexcept {
+    scratch.noalias() = hx.lazyProduct(l);
+    hz.noalias() = l.transpose().lazyProduct(scratch);
+    hz.diagonal().array() += Scalar(1);
   }
 
   //! The learned spread as a covariance of the stop's own (a, τ_d, τ_b) about the mean: the
@@ -813,13 +900,30 @@ class BrakingLearner {
     sp.bias_weight = sp.bias_weight + u < kBiasMemory ? sp.bias_weight + u : kBiasMemory;
   }
 
+  //! The stop's fit: predict the belief, solve the stop (Levenberg–Marquardt), then update the
+  //! belief. Three functions kept apart (noinline), so that their locals never share one frame:
+  //! < 1 KB of stack in float.
   Status fit(bool use_rest) noexcept {
-    Belief& b = belief_[last_];
+    predict();
+    if (!detail::cholesky<Scalar, kParams>(work_.p0, work_.l))
+      return fit_.status = Status::InvalidCovarianceBound;
+    const Status s = solve(use_rest);
+    if (s != Status::Ok) return fit_.status = s;
+    return fit_.status = update_belief();
+  }
+
+  //! The belief predicted to this stop (drift, trend) and the fit's prior P₀ (work_).
+  __attribute__((noinline)) void predict() noexcept {
+    const Belief& b = belief_[last_];
     // Predict: the plant may have drifted since the last stop (random walk), bounded by the prior.
-    ModelMatrix prior_cov = b.cov;
-    ModelVector prior_mean = b.mean;
-    ModelVector trend_cov = b.trend_cov;  // cov(ȧ, model) after the prediction
-    Scalar trend_var = b.trend_var;
+    ModelMatrix& prior_cov = work_.prior_cov;
+    ModelVector& prior_mean = work_.prior_mean;
+    ModelVector& trend_cov = work_.trend_cov;  // cov(ȧ, model) after the prediction
+    Scalar& trend_var = work_.trend_var;
+    prior_cov = b.cov;
+    prior_mean = b.mean;
+    trend_cov = b.trend_cov;
+    trend_var = b.trend_var;
     if (!frozen_) {
       // The trend: a ← a + ȧ (F = [I e₀; 0 1]), then its own random walk.
       prior_mean(0) += carried_trend(b);
@@ -838,25 +942,40 @@ class BrakingLearner {
     // This stop's own (a, τ_d, τ_b) scatter about the mean by the learned spread S: its prior is
     // N(m, P + S), and the mean learns from it through the gain P (P + S)⁻¹ (below), so a
     // learner fed scattered stops does not chase each one.
-    const ModelMatrix spread = spread_matrix(b, prior_mean(0));
-    Matrix p0 = Matrix::Zero();
+    const ModelMatrix& spread = work_.spread = spread_matrix(b, prior_mean(0));
+    // The fit's 6×6 matrices live in the learner (work_), not on the stack: < 1 KB of stack in
+    // float (a drive's stack is small; its .bss holds the learner anyway).
+    Matrix& p0 = work_.p0;
+    p0.setZero();
     p0.template topLeftCorner<kModel, kModel>() = prior_cov + spread;
     p0(3, 3) = sq(params_.angle_prior_std);
     p0(4, 4) = sq(params_.speed_prior_std);
     // No spring-back fitted: a σ far below any travel keeps it at 0 (and P₀ positive definite).
     p0(5, 5) = params_.settle_prior_std > Scalar(0) ? sq(params_.settle_prior_std)
                                                       : sq(Scalar(1e-9) * params_.angle_prior_std);
+  }
+
+  //! The stop's MAP fit from the prior work_.p0 (factor work_.l): the posterior mean work_.x
+  //! and covariance work_.post, and what fit_ reports of it.
+  __attribute__((noinline)) Status solve(bool use_rest) noexcept {
+    const ModelVector& prior_mean = work_.prior_mean;
+    const Matrix& p0 = work_.p0;
+    Matrix& l = work_.l;
+    Matrix& hx = work_.hx;  // data information in x (Huber-weighted Σ jjᵀ)
+    Matrix& hz = work_.hz;
+    Matrix& scratch = work_.scratch;
+    Matrix& factor = work_.factor;
     Vector m0;
     m0 << prior_mean(0), prior_mean(1), prior_mean(2), Scalar(0), std::abs(command_speed_), Scalar(0);
     // Whitening x = m0 + L z with L Lᵀ = P₀: the prior term is |z|² and the steps well scaled.
-    Matrix l;
-    if (!detail::cholesky<Scalar, kParams>(p0, l)) return fit_.status = Status::InvalidCovarianceBound;
-    Vector h;
-    for (int j = 0; j < kParams; ++j) h(j) = kStep * std::sqrt(p0(j, j));
     const int n = rows(use_rest);
     Vector z = Vector::Zero();
-    Vector x = m0;
-    Scalar cost = objective(z, x, use_rest, n);
+    Vector& x = work_.x;
+    x = m0;
+    Vector gx;
+    Scalar peaks[2];
+    // Each pass gives the cost and, for the next step, the information at its point.
+    Scalar cost = information(z, x, use_rest, n, hx, gx, peaks);
     Scalar lm_damping = Scalar(1e-3);
     // Converged when the robust cost falls by less than this share of it (1e-7; in float a few
     // ulp, not a decrease the precision cannot show).
@@ -864,31 +983,56 @@ class BrakingLearner {
                                  ? Scalar(1e-7)
                                  : Scalar(16) * std::numeric_limits<Scalar>::epsilon();
     int iter = 0;
-    Matrix hx;  // data information in x (Huber-weighted Σ jjᵀ)
-    Vector gx;
     for (; iter < params_.iterations; ++iter) {
-      information(x, h, use_rest, n, hx, gx);
       // In z: g = z + Lᵀ gx (the gradient of ½(|W r|² + |z|²)), H = I + Lᵀ Hx L.
       const Vector g = z + l.transpose() * gx;
-      const Matrix hz = (l.transpose() * hx * l).eval() + Matrix::Identity();
+      whitened_information(hx, l, scratch, hz);
       // Levenberg–Marquardt: damp towards gradient descent until the robust cost drops.
       bool improved = false;
       bool moved = false;
       for (int attempt = 0; attempt < 12; ++attempt) {
-        Matrix damped = hz;
-        damped.diagonal() *= Scalar(1) + lm_damping;
+        Vector diagonal = hz.diagonal();
+        hz.diagonal() *= Scalar(1) + lm_damping;
         Vector delta = -g;
-        if (!detail::spd_solve<Scalar, kParams>(damped, delta) || !delta.allFinite()) break;
+        const bool solved = detail::spd_solve<Scalar, kParams>(hz, delta, factor);
+        hz.diagonal() = diagonal;
+        if (!solved || !delta.allFinite()) break;
+        // The decrease the quadratic model predicts, 2·(−gᵀδ − ½δᵀHδ) in the cost's units: below
+        // the tolerance the fit has converged (in float, a step that small fails only by
+        // rounding, and each retry would cost a pass over the samples).
+        const Scalar predicted = Scalar(-2) * g.dot(delta) - delta.dot(hz * delta);
+        if (!(predicted > tolerance * (Scalar(1) + cost))) break;
         Vector xc = m0 + l * (z + delta);
-        clamp(xc);  // a step past the band ends on its edge; z follows the clamped model
+        // A step past the band goes 90 % of the way to its edge, so the next one starts inside
+        // (clamped onto an edge, the fit crawled along it: τ_b stuck at 0 for 30 iterations on
+        // the noise-free transient); from within 1e-6 of the band's width of an edge, it ends
+        // on it (a plant outside the band is learned as its edge).
+        Scalar alpha = Scalar(1);
+        for (int i = 0; i < kModel; ++i) {
+          const Scalar lo = i == 0 ? params_.lower.deceleration
+                                   : (i == 1 ? params_.lower.dead_time : params_.lower.brake_lag);
+          const Scalar hi = i == 0 ? params_.upper.deceleration
+                                   : (i == 1 ? params_.upper.dead_time : params_.upper.brake_lag);
+          const Scalar room = Scalar(1e-6) * (hi - lo);
+          if (xc(i) < lo && x(i) - lo > room) alpha = std::min(alpha, Scalar(0.9) * (x(i) - lo) / (x(i) - xc(i)));
+          if (xc(i) > hi && hi - x(i) > room) alpha = std::min(alpha, Scalar(0.9) * (hi - x(i)) / (xc(i) - x(i)));
+        }
+        if (alpha < Scalar(1)) xc = m0 + l * (z + alpha * delta);
+        clamp(xc);  // an edge reached ends there; z follows the clamped model
         Vector zc = xc - m0;
         detail::solve_lower<Scalar, kParams>(l, zc);
-        const Scalar c = objective(zc, xc, use_rest, n);
+        Vector gc;
+        Scalar cpeaks[2];
+        const Scalar c = information(zc, xc, use_rest, n, work_.candidate, gc, cpeaks);
         if (c < cost) {
           improved = (cost - c) > tolerance * (Scalar(1) + cost);
           z = zc;
           x = xc;
           cost = c;
+          hx = work_.candidate;
+          gx = gc;
+          peaks[0] = cpeaks[0];
+          peaks[1] = cpeaks[1];
           moved = true;
           lm_damping = lm_damping * Scalar(0.25) > Scalar(1e-6) ? lm_damping * Scalar(0.25) : Scalar(1e-6);
           break;
@@ -901,20 +1045,14 @@ class BrakingLearner {
     // Sums relative to the largest residual: a spike of 1e30 rad would overflow Σ r² (an Inf
     // residual_rms or noise_ratio from finite samples).
     const Eval at = prepare(x);
-    Scalar peak = 0;
-    Scalar angle_peak = 0;
-    for (int k = 0; k < n; ++k) {
-      ExpCache cache;
-      const Scalar m = std::abs(residual(at, k, use_rest, cache));
-      if (m > peak) peak = m;
-      if (k < count_ && m > angle_peak) angle_peak = m;
-    }
+    const Scalar peak = peaks[0];
+    const Scalar angle_peak = peaks[1];
+    ExpCache cache;  // one pass: the exponential follows the samples
     Scalar chi2 = 0;      // Σ w·r²/peak
     Scalar angle_ss = 0;  // Σ (r/angle_peak)²
     Scalar lag1 = 0;      // Σ r_k r_{k+1}/angle_peak² over the angle samples
     Scalar previous = 0;
     for (int k = 0; k < n; ++k) {
-      ExpCache cache;
       const Scalar r = residual(at, k, use_rest, cache);
       if (peak > Scalar(0)) chi2 += huber(r) * r * (r / peak);
       if (k < count_ && angle_peak > Scalar(0)) {
@@ -926,31 +1064,32 @@ class BrakingLearner {
     const int dof = n > kParams ? n - kParams : 1;
     Scalar ratio = std::sqrt(chi2 / Scalar(dof)) * std::sqrt(peak);
     if (!(ratio > Scalar(1))) ratio = Scalar(1);
-    information(x, h, use_rest, n, hx, gx);
-    // Serially correlated residuals (coloured sensor noise, quantization along a smooth path)
+    // hx is the information at x (its pass): serially correlated residuals (coloured sensor noise, quantization along a smooth path)
     // carry fewer independent samples than they count: the AR(1) variance factor (1+ρ)/(1−ρ)
     // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
     const Scalar rho = residual_correlation(angle_peak, angle_ss, lag1);
     fit_.residual_correlation = rho;
     hx /= ratio * ratio * ((Scalar(1) + rho) / (Scalar(1) - rho));
-    Matrix post;
+    Matrix& post = work_.post;
     {
-      Matrix post_z;
-      const Matrix info_z = (l.transpose() * hx * l).eval() + Matrix::Identity();
-      if (!detail::spd_inverse<Scalar, kParams>(info_z, post_z))
-        return fit_.status = Status::NonFiniteSample;
-      post = (l * post_z * l.transpose()).eval();
-      post = Scalar(0.5) * (post + post.transpose()).eval();
+      whitened_information(hx, l, scratch, hz);
+      if (!detail::spd_inverse<Scalar, kParams>(hz, post, factor))  // post_z = (Lᵀ Hx L + I)⁻¹
+        return Status::NonFiniteSample;
+      scratch.noalias() = l.lazyProduct(post);  // L post_z Lᵀ
+      post.noalias() = scratch.lazyProduct(l.transpose());
+      for (int i = 0; i < kParams; ++i)
+        for (int j = i + 1; j < kParams; ++j) post(i, j) = post(j, i) = Scalar(0.5) * (post(i, j) + post(j, i));
     }
     // What this stop alone tells: the data information with only the nuisance priors.
     {
-      Matrix alone = hx;
+      Matrix& alone = hz;
+      alone = hx;
       alone(3, 3) += Scalar(1) / p0(3, 3);
       alone(4, 4) += Scalar(1) / p0(4, 4);
       alone(5, 5) += Scalar(1) / p0(5, 5);
       for (int a = 0; a < kModel; ++a) alone(a, a) += Scalar(1e-12) / p0(a, a);
-      Matrix alone_cov;
-      const bool ok = detail::spd_inverse<Scalar, kParams>(alone, alone_cov);
+      Matrix& alone_cov = scratch;
+      const bool ok = detail::spd_inverse<Scalar, kParams>(alone, alone_cov, factor);
       // A stop that says nothing about a direction (one that ends before the brake acts) leaves
       // `alone` singular where the 1e-12 is below the resolution (float): report the σ that
       // regularization stands for, 1e6 prior σ.
@@ -976,7 +1115,20 @@ class BrakingLearner {
     const bool finite_fit = is_finite(fit_.predicted_rest) && is_finite(fit_.command_angle) &&
                             is_finite(fit_.residual_rms) && is_finite(fit_.noise_ratio);
     if (!x.allFinite() || !post.allFinite() || !finite_fit)
-      return fit_.status = Status::NonFiniteSample;
+      return Status::NonFiniteSample;
+    return Status::Ok;
+  }
+
+  //! The belief of the stop's direction from its fit (work_), unless frozen.
+  __attribute__((noinline)) Status update_belief() noexcept {
+    Belief& b = belief_[last_];
+    const ModelMatrix& prior_cov = work_.prior_cov;
+    const ModelVector& prior_mean = work_.prior_mean;
+    const ModelVector& trend_cov = work_.trend_cov;
+    const Scalar trend_var = work_.trend_var;
+    const ModelMatrix& spread = work_.spread;
+    const Vector& x = work_.x;
+    const Matrix& post = work_.post;
     // The stop against the belief: its delay τ_d + share·τ_b and its deceleration, each in σ of
     // what a stop differs from the predicted mean by (P + S − Q).
     const ModelVector xm = x.template head<kModel>();
@@ -1005,7 +1157,7 @@ class BrakingLearner {
       ModelMatrix gt;  // Gᵀ = (P + S)⁻¹ P
       for (int j = 0; j < kModel; ++j) {
         ModelVector col = prior_cov.col(j);
-        if (!detail::spd_solve<Scalar, kModel>(ps, col)) return fit_.status = Status::InvalidCovarianceBound;
+        if (!detail::spd_solve<Scalar, kModel>(ps, col)) return Status::InvalidCovarianceBound;
         gt.col(j) = col;
       }
       const ModelMatrix gain = gt.transpose();
@@ -1016,7 +1168,7 @@ class BrakingLearner {
       mean(0) = c(mean(0), params_.lower.deceleration, params_.upper.deceleration);
       mean(1) = c(mean(1), params_.lower.dead_time, params_.upper.dead_time);
       mean(2) = c(mean(2), params_.lower.brake_lag, params_.upper.brake_lag);
-      if (!mean.allFinite() || !cov.allFinite()) return fit_.status = Status::NonFiniteSample;
+      if (!mean.allFinite() || !cov.allFinite()) return Status::NonFiniteSample;
       b.mean = mean;
       b.cov = cov;
       bound(b.cov);
@@ -1041,7 +1193,7 @@ class BrakingLearner {
       if (delay.informative || decel.informative) ++b.scatter_stops;
       ++b.stops;
     }
-    return fit_.status = Status::Ok;
+    return Status::Ok;
   }
 
   //! Lag-1 autocorrelation of the angle residuals, clamped to [0, 0.9], from their Σ
@@ -1068,18 +1220,6 @@ class BrakingLearner {
     }
   }
 
-  Scalar objective(const Vector& z, const Vector& x, bool use_rest, int n) const noexcept {
-    const Eval e = prepare(x);
-    Scalar c = z.squaredNorm();
-    const Scalar t = params_.robust_threshold;
-    for (int k = 0; k < n; ++k) {
-      ExpCache cache;
-      const Scalar m = std::abs(residual(e, k, use_rest, cache));
-      c += m <= t ? m * m : Scalar(2) * t * m - t * t;  // Huber loss (×2)
-    }
-    return c;
-  }
-
   BrakingLearnerParams<Scalar> params_{};
   BrakingModel<Scalar> priors_[2]{};  // per direction: [0] along +θ, [1] along −θ
   Belief belief_[2]{};
@@ -1087,6 +1227,13 @@ class BrakingLearner {
   std::array<Scalar, Capacity> times_{};
   std::array<Scalar, Capacity> angles_{};
   BrakingFit<Scalar> fit_{};
+  struct Work {  // the fit's matrices (fit())
+    Matrix p0, l, hx, candidate, hz, post, scratch, factor;
+    Vector x;
+    ModelMatrix prior_cov, spread;
+    ModelVector prior_mean, trend_cov;
+    Scalar trend_var;
+  } work_{};
   Time<Scalar> command_time_{};
   Scalar command_angle_{0};
   Scalar command_speed_{0};

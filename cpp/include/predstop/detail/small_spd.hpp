@@ -60,32 +60,37 @@ inline void solve_lower_transposed(const SquareMatrix<Scalar, N>& l,
   }
 }
 
-//! b ← A⁻¹ b for a symmetric positive definite A; false (b unchanged) when A is not.
+//! b ← A⁻¹ b for a symmetric positive definite A; false (b unusable) when A is not. `l`
+//! receives the Cholesky factor (storage the caller may keep off the stack).
 template <class Scalar, int N>
-inline bool spd_solve(const SquareMatrix<Scalar, N>& a, ColumnVector<Scalar, N>& b) noexcept {
-  SquareMatrix<Scalar, N> l;
+inline bool spd_solve(const SquareMatrix<Scalar, N>& a, ColumnVector<Scalar, N>& b,
+                      SquareMatrix<Scalar, N>& l) noexcept {
   if (!cholesky<Scalar, N>(a, l)) return false;
   solve_lower<Scalar, N>(l, b);
   solve_lower_transposed<Scalar, N>(l, b);
   return true;
 }
-
-//! inv ← A⁻¹ (symmetric) for a symmetric positive definite A; false (inv unusable) when A is
-//! not. Solved on A's diagonal scaling D^{-1/2} A D^{-1/2} (unit diagonal), so a matrix whose
-//! parameters differ in scale by many decades (a in rad/s² beside τ in s) factors as well as its
-//! correlations allow.
 template <class Scalar, int N>
-inline bool spd_inverse(const SquareMatrix<Scalar, N>& a, SquareMatrix<Scalar, N>& inv) noexcept {
+inline bool spd_solve(const SquareMatrix<Scalar, N>& a, ColumnVector<Scalar, N>& b) noexcept {
+  SquareMatrix<Scalar, N> l;
+  return spd_solve<Scalar, N>(a, b, l);
+}
+
+//! inv ← A⁻¹ (symmetric) for a symmetric positive definite A (not aliased with inv); false
+//! (inv unusable) when A is not. Solved on A's diagonal scaling D^{-1/2} A D^{-1/2} (unit
+//! diagonal), so a matrix whose parameters differ in scale by many decades (a in rad/s² beside τ
+//! in s) factors as well as its correlations allow. `l` is scratch for the factor.
+template <class Scalar, int N>
+inline bool spd_inverse(const SquareMatrix<Scalar, N>& a, SquareMatrix<Scalar, N>& inv,
+                        SquareMatrix<Scalar, N>& l) noexcept {
   ColumnVector<Scalar, N> scale;
   for (int i = 0; i < N; ++i) {
     if (!(a(i, i) > Scalar(0)) || !is_finite(a(i, i))) return false;
     scale(i) = Scalar(1) / std::sqrt(a(i, i));
   }
-  SquareMatrix<Scalar, N> unit;
   for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) unit(i, j) = a(i, j) * scale(i) * scale(j);
-  SquareMatrix<Scalar, N> l;
-  if (!cholesky<Scalar, N>(unit, l)) return false;
+    for (int j = 0; j < N; ++j) inv(i, j) = a(i, j) * scale(i) * scale(j);
+  if (!cholesky<Scalar, N>(inv, l)) return false;
   for (int j = 0; j < N; ++j) {
     ColumnVector<Scalar, N> e = ColumnVector<Scalar, N>::Zero();
     e(j) = Scalar(1);

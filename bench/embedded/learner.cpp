@@ -1,0 +1,169 @@
+// The braking learner on the target: BrakingLearner<float, kCapacity> fed synthetic stops (the
+// learner's own lagged-brake model with a per-stop scatter of a, τ_d and τ_b, 0.05° angle noise
+// and 12-bit quantization, 1 kHz), 30–400 °/s in both directions, one glitch stop and stops with
+// an observed dead time; each finish_stop() measured like the benchmark's calls (instructions,
+// painted stack). The image links the learner alone, so that its text and bss are the learner's.
+//
+// Output lines:
+//   L stop samples iterations status ticks stack_bytes   one finish_stop()
+//   K instructions ticks                                 counter calibration block
+//   B bss_bytes_of_the_learner                           sizeof the learner object
+#include <cmath>
+#include <cstdint>
+
+#include "firmware.hpp"
+#include "predstop/adaptation.hpp"
+
+namespace {
+
+// 256 samples: the longest stop here (400 °/s, a = 38 rad/s²) lasts 20 ms + 190 ms, plus rest.
+constexpr int kCapacity = 256;
+using Learner = predstop::BrakingLearner<float, kCapacity>;
+
+Learner g_learner;  // static: in .bss, as in a drive
+
+struct Lcg {  // deterministic noise without libc's rand
+  std::uint32_t state = 12345u;
+  float uniform() noexcept {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) * (1.0f / 16777216.0f);
+  }
+  float normal() noexcept {  // Irwin–Hall(12) − 6: unit variance, bounded at ±6
+    float s = 0.0f;
+    for (int k = 0; k < 12; ++k) s += uniform();
+    return s - 6.0f;
+  }
+};
+Lcg g_rng;
+
+struct Line {
+  char buf[96];
+  char* p = buf;
+  Line& tag(char c) {
+    *p++ = c;
+    return *this;
+  }
+  Line& u(std::uint32_t v) {
+    *p++ = ' ';
+    p = predstop_fw::put_unsigned(p, v);
+    return *this;
+  }
+  void send() {
+    *p++ = '\n';
+    *p = '\0';
+    predstop_fw::write(buf);
+  }
+};
+
+std::uint32_t g_start = 0;
+const std::uint32_t* g_sp = nullptr;
+
+__attribute__((always_inline)) inline void begin_measure() {
+  predstop_fw::paint_stack();
+  g_sp = predstop_fw::stack_pointer();
+  asm volatile("" ::: "memory");
+  g_start = predstop_fw::counter();
+  asm volatile("" ::: "memory");
+}
+__attribute__((always_inline)) inline std::uint32_t measured_ticks() {
+  asm volatile("" ::: "memory");
+  const std::uint32_t end = predstop_fw::counter();
+  asm volatile("" ::: "memory");
+  return predstop_fw::elapsed(g_start, end);
+}
+__attribute__((always_inline)) inline std::uint32_t measured_stack() {
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(g_sp) -
+                                    reinterpret_cast<std::uintptr_t>(predstop_fw::stack_low_water()));
+}
+
+// The measured region is exactly bl + finish_stop + return.
+__attribute__((noinline)) predstop::Status call_finish_stop(Learner& l, float rest) {
+  return l.finish_stop(rest);
+}
+__attribute__((noinline)) bool configure_learner() {
+  predstop::BrakingLearnerParams<float> p;
+  p.prior = predstop::BrakingModel<float>{44.0f, 0.02f, 0.005f};
+  p.settle_prior_std = 2e-4f;
+  p.viscous_rate = 0.1f;
+  p.angle_noise_std = 8.7e-4f;
+  return g_learner.configure(p) == predstop::Status::Ok;
+}
+
+struct StopCase {
+  float speed;      // at the command, signed [rad/s]
+  float dead_time;  // the stop's own τ_d [s]
+  bool observe;     // the bridge cut-off dates the dead time
+  bool glitch;      // the brake grabs 8 ms late and 20 % weak
+};
+
+// One stop: samples from the command until 40 samples after rest, into the learner.
+void feed(const StopCase& c, std::uint32_t id) {
+  const float dir = c.speed < 0.0f ? -1.0f : 1.0f;
+  const float w0 = std::fabs(c.speed);
+  const float share = 0.9f;
+  float a = 40.0f * (1.0f + 0.03f * g_rng.normal());
+  float td = c.dead_time + 5e-4f * g_rng.normal();
+  const float tb = 0.005f + 5e-4f * g_rng.normal();
+  if (c.glitch) {
+    a *= 0.8f;
+    td += 0.008f;
+  }
+  const float us = predstop::brake_transient_stop_time(w0, share * a, a, tb);
+  const float t0 = 0.37e-3f;  // the command between two samples
+  const float angle0 = 1.0f;
+  (void)g_learner.begin_stop(predstop::Time<float>(t0), angle0, c.speed);
+  if (c.observe) (void)g_learner.observe_dead_time(td, 1e-4f);
+  const float lsb = 6.2831853f / 4096.0f;
+  const int n = static_cast<int>((td + us) * 1000.0f) + 40;
+  float rest = angle0;
+  for (int k = 1; k <= n && k <= kCapacity; ++k) {
+    const float t = 1e-3f * static_cast<float>(k);
+    const float travel = Learner::travel(t - t0, a, td, tb, w0, share, us, 0.0f, 0.0f, 0.1f);
+    rest = angle0 + dir * travel;
+    const float measured = std::round((rest + 8.7e-4f * g_rng.normal()) / lsb) * lsb;
+    (void)g_learner.add_sample(predstop::Time<float>(t), measured);
+  }
+  begin_measure();
+  const predstop::Status s = call_finish_stop(g_learner, rest);
+  const std::uint32_t ticks = measured_ticks();
+  const std::uint32_t stack = measured_stack();
+  Line()
+      .tag('L').u(id).u(static_cast<std::uint32_t>(g_learner.last_fit().samples))
+      .u(static_cast<std::uint32_t>(g_learner.last_fit().iterations))
+      .u(static_cast<std::uint32_t>(s)).u(ticks).u(stack)
+      .send();
+}
+
+}  // namespace
+
+int main() {
+  predstop_fw::start_counter();
+  {  // counter calibration: the empty region and a block of known length
+    begin_measure();
+    const std::uint32_t empty = measured_ticks();
+    begin_measure();
+    asm volatile(".rept 200\n nop\n .endr" ::: "memory");
+    const std::uint32_t block = measured_ticks();
+    Line().tag('K').u(0).u(empty).send();
+    Line().tag('K').u(200).u(block).send();
+  }
+  if (!configure_learner()) {
+    predstop_fw::write("configure failed\n");
+    return 1;
+  }
+  Line().tag('B').u(static_cast<std::uint32_t>(sizeof(Learner))).send();
+  constexpr float kDeg = 0.017453293f;
+  const StopCase cases[] = {
+      {137.5f * kDeg, 0.02f, false, false},  {-137.5f * kDeg, 0.02f, false, false},
+      {30.0f * kDeg, 0.02f, false, false},   {-60.0f * kDeg, 0.02f, false, false},
+      {250.0f * kDeg, 0.02f, false, false},  {-400.0f * kDeg, 0.02f, false, false},
+      {400.0f * kDeg, 0.02f, true, false},   {-200.0f * kDeg, 0.02f, true, false},
+      {137.5f * kDeg, 0.02f, false, true},   {-137.5f * kDeg, 0.02f, false, true},
+      {90.0f * kDeg, 0.02f, true, false},    {-320.0f * kDeg, 0.02f, false, false},
+  };
+  std::uint32_t id = 0;
+  for (int round = 0; round < 2; ++round)
+    for (const StopCase& c : cases) feed(c, id++);
+  predstop_fw::write("done\n");
+  return 0;
+}
