@@ -20,6 +20,7 @@ constexpr int kLearnerCapacity = 4096;
 using BM = BrakingModel<double>;
 using BLP = BrakingLearnerParams<double>;
 using BL = BrakingLearner<double, kLearnerCapacity>;
+using BS = BrakingScatter<double>;
 using BF = BrakingFit<double>;
 using DIP = DriveIdentifierParams<double>;
 using DI = DriveIdentifier<double>;
@@ -84,8 +85,19 @@ void bind_learner(py::module_& m) {
       .def_readwrite("settle_prior_std", &BLP::settle_prior_std, "σ of the spring-back once at rest; 0 = none fitted [rad]")
       .def_readwrite("rest_angle_std", &BLP::rest_angle_std, "[rad] (0: rest angle unused)")
       .def_readwrite("robust_threshold", &BLP::robust_threshold, "Huber threshold [σ]")
+      .def_readwrite("scatter_prior", &BLP::scatter_prior,
+                     "the brake's stop-to-stop spread believed before the first stop (stops: its weight)")
+      .def_readwrite("scatter_memory", &BLP::scatter_memory, "memory of the learned spread [stops]")
       .def_readwrite("iterations", &BLP::iterations)
       .def_readwrite("min_samples", &BLP::min_samples);
+  py::class_<BS>(m, "BrakingScatter", "the brake's stop-to-stop spread (1σ) for one direction")
+      .def(py::init([](double dead_time_std, double deceleration_rel_std, int stops) {
+             return BS{dead_time_std, deceleration_rel_std, stops};
+           }),
+           py::arg("dead_time_std") = 0.0, py::arg("deceleration_rel_std") = 0.0, py::arg("stops") = 0)
+      .def_readwrite("dead_time_std", &BS::dead_time_std, "of the delay τ_d + (a_b/a)·τ_b [s]")
+      .def_readwrite("deceleration_rel_std", &BS::deceleration_rel_std, "of a, relative [1]")
+      .def_readwrite("stops", &BS::stops, "stops that entered the estimate");
   py::class_<BF>(m, "BrakingFit", "what the last stop told the learner")
       .def_readonly("status", &BF::status)
       .def_readonly("samples", &BF::samples)
@@ -101,7 +113,10 @@ void bind_learner(py::module_& m) {
       .def_readonly("command_angle", &BF::command_angle, "[rad]")
       .def_readonly("command_speed", &BF::command_speed, "[rad/s]")
       .def_readonly("predicted_rest", &BF::predicted_rest, "[rad]")
-      .def_readonly("settle", &BF::settle, "spring-back fitted once at rest, against the motion [rad]");
+      .def_readonly("settle", &BF::settle, "spring-back fitted once at rest, against the motion [rad]")
+      .def_readonly("delay_z", &BF::delay_z, "the stop's delay against the belief [σ]")
+      .def_readonly("deceleration_z", &BF::deceleration_z, "the stop's deceleration against the belief [σ]")
+      .def_readonly("stop_weight", &BF::stop_weight, "Huber weight of the stop in the belief [1]");
   py::class_<BL>(m, "BrakingLearner",
                  "learns deceleration, dead time and brake lag from whole stops (4096 samples)")
       .def(py::init([](const BLP& p) {
@@ -126,8 +141,8 @@ void bind_learner(py::module_& m) {
            py::arg("speed_std"), "σ of the angle and speed given at the command [rad], [rad/s]")
       .def("observe_dead_time", &BL::observe_dead_time, py::arg("dead_time"), py::arg("std"),
            "a direct measurement of this stop's dead time and its σ [s]")
-      .def_property_readonly("trend", &BL::trend, "learned trend of a [rad/s² per stop]")
-      .def_property_readonly("trend_std", &BL::trend_std, "[rad/s² per stop]")
+      .def_property_readonly("trend", py::overload_cast<>(&BL::trend, py::const_), "learned trend of a [rad/s² per stop]")
+      .def_property_readonly("trend_std", py::overload_cast<>(&BL::trend_std, py::const_), "[rad/s² per stop]")
       .def("add_sample", &BL::add_sample, py::arg("time"), py::arg("angle"),
            py::arg("flags") = 0)
       .def(
@@ -144,22 +159,36 @@ void bind_learner(py::module_& m) {
           },
           py::arg("time"), py::arg("angle"), "add_sample over arrays → samples accepted")
       .def("finish_stop", &BL::finish_stop, py::arg("rest_angle"))
-      .def("model", &BL::model)
-      .def("carried_model", &BL::carried_model,
+      .def("model", py::overload_cast<>(&BL::model, py::const_), "the last stop's direction")
+      .def("model", py::overload_cast<int>(&BL::model, py::const_), py::arg("direction"))
+      .def("carried_model", py::overload_cast<>(&BL::carried_model, py::const_),
            "the prior plus the learned change where it stands out of its σ (kModelGate)")
-      .def("predicted_model", &BL::predicted_model,
+      .def("carried_model", py::overload_cast<int>(&BL::carried_model, py::const_), py::arg("direction"))
+      .def("predicted_model", py::overload_cast<>(&BL::predicted_model, py::const_),
            "the belief for the next stop: carried_model() with the carried trend of a")
-      .def("std_dev", &BL::std_dev)
+      .def("predicted_model", py::overload_cast<int>(&BL::predicted_model, py::const_),
+           py::arg("direction"))
+      .def("std_dev", py::overload_cast<>(&BL::std_dev, py::const_))
+      .def("std_dev", py::overload_cast<int>(&BL::std_dev, py::const_), py::arg("direction"))
+      .def("scatter", &BL::scatter, py::arg("direction"),
+           "the brake's learned stop-to-stop spread along direction (+1 / −1)")
+      .def("set_prior", &BL::set_prior, py::arg("direction"), py::arg("prior"),
+           "the prior of one direction (its belief restarts from it)")
+      .def("prior", &BL::prior, py::arg("direction"))
+      .def("stops_in", py::overload_cast<int>(&BL::stops, py::const_), py::arg("direction"),
+           "stops that updated the belief of one direction")
       .def("covariance",
-           [](const BL& self) {
+           [](const BL& self, int direction) {
              py::array_t<double> out({3, 3});
              auto o = out.mutable_unchecked<2>();
              for (int i = 0; i < 3; ++i)
-               for (int j = 0; j < 3; ++j) o(i, j) = self.covariance()(i, j);
+               for (int j = 0; j < 3; ++j)
+                 o(i, j) = (direction == 0 ? self.covariance() : self.covariance(direction))(i, j);
              return out;
            },
-           "covariance of (a [rad/s²], τ_d [s], τ_b [s])")
-      .def_property_readonly("stops", &BL::stops)
+           py::arg("direction") = 0,
+           "covariance of (a [rad/s²], τ_d [s], τ_b [s]); direction 0: the last stop's")
+      .def_property_readonly("stops", py::overload_cast<>(&BL::stops, py::const_))
       .def("last_fit", &BL::last_fit)
       .def("apply", &BL::apply, py::arg("params"), py::arg("direction"));
 

@@ -104,6 +104,14 @@ DOUBLE_LIBM = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "co
                "__ieee754_exp", "__ieee754_pow", "__ieee754_asin", "__ieee754_acos",
                "__kernel_sin", "__kernel_cos", "__kernel_tan"}
 
+# The braking learner's fit, once per stop (learner.cpp): the issue's bounds on the M4F.
+LEARNER_INSTRUCTIONS_BOUND = 1_000_000
+LEARNER_STACK_BOUND = 1024
+# No image may link the heap: a bare-metal drive has none (or must not depend on it).
+HEAP_SYMBOLS = re.compile(r"^(malloc|free|calloc|realloc|_malloc_r|_free_r|_calloc_r|_realloc_r|"
+                          r"_sbrk|_sbrk_r|__libc_malloc|memalign|aligned_alloc|posix_memalign|"
+                          r"_Znwj|_Znaj|_Znwm|_Znam|_ZdlPv\w*|_ZdaPv\w*|_Znwj\w+|_Znaj\w+)$")
+
 HOT_ROOTS_BENCH = ["call_decode", "call_track", "call_kalman", "call_stop", "call_pid"]
 CLASS_ROOTS_MINIMAL = {
     "MagnetDecoder<float>": ["configure_decoder", "sample_decode"],
@@ -359,6 +367,67 @@ def class_sizes(elf: Path) -> tuple[dict, int]:
     return out, sum(fsize.get(f, 0) for f in union)
 
 
+def heap_symbols(elf: Path) -> list[str]:
+    """Heap functions linked into an image (arm-none-eabi-nm: defined or undefined)."""
+    out = run(["arm-none-eabi-nm", str(elf)]).stdout
+    return sorted({f[-1] for f in (line.split() for line in out.splitlines())
+                   if f and HEAP_SYMBOLS.match(f[-1])})
+
+
+def heap_check(build_dir: Path) -> tuple[dict, list[str]]:
+    """Every image of the build, checked with nm for a heap symbol; the negative control is a
+    link of the same startup with malloc called (the check can fail)."""
+    images = sorted(build_dir.glob("*.elf"))
+    found = {elf.name: heap_symbols(elf) for elf in images}
+    failures = [f"heap symbols linked into {name}: {', '.join(syms)}" for name, syms in found.items() if syms]
+    if not images:
+        failures.append("heap check: no image found")
+    control = heap_control(build_dir)
+    if control is not None and not control:
+        failures.append("heap check negative control: nm found no malloc in an image that calls it")
+    return {"images": found, "negative_control_found": control}, failures
+
+
+def heap_control(build_dir: Path) -> list[str] | None:
+    """Link a tiny image that calls malloc with the images' flags; its heap symbols (None when
+    the cross compiler is not at hand)."""
+    cxx = shutil.which("arm-none-eabi-g++")
+    if cxx is None:
+        return None
+    src = build_dir / "heap_control.cpp"
+    elf = build_dir / "heap_control.elf.control"
+    src.write_text("#include <cstdlib>\nvolatile void* g;\nint main() { g = std::malloc(16); return 0; }\n")
+    proc = run([cxx, "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-O2",
+                "--specs=nano.specs", "--specs=nosys.specs", str(src), "-o", str(elf)])
+    if proc.returncode != 0:
+        return None
+    return heap_symbols(elf)
+
+
+def learner_counts(text: str) -> dict:
+    """finish_stop() per stop from the learner image's L lines (instructions exact, as above)."""
+    calib = {}
+    rows = []
+    size = None
+    for line in text.splitlines():
+        f = line.split()
+        if not f:
+            continue
+        if f[0] == "K":
+            calib[int(f[1])] = int(f[2])
+        elif f[0] == "L":
+            rows.append([int(v) for v in f[1:]])
+        elif f[0] == "B":
+            size = int(f[1])
+    ratio = Fraction(2 ** ICOUNT_SHIFT * 25_000_000, 10 ** 9)
+    overhead = round(Fraction(calib[0]) / ratio)
+    n = [round(Fraction(r[4]) / ratio) - overhead for r in rows]
+    return {"instructions_worst": max(n), "instructions_typical": int(statistics.median(n)),
+            "instructions_best": min(n), "calls": len(n), "stack_bytes_worst": max(r[5] for r in rows),
+            "samples_max": max(r[1] for r in rows), "iterations_max": max(r[2] for r in rows),
+            "statuses": sorted({r[3] for r in rows}), "learner_object_bytes": size}
+
+
 def tool_version(cmd: list[str]) -> str:
     proc = run(cmd)
     return (proc.stdout or proc.stderr).splitlines()[0].strip() if proc.returncode == 0 else "?"
@@ -395,6 +464,14 @@ def markdown(results: dict) -> str:
     lines += ["", "| target | measured | bound | met |", "|---|---|---|---|"]
     for t in results["targets"]:
         lines.append(f"| {t['name']} | {t['measured']} | {t['bound']} | {'yes' if t['met'] else 'NO'} |")
+    if "braking_learner" in results:
+        bl = results["braking_learner"]
+        lines += ["", f"`BrakingLearner<float, 256>::finish_stop` (`learner.cpp`, {bl['calls']} synthetic stops "
+                  f"30–400 °/s, both directions, up to {bl['samples_max']} samples): worst "
+                  f"{bl['instructions_worst']}, typical {bl['instructions_typical']} instructions, stack "
+                  f"{bl['stack_bytes_worst']} B; learner object {bl['learner_object_bytes']} B "
+                  "(8 B per sample of Capacity + the beliefs). Heap symbols (nm) in every image: "
+                  + ("none" if not any(results["heap_check"]["images"].values()) else "FOUND") + "."]
     agree = results["host_agreement"]
     lines += ["", f"Host (x86-64 float) vs target: {agree['lines_compared']} output lines, "
               f"{agree['lines_bit_identical']} bit-identical, {agree['discrete_mismatches']} discrete mismatches; "
@@ -457,6 +534,16 @@ def main() -> int:
     image["stack_high_water"] = int(m.group(1))
     image["classes"], image["classes_text_union"] = class_sizes(b / "predstop_fw_minimal.elf")
 
+    rc, learner_out = qemu(b / "predstop_fw_learner.elf", timeout=300)
+    if rc != 0 or "done" not in learner_out:
+        raise SystemExit(f"predstop_fw_learner.elf failed under QEMU (exit {rc}):\n{learner_out[-2000:]}")
+    learner = learner_counts(learner_out)
+    learner["image"] = sizes(b / "predstop_fw_learner.elf")
+    if learner["statuses"] != [0]:
+        failures.append(f"braking_learner.finish_stop: statuses {learner['statuses']} (expected Ok only)")
+    heap, f = heap_check(b)
+    failures += f
+
     rc, loop_out = qemu(b / "predstop_drive_loop.elf")
     if rc != 0 or "drive_loop: ok" not in loop_out:
         failures.append(f"examples/drive_loop on the target: exit {rc}: {loop_out.strip()}")
@@ -489,6 +576,12 @@ def main() -> int:
     targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
                     "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET,
                     "ci_bound": 13312})
+    targets.append({"name": "braking_learner.finish_stop worst (once per stop) <= 1,000,000 instructions",
+                    "measured": learner["instructions_worst"], "bound": LEARNER_INSTRUCTIONS_BOUND,
+                    "met": learner["instructions_worst"] <= LEARNER_INSTRUCTIONS_BOUND})
+    targets.append({"name": "braking_learner.finish_stop stack <= 1024 B",
+                    "measured": learner["stack_bytes_worst"], "bound": LEARNER_STACK_BOUND,
+                    "met": learner["stack_bytes_worst"] <= LEARNER_STACK_BOUND})
     for t in targets:
         limit = t.get("ci_bound", t["bound"])
         if t["measured"] > limit:
@@ -511,6 +604,8 @@ def main() -> int:
         "targets": targets,
         "host_agreement": agreement,
         "double_check": doubles,
+        "braking_learner": learner,
+        "heap_check": heap,
         "drive_loop_example": loop_out.strip().splitlines(),
     }
     args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -525,13 +525,11 @@ class BrakingLearner {
   //! 17 % instead of 16 %).
   static constexpr Scalar kScatterClip = Scalar(2);
   static constexpr Scalar kScatterClipMean = Scalar(0.920536);
-  //! Memory of the stops' mean deviation from the predicted belief [stops]. A plant that changes
-  //! faster than the belief's drift (a brake fading 2 % per stop) puts every stop on the same
-  //! side of the prediction: measured about zero, that lag would be learned as spread, the
-  //! wider spread would slow the mean further and the lag grow (a fade learned as 11 % spread of
-  //! a after 20 stops). Measured about the recent stops' own mean, the spread is what differs
-  //! from stop to stop only; 10 stops: a lag that lasts longer than a few stops.
-  static constexpr Scalar kBiasMemory = Scalar(10);
+  //! The fit's prior spread F = kFitSpread·S (predict()); update_belief() conditions the mean on
+  //! what the stop alone tells, whatever F the fit used. A wider F (4) was meant to keep a spread
+  //! still learned too small from shrinking each stop onto the mean; measured, it did not help
+  //! (20 stops of 1 ms from the 0.5 ms prior: σ̂ 0.82 of the truth with 4, 0.85 with 1).
+  static constexpr Scalar kFitSpread = Scalar(1);
 
   struct Point {
     Scalar a, td, tb, w0;  // model (w0 = speed magnitude at the command)
@@ -560,13 +558,11 @@ class BrakingLearner {
     Scalar step{-1}, ratio{0};
   };
 
-  //! A learned stop-to-stop spread: its variance and the stops' mean deviation from the
-  //! predicted belief, each with its accumulated weight (in stops; the prior's included).
+  //! A learned stop-to-stop spread: its variance and accumulated weight (in stops, the
+  //! prior's included).
   struct Spread {
     Scalar var{0};
     Scalar weight{0};
-    Scalar bias{0};
-    Scalar bias_weight{1};  // a bias of 0 believed as one stop
   };
 
   //! The belief of one direction of motion.
@@ -588,7 +584,7 @@ class BrakingLearner {
     Scalar spread{0};     // s = cᵀSc, the spread's variance the fit assumed
     Scalar deviation{0};  // the stop's own value less the predicted mean
     Scalar variance{0};   // variance of that deviation, V = p + s + r
-    Scalar z{0};          // the deviation less the recent stops' mean, in σ (robust())
+    Scalar z{0};          // the deviation in σ of V (robust())
   };
 
   static int index(int direction) noexcept { return direction < 0 ? 1 : 0; }
@@ -853,34 +849,31 @@ class BrakingLearner {
   //! cᵀ(P + S − Q)c (P the predicted mean's covariance, S the spread, Q the stop's posterior).
   //! The stop's own value then lies ν·(p + s)/(p + s − q) from the predicted mean, with the
   //! variance V = (p + s)²/(p + s − q) = p + s + r (r: what the stop alone resolves).
-  static Projection project(const ModelVector& c, const ModelMatrix& p, const ModelMatrix& s,
-                            const ModelMatrix& q, const ModelVector& innovation) noexcept {
+  //! One stop against the belief along c: innovation ν = cᵀ(x − m) of variance
+  //! cᵀ(P + F − Q)c (P the predicted mean's covariance, F the fit's prior spread, Q the stop's
+  //! posterior). The stop's own value then lies ν·(p + f)/(p + f − q) from the predicted mean,
+  //! resolved to r = (p + f)q/(p + f − q), and about it V = p + s + r (s the believed spread).
+  static Projection project(const ModelVector& c, const ModelMatrix& p, const ModelMatrix& f,
+                            const ModelMatrix& s, const ModelMatrix& q,
+                            const ModelVector& innovation) noexcept {
     Projection out;
-    const Scalar pc = c.dot(p * c), sc = c.dot(s * c), qc = c.dot(q * c);
-    const Scalar den = pc + sc - qc;
-    // A stop whose posterior is its prior along c (q ≈ p + s) says nothing about it.
-    if (!(den > Scalar(1e-3) * (pc + sc)) || !is_finite(den)) return out;
+    const Scalar pc = c.dot(p * c), fc = c.dot(f * c), sc = c.dot(s * c), qc = c.dot(q * c);
+    const Scalar den = pc + fc - qc;
+    // A stop whose posterior is its prior along c (q ≈ p + f) says nothing about it.
+    if (!(den > Scalar(1e-3) * (pc + fc)) || !is_finite(den)) return out;
     out.informative = true;
     out.spread = sc;
-    out.deviation = c.dot(innovation) * (pc + sc) / den;
-    out.variance = sq(pc + sc) / den;
+    out.deviation = c.dot(innovation) * (pc + fc) / den;
+    out.variance = pc + sc + (pc + fc) * qc / den;
+    out.z = out.deviation / std::sqrt(out.variance);
     return out;
-  }
-
-  //! z of a projection about the recent stops' mean deviation (bias, in the projection's units
-  //! `scale`), its variance widened by that mean's own uncertainty 1/bias_weight.
-  static void robust(Projection& pr, const Spread& sp, Scalar scale) noexcept {
-    if (!pr.informative) return;
-    const Scalar v = pr.variance * (Scalar(1) + Scalar(1) / sp.bias_weight);
-    pr.z = (pr.deviation - sp.bias * scale) / std::sqrt(v);
   }
 
   //! Update a spread by one stop. What the stop alone says the spread's variance is:
   //! s + V·(min(z², c²)/E − 1) (winsorized at kScatterClip); it counts as min(1, (s_ref/V)²)
   //! stops (s_ref the larger of the current and the prior spread: a stop whose own noise or the
   //! mean's uncertainty swamps the spread tells little about it), the accumulated weight capped
-  //! at scatter_memory. The mean deviation follows with kBiasMemory, each deviation clipped at
-  //! kScatterClip σ. `scale` converts to the spread's units (a² for the relative one).
+  //! at scatter_memory. `scale` converts to the spread's units (a for the relative one).
   void update_spread(Spread& sp, Scalar prior_var, const Projection& pr, Scalar scale) const noexcept {
     if (!pr.informative || !is_finite(pr.z)) return;
     const Scalar ref = sp.var > prior_var ? sp.var : prior_var;
@@ -890,14 +883,9 @@ class BrakingLearner {
     const Scalar sample = (pr.spread + pr.variance * (z2 / kScatterClipMean - Scalar(1))) / sq(scale);
     Scalar next = (sp.weight * sp.var + u * sample) / (sp.weight + u);
     if (!(next > Scalar(0))) next = Scalar(0);
-    const Scalar zc = pr.z < -kScatterClip ? -kScatterClip : (pr.z > kScatterClip ? kScatterClip : pr.z);
-    const Scalar dev = sp.bias + zc * std::sqrt(v * (Scalar(1) + Scalar(1) / sp.bias_weight));
-    const Scalar bias = (sp.bias_weight * sp.bias + u * dev) / (sp.bias_weight + u);
-    if (!is_finite(next) || !is_finite(bias)) return;
+    if (!is_finite(next)) return;
     sp.var = next;
     sp.weight = sp.weight + u < params_.scatter_memory ? sp.weight + u : params_.scatter_memory;
-    sp.bias = bias;
-    sp.bias_weight = sp.bias_weight + u < kBiasMemory ? sp.bias_weight + u : kBiasMemory;
   }
 
   //! The stop's fit: predict the belief, solve the stop (Levenberg–Marquardt), then update the
@@ -939,10 +927,12 @@ class BrakingLearner {
       prior_cov(2, 2) += sq(params_.drift_std.brake_lag);
       bound(prior_cov);
     }
-    // This stop's own (a, τ_d, τ_b) scatter about the mean by the learned spread S: its prior is
-    // N(m, P + S), and the mean learns from it through the gain P (P + S)⁻¹ (below), so a
-    // learner fed scattered stops does not chase each one.
-    const ModelMatrix& spread = work_.spread = spread_matrix(b, prior_mean(0));
+    // This stop's own (a, τ_d, τ_b) scatter about the mean by the learned spread S, and the mean
+    // learns from it as from a stop that scatters so (update_belief()): a learner fed scattered
+    // stops does not chase each one. The fit takes the prior N(m, P + F), F = kFitSpread·S.
+    work_.spread = spread_matrix(b, prior_mean(0));
+    const ModelMatrix spread = kFitSpread * work_.spread;
+    work_.fit_spread = spread;
     // The fit's 6×6 matrices live in the learner (work_), not on the stack: < 1 KB of stack in
     // float (a drive's stack is small; its .bss holds the learner anyway).
     Matrix& p0 = work_.p0;
@@ -1127,6 +1117,7 @@ class BrakingLearner {
     const ModelVector& trend_cov = work_.trend_cov;
     const Scalar trend_var = work_.trend_var;
     const ModelMatrix& spread = work_.spread;
+    const ModelMatrix& fit_spread = work_.fit_spread;
     const Vector& x = work_.x;
     const Matrix& post = work_.post;
     // The stop against the belief: its delay τ_d + share·τ_b and its deceleration, each in σ of
@@ -1134,12 +1125,20 @@ class BrakingLearner {
     const ModelVector xm = x.template head<kModel>();
     const ModelMatrix q = post.template topLeftCorner<kModel, kModel>();
     const ModelVector innovation = xm - prior_mean;
-    Projection delay =
-        project(ModelVector(Scalar(0), Scalar(1), params_.brake_share), prior_cov, spread, q, innovation);
-    Projection decel =
-        project(ModelVector(Scalar(1), Scalar(0), Scalar(0)), prior_cov, spread, q, innovation);
-    robust(delay, b.delay, Scalar(1));
-    robust(decel, b.decel, prior_mean(0));
+    // What the stop alone tells: its information on the model J = Q⁻¹ − A⁻¹ (A = P + F the
+    // fit's prior) and J(y − m) = Q⁻¹(x − m), y its own model.
+    ModelMatrix qinv, ainv, binv, factor;
+    if (!detail::spd_inverse<Scalar, kModel>(q, qinv, factor) ||
+        !detail::spd_inverse<Scalar, kModel>(ModelMatrix(prior_cov + fit_spread), ainv, factor) ||
+        !detail::spd_inverse<Scalar, kModel>(ModelMatrix(prior_cov + spread), binv, factor))
+      return Status::InvalidCovarianceBound;
+    ModelMatrix j = qinv - ainv;
+    j = Scalar(0.5) * (j + j.transpose()).eval();
+    const ModelVector h = qinv * innovation;
+    const Projection delay = project(ModelVector(Scalar(0), Scalar(1), params_.brake_share),
+                                     prior_cov, fit_spread, spread, q, innovation);
+    const Projection decel = project(ModelVector(Scalar(1), Scalar(0), Scalar(0)), prior_cov,
+                                     fit_spread, spread, q, innovation);
     fit_.delay_z = delay.z;
     fit_.deceleration_z = decel.z;
     // Robust to a glitch stop (Huber on the stop, as on each sample): beyond robust_threshold σ
@@ -1151,18 +1150,23 @@ class BrakingLearner {
     const Scalar weight = huber(zmax);
     fit_.stop_weight = weight;
     if (!frozen_) {
-      // The mean, m + w·G·(x − m) with G = P (P + S)⁻¹, and P − w·G (P + S − Q) Gᵀ: the
-      // Gaussian conditioning of the mean on a stop whose own model scatters by S about it.
-      const ModelMatrix ps = prior_cov + spread;
-      ModelMatrix gt;  // Gᵀ = (P + S)⁻¹ P
-      for (int j = 0; j < kModel; ++j) {
-        ModelVector col = prior_cov.col(j);
-        if (!detail::spd_solve<Scalar, kModel>(ps, col)) return Status::InvalidCovarianceBound;
-        gt.col(j) = col;
+      // The mean conditioned on what the stop alone tells (J, h above), for a stop whose own
+      // model scatters by S about the mean (B = P + S): with M = B⁻¹ + J,
+      //   m' = m + w·P B⁻¹ M⁻¹ Q⁻¹(x − m),   P' = P − w·P B⁻¹ M⁻¹ J P
+      // (the Kalman update with the innovation covariance B + J⁻¹, J⁻¹ never formed; F = S
+      // gives m + P B⁻¹(x − m) and P − P B⁻¹ (B − Q) B⁻¹ P).
+      const ModelMatrix m = binv + j;
+      ModelVector u = h;
+      if (!detail::spd_solve<Scalar, kModel>(m, u, factor)) return Status::InvalidCovarianceBound;
+      ModelMatrix jp = j * prior_cov;  // → M⁻¹ J P, column by column
+      for (int c = 0; c < kModel; ++c) {
+        ModelVector col = jp.col(c);
+        if (!detail::spd_solve<Scalar, kModel>(m, col, factor)) return Status::InvalidCovarianceBound;
+        jp.col(c) = col;
       }
-      const ModelMatrix gain = gt.transpose();
-      ModelVector mean = prior_mean + weight * (gain * innovation);
-      ModelMatrix cov = prior_cov - weight * (gain * (ps - q) * gt).eval();
+      const ModelMatrix pb = prior_cov * binv;
+      ModelVector mean = prior_mean + weight * (pb * u);
+      ModelMatrix cov = prior_cov - weight * (pb * jp).eval();
       cov = Scalar(0.5) * (cov + cov.transpose()).eval();
       const auto c = [](Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); };
       mean(0) = c(mean(0), params_.lower.deceleration, params_.upper.deceleration);
@@ -1230,7 +1234,7 @@ class BrakingLearner {
   struct Work {  // the fit's matrices (fit())
     Matrix p0, l, hx, candidate, hz, post, scratch, factor;
     Vector x;
-    ModelMatrix prior_cov, spread;
+    ModelMatrix prior_cov, spread, fit_spread;
     ModelVector prior_mean, trend_cov;
     Scalar trend_var;
   } work_{};

@@ -53,10 +53,13 @@ Experiment::Experiment(const ExperimentConfig& config)
   supervision_.configure(config_.brake_monitor, brake_expectation(config_));
   scatter_.configure(config_.actuation_scatter, config_.drive.dead_time_s, config_.plant.brake_lag_s);
   BrakingLearnerParams<double> learner = config_.adaptation.learner;
-  learner.prior = braking_model_of(config_.predictive, config_.target_rad < 0.0 ? -1.0 : 1.0);
+  // A belief per direction of motion, each from the commissioned model for that direction (a
+  // load helps one and resists the other).
+  learner.prior = braking_model_of(config_.predictive, 1.0);
   if (config_.sensor.model == SensorModel::Ideal)
     learner.angle_noise_std = std::max(sample_angle_noise_rad(config_.sensor), 1e-6);
-  learner_.configure(learner);  // validated above when adaptation uses it
+  learner_.configure(learner);  // validated above (both directions) when adaptation uses it
+  learner_.set_prior(-1, braking_model_of(config_.predictive, -1.0));
   if (controller_.traits().identifies_drive)
     identification_.configure(drive_identifier_params(config_));  // validated too
   terminal_.configure(config_.adaptation.terminal);
@@ -217,7 +220,7 @@ Experiment::MoveSetup Experiment::move_setup(int index, double previous_target,
     const PredictiveStopParams<double> identified = id.apply(m.predictive, m.direction);
     if (predstop::validate(identified) == Status::Ok) m.predictive = identified;
   }
-  if (traits.learns_braking && learner_.stops() > 0)
+  if (traits.learns_braking && learner_.stops(m.direction < 0.0 ? -1 : 1) > 0)
     m.predictive = learner_.apply(m.predictive, m.direction);
   m.predictive.target = m.aim;
   return m;
@@ -279,10 +282,11 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
     out.identified_resisting_torque_std_nm = id.resisting_torque_std();
   }
   out.aim_offset_rad = move.aim - move.target;
-  const auto report_belief = [&] {  // the learner as it stands after this move
-    out.estimate = learner_.model();
-    out.estimate_std = learner_.std_dev();
-    out.estimate_trend = learner_.trend();
+  const int direction = move.direction < 0.0 ? -1 : 1;
+  const auto report_belief = [&] {  // the learner as it stands after this move, its direction
+    out.estimate = learner_.model(direction);
+    out.estimate_std = learner_.std_dev(direction);
+    out.estimate_trend = learner_.trend(direction);
   };
   report_belief();
   if (!traits.adapts) return;
