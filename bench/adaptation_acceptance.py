@@ -10,12 +10,17 @@ move sequences through predstop.experiments, each case over seeded runs:
   nominal    paper, 10-move sequences over --nominal-runs seeds, adaptation on vs off: p99
              |final error| of moves 6–10 and of all moves (one move alone is the same either way:
              the learner acts only between moves); the same reversed, at 250 Hz and at 4 kHz
+  field      `field` (per-stop brake scatter, asymmetry, heat), 20-move sequences alternating
+             between 90° and 0° (both directions), brake mode, adaptation on vs off: p99 |final
+             error| of moves 6–20 (on within off + 0.02°), and the learner's spread per direction
+             after the 20 moves against the plant's (delay τ_d + share·τ_b, relative a)
   blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
              and ramp mode: p99 |final error| and the mean stop duration (command → rest and
              move start → rest); the same plant at a random speed, distance and direction per
              seed, brake vs blend; blend vs brake on the nominal plant over --nominal-runs seeds
 
 Usage: python bench/adaptation_acceptance.py [--seeds 20] [--nominal-runs 200] [--jobs 2] [--json] [--results]
+       python bench/adaptation_acceptance.py --field-only [--seeds 20] [--jobs 2]   (the field case alone)
 (--results also writes the "Unknown plants" section of bench/RESULTS.md between its markers)
 """
 
@@ -30,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from predstop import experiments
+from predstop import _core, experiments
 from predstop.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -57,6 +62,55 @@ def _moves(args: tuple[list[str], int, str | None]) -> list[dict]:
     return [dict(m) for m in r.moves] if r.moves else [{"move": 1, "final_error_deg": r.metrics.final_error_deg,
                                                         "command_time_s": r.metrics.command_time_s,
                                                         "stop_time_s": r.metrics.stop_time_s}]
+
+
+FIELD_MOVES = 20
+
+
+def _field(args: tuple[str, int]) -> dict:
+    """One `field` sequence alternating 90° / 0°: its moves' final errors and, adaptation on,
+    the learner's spread per direction after it."""
+    kind, seed = args
+    scenario = load_scenario("field", [f"motion.moves={FIELD_MOVES}", f"controller.adaptation={kind}"],
+                             seed=seed)
+    cfg = experiments.build_config(scenario, "predictive", "brake")
+    cfg.sequence.targets_rad = [math.radians(90.0 if m % 2 == 0 else 0.0) for m in range(FIELD_MOVES)]
+    experiment = _core.Experiment(cfg)
+    raw = experiment.run()
+    out = {"errors": [m["final_error_deg"] for m in experiments.move_rows(raw["moves"])]}
+    if kind == "on":
+        learner = experiment.learner
+        for d in (1, -1):
+            s = learner.scatter(d)
+            out[f"spread_{d:+d}"] = (s.dead_time_std, s.deceleration_rel_std, s.stops)
+        # The plant's spread: delay σ_d ⊕ share·σ_b, torque share·s_T (the asymmetry is per
+        # direction, the heat < 0.01 % on this drive).
+        p = cfg.predictive
+        share = p.brake_torque / (p.brake_torque + p.coulomb_torque)
+        a = cfg.actuation_scatter
+        out["true_delay_std"] = math.hypot(a.dead_time_std_s, share * a.brake_lag_std_s)
+        out["true_rel_std"] = share * a.brake_torque_std
+    return out
+
+
+def field_case(pool: ProcessPoolExecutor, seeds: range) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for kind in ("on", "off"):
+        runs = list(pool.map(_field, [(kind, s) for s in seeds]))
+        errors = [e for r in runs for m, e in enumerate(r["errors"], start=1) if 6 <= m <= FIELD_MOVES]
+        out[f"field_{kind}_moves6_20_p99_deg"] = _p99(errors)
+        if kind == "on":
+            for d in ("+1", "-1"):
+                delay = [r[f"spread_{d}"][0] / r["true_delay_std"] for r in runs]
+                rel = [r[f"spread_{d}"][1] / r["true_rel_std"] for r in runs]
+                out[f"field_spread_delay_ratio_{d}_median"] = float(np.median(delay))
+                out[f"field_spread_delay_within30_{d}"] = sum(abs(x - 1) < 0.3 for x in delay) / len(delay)
+                out[f"field_spread_deceleration_ratio_{d}_median"] = float(np.median(rel))
+                out[f"field_spread_deceleration_within30_{d}"] = sum(abs(x - 1) < 0.3 for x in rel) / len(rel)
+            out["field_true_delay_std_ms"] = 1e3 * runs[0]["true_delay_std"]
+            out["field_true_deceleration_rel_std_pct"] = 100 * runs[0]["true_rel_std"]
+    out["field_on_minus_off_p99_deg"] = out["field_on_moves6_20_p99_deg"] - out["field_off_moves6_20_p99_deg"]
+    return out
 
 
 def _all(pool: ProcessPoolExecutor, keys: list[str], seeds: range, mode: str | None = None) -> list[list[dict]]:
@@ -86,10 +140,18 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--results", action="store_true", help="write the section of bench/RESULTS.md")
+    ap.add_argument("--field-only", action="store_true", help="run the field case alone")
     a = ap.parse_args()
     seeds = range(1, a.seeds + 1)
     out: dict[str, float] = {}
+    if a.field_only:
+        with ProcessPoolExecutor(a.jobs) as pool:
+            out = field_case(pool, seeds)
+        print(json.dumps(out, indent=2, sort_keys=True) if a.json else
+              "\n".join(f"{k:<44}{v:10.4f}" for k, v in out.items()))
+        return
     with ProcessPoolExecutor(a.jobs) as pool:
+        out.update(field_case(pool, seeds))
         for kind in ("on", "off", "terminal"):
             runs = _all(pool, MISMATCH + ["motion.moves=10", f"controller.adaptation={kind}"], seeds)
             out[f"mismatch_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))

@@ -1815,6 +1815,36 @@ class DriveAwareStop:
     @property
     def phase(self) -> StopPhase:
         ...
+class BrakingScatter:
+    """
+    the brake's stop-to-stop spread (1σ) for one direction
+    """
+    def __init__(self, dead_time_std: typing.SupportsFloat | typing.SupportsIndex = 0.0, deceleration_rel_std: typing.SupportsFloat | typing.SupportsIndex = 0.0, stops: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @property
+    def dead_time_std(self) -> float:
+        """
+        of the delay τ_d + (a_b/a)·τ_b [s]
+        """
+    @dead_time_std.setter
+    def dead_time_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def deceleration_rel_std(self) -> float:
+        """
+        of a, relative [1]
+        """
+    @deceleration_rel_std.setter
+    def deceleration_rel_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stops(self) -> int:
+        """
+        stops that entered the estimate
+        """
+    @stops.setter
+    def stops(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class BrakingModel:
     """
     braking deceleration, dead time and brake lag (SI units)
@@ -2068,6 +2098,20 @@ class BrakingLearner:
         ...
     def last_fit(self) -> BrakingFit:
         ...
+    def scatter(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingScatter:
+        """
+        the brake's learned stop-to-stop spread along direction (+1 / −1)
+        """
+    def set_prior(self, direction: typing.SupportsInt | typing.SupportsIndex, prior: BrakingModel) -> Status:
+        """
+        the prior of one direction (its belief restarts from it)
+        """
+    def prior(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
+        ...
+    def stops_in(self, direction: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        stops that updated the belief of one direction
+        """
     def model(self) -> BrakingModel:
         ...
     def observe_dead_time(self, dead_time: typing.SupportsFloat | typing.SupportsIndex, std: typing.SupportsFloat | typing.SupportsIndex) -> Status:

@@ -285,7 +285,9 @@ TEST(SimMoves, TheBridgeCutOffInTheCurrentPinsTheDeadTime) {
   ASSERT_EQ(r.moves.size(), 3u);
   for (const ps::MoveResult& m : r.moves) {
     EXPECT_NEAR(m.estimate.dead_time, 0.027, 0.4e-3);
-    EXPECT_LT(m.estimate_std.dead_time, 0.4e-3);
+    // The stop's own τ_d is exact, but one stop pins the mean of a brake that may scatter by
+    // the learner's spread prior (0.5 ms) only to that spread; two stops to 1/√2 of it.
+    EXPECT_LT(m.estimate_std.dead_time, m.move == 1 ? 0.55e-3 : 0.4e-3) << m.move;
   }
   c.adaptation.bridge_cutoff = false;
   ps::Experiment without(c);

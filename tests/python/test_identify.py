@@ -177,6 +177,7 @@ def test_the_bound_learner_is_the_core_one():
     p = _core.BrakingLearnerParams()
     p.angle_noise_std = 1e-6  # rad: the data are exact, the prior must not matter
     p.iterations = 30
+    p.scatter_prior = _core.BrakingScatter(1e-9, 1e-9, 2)  # a brake that repeats itself exactly
     learner = _core.BrakingLearner(p)
     # A noiseless transient from the core's own model: the fit returns its parameters.
     a, td, tb, w0 = 30.0, 0.025, 0.007, 3.0
@@ -206,6 +207,7 @@ def test_the_learner_models_what_the_stop_models():
     # spring-back at rest (a nuisance parameter); a noiseless stop of that model fits back exactly.
     p = _core.BrakingLearnerParams()
     p.angle_noise_std = 1e-6
+    p.scatter_prior = _core.BrakingScatter(1e-9, 1e-9, 2)  # a brake that repeats itself exactly
     p.viscous_rate = 0.5
     p.settle_prior_std = 3e-4
     learner = _core.BrakingLearner(p)

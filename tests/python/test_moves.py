@@ -106,13 +106,14 @@ def test_adaptation_reduces_the_error_on_the_mismatch_case():
     assert _late_max(off) > 0.5
     assert _late_max(on) < 0.15
     assert all(m["adaptation_status"] == "ok" for m in on.moves)
-    # σ(a) falls from the prior's 15 rad/s² to below 1.5 % of a = 23 rad/s² at the first stop
-    # (0.09–0.23 as the identification's ΔJ widens the command's prior) and settles where each
-    # stop's information balances the random walk and the trend's σ (~0.12–0.13), from above or
-    # from a first stop that fitted tighter.
+    # σ(a) of the mean falls from the prior's 15 rad/s² to the learner's spread prior at the
+    # first stop (3 % of the prior's 44 rad/s²: one stop cannot pin the mean of a brake that may
+    # scatter that much, however exactly it fits its own a), then as the stops accumulate (and
+    # the spread learned on this brake, which does not scatter, shrinks): below 0.35 by move 8.
     stds = [m["estimate_deceleration_std_rad_s2"] for m in on.moves]
-    assert max(stds) < 0.35
-    assert max(stds[-3:]) < 1.1 * min(stds[-3:])
+    assert max(stds) < 1.05 * 0.03 * 44.0
+    assert all(b < 1.02 * a for a, b in zip(stds, stds[1:]))
+    assert stds[-1] < 0.35
     terminal = experiments.run(load_scenario("paper", keys + ["controller.adaptation=terminal"]))
     assert abs(terminal.moves[-1]["final_error_deg"]) < abs(terminal.moves[0]["final_error_deg"])
 
