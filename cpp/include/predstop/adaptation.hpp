@@ -232,7 +232,8 @@ struct BrakingFit {
 //! Learns the braking model from whole stops, per direction of motion. Capacity = braking
 //! samples kept per stop, the drive's choice: the learner's memory is 2·Capacity·sizeof(Scalar)
 //! (the samples' times and angles: 8 B per sample in float, 16 B in double; 1 s at 1 kHz in float
-//! = 8 KB) plus a fixed part of about 100 Scalars for both directions' beliefs and the last fit.
+//! = 8 KB) plus a fixed part of about 450 Scalars (1.8 KB in float: the fit's 6×6 work matrices,
+//! both directions' beliefs, the last fit).
 //! A stop longer than Capacity samples keeps its first Capacity (BrakingFit::dropped).
 template <class Scalar, int Capacity = 512>
 class BrakingLearner {
@@ -392,8 +393,9 @@ class BrakingLearner {
   //! direction, mean and spread. rest_angle is the final rest angle [rad] (NaN: not used).
   //! Returns the fit's status (TooFewSamples when the stop cannot tell anything: the belief
   //! stays). Not real-time, but bounded: at most `iterations` Levenberg–Marquardt steps of one
-  //! pass over the samples each (five exponentials per braking sample), no heap, < 1 KB of stack
-  //! in float (docs/embedded.md has the counts on a Cortex-M4F).
+  //! pass over the samples each (analytic Jacobian, the transient's exponential by recurrence),
+  //! no heap, < 1 KB of stack in float (bench/RESULTS.md: ≤ 0.62 M instructions on a Cortex-M4F
+  //! for stops of up to 242 samples, 848 B of stack).
   Status finish_stop(Scalar rest_angle) noexcept {
     if (!recording_) return Status::NotConfigured;
     recording_ = false;
