@@ -52,3 +52,5 @@ target_include_directories(predstop_drive_loop PRIVATE ${PREDSTOP_ROOT}/examples
 # The default chain (current observer, drive-aware stop, speed PI, brake monitor, identification
 # front end) on five replayed paper runs: its counts per call and sample, and its image size.
 predstop_m4f_image(predstop_fw_chain chain.cpp)
+# The braking learner alone (its finish_stop() measured per stop; its text and bss are its own).
+predstop_m4f_image(predstop_fw_learner learner.cpp)
