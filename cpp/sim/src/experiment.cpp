@@ -18,6 +18,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // mismatch sequences, seeds 1–60 pooled (moves 6–10 p99, constant / random speeds): no widening
 // 0.091 / 0.278°, 0.1: 0.100 / 0.238°, 0.2: 0.096 / 0.227° (spring-back fitted, 0.3 mrad).
 constexpr double kCommandPriorInertiaStep = 0.2;
+// The landing band takes the learned spread of a direction once it rests on this many stops
+// (the learner's scatter prior counts as 2): fewer leave it mostly the prior's [stops].
+constexpr int kLearnedScatterStops = 5;
 
 ExperimentConfig validated(const ExperimentConfig& config) {
   validate(config);
@@ -394,14 +397,26 @@ double Experiment::predicted_error_std(const MoveSetup& move,
   // stop carries the current observer's d̂ through the dead time: an acceleration the model does
   // not explain, taken as uncertain by its own size.
   const ControllerTraits& traits = controller_.traits();
-  if (traits.learns_braking && learner_.stops() > 0) u.model = learner_.covariance();
+  const int direction = move.direction < 0.0 ? -1 : 1;
+  const bool learned = traits.learns_braking && learner_.stops(direction) > 0;
+  if (learned) u.model = learner_.covariance(direction);
   if (traits.drive_aware) u.disturbance_std = std::abs(observer_.disturbance());
-  // (c) the stop-to-stop scatter of the actuation the controller believes: σ_a/a from the
-  // torque's through the brake's share of the deceleration, T_b/(T_b + T_c ± T_L)
-  const ControllerBelief& b = config_.belief;
-  u.spread.dead_time_std = b.dead_time_std_s;
-  u.spread.deceleration_rel_std = b.brake_torque_std * brake_share_of(move.predictive, move.direction);
-  u.spread.brake_lag_std = b.brake_lag_std_s;
+  // (c) the stop-to-stop scatter of the actuation: once this direction's spread rests on more
+  // stops than its prior counts as, the learned one (its delay τ_d + (a_b/a)·τ_b includes the
+  // lag's share); before, the one the controller believes, σ_a/a from the torque's through the
+  // brake's share of the deceleration, T_b/(T_b + T_c ± T_L).
+  const BrakingScatter<double> spread = learner_.scatter(direction);
+  if (learned && spread.stops >= kLearnedScatterStops) {
+    u.spread.dead_time_std = spread.dead_time_std;
+    u.spread.deceleration_rel_std = spread.deceleration_rel_std;
+    u.spread.brake_lag_std = 0.0;
+  } else {
+    const ControllerBelief& b = config_.belief;
+    u.spread.dead_time_std = b.dead_time_std_s;
+    u.spread.deceleration_rel_std =
+        b.brake_torque_std * brake_share_of(move.predictive, move.direction);
+    u.spread.brake_lag_std = b.brake_lag_std_s;
+  }
   return landing_error_std(s, u);
 }
 
