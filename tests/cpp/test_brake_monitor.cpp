@@ -1,8 +1,9 @@
 // Brake monitor (deceleration monitoring of an SS1 stop, IEC 61800-5-2): synthetic angles of a
 // stop whose brake delivers a share k of its torque, after the dead time and with the
 // first-order lag of kinematics.hpp. A healthy brake passes; a 30 % brake, a failed one or a load
-// that wins is a BrakeFault within dead time + lag + 20 ms, on exact angles and on the paper's
-// noisy 12-bit sensor.
+// that wins is a BrakeFault within dead time + lag + 20 ms on exact angles; on the paper's noisy
+// 12-bit sensor at 1 kHz and 250 Hz a 30 % brake is suspected within dead time + lag + 20 ms and
+// the fault confirmed later, while a healthy one is suspected now and then and never confirmed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +23,8 @@ using predstop::BrakeMonitorPhase;
 using predstop::Estimate;
 using predstop::Status;
 using predstop::kBrakeMonitorConfidence;
+using predstop::kBrakeMonitorFaultMargin;
+using predstop::kBrakeMonitorSuspicionMargin;
 
 constexpr double kTs = 1e-3;         // sample period [s]
 constexpr double kCommand = 0.1003;  // brake command instant t_c, between samples [s]
@@ -83,26 +86,33 @@ BrakeMonitorParams<Scalar> monitor_params(bool motor_braking = false) {
   p.dead_time = Scalar(kDead);
   p.brake_lag = Scalar(kLag);
   p.fraction = Scalar(0.68);
-  p.window = Scalar(0.0185);
+  p.window = Scalar(0.02);
   p.history = Scalar(0.04);
   p.rest_speed = Scalar(1e-3);
   p.motor_braking = motor_braking;
   return p;
 }
 
-//! Runs the monitor over the stop from t = 0 to 1 s with optional white angle noise [rad] and a
-//! 12-bit quantization; the speed it sees is exact. Returns the last check.
+//! What run() saw of the suspicion: its first instant (NaN without) [s].
+struct Seen {
+  double suspect_time = std::numeric_limits<double>::quiet_NaN();
+};
+
+//! Runs the monitor over the stop from t = 0 to 1 s, sampled every ts, with optional white angle
+//! noise [rad] and a 12-bit quantization; the speed it sees is exact. Returns the last check.
 template <class Scalar>
 BrakeCheck<Scalar> run(BrakeMonitor<Scalar>& m, const SyntheticStop& stop, double noise_rms = 0,
-                       unsigned seed = 1, bool quantize = false) {
+                       unsigned seed = 1, bool quantize = false, double ts = kTs,
+                       Seen* seen = nullptr) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const double lsb = 2.0 * kPi / 4096.0;
   const double rest_s = stop.rest();
   BrakeCheck<Scalar> last;
   bool armed = false;
-  for (int k = 0; k <= 1000; ++k) {
-    const double t = k * kTs;
+  const int samples = static_cast<int>(std::lround(1.0 / ts));
+  for (int k = 0; k <= samples; ++k) {
+    const double t = k * ts;
     if (!armed && t >= kCommand) {
       m.arm(Scalar(kCommand));
       armed = true;
@@ -112,6 +122,7 @@ BrakeCheck<Scalar> run(BrakeMonitor<Scalar>& m, const SyntheticStop& stop, doubl
     angle += 1.0 + noise_rms * noise(rng);  // 1 rad: away from 0
     if (quantize) angle = lsb * std::round(angle / lsb);
     last = m.update(Estimate<Scalar>{Scalar(t), Scalar(angle), Scalar(speed), Scalar(0)});
+    if (seen && last.suspected && std::isnan(seen->suspect_time)) seen->suspect_time = t;
     if (last.status != Status::Ok) break;
   }
   return last;
@@ -183,63 +194,123 @@ TYPED_TEST(BrakeMonitorTest, AFailedBrakeAndALoadThatWinsAreBrakeFaults) {
   }
 }
 
-TYPED_TEST(BrakeMonitorTest, OnThePapersNoisySensorAWeakBrakeIsCaughtInTimeAndAHealthyOneIsNot) {
-  using S = TypeParam;
-  // 0.05° rms white noise and a 12-bit quantization: ≈ 1 mrad rms per sample; the paper's
-  // friction (T_c/J = 4 rad/s², known): 44 rad/s² healthy, 16 at 30 %.
+//! Upper end of a count's one-sided 99.9 % band for `n` trials at a rate `p` (normal
+//! approximation, at least one: a rate of 0 still allows the design's ~1e-5).
+double count_bound(int n, double p) {
+  const double mean = n * p;
+  return std::max(1.0, mean + 3.1 * std::sqrt(mean * (1.0 - p)) + 0.5);
+}
+
+//! The paper's sensor (0.05° rms white noise and a 12-bit quantization, ≈ 1 mrad rms per
+//! sample) and friction (T_c/J = 4 rad/s², known): 44 rad/s² healthy, 16 at 30 %.
+template <class S>
+BrakeMonitorParams<S> papers_sensor_params() {
   const double noise = 0.05 * kPi / 180.0;
   const double lsb = 2.0 * kPi / 4096.0;
   auto p = monitor_params<S>();
   p.expected_deceleration = S(kDecel + 4.0);
   p.coast_deceleration = S(4.0);
   p.angle_noise = S(std::sqrt(noise * noise + lsb * lsb / 12.0));
-  int false_trips = 0;
-  int late = 0;
-  double latest = 0;
-  double sum = 0, sum2 = 0, std_sum = 0;
-  int n = 0;
-  int healthy_runs = 0;
-  for (unsigned seed = 1; seed <= 2000; ++seed) {
-    for (double accel : {0.0, 25.0}) {
+  return p;
+}
+
+TYPED_TEST(BrakeMonitorTest, OnThePapersSensorAWeakBrakeIsSuspectedInTimeAndConfirmedAHealthyOneNever) {
+  using S = TypeParam;
+  const double noise = 0.05 * kPi / 180.0;
+  const auto p = papers_sensor_params<S>();
+  // Per rate: the healthy stops' suspicion rate expected from the fit's σ at its first
+  // judgement with these 40 ms of history (σ ≈ 4 rad/s² at 1 kHz: 14/σ − k_s = 2 σ, 2.3 %; at
+  // 250 Hz σ ≈ 8–13 by the phase: ~40 %), at most.
+  struct Rate {
+    double ts;
+    int healthy;
+    int weak;
+    double suspicion;  // design rate of a healthy stop's (false) suspicion, at most
+  };
+  for (const Rate rate : {Rate{1e-3, 2000, 200, 0.025}, Rate{4e-3, 2000, 200, 0.45}}) {
+    int suspected = 0, confirmed = 0, weak_in_time = 0, weak_confirmed = 0, weak_late = 0;
+    double latest_confirmation = 0;
+    for (int i = 0; i < rate.healthy; ++i) {
+      const unsigned seed = 1 + static_cast<unsigned>(i);
       SyntheticStop healthy;
-      healthy.drive_accel = accel;
+      healthy.drive_accel = i % 2 ? 25.0 : 0.0;  // at cruise, or still on the start ramp
       healthy.friction = 4.0;
       BrakeMonitor<S> h;
       ASSERT_EQ(h.configure(p), Status::Ok);
-      false_trips += run(h, healthy, noise, seed, true).status != Status::Ok;
-      ++healthy_runs;
-      if (seed > 200) continue;
+      Seen seen;
+      const auto c = run(h, healthy, noise, seed, true, rate.ts, &seen);
+      suspected += !std::isnan(seen.suspect_time);
+      confirmed += c.status != Status::Ok;
+      if (i >= rate.weak) continue;
       SyntheticStop weak = healthy;
       weak.share = 0.3;
       BrakeMonitor<S> w;
       ASSERT_EQ(w.configure(p), Status::Ok);
-      const auto c = run(w, weak, noise, 1000 + seed, true);
-      ASSERT_EQ(c.status, Status::BrakeFault) << seed;
-      latest = std::max(latest, double(c.fault_time) - kCommand);
-      late += double(c.fault_time) > kDeadline + 1e-9;
-      std_sum += double(c.deceleration_std);
-      sum += double(c.measured_deceleration);
-      sum2 += double(c.measured_deceleration) * double(c.measured_deceleration);
-      ++n;
+      Seen weak_seen;
+      const auto d = run(w, weak, noise, 100000 + seed, true, rate.ts, &weak_seen);
+      weak_in_time += weak_seen.suspect_time <= kDeadline + 1e-9;
+      weak_late += std::isnan(weak_seen.suspect_time) || weak_seen.suspect_time > kDeadline + 1e-9;
+      if (d.status == Status::BrakeFault) {
+        ++weak_confirmed;
+        latest_confirmation = std::max(latest_confirmation, double(d.fault_time) - kCommand);
+        EXPECT_GE(double(d.fault_time) + 1e-6, weak_seen.suspect_time);  // acting comes first
+      }
     }
+    SCOPED_TRACE(rate.ts);
+    // A healthy brake is never confirmed faulty (4.5 σ at the first judgement: ~1e-5 a stop).
+    EXPECT_LE(confirmed, count_bound(rate.healthy, 1e-5) - 1.0);
+    // It is suspected at most at the design rate (its band for this many stops).
+    EXPECT_LE(suspected, count_bound(rate.healthy, rate.suspicion));
+    // A 30 % brake is suspected within τ_d + τ_b + 20 ms (missed with <= 2e-3 a stop) ...
+    EXPECT_LE(weak_late, count_bound(rate.weak, 2e-3) - 1.0);
+    EXPECT_EQ(weak_in_time + weak_late, rate.weak);
+    // ... and the fault is confirmed before the stop ends (156 ms at 16 rad/s² from 2.5 rad/s).
+    EXPECT_EQ(weak_confirmed, rate.weak);
+    EXPECT_LE(latest_confirmation, 0.1);
+    std::printf("%g Hz: healthy suspected %d / %d, confirmed %d; 30 %% brake suspected in time "
+                "%d / %d, confirmed %d, latest %.1f ms after the command\n",
+                1.0 / rate.ts, suspected, rate.healthy, confirmed, weak_in_time, rate.weak,
+                weak_confirmed, 1e3 * latest_confirmation);
   }
-  const double mean = sum / n;
-  const double sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
-  // The first judgement scatters by ≈ 4.4 rad/s² rms, 3.1 of them from the threshold on either
-  // side. A trip needs kBrakeMonitorFaultMargin = 1 σ more: a healthy stop is 4.2 σ from it
-  // (1e-5; the threshold alone tripped ~0.1 %, 4 in these 4000), a 30 % brake 2.2 σ past it
-  // (≈ 1.5 % are caught a sample or three after the deadline).
-  EXPECT_EQ(false_trips, 0);
-  EXPECT_LE(late, 8);
-  EXPECT_LE(latest, kDeadline - kCommand + 3 * kTs);
-  EXPECT_NEAR(mean, 4.0 + 0.3 * kDecel, 3.0 * sd / std::sqrt(double(n)) + 0.2);
-  // The fit's own σ_b (from angle_noise) is the scatter the judgements show.
-  EXPECT_NEAR(std_sum / n, sd, 0.15 * sd);
-  std::printf("noisy sensor: 30 %% brake measured %.1f ± %.1f rad/s² (true %.1f), %d of %d after "
-              "the deadline (%.1f ms), latest %.1f ms after the command; %d of %d healthy stops "
-              "tripped\n",
-              mean, sd, 4.0 + 0.3 * kDecel, late, n, 1e3 * (kDeadline - kCommand), 1e3 * latest,
-              false_trips, healthy_runs);
+}
+
+TYPED_TEST(BrakeMonitorTest, TheHealthySpreadWidensTheJudgementAndTheLagsShareFades) {
+  using S = TypeParam;
+  // A healthy brake at the edge of its torque scatter: 3 σ weak (91 % of its torque, 3 % σ).
+  auto plain = papers_sensor_params<S>();
+  plain.angle_noise = S(0);
+  auto spread = plain;
+  spread.deceleration_std = S(0.03 * kDecel);
+  spread.brake_lag_std = S(5e-4);
+  SyntheticStop edge;
+  edge.speed0 = 7.0;
+  edge.friction = 4.0;
+  edge.share = 0.91;
+  BrakeMonitor<S> m;
+  ASSERT_EQ(m.configure(spread), Status::Ok);
+  m.arm(S(kCommand));
+  const double rest_s = edge.rest();
+  double first_std = 0, last_std = 0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * kTs;
+    double angle = 0, speed = 0;
+    edge.at(t, rest_s, angle, speed);
+    const auto c = m.update(Estimate<S>{S(t), S(angle + 1.0), S(speed), S(0)});
+    ASSERT_EQ(c.status, Status::Ok) << t;
+    if (c.phase == BrakeMonitorPhase::Checking) {
+      if (first_std == 0) first_std = double(c.deceleration_std);
+      last_std = double(c.deceleration_std);
+    }
+    if (c.phase == BrakeMonitorPhase::Stopped) break;
+  }
+  // Noise-free: σ is the spread alone, √(σ_a² + (∂b̂/∂τ_b σ_τ)²); the lag's share fades as the
+  // samples pin the deceleration down, σ_a stays.
+  EXPECT_GT(first_std, 0.03 * kDecel * 1.05);
+  EXPECT_LT(last_std, first_std);
+  EXPECT_GE(last_std, 0.03 * kDecel * (1.0 - 1e-4));
+  BrakeMonitor<S> unwidened;
+  ASSERT_EQ(unwidened.configure(plain), Status::Ok);
+  EXPECT_EQ(run(unwidened, edge).status, Status::Ok);  // 0.91 share: above the threshold anyway
 }
 
 TYPED_TEST(BrakeMonitorTest, FrictionCountsAndAStopBeforeTheFirstJudgementPasses) {
@@ -321,8 +392,10 @@ TYPED_TEST(BrakeMonitorTest, NothingIsJudgedBeforeArmingOrBeforeDeadTimeLagAndWi
     ASSERT_EQ(c.status, Status::Ok);
     ASSERT_EQ(c.phase, BrakeMonitorPhase::Idle);
   }
-  m.arm(S(0.1));
-  for (int k = 100; k <= 143; ++k) {  // up to t_c + τ_d + τ_b + T_w: still accelerating, no fault
+  m.arm(S(0.1003));
+  // Up to the sample before the last one at or before t_c + τ_d + τ_b + T_w = 0.1453 s: still
+  // accelerating, nothing judged.
+  for (int k = 100; k <= 144; ++k) {
     const double w = 1.0 + k * 0.1;
     angle += w * kTs;
     const auto c = m.update({S(k * kTs), S(angle), S(w), S(0)});
@@ -330,8 +403,9 @@ TYPED_TEST(BrakeMonitorTest, NothingIsJudgedBeforeArmingOrBeforeDeadTimeLagAndWi
     ASSERT_EQ(c.phase, BrakeMonitorPhase::Waiting) << k;
   }
   // The first judgement: a shaft that keeps accelerating has no brake at all.
-  const double w = 1.0 + 144 * 0.1;
-  const auto c = m.update({S(0.144), S(angle + w * kTs), S(w), S(0)});
+  const double w = 1.0 + 145 * 0.1;
+  const auto c = m.update({S(0.145), S(angle + w * kTs), S(w), S(0)});
+  EXPECT_TRUE(c.suspected);
   EXPECT_EQ(c.status, Status::BrakeFault);
   EXPECT_LT(double(c.measured_deceleration), 0.0);
   m.reset();
@@ -415,6 +489,9 @@ TYPED_TEST(BrakeMonitorTest, RejectsInvalidParametersNamingTheField) {
   check([](auto& p) { p.history = S(-1e-3); }, Status::InvalidMonitorHistory, "history");
   check([&](auto& p) { p.angle_noise = inf; }, Status::InvalidAngleNoise, "angle_noise");
   check([](auto& p) { p.rest_speed = S(-1); }, Status::InvalidRestSpeed, "rest_speed");
+  check([](auto& p) { p.deceleration_std = S(-1); }, Status::InvalidMonitorSpread,
+        "deceleration_std");
+  check([&](auto& p) { p.brake_lag_std = inf; }, Status::InvalidMonitorSpread, "deceleration_std");
   EXPECT_STRNE(predstop::status_message(Status::BrakeFault), "unknown status");
 }
 

@@ -37,6 +37,7 @@ TEST(Status, ExistingNumbersAreKept) {
   EXPECT_EQ(value(Status::InvalidIterations), 68);
   EXPECT_EQ(value(Status::InvalidMinSamples), 69);
   EXPECT_EQ(value(Status::InvalidBrakeShare), 70);
+  EXPECT_EQ(value(Status::InvalidMonitorSpread), 71);
 }
 
 TEST(Status, EveryStatusHasAMessageAUniqueNameAndItsField) {

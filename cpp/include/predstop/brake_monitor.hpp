@@ -13,15 +13,29 @@
 //!
 //! a_c the known coasting deceleration (friction ± load). The monitor fits (θ0, ω0, c, b) by
 //! least squares to the measured angles from `history` before t_c on — the matched filter of a
-//! white angle noise, far less noisy than differences of a speed estimate — and from
-//! t_c + τ_d + τ_b + T_w on (and, given the angle noise, once the fit is precise enough)
-//! requires the measured deceleration a_c + b̂ to be at least fraction × a_e, the expected
-//! one (with angle_noise > 0: not below it by more than kBrakeMonitorFaultMargin·σ_b, so that
-//! only a fit that is sure of a weak brake trips); otherwise it latches Status::BrakeFault and, if configured,
-//! asks the drive for motor braking torque. Judging ends (phase Stopped, the stop passed) when
-//! the fitted speed says the shaft is within two samples of rest, or the estimated speed is at
-//! rest: samples of a shaft at rest do not fit the model. A stop that ends before the first
-//! judgement is not judged. Detection takes τ_d + τ_b + T_w (+ one sample).
+//! white angle noise, far less noisy than differences of a speed estimate — and judges the
+//! measured deceleration a_c + b̂ against the threshold a_r = fraction × a_e (a_e the expected
+//! one) with its standard deviation σ (the fit's σ_b from the angle noise, widened by the healthy
+//! brake's stop-to-stop spread: below). It acts before it declares (IEC 61800-5-2 SS1 wants the
+//! reaction early, a false fault stops a healthy machine):
+//!
+//!   suspicion  from the last sample at or before t_c + τ_d + τ_b + T_w on, every sample:
+//!              a_c + b̂ − k_s·σ < a_r (the fit cannot yet rule out a weak brake). Latched until
+//!              the fit is precise (below) and the deceleration is again k_s·σ above a_r. It
+//!              asks for the safe reaction (motor braking, if configured); it is no fault.
+//!   fault      once the fit is precise enough, k_p·σ <= a_e − a_r (a healthy brake that far
+//!              from the threshold), every sample: a_c + b̂ + k_f·σ < a_r (the fit is sure of a
+//!              weak brake): Status::BrakeFault, latched.
+//!
+//! (k_s, k_p, k_f = kBrakeMonitorSuspicionMargin, kBrakeMonitorConfidence,
+//! kBrakeMonitorFaultMargin; without angle noise σ = 0 and both judge a_c + b̂ < a_r at once.)
+//! σ² = σ_b² + σ_a² + (∂b̂/∂τ_b·σ_τ)²: σ_a the spread of a healthy brake's deceleration from
+//! stop to stop, σ_τ that of its lag, whose effect on the fit the fit itself gives (the
+//! regression of b·∂G/∂τ_b on the regressors: large right after the onset, fading with the
+//! samples). Judging ends (phase Stopped, the stop passed) when the fitted speed says the shaft
+//! is within two samples of rest, or the estimated speed is at rest: samples of a shaft at rest do
+//! not fit the model. A stop that ends before the first judgement is not judged. Suspicion comes
+//! within τ_d + τ_b + T_w of t_c, whatever the sample period; the fault when the fit is sure.
 
 #include <Eigen/Dense>
 #include <array>
@@ -44,29 +58,40 @@ struct BrakeMonitorParams {
   Scalar dead_time{Scalar(0.02)};   //!< τ_d, command-to-brake (and bridge-off) dead time [s]
   Scalar brake_lag{0};              //!< τ_b, first-order brake torque lag [s]
   Scalar fraction{Scalar(0.5)};     //!< required share of the expected deceleration, in (0, 1]
-  //! T_w, how long the brake acts at full torque before the first judgement [s]
+  //! T_w: the first judgement is at the last sample at or before t_c + τ_d + τ_b + T_w [s]
   Scalar window{Scalar(0.02)};
   //! how far before t_c the fit reaches back, at most kBrakeMonitorHistory samples [s]
   Scalar history{Scalar(0.02)};
-  //! σ_θ, rms noise of the angle samples [rad]; > 0 holds each judgement until the fit's
-  //! standard deviation σ_b satisfies kBrakeMonitorConfidence·σ_b <= (1 − fraction)·a_e (a
-  //! healthy brake that far from the threshold); 0 judges from τ_d + τ_b + T_w on
+  //! σ_θ, rms noise of the angle samples [rad]; > 0 gives the fit's standard deviation σ_b,
+  //! which holds the fault until kBrakeMonitorConfidence·σ <= (1 − fraction)·a_e; 0 judges
+  //! the fitted deceleration alone
   Scalar angle_noise{0};
+  //! σ_a, stop-to-stop standard deviation of a healthy brake's deceleration about a_e [rad/s²]
+  Scalar deceleration_std{0};
+  //! σ_τ, stop-to-stop standard deviation of the brake lag about τ_b [s]
+  Scalar brake_lag_std{0};
   Scalar rest_speed{Scalar(1e-3)};  //!< |ω̂| at or below which the stop is complete [rad/s]
-  bool motor_braking{false};        //!< on a BrakeFault, ask the drive for motor braking torque
+  //! while suspected and on a BrakeFault, ask the drive for motor braking torque
+  bool motor_braking{false};
 };
 
 //! Samples kept from before the command for the fit (history / Ts, capped here).
 inline constexpr std::size_t kBrakeMonitorHistory = 64;
-//! Standard deviations of the fit between a healthy brake and the threshold before a judgement
+//! Standard deviations σ between a healthy brake and the threshold before the fault is judged
 //! (with angle_noise > 0).
-inline constexpr double kBrakeMonitorConfidence = 2.5;
-//! Standard deviations by which a judged deceleration must fall below the threshold to trip
-//! (with angle_noise > 0). A healthy brake's fit is then ≥ 2.5 + 1 σ from tripping at its first
-//! judgement (≤ 2e-4; on `paper`, σ ≈ 4.4 rad/s², 4.2 σ: 1e-5), where the threshold alone
-//! (0 here) tripped 12 healthy stops in 10⁴; a 30 % brake is ~2.2 σ past it then, and the next
-//! samples' narrower fit catches the rest.
-inline constexpr double kBrakeMonitorFaultMargin = 1.0;
+inline constexpr double kBrakeMonitorConfidence = 3.0;
+//! Standard deviations by which a judged deceleration must fall below the threshold to be a
+//! fault. A healthy brake's fit is then ≥ 3 + 1.5 = 4.5 σ from it at its first judgement (3.4e-6
+//! a sample), where 2.5 + 1 tripped 2 healthy envelope stops in 9600 at 250 Hz (docs/reliability.md);
+//! a 30 % brake on `paper` is ~1.5 σ past it then, and the next samples' narrower fit catches the
+//! rest.
+inline constexpr double kBrakeMonitorFaultMargin = 1.5;
+//! Standard deviations within which a deceleration above the threshold is still suspected: the
+//! fit must be that sure of a healthy brake, or the drive reacts. At 250 Hz on `paper` the fit's
+//! σ at τ_d + τ_b + 20 ms is 5.5–10 rad/s² (by the sample's phase), the threshold 14 from a
+//! healthy and from a 30 % brake: a 30 % brake is missed with ≤ 2e-3 (2.9 σ), a healthy one
+//! suspected in about a third of the stops; at 1 kHz (σ ≈ 3.2) in ~2e-3.
+inline constexpr double kBrakeMonitorSuspicionMargin = 1.5;
 
 template <class Scalar>
 inline Status validate(const BrakeMonitorParams<Scalar>& p) noexcept {
@@ -80,6 +105,9 @@ inline Status validate(const BrakeMonitorParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.window)) return Status::InvalidMonitorWindow;
   if (!detail::finite_non_negative(p.history)) return Status::InvalidMonitorHistory;
   if (!detail::finite_non_negative(p.angle_noise)) return Status::InvalidAngleNoise;
+  if (!detail::finite_non_negative(p.deceleration_std) ||
+      !detail::finite_non_negative(p.brake_lag_std))
+    return Status::InvalidMonitorSpread;
   if (!detail::finite_non_negative(p.rest_speed)) return Status::InvalidRestSpeed;
   return Status::Ok;
 }
@@ -87,8 +115,8 @@ inline Status validate(const BrakeMonitorParams<Scalar>& p) noexcept {
 //! Phase of the brake monitor.
 enum class BrakeMonitorPhase : std::uint8_t {
   Idle = 0,  //!< no brake command yet (arm() not called)
-  Waiting,   //!< before the first judgement: the fit collects samples
-  Checking,  //!< judging the fitted deceleration sample by sample
+  Waiting,   //!< the fit collects samples; from the first judgement on it may suspect
+  Checking,  //!< the fit is precise: judging suspicion and fault sample by sample
   Stopped,   //!< the shaft came to rest: the stop passed
   Fault,     //!< latched: BrakeFault, or a sample the monitor cannot judge
 };
@@ -100,12 +128,17 @@ struct BrakeCheck {
   //! cannot be judged (latched too: the stop is not known to be safe).
   Status status{Status::Ok};
   BrakeMonitorPhase phase{BrakeMonitorPhase::Idle};
+  //! the fit suspects a weak brake (a_c + b̂ − k_s·σ below the threshold): no fault, the drive
+  //! may react; cleared once the fit is precise and sure of the brake, and when the stop ends
+  bool suspected{false};
   bool motor_braking{false};         //!< ask the drive for braking torque against `direction`
   Scalar direction{0};               //!< direction of the motion being stopped (±1; 0 unknown)
   Scalar measured_deceleration{0};   //!< a_c + b̂ along the motion, last judgement [rad/s²]
   Scalar required_deceleration{0};   //!< fraction × a_e [rad/s²]
-  Scalar deceleration_std{0};        //!< σ_b of measured_deceleration (angle_noise > 0) [rad/s²]
+  //! σ of measured_deceleration: the fit's (angle_noise > 0) and the healthy spread [rad/s²]
+  Scalar deceleration_std{0};
   Scalar fitted_speed{0};            //!< speed along the motion of the fit, last judgement [rad/s]
+  Time<Scalar> suspect_time{};       //!< sample instant the last suspicion began [s]
   Time<Scalar> fault_time{};         //!< sample instant the fault was detected [s]
 };
 
@@ -164,14 +197,13 @@ class BrakeMonitor {
       remember(est.time, est.angle);
       return check_;
     }
-    if (std::abs(est.speed) <= params_.rest_speed) {
-      check_.phase = BrakeMonitorPhase::Stopped;
-      return check_;
-    }
+    if (std::abs(est.speed) <= params_.rest_speed) return stopped();
     if (!fit_open_) open_fit(est.speed);
     add(est.time, est.angle);
     const Scalar u = elapsed<Scalar>(est.time, command_time_);
-    if (u < params_.dead_time + params_.brake_lag + params_.window) return check_;
+    // The first judgement: the last sample at or before τ_d + τ_b + T_w (the next one is later).
+    const Scalar first = params_.dead_time + params_.brake_lag + params_.window;
+    if (u < first && !(dt > Scalar(0) && u + dt > first)) return check_;
     Scalar decel = 0;
     Scalar speed = 0;
     Scalar deviation = 0;
@@ -181,18 +213,23 @@ class BrakeMonitor {
     check_.fitted_speed = speed;
     // Within two samples of rest by the fit: later samples of a shaft at rest do not fit.
     const Scalar ending = Scalar(2) * dt * (decel > Scalar(0) ? decel : Scalar(0));
-    if (speed <= ending) {
-      check_.phase = BrakeMonitorPhase::Stopped;
-      return check_;
+    if (speed <= ending) return stopped();
+    const Scalar required = check_.required_deceleration;
+    // Precise enough to tell a healthy brake from the threshold: the fault may be judged.
+    const bool precise = Scalar(kBrakeMonitorConfidence) * deviation <=
+                         params_.expected_deceleration - required;
+    if (decel - Scalar(kBrakeMonitorSuspicionMargin) * deviation < required)
+      suspect(est.time);
+    else if (precise)
+      check_.suspected = false;
+    if (precise) {
+      check_.phase = BrakeMonitorPhase::Checking;
+      if (decel + Scalar(kBrakeMonitorFaultMargin) * deviation < required) {
+        suspect(est.time);
+        latch(Status::BrakeFault, est.time);
+      }
     }
-    // Not yet precise enough to tell a healthy brake from the threshold: the next sample.
-    const Scalar margin = params_.expected_deceleration - check_.required_deceleration;
-    if (Scalar(kBrakeMonitorConfidence) * deviation > margin) return check_;
-    check_.phase = BrakeMonitorPhase::Checking;
-    if (decel + Scalar(kBrakeMonitorFaultMargin) * deviation < check_.required_deceleration) {
-      latch(Status::BrakeFault, est.time);
-      check_.motor_braking = params_.motor_braking;
-    }
+    check_.motor_braking = params_.motor_braking && check_.suspected;
     return check_;
   }
 
@@ -206,6 +243,19 @@ class BrakeMonitor {
   using Matrix = Eigen::Matrix<Scalar, kFit, kFit>;
   using Vector = Eigen::Matrix<Scalar, kFit, 1>;
 
+  //! The stop passed: nothing left to react to (a suspicion's time stays in suspect_time).
+  const BrakeCheck<Scalar>& stopped() noexcept {
+    check_.phase = BrakeMonitorPhase::Stopped;
+    check_.suspected = false;
+    check_.motor_braking = false;
+    return check_;
+  }
+
+  void suspect(Time<Scalar> t) noexcept {
+    if (!check_.suspected) check_.suspect_time = t;
+    check_.suspected = true;
+  }
+
   void remember(Time<Scalar> t, Scalar angle) noexcept {
     history_time_[history_next_] = t;
     history_angle_[history_next_] = angle;
@@ -216,6 +266,7 @@ class BrakeMonitor {
   void clear_fit() noexcept {
     normal_.setZero();
     moment_.setZero();
+    lag_moment_.setZero();
     reference_angle_ = Scalar(0);
     samples_ = 0;
   }
@@ -258,11 +309,21 @@ class BrakeMonitor {
     const Vector x = regressors(u);
     normal_.noalias() += x * x.transpose();
     moment_.noalias() += x * y;
+    if (params_.brake_lag_std > Scalar(0)) lag_moment_.noalias() += x * lag_sensitivity(s);
     ++samples_;
   }
 
-  //! Least squares of the samples so far: the deceleration a_c + b̂, its standard deviation
-  //! σ_θ·√((XᵀX)⁻¹)_bb and the fitted speed at u.
+  //! ∂(d·θ)/∂τ_b of a healthy brake at s: −b_e·∂G/∂τ_b, b_e = a_e − a_c [rad/s].
+  Scalar lag_sensitivity(Scalar s) const noexcept {
+    const Scalar lag = params_.brake_lag;
+    const Scalar b = params_.expected_deceleration - params_.coast_deceleration;
+    if (!(lag > Scalar(0))) return b * s;  // ∂G/∂τ_b = −s at τ_b = 0
+    const Scalar e = std::exp(-s / lag);
+    return -b * (-s + Scalar(2) * lag * (Scalar(1) - e) - s * e);
+  }
+
+  //! Least squares of the samples so far: the deceleration a_c + b̂, its standard deviation σ
+  //! (σ_θ·√((XᵀX)⁻¹)_bb, σ_a and the lag's share, in quadrature) and the fitted speed at u.
   bool solve(Scalar u, Scalar& decel, Scalar& speed, Scalar& deviation) const noexcept {
     Matrix a = normal_;
     // A faint prior c ≈ 0 keeps the fit posed without samples before the bridge goes off.
@@ -270,12 +331,18 @@ class BrakeMonitor {
     const Eigen::LDLT<Matrix> ldlt(a);
     const Vector p = ldlt.solve(moment_);
     const Scalar t2 = scale_ * scale_;
-    deviation = Scalar(0);
+    Scalar variance = params_.deceleration_std * params_.deceleration_std;
     if (params_.angle_noise > Scalar(0)) {
       const Vector unit = Vector::Unit(3);
       const Scalar var = ldlt.solve(unit)(3);
-      deviation = params_.angle_noise * std::sqrt(var > Scalar(0) ? var : Scalar(0)) / t2;
+      const Scalar fit = params_.angle_noise * std::sqrt(var > Scalar(0) ? var : Scalar(0)) / t2;
+      variance += fit * fit;
     }
+    if (params_.brake_lag_std > Scalar(0)) {  // b̂'s shift per unit of lag error, times σ_τ
+      const Scalar shift = ldlt.solve(lag_moment_)(3) / t2 * params_.brake_lag_std;
+      variance += shift * shift;
+    }
+    deviation = std::sqrt(variance);
     const Scalar omega0 = p(1) / scale_;
     const Scalar c = p(2) / t2;
     const Scalar b = p(3) / t2;
@@ -307,6 +374,7 @@ class BrakeMonitor {
   std::size_t history_next_{0};
   Matrix normal_{Matrix::Zero()};  // Σ x·xᵀ
   Vector moment_{Vector::Zero()};  // Σ x·y
+  Vector lag_moment_{Vector::Zero()};  // Σ x·∂y/∂τ_b (brake_lag_std > 0)
   long samples_{0};
   bool has_sample_{false};
   bool fit_open_{false};

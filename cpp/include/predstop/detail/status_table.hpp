@@ -170,5 +170,7 @@
     "min_samples: must be >= 6")                                                                   \
   X(InvalidBrakeShare, invalid_brake_share, "brake_share",                                         \
     "brake_share: must be in [0, 1]")                                                              \
+  X(InvalidMonitorSpread, invalid_monitor_spread, "deceleration_std",                              \
+    "deceleration_std/brake_lag_std: must be finite and >= 0")                                     \
   /* new rows go above this line */
 // clang-format on
