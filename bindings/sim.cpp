@@ -75,6 +75,7 @@ py::dict result_dict(const ps::Result& r) {
   d["fault_time_s"] = r.fault_time_s;
   d["fault_decoder_flags"] = r.fault_decoder_flags;
   d["fault_status"] = r.fault_status;
+  d["brake_suspect_time_s"] = r.brake_suspect_time_s;
   d["brake_fault_time_s"] = r.brake_fault_time_s;
   d["brake_measured_deceleration_rad_s2"] = r.brake_measured_deceleration_rad_s2;
   d["brake_required_deceleration_rad_s2"] = r.brake_required_deceleration_rad_s2;
@@ -102,6 +103,8 @@ py::dict result_dict(const ps::Result& r) {
     x["final_error_rad"] = mv.final_error_rad;
     x["at_rest"] = mv.at_rest;
     x["fault_time_s"] = mv.fault_time_s;
+    x["brake_suspect_time_s"] = mv.brake_suspect_time_s;
+    x["brake_fault_time_s"] = mv.brake_fault_time_s;
     x["fault_status"] = mv.fault_status;
     x["belief"] = mv.belief;
     x["aim_offset_rad"] = mv.aim_offset_rad;
@@ -412,7 +415,8 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("monitor", &BS::monitor, "monitoring on or off")
       .def_readwrite("fraction", &BS::fraction, "required share of the expected deceleration [1]")
       .def_readwrite("window_s", &BS::window_s,
-                     "how long the brake acts at full torque before the first judgement [s]")
+                     "the first judgement is at the last sample at or before actuation + lag + "
+                     "window [s]")
       .def_readwrite("bandwidth_rad_s", &BS::bandwidth_rad_s,
                      "bandwidth of the safety channel's speed estimate [rad/s]")
       .def_readwrite("history_s", &BS::history_s,
@@ -422,7 +426,8 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("rest_speed_rad_s", &BS::rest_speed_rad_s,
                      "|ω̂| at or below which the stop is complete [rad/s]")
       .def_readwrite("motor_braking_nm", &BS::motor_braking_nm,
-                     "motor braking torque on a BRAKE_FAULT [N·m]; 0 = off");
+                     "motor braking torque while the brake is suspected and on a BRAKE_FAULT "
+                     "[N·m]; 0 = off");
   using MS = ps::MoveSequenceParams;
   py::class_<MS> ms(m, "MoveSequenceParams",
                     "a run as N consecutive moves, each from rest where the previous ended; the "
@@ -574,11 +579,11 @@ void bind_experiment(py::module_& m) {
           "command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, "
           "stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, "
           "brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, "
-          "brake_fault_time_s, brake_measured_deceleration_rad_s2, "
+          "brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, "
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, "
+          "overshoot_rad, final_error_rad, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")
       .def_property_readonly("config", &ps::Experiment::config,

@@ -1,7 +1,9 @@
 // The engine's brake supervision (SS1 deceleration monitoring, brake_supervision.hpp) on `paper`:
-// a healthy brake never trips it, a brake at 30 % of its torque is a BrakeFault within dead time
-// + lag + 20 ms of the fire instant, motor braking still stops the shaft, a brake that does not
-// engage without motor braking leaves the shaft running, and a lost sensor is no BrakeFault.
+// a healthy brake never trips it, a brake at 30 % of its torque is suspected within dead time +
+// lag + 20 ms of the fire instant and a confirmed BrakeFault soon after, motor braking (from the
+// suspicion) still stops the shaft, a healthy brake's false suspicion at 250 Hz is cleared and
+// the stop ends `stopped`, a brake that does not engage without motor braking leaves the shaft
+// running, and a lost sensor is no BrakeFault.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -82,28 +84,37 @@ TEST(BrakeSupervision, ABrakeAtThirtyPercentIsABrakeFaultWithinDeadTimeLagAnd20m
     ASSERT_TRUE(std::isfinite(r.brake_fault_time_s)) << seed;
     EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s, kDetectionBound + 1e-9) << seed;
   }
-  // With the paper's sensor noise: the fit's first judgement (σ ≈ 4.4 rad/s², 3.1 σ from the
-  // threshold) catches every one of these (1000 of 1000 seeds in `predstop sweep`).
+  // With the paper's sensor noise: the suspicion at the fit's first judgement (the last sample
+  // within dead time + lag + 20 ms; a 30 % brake is missed with ~1e-5 at 1 kHz) acts on every
+  // one of these; the fault is confirmed once the fit is sure, a few samples later.
   constexpr int kSeeds = 30;
-  double latest = 0.0;
+  double latest = 0.0, latest_fault = 0.0;
   int within = 0;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const ps::Result r = run(weak_brake(0.3), seed);
+    ASSERT_TRUE(std::isfinite(r.brake_suspect_time_s)) << seed;
     ASSERT_TRUE(std::isfinite(r.brake_fault_time_s)) << seed;
     EXPECT_EQ(r.fault_status, Status::BrakeFault);
     EXPECT_DOUBLE_EQ(r.fault_time_s, r.brake_fault_time_s);
     EXPECT_EQ(r.fault_decoder_flags, 0u);
-    const double after = r.brake_fault_time_s - r.brake_fire_time_s;
+    const double after = r.brake_suspect_time_s - r.brake_fire_time_s;
+    const double confirmed = r.brake_fault_time_s - r.brake_fire_time_s;
     EXPECT_GE(after, ps::paper::dead_time_s + ps::paper::brake_lag_s) << seed;
-    EXPECT_LE(after, kDetectionBound + 2e-3 + 1e-9) << seed;
+    EXPECT_GE(confirmed, after) << seed;
+    EXPECT_LE(confirmed, kDetectionBound + 0.015) << seed;
     EXPECT_LT(r.brake_measured_deceleration_rad_s2, r.brake_required_deceleration_rad_s2);
     EXPECT_TRUE(std::isnan(r.motor_braking_time_s));  // motor braking off on `paper`
+    ASSERT_EQ(r.moves.size(), 1u);
+    EXPECT_DOUBLE_EQ(r.moves[0].brake_suspect_time_s, r.brake_suspect_time_s);
+    EXPECT_DOUBLE_EQ(r.moves[0].brake_fault_time_s, r.brake_fault_time_s);
     latest = std::max(latest, after);
+    latest_fault = std::max(latest_fault, confirmed);
     within += after <= kDetectionBound + 1e-9;
   }
   EXPECT_EQ(within, kSeeds);
-  std::printf("30 %% brake: %d of %d detected within %.0f ms of the fire instant, latest %.1f ms\n",
-              within, kSeeds, kDetectionBound * 1e3, latest * 1e3);
+  std::printf("30 %% brake: %d of %d suspected within %.0f ms of the fire instant, latest %.1f ms; "
+              "confirmed by %.1f ms\n",
+              within, kSeeds, kDetectionBound * 1e3, latest * 1e3, latest_fault * 1e3);
 }
 
 TEST(BrakeSupervision, MotorBrakingStopsTheShaftWhenTheBrakeIsWeakOrDead) {
@@ -112,11 +123,12 @@ TEST(BrakeSupervision, MotorBrakingStopsTheShaftWhenTheBrakeIsWeakOrDead) {
       const ps::Result r = run(weak_brake(share, ps::paper::brake_torque_nm), seed);
       ASSERT_TRUE(std::isfinite(r.brake_fault_time_s)) << share << " " << seed;
       EXPECT_EQ(r.fault_status, Status::BrakeFault);
-      EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s,
-                kDetectionBound + 2e-3 + 1e-9);
-      // The bridge is back on from the detecting sample, driving against the motion.
+      EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s, kDetectionBound + 0.015);
+      // The bridge is back on from the suspecting sample, driving against the motion; the
+      // motor's own travel taken off, the fit still confirms the weak brake.
       ASSERT_TRUE(std::isfinite(r.motor_braking_time_s));
-      EXPECT_DOUBLE_EQ(r.motor_braking_time_s, r.brake_fault_time_s);
+      EXPECT_DOUBLE_EQ(r.motor_braking_time_s, r.brake_suspect_time_s);
+      EXPECT_LE(r.brake_suspect_time_s - r.brake_fire_time_s, kDetectionBound + 1e-9);
       const auto k = static_cast<std::size_t>(std::lround(r.motor_braking_time_s / 1e-3));
       EXPECT_LT(r.voltage_v[k], 0.0);
       EXPECT_TRUE(r.settled) << share << " " << seed;
@@ -134,6 +146,34 @@ TEST(BrakeSupervision, MotorBrakingStopsTheShaftWhenTheBrakeIsWeakOrDead) {
   }
 }
 
+TEST(BrakeSupervision, AFalseSuspicionAt250HzIsClearedAndTheStopEndsStopped) {
+  // At 250 Hz the fit at dead time + lag + 20 ms cannot tell a healthy brake from a weak one
+  // (σ 5.5–10 rad/s²): about a third of healthy stops are suspected, with motor braking the
+  // bridge comes on, and once the fit is sure of the brake the motor lets go; no BrakeFault.
+  int suspected = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    ps::ExperimentConfig c = weak_brake(1.0, ps::paper::brake_torque_nm);
+    c.simulation.sample_period_s = 4e-3;
+    const ps::Result r = run(c, seed);
+    EXPECT_TRUE(std::isnan(r.brake_fault_time_s)) << seed;
+    EXPECT_EQ(r.fault_status, Status::Ok) << seed;
+    EXPECT_TRUE(r.settled) << seed;
+    EXPECT_EQ(std::isfinite(r.brake_suspect_time_s), std::isfinite(r.motor_braking_time_s)) << seed;
+    if (!std::isfinite(r.brake_suspect_time_s)) continue;
+    ++suspected;
+    EXPECT_LE(r.brake_suspect_time_s - r.brake_fire_time_s, kDetectionBound + 1e-9) << seed;
+    // The motor's share ended while the shaft still moved: the brake stopped it.
+    const auto k = static_cast<std::size_t>(std::lround(r.motor_braking_time_s / 4e-3));
+    std::size_t released = k;
+    while (released < r.voltage_v.size() && r.voltage_v[released] < 0.0) ++released;
+    ASSERT_LT(released, r.voltage_v.size());
+    EXPECT_GT(std::abs(r.omega_rad_s[released]), 0.1) << seed;
+  }
+  EXPECT_GE(suspected, 1);  // the clearing was exercised (seeds chosen, fixed)
+  std::printf("250 Hz, motor braking on: %d of 12 healthy stops suspected, none confirmed\n",
+              suspected);
+}
+
 TEST(BrakeSupervision, ADeadBrakeWithoutMotorBrakingLeavesTheShaftRunning) {
   ps::ExperimentConfig c = weak_brake(0.0);
   c.plant.coulomb_torque_nm = 0.0;  // only the viscous drag is left to stop it
@@ -141,8 +181,8 @@ TEST(BrakeSupervision, ADeadBrakeWithoutMotorBrakingLeavesTheShaftRunning) {
   const ps::Result r = run(c);
   ASSERT_TRUE(std::isfinite(r.brake_fault_time_s));
   EXPECT_EQ(r.fault_status, Status::BrakeFault);
-  EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s,
-            kDetectionBound + 2e-3 + 1e-9);
+  EXPECT_LE(r.brake_suspect_time_s - r.brake_fire_time_s, kDetectionBound + 1e-9);
+  EXPECT_LE(r.brake_fault_time_s - r.brake_fire_time_s, kDetectionBound + 2e-3 + 1e-9);
   EXPECT_FALSE(r.settled);
   EXPECT_TRUE(std::isnan(r.final_error_rad));
   EXPECT_GT(std::abs(r.omega_rad_s.back()), 1.0);
@@ -176,7 +216,7 @@ TEST(BrakeSupervision, BadParametersNameTheField) {
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.fraction = 1.5; }),
             "brake_monitor.fraction: must be in (0, 1] [1]");
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.window_s = -1.0; }),
-            "brake_monitor.window_s: must be finite and > 0 [s]");
+            "brake_monitor.window_s: must be finite and > the angle's measurement latency [s]");
   EXPECT_EQ(config_error([](ps::ExperimentConfig& c) { c.brake_monitor.bandwidth_rad_s = 0.0; }),
             "brake_monitor.bandwidth_rad_s: must be finite and > 0 [rad/s]");
   // Above the observer's bound 0.5/Ts it is limited there, not refused.

@@ -33,8 +33,11 @@ BrakeMonitorParams<double> core_monitor_params(const BrakeSupervisionParams& p,
   m.brake_lag = e.brake_lag_s;
   m.history = p.history_s;
   m.angle_noise = e.angle_noise_rad;
+  m.deceleration_std = e.deceleration_std_rad_s2;
+  m.brake_lag_std = e.brake_lag_std_s;
   m.fraction = p.fraction;
-  m.window = p.window_s;
+  // In the drive's time: the judgement of the sample measured latency ago.
+  m.window = p.window_s - e.latency_s;
   m.rest_speed = p.rest_speed_rad_s;
   m.motor_braking = p.motor_braking_nm > 0.0;
   return m;
@@ -64,9 +67,12 @@ void validate(const BrakeSupervisionParams& p, const BrakeExpectation& e,
     case Status::InvalidBrakeLag: check::fail(prefix, "brake_lag", "must be finite and >= 0 [s]");
     case Status::InvalidBrakeFraction: check::fail(prefix, "fraction", "must be in (0, 1] [1]");
     case Status::InvalidMonitorWindow:
-      check::fail(prefix, "window_s", "must be finite and > 0 [s]");
+      check::fail(prefix, "window_s", "must be finite and > the angle's measurement latency [s]");
     case Status::InvalidRestSpeed:
       check::fail(prefix, "rest_speed_rad_s", "must be finite and >= 0 [rad/s]");
+    case Status::InvalidMonitorSpread:
+      check::fail(prefix, "deceleration_std",
+                  "the healthy brake's spread (actuation scatter) must be finite and >= 0");
     default: throw ConfigError(prefix, s);
   }
 }
@@ -76,6 +82,7 @@ void BrakeSupervision::configure(const BrakeSupervisionParams& params,
   validate(params, expectation);
   params_ = params;
   latency_s_ = expectation.latency_s;
+  inertia_kgm2_ = expectation.inertia_kgm2;
   if (!params_.monitor) return;
   // Validated above: both return Ok.
   observer_.configure(safety_observer(params_, expectation));
@@ -83,9 +90,21 @@ void BrakeSupervision::configure(const BrakeSupervisionParams& params,
   reset();
 }
 
+Status BrakeSupervision::set_expectation(const BrakeExpectation& expectation) noexcept {
+  if (!params_.monitor) return Status::Ok;
+  const BrakeMonitorParams<double> m = core_monitor_params(params_, expectation);
+  const Status s = predstop::validate(m);
+  if (s != Status::Ok || !(expectation.inertia_kgm2 > 0.0) || !std::isfinite(expectation.inertia_kgm2))
+    return s != Status::Ok ? s : Status::InvalidInertia;
+  monitor_.configure(m);
+  inertia_kgm2_ = expectation.inertia_kgm2;
+  return Status::Ok;
+}
+
 void BrakeSupervision::reset() noexcept {
   observer_.reset();
   monitor_.reset();
+  travel_ = {};
   motor_braking_ = false;
   motor_braking_done_ = false;
 }
@@ -96,27 +115,38 @@ void BrakeSupervision::arm(double actuation_time) noexcept {
 
 const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) noexcept {
   if (!params_.monitor) return monitor_.last();
+  // The motor braking's travel over the sample since the last one (its torque held).
+  if (travel_.started) {
+    const double dt = time - travel_.time;
+    travel_.angle += travel_.speed * dt + 0.5 * travel_.acceleration * dt * dt;
+    travel_.speed += travel_.acceleration * dt;
+  }
+  travel_.time = time;
+  travel_.started = true;
   const Status seen = observer_.update(time, angle);
   Estimate<double> est = observer_.estimate();
   // A faulted channel (flagged sample) is nothing the monitor can judge: NaN latches its fault.
   if (observer_.faulted()) est.speed = std::numeric_limits<double>::quiet_NaN();
-  // The fit takes the raw angle, at the instant it was measured; a spike the gate rejected is
-  // left out of it (its sample is skipped, the observer's prediction is not data).
+  // The fit takes the raw angle less the motor's travel, at the instant it was measured; a
+  // spike the gate rejected is left out of it (its sample is skipped, the observer's prediction
+  // is not data).
   if (seen != Status::OutlierRejected) {
     est.time = time - latency_s_;
-    est.angle = angle;
+    est.angle = angle - travel_.angle;
     monitor_.update(est);
   }
   const BrakeCheck<double>& c = monitor_.last();
-  if (c.status == Status::BrakeFault && c.motor_braking && !motor_braking_done_) {
+  const bool judged = c.status == Status::Ok || c.status == Status::BrakeFault;
+  if (c.motor_braking && judged && !motor_braking_done_) {
     // Until the safety estimate reads rest or reverses (the torque would drive it back).
     const bool moving = std::abs(est.speed) > params_.rest_speed_rad_s && c.direction * est.speed > 0.0;
     motor_braking_ = moving;
     if (!moving) motor_braking_done_ = true;
   } else if (motor_braking_) {
-    motor_braking_ = false;  // the channel faulted while braking: the speed is unknown
-    motor_braking_done_ = true;
+    motor_braking_ = false;  // the suspicion cleared, or the channel faulted while braking
+    if (!judged) motor_braking_done_ = true;  // the speed is unknown
   }
+  travel_.acceleration = motor_torque_nm() / inertia_kgm2_;
   return c;
 }
 

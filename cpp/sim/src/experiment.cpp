@@ -240,7 +240,9 @@ void Experiment::begin_move(const MoveSetup& move) {
   drive.cruise_speed_rad_s = move.cruise;
   drive_ = SpeedDrive(drive, config_.plant, ts);  // at rest: the ramp restarts from 0
   configure_observer(move.predictive);  // re-initialized from the move's first measurement
-  supervision_.reset();  // the brake monitor watches each move's own stop
+  // The brake monitor watches each move's own stop, expecting the move's belief.
+  supervision_.set_expectation(brake_expectation(config_, move.predictive, move.direction));
+  supervision_.reset();
   ControllerSettings s;
   s.predictive = move.predictive;
   s.drive_aware = drive_aware_params(config_);
@@ -519,6 +521,8 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
   mr.at_rest = !std::isnan(state.rest_since);
   mr.fault_time_s = r.fault_time_s;
   mr.fault_status = r.fault_status;
+  mr.brake_suspect_time_s = state.brake_suspect_time;
+  if (state.brake_fault_first || supervision_.brake_fault()) mr.brake_fault_time_s = r.brake_fault_time_s;
   if (loop_.latched()) mr.actuation = actuation_;
   if (!std::isnan(fault_before)) r.fault_time_s = fault_before;
   r.moves.push_back(mr);
@@ -532,7 +536,7 @@ void Experiment::run_move(const MoveSetup& move, double t0, Result& r) {
   const double fault_before = r.fault_time_s;
   r.fault_time_s = kNaN;
   const ControllerTraits& traits = controller_.traits();
-  MoveState state{kNaN, 0.0, false, false};
+  MoveState state{kNaN, 0.0, false, false, kNaN};
   double applied_voltage = kNaN;  // the drive's voltage since the last sample; NaN: bridge off
   // Per sample, in this order: actuate a due stop, plant, sensors, observers, identification,
   // the stop loop (arm → step → latch), brake monitor, learner, drive, log, rest.
@@ -568,6 +572,10 @@ void Experiment::run_move(const MoveSetup& move, double t0, Result& r) {
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
     const BrakeCheck<double>& brake =
         supervision_.update(t, meas.flags == 0 ? meas.angle - blend_.travel() : kNaN);
+    if (brake.suspected && std::isnan(state.brake_suspect_time)) {
+      state.brake_suspect_time = t;  // the suspecting sample: no fault
+      if (std::isnan(r.brake_suspect_time_s)) r.brake_suspect_time_s = t;
+    }
     if (brake.status == Status::BrakeFault && std::isnan(r.brake_fault_time_s)) {
       r.brake_fault_time_s = t;  // the detecting sample (the monitor dates it by the latency)
       if (std::isnan(r.fault_time_s)) {

@@ -138,10 +138,8 @@ double sample_angle_noise_rad(const SensorParams& s) noexcept {
                    s.colored_noise_rms_rad * s.colored_noise_rms_rad + q * q / 12.0);
 }
 
-BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
-  const PredictiveStopParams<double>& b = c.predictive;
-  const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
-                                               : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+BrakeExpectation brake_expectation(const ExperimentConfig& c, const PredictiveStopParams<double>& b,
+                                   double direction) noexcept {
   BrakeExpectation e;
   // T_L > 0 opposes motion along +θ: it helps the brake when moving that way.
   e.deceleration_rad_s2 =
@@ -151,7 +149,18 @@ BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
   e.sample_period_s = c.simulation.sample_period_s;
   e.latency_s = c.observer.latency;
   e.angle_noise_rad = sample_angle_noise_rad(c.sensor);
+  const ActuationScatterParams& s = c.actuation_scatter;
+  e.deceleration_std_rad_s2 = b.brake_torque / b.inertia *
+                              std::hypot(s.brake_torque_std, 0.5 * s.brake_asymmetry);
+  e.brake_lag_std_s = s.brake_lag_std_s;
+  e.inertia_kgm2 = b.inertia;
   return e;
+}
+
+BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
+  const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
+                                               : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+  return brake_expectation(c, c.predictive, direction);
 }
 
 //! The identification's tracking observer: the configured one at the identification's bandwidth

@@ -11,14 +11,22 @@
 //! monitor is armed at the actuation (fire time + the drive's dead time: the drive knows when it
 //! disabled the bridge and commanded the brake), so its own dead time is 0; its expectation is
 //! the controller's belief of the brake: lag τ_b, a_e = (T_b + T_c + d·T_L)/J and
-//! a_c = (T_c + d·T_L)/J along the direction of motion d.
+//! a_c = (T_c + d·T_L)/J along the direction of motion d, and the healthy brake's spread from
+//! stop to stop (σ of its deceleration and of its lag), per move (set_expectation(): the move's
+//! belief, learned where adaptation is on).
 //!
-//! Motor braking: on a BrakeFault with motor_braking_nm > 0 the bridge is re-enabled in torque
-//! mode against the motion (T = −d·motor_braking_nm, V = R·T/K_t + K_e·ω̂, saturated at the supply:
-//! the motor's limit) from that sample on, until the safety estimate reads rest (|ω̂| <= rest
-//! speed) or has reversed; then the bridge is off again. A sample the decoder flags reaches the
-//! channel as NaN: the monitor latches NonFiniteMeasurement (not a BrakeFault) and any motor
-//! braking ends, since the drive no longer knows the speed.
+//! The monitor acts before it declares: its suspicion (brake_monitor.hpp) comes within
+//! τ_d + τ_b + window_s of the fire time and starts the safe reaction; its BrakeFault, latched
+//! once the fit is sure, is what the run reports. Motor braking: while the monitor suspects the
+//! brake, and after a BrakeFault, with motor_braking_nm > 0, the bridge is re-enabled in torque
+//! mode against the motion (T = −d·motor_braking_nm, V = R·T/K_t + K_e·ω̂, saturated at the
+//! supply: the motor's limit) from that sample on, until the safety estimate reads rest
+//! (|ω̂| <= rest speed) or has reversed; then the bridge is off again for good. A suspicion the
+//! fit clears (a healthy brake after all) ends the motor braking, and the brake stops alone. The
+//! motor's own travel (its torque over the belief's J, held over each sample) is taken off the
+//! angle the monitor fits, so that the motor's share never makes a weak brake look healthy. A
+//! sample the decoder flags reaches the channel as NaN: the monitor latches NonFiniteMeasurement
+//! (not a BrakeFault) and any motor braking ends, since the drive no longer knows the speed.
 
 #include <string>
 
@@ -54,6 +62,10 @@ struct BrakeExpectation {
   double sample_period_s{paper::sample_period_s};  //!< Ts [s]
   double latency_s{0.0};            //!< age of the angle measurement [s]
   double angle_noise_rad{0.0};      //!< σ of one angle sample; 0 = judge without it [rad]
+  //! σ of a healthy brake's deceleration from stop to stop (torque scatter, asymmetry) [rad/s²]
+  double deceleration_std_rad_s2{0.0};
+  double brake_lag_std_s{0.0};      //!< σ of the brake lag from stop to stop [s]
+  double inertia_kgm2{paper::inertia_kgm2};  //!< J of the belief: the motor braking's travel [kg·m²]
 };
 
 
@@ -65,6 +77,9 @@ class BrakeSupervision {
  public:
   //! Validates (ConfigError) and configures the safety observer and the monitor.
   void configure(const BrakeSupervisionParams& params, const BrakeExpectation& expectation);
+  //! The next move's expectation (its belief and direction); kept as it was when it does not
+  //! validate (Status of the monitor's parameters). Call before reset(). Not real-time.
+  Status set_expectation(const BrakeExpectation& expectation) noexcept;
   //! Back to Idle: the observer unlocked, the monitor not armed, no motor braking.
   void reset() noexcept;
   //! The drive disabled the bridge and commanded the brake at `actuation_time` [s] (fire time
@@ -77,6 +92,8 @@ class BrakeSupervision {
   const BrakeCheck<double>& check() const noexcept { return monitor_.last(); }
   //! The monitor reported BrakeFault (latched).
   bool brake_fault() const noexcept { return monitor_.last().status == Status::BrakeFault; }
+  //! The monitor suspects the brake (no fault; the drive's safe reaction).
+  bool suspected() const noexcept { return monitor_.last().suspected; }
   //! The drive is to apply motor_torque_nm() over the next sample.
   bool motor_braking() const noexcept { return motor_braking_; }
   //! Motor braking torque against the motion [N·m] (0 when not braking).
@@ -90,6 +107,12 @@ class BrakeSupervision {
   TrackingObserver<double> observer_{};
   BrakeMonitor<double> monitor_{};
   double latency_s_{0.0};  // age of the angle measurement [s]
+  double inertia_kgm2_{paper::inertia_kgm2};  // J of the belief [kg·m²]
+  // The motor braking's travel along θ since the move's start, held over each sample.
+  struct {
+    double angle{0}, speed{0}, acceleration{0}, time{0};
+    bool started{false};
+  } travel_;
   bool motor_braking_{false};
   bool motor_braking_done_{false};
 };

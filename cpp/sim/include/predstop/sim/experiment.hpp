@@ -26,10 +26,12 @@
 //! from its fault path.
 //!
 //! Brake supervision (brake_supervision.hpp): a safety channel of its own observes the angle
-//! every sample; the brake monitor is armed at the actuation instant and, on a BrakeFault, the
-//! run records it (fault_time_s, fault_status = BrakeFault when it came first) and, when
-//! brake_monitor.motor_braking_nm > 0, the bridge is re-enabled in torque mode against the
-//! motion until the safety estimate reads rest.
+//! every sample; the brake monitor is armed at the actuation instant, expecting the move's
+//! belief. Its suspicion is recorded (brake_suspect_time_s) and, when
+//! brake_monitor.motor_braking_nm > 0, re-enables the bridge in torque mode against the motion
+//! until the safety estimate reads rest or the suspicion clears; on a (confirmed) BrakeFault the
+//! run records it (brake_fault_time_s, fault_time_s, fault_status = BrakeFault when it came
+//! first).
 //!
 //! Magnet path: the sensor is single-turn absolute — its first good decoded angle is taken in
 //! [−π, π) (whole turns off), the decoder's unwrapping counts the turns from there.
@@ -109,6 +111,11 @@ struct MoveResult {
   bool at_rest{false};           //!< at rest at the move's end
   double fault_time_s{kNaN};     //!< first faulted sample (absolute) [s], NaN without
   Status fault_status{Status::Ok};  //!< the controller's latched fault reason
+  //! Brake monitor: first sample of the move's stop it suspected the brake (absolute) [s], NaN
+  //! without; a suspicion is no fault
+  double brake_suspect_time_s{kNaN};
+  //! Brake monitor: sample of the move's stop it reported (confirmed) BrakeFault (absolute) [s]
+  double brake_fault_time_s{kNaN};
   BrakingModel<double> belief{};    //!< the braking model the stop used in this move
   double aim_offset_rad{0.0};       //!< terminal correction: aim offset used in this move [rad]
   //! learner's status for this stop (Ok: it updated the belief; NotConfigured: adaptation off or
@@ -167,7 +174,10 @@ struct Result {
   //! The controller's latched fault reason (e.g. NonFiniteMeasurement; Fault when the controller
   //! keeps no reason), BrakeFault when the brake monitor's fault came first, Ok without a fault
   Status fault_status{Status::Ok};
-  //! Brake monitor: sample at which it reported BrakeFault [s], NaN without
+  //! Brake monitor: first sample at which it suspected the brake [s], NaN without (no fault:
+  //! the drive's safe reaction starts, the run's status is not changed)
+  double brake_suspect_time_s{kNaN};
+  //! Brake monitor: sample at which it reported (confirmed) BrakeFault [s], NaN without
   double brake_fault_time_s{kNaN};
   //! Brake monitor: −Δω̂/Δt along the motion over its last judged window [rad/s²], NaN without
   double brake_measured_deceleration_rad_s2{kNaN};
@@ -238,6 +248,7 @@ class Experiment {
     double overshoot;    // largest excursion past θ_ref [rad]
     bool moved;          // |ω| has exceeded the rest speed
     bool brake_fault_first;  // the brake monitor's fault is the move's first
+    double brake_suspect_time;  // the brake monitor's first suspicion in the move [s], NaN without
   };
 
   //! What the drive applied over a sample: its voltage [V] and speed reference (NaN unused).

@@ -336,8 +336,14 @@ struct ExperimentConfig {
 };
 
 //! What the drive's brake monitor expects of a stop (brake_supervision.hpp): a_e = (T_b + T_c +
-//! d·T_L)/J and τ_b of the controller's belief (`predictive`, also for the other controllers),
-//! d the direction of the move; Ts, and the measurement latency of `observer`.
+//! d·T_L)/J, τ_b and J of the belief `belief` (a move's: the configured `predictive`, or what
+//! the learner and the identification made of it), d the direction of the move; Ts, the
+//! measurement latency of `observer`; the healthy brake's spread from the configured actuation
+//! scatter (the drive's datasheet knowledge): σ_a = T_b/J·√(s_T² + (a/2)²), σ_τ = σ_b.
+BrakeExpectation brake_expectation(const ExperimentConfig& config,
+                                   const PredictiveStopParams<double>& belief,
+                                   double direction) noexcept;
+//! brake_expectation() of the configured belief and the first move's direction.
 BrakeExpectation brake_expectation(const ExperimentConfig& config) noexcept;
 
 //! The bridge cut-off detector's settings the engine's learner uses: τ_e = L/R of the drive

@@ -188,9 +188,10 @@ inline constexpr bool brake_monitor_on = true;
 //! Required share of the expected deceleration [1]: the threshold (30 rad/s²) midway between a
 //! healthy brake's 44 and a 30 % brake's 16 rad/s² (docs/notes/paper-constants.md).
 inline constexpr double brake_monitor_fraction = 0.68;
-//! How long the brake acts at full torque before the monitor's first judgement [s]: within 20 ms
-//! after τ_d + τ_b whatever the fire time's phase in the sample; heavier or noisier drives need more.
-inline constexpr double brake_monitor_window_s = 0.0185;
+//! The monitor's first judgement (its suspicion) is at the last sample at or before the actuation
+//! + τ_b + this [s]: 20 ms, the acceptance's time for a weak brake to be acted upon, whatever the
+//! sample period; heavier or noisier drives need more.
+inline constexpr double brake_monitor_window_s = 0.02;
 //! How far before the actuation the monitor's fit of the angle reaches back [s]: 60 ms of the
 //! approach pin down the speed the brake has to remove.
 inline constexpr double brake_monitor_history_s = 0.06;
