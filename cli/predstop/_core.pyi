@@ -164,6 +164,8 @@ class Status:
       INVALID_MIN_SAMPLES
     
       INVALID_BRAKE_SHARE
+    
+      INVALID_MONITOR_SPREAD
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -209,6 +211,7 @@ class Status:
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
     INVALID_MIN_SAMPLES: typing.ClassVar[Status]
     INVALID_MONITOR_HISTORY: typing.ClassVar[Status]
+    INVALID_MONITOR_SPREAD: typing.ClassVar[Status]
     INVALID_MONITOR_WINDOW: typing.ClassVar[Status]
     INVALID_OUTLIER_GATE: typing.ClassVar[Status]
     INVALID_OUTPUT_LIMIT: typing.ClassVar[Status]
@@ -3498,7 +3501,7 @@ class BrakeSupervisionParams:
     @property
     def motor_braking_nm(self) -> float:
         """
-        motor braking torque on a BRAKE_FAULT [N·m]; 0 = off
+        motor braking torque while the brake is suspected and on a BRAKE_FAULT [N·m]; 0 = off
         """
     @motor_braking_nm.setter
     def motor_braking_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -3522,7 +3525,7 @@ class BrakeSupervisionParams:
     @property
     def window_s(self) -> float:
         """
-        how long the brake acts at full torque before the first judgement [s]
+        the first judgement is at the last sample at or before actuation + lag + window [s]
         """
     @window_s.setter
     def window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -3985,7 +3988,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """

@@ -55,6 +55,10 @@ class RunResult:
     # run status: stopped, not_stopped, fault:<reason>, brake_fault (run_status), following_error (reach)
     status: str = "stopped"
     fault_time_s: float = math.nan  # first faulted sample [s], NaN without a fault
+    # The brake monitor: its first suspicion (no fault: the drive's safe reaction) and its
+    # confirmed BrakeFault [s from the run start], NaN without
+    brake_suspect_time_s: float = math.nan
+    brake_fault_time_s: float = math.nan
     moves: Sequence[Mapping[str, Any]] = ()  # per-move rows (move_rows) when motion.moves > 1
     # The last move's target neighbourhood (short, past) [deg] (predstop.reach), and the moves
     # (1-based) that came to rest outside their own
@@ -67,6 +71,7 @@ class RunResult:
         out.update(self.metrics.as_dict())
         out["status"] = self.status
         out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
+        out.update(self.brake_json())
         out.update(self.extras)
         if self.moves:
             out.update(sequence_summary(self.moves))
@@ -80,6 +85,13 @@ class RunResult:
         if self.moves:
             out["moves"] = [dict(m) for m in self.moves]
         return out
+
+    def brake_json(self) -> dict[str, Any]:
+        """The brake monitor's times [s from the run start, None without]: brake_suspect_time_s
+        (its first suspicion, the safe reaction's start; no fault) and brake_fault_time_s (the
+        confirmed fault, status `brake_fault`)."""
+        return {"brake_suspect_time_s": _finite(self.brake_suspect_time_s),
+                "brake_fault_time_s": _finite(self.brake_fault_time_s)}
 
     def reach_json(self) -> dict[str, Any]:
         """The JSON fields of predstop.reach: target_band_deg [short, past] and, for a sequence,
@@ -173,7 +185,9 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
     if status == STOPPED and missed:
         status = FOLLOWING_ERROR
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
-                     target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time, moves=moves,
+                     target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time,
+                     brake_suspect_time_s=float(raw["brake_suspect_time_s"]),
+                     brake_fault_time_s=float(raw["brake_fault_time_s"]), moves=moves,
                      target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed)
 
 
@@ -204,7 +218,8 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     final_error_deg, overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's
     start), the true brake torque and load of the move (drift), the true actuation of its stop
     (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
-    the actuation scatter), and the braking model: the belief
+    the actuation scatter), the brake monitor's suspicion and confirmed fault in the move's stop
+    (brake_suspect_time_s, brake_fault_time_s, from the run start), and the braking model: the belief
     the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
     deg = 180.0 / math.pi
     out = []
@@ -229,6 +244,8 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "plant_stop_brake_torque_nm": _finite(m["plant_stop_brake_torque_nm"]),
             "lining_temperature_rise_k": _finite(m["lining_temperature_rise_k"]),
             "fault_time_s": _finite(m["fault_time_s"]),
+            "brake_suspect_time_s": _finite(m["brake_suspect_time_s"]),
+            "brake_fault_time_s": _finite(m["brake_fault_time_s"]),
             "aim_offset_deg": float(m["aim_offset_rad"]) * deg,
             "model_deceleration_rad_s2": float(b.deceleration),
             "model_dead_time_s": float(b.dead_time),
@@ -317,6 +334,7 @@ def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[st
         row["at_rest"] = summary["at_rest"]
         row["status"] = summary["status"]
         row["fault_time_s"] = summary["fault_time_s"]
+        row.update(r.brake_json())
         row.update(r.reach_json())
         if r.moves:  # a sequence: its first and late moves, and every move
             row.update(sequence_summary(r.moves))

@@ -237,6 +237,7 @@ class SweepSummary:
         self.controllers = tuple(controllers)
         self._runs = Counter[str]()
         self._at_rest = Counter[str]()
+        self._suspected = Counter[str]()  # runs in which the brake monitor suspected the brake
         self._statuses: dict[str, Counter[str]] = {c: Counter() for c in self.controllers}
         self._err: dict[str, array] = {c: array("d") for c in self.controllers}
         self._over: dict[str, array] = {c: array("d") for c in self.controllers}
@@ -248,6 +249,7 @@ class SweepSummary:
             name = r["controller"]
             self._runs[name] += 1
             self._at_rest[name] += bool(r["at_rest"])
+            self._suspected[name] += r.get("brake_suspect_time_s") is not None
             status = r.get("status", STOPPED)
             self._statuses[name][status] += 1
             if status == STOPPED and r["final_error_deg"] is not None:
@@ -259,7 +261,9 @@ class SweepSummary:
     def summary(self) -> list[dict[str, Any]]:
         """p50/p95/p99 of |final error| and of overshoot, mean overshoot and mean signed final
         error (the bias) per controller [deg], over the stopped runs (None when none stopped);
-        `stopped`, `excluded` and `statuses` (count per status) over all runs."""
+        `stopped`, `excluded` and `statuses` (count per status) over all runs, and
+        `brake_suspected`: the runs whose brake the monitor suspected (a suspicion is no fault:
+        such a run can be `stopped`)."""
         out = []
         for name in self.controllers:
             err = np.frombuffer(self._err[name], dtype=float) if len(self._err[name]) else np.empty(0)
@@ -275,6 +279,7 @@ class SweepSummary:
             entry["overshoot_deg_mean"] = float(np.mean(over)) if over.size else None
             entry["final_error_deg_mean"] = float(np.mean(err)) if err.size else None
             entry["at_rest_fraction"] = self._at_rest[name] / runs if runs else None
+            entry["brake_suspected"] = self._suspected[name]
             if len(self._late[name]):  # a sweep over sequences (motion.moves > 1)
                 late = np.frombuffer(self._late[name], dtype=float)
                 for p in PERCENTILES:

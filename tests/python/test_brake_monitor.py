@@ -1,7 +1,9 @@
 """Deceleration monitoring of the brake stop (IEC 61800-5-2 SS1) through the scenario keys, the
-Python API and the CLI: a brake at 30 % of its torque is `brake_fault` within dead time + lag +
-20 ms of the fire instant, motor braking still stops the shaft, a brake that does not engage
-ends `brake_fault` (exit code 3), and the nominal `paper` runs never trip the monitor."""
+Python API and the CLI: a brake at 30 % of its torque is suspected (acted upon) within dead time +
+lag + 20 ms of the fire instant and then `brake_fault`, each with its own time in the results
+(run and compare JSON, moves[], sweep CSV); a suspicion that is not confirmed leaves the run
+`stopped`; motor braking still stops the shaft, a brake that does not engage ends `brake_fault`
+(exit code 3), and the nominal `paper` runs never trip the monitor."""
 
 import csv
 import json
@@ -26,16 +28,64 @@ def _run(overrides, seed=1, controller=None):
     return experiments.run(load_scenario("paper", overrides, seed=seed), controller)
 
 
-def test_a_thirty_percent_brake_is_a_brake_fault_within_dead_time_lag_and_20ms():
-    latencies = []
+def test_a_thirty_percent_brake_is_suspected_within_dead_time_lag_and_20ms_then_a_brake_fault():
     for seed in range(1, 11):
         r = _run(WEAK, seed)
         assert r.status == "brake_fault", seed
-        latencies.append(r.fault_time_s - r.metrics.command_time_s)
-    within = sum(lat <= BOUND_S + 1e-9 for lat in latencies)
-    assert within >= 9, latencies
-    # A window lost to the sensor noise costs one more window (10 ms) and a sample.
-    assert max(latencies) <= BOUND_S + 0.010 + 0.002 + 1e-9, latencies
+        fire = r.metrics.command_time_s
+        assert r.brake_suspect_time_s - fire <= BOUND_S + 1e-9, seed
+        # Confirmed once the fit is sure: a few samples later.
+        assert r.brake_suspect_time_s <= r.brake_fault_time_s <= fire + BOUND_S + 0.015, seed
+        assert r.fault_time_s == r.brake_fault_time_s
+
+
+def test_the_suspicion_and_the_fault_have_their_own_times_in_the_run_json():
+    runner = CliRunner()
+    weak = json.loads(runner.invoke(main, ["run", "--set", WEAK[0], "--json"]).stdout)
+    assert weak["status"] == "brake_fault"
+    assert weak["brake_suspect_time_s"] <= weak["brake_fault_time_s"] == weak["fault_time_s"]
+    assert weak["brake_suspect_time_s"] - weak["command_time_s"] <= BOUND_S + 1e-9
+    healthy = json.loads(runner.invoke(main, ["run", "--json"]).stdout)
+    assert healthy["status"] == "stopped"
+    assert healthy["brake_suspect_time_s"] is None and healthy["brake_fault_time_s"] is None
+    compared = json.loads(runner.invoke(main, ["compare", "--set", WEAK[0], "--controllers",
+                                               "predictive", "--json"]).stdout)
+    row = compared["results"][0]
+    assert row["brake_suspect_time_s"] == weak["brake_suspect_time_s"]
+    assert row["brake_fault_time_s"] == weak["brake_fault_time_s"]
+
+
+def test_a_suspicion_that_is_not_confirmed_leaves_the_run_stopped():
+    # At 250 Hz the fit at dead time + lag + 20 ms suspects about a third of healthy stops.
+    suspected = []
+    for seed in range(1, 13):
+        r = _run(["simulation.sample_rate_hz=250"], seed)
+        assert r.status == "stopped" and math.isnan(r.brake_fault_time_s), seed
+        if math.isfinite(r.brake_suspect_time_s):
+            suspected.append(seed)
+            assert r.summary()["brake_suspect_time_s"] == r.brake_suspect_time_s
+            assert r.summary()["brake_fault_time_s"] is None
+    assert suspected, "no suspicion in 12 seeds at 250 Hz"
+
+
+def test_moves_and_sweep_rows_carry_both_times(tmp_path):
+    r = _run(["simulation.sample_rate_hz=250", "motion.moves=3"], seed=2)
+    assert len(r.moves) == 3
+    for m in r.moves:
+        assert m["brake_fault_time_s"] is None
+        suspect = m["brake_suspect_time_s"]
+        assert suspect is None or m["start_time_s"] <= suspect
+    assert r.summary()["brake_suspect_time_s"] == next(
+        (m["brake_suspect_time_s"] for m in r.moves if m["brake_suspect_time_s"] is not None), None)
+    path = tmp_path / "sweep.csv"
+    result = CliRunner().invoke(main, ["sweep", "--runs", "6", "--jobs", "1", "--controllers", "predictive",
+                                       "--set", WEAK[0], "--csv", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    assert all(float(x["brake_suspect_time_s"]) <= float(x["brake_fault_time_s"]) for x in rows)
+    summary = json.loads(result.stdout)["summary"][0]
+    assert summary["brake_suspected"] == 6 and summary["statuses"] == {"brake_fault": 6}
 
 
 def test_monitor_off_reports_no_brake_fault():
