@@ -150,20 +150,30 @@ double sample_angle_noise_rad(const SensorParams& s) noexcept {
                    s.colored_noise_rms_rad * s.colored_noise_rms_rad + q * q / 12.0);
 }
 
-BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
-  const ControllerBelief& b = c.belief;
-  const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
-                                               : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+BrakeExpectation brake_expectation(const ExperimentConfig& c, const PredictiveStopParams<double>& b,
+                                   double direction) noexcept {
   BrakeExpectation e;
   // T_L > 0 opposes motion along +θ: it helps the brake when moving that way.
   e.deceleration_rad_s2 =
-      (b.brake_torque_nm + b.coulomb_torque_nm + direction * b.load_torque_nm) / b.inertia_kgm2;
-  e.coast_deceleration_rad_s2 = (b.coulomb_torque_nm + direction * b.load_torque_nm) / b.inertia_kgm2;
-  e.brake_lag_s = b.brake_lag_s;
+      (b.brake_torque + b.coulomb_torque + direction * b.load_torque) / b.inertia;
+  e.coast_deceleration_rad_s2 = (b.coulomb_torque + direction * b.load_torque) / b.inertia;
+  e.brake_lag_s = b.brake_lag;
   e.sample_period_s = c.simulation.sample_period_s;
   e.latency_s = c.observer.latency;
   e.angle_noise_rad = sample_angle_noise_rad(c.sensor);
+  // The healthy brake's stop-to-stop spread the controller believes (its asymmetry included).
+  e.deceleration_std_rad_s2 = b.brake_torque / b.inertia * c.belief.brake_torque_std;
+  e.brake_lag_std_s = c.belief.brake_lag_std_s;
+  e.inertia_kgm2 = b.inertia;
   return e;
+}
+
+BrakeExpectation brake_expectation(const ExperimentConfig& c) noexcept {
+  const double direction = c.target_rad != 0.0 ? (c.target_rad > 0.0 ? 1.0 : -1.0)
+                                               : (c.drive.cruise_speed_rad_s >= 0.0 ? 1.0 : -1.0);
+  PredictiveStopParams<double> belief = c.predictive;
+  apply_belief(c.belief, belief);
+  return brake_expectation(c, belief, direction);
 }
 
 //! The identification's tracking observer: the configured one at the identification's bandwidth
