@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerBelief', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'prepared', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BrakingScatter', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerBelief', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'prepared', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     """
     An invalid parameter: .field names it (for the engine, its dotted path in the engine's
@@ -166,6 +166,8 @@ class Status:
       INVALID_BRAKE_SHARE
     
       INVALID_MONITOR_SPREAD
+    
+      INVALID_DEADBAND
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -188,6 +190,7 @@ class Status:
     INVALID_CRUISE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_CURRENT_CORRECTION: typing.ClassVar[Status]
+    INVALID_DEADBAND: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]
     INVALID_DISTURBANCE_BANDWIDTH: typing.ClassVar[Status]
@@ -850,6 +853,14 @@ class BlendLanding:
         """
 class PidParams:
     def __init__(self) -> None:
+        ...
+    @property
+    def deadband(self) -> float:
+        """
+        δ, position error the P and I terms ignore [rad]
+        """
+    @deadband.setter
+    def deadband(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def derivative_filter_time(self) -> float:
@@ -1964,6 +1975,22 @@ class BrakingLearnerParams:
     def robust_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def scatter_memory(self) -> float:
+        """
+        memory of the learned spread [stops]
+        """
+    @scatter_memory.setter
+    def scatter_memory(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def scatter_prior(self) -> ...:
+        """
+        the brake's stop-to-stop spread believed before the first stop (stops: its weight)
+        """
+    @scatter_prior.setter
+    def scatter_prior(self, arg0: ...) -> None:
+        ...
+    @property
     def settle_prior_std(self) -> float:
         """
         σ of the spring-back once at rest; 0 = none fitted [rad]
@@ -2031,6 +2058,16 @@ class BrakingFit:
         [rad/s]
         """
     @property
+    def deceleration_z(self) -> float:
+        """
+        the stop's deceleration against the belief [σ]
+        """
+    @property
+    def delay_z(self) -> float:
+        """
+        the stop's delay against the belief [σ]
+        """
+    @property
     def dropped(self) -> int:
         ...
     @property
@@ -2073,6 +2110,11 @@ class BrakingFit:
     @property
     def status(self) -> Status:
         ...
+    @property
+    def stop_weight(self) -> float:
+        """
+        Huber weight of the stop in the belief [1]
+        """
 class BrakingLearner:
     """
     learns deceleration, dead time and brake lag from whole stops (4096 samples)
@@ -2089,47 +2131,53 @@ class BrakingLearner:
         ...
     def begin_stop(self, command_time: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, speed: typing.SupportsFloat | typing.SupportsIndex, acceleration: typing.SupportsFloat | typing.SupportsIndex = 0.0, kick: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Status:
         ...
+    @typing.overload
     def carried_model(self) -> BrakingModel:
         """
         the prior plus the learned change where it stands out of its σ (kModelGate)
         """
-    def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
+    @typing.overload
+    def carried_model(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
+        ...
+    def covariance(self, direction: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float64]:
         """
-        covariance of (a [rad/s²], τ_d [s], τ_b [s])
+        covariance of (a [rad/s²], τ_d [s], τ_b [s]); direction 0: the last stop's
         """
     def finish_stop(self, rest_angle: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         ...
     def last_fit(self) -> BrakingFit:
         ...
-    def scatter(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingScatter:
-        """
-        the brake's learned stop-to-stop spread along direction (+1 / −1)
-        """
-    def set_prior(self, direction: typing.SupportsInt | typing.SupportsIndex, prior: BrakingModel) -> Status:
-        """
-        the prior of one direction (its belief restarts from it)
-        """
-    def prior(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
-        ...
-    def stops_in(self, direction: typing.SupportsInt | typing.SupportsIndex) -> int:
-        """
-        stops that updated the belief of one direction
-        """
+    @typing.overload
     def model(self) -> BrakingModel:
+        """
+        the last stop's direction
+        """
+    @typing.overload
+    def model(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
         ...
     def observe_dead_time(self, dead_time: typing.SupportsFloat | typing.SupportsIndex, std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
         a direct measurement of this stop's dead time and its σ [s]
         """
+    @typing.overload
     def predicted_model(self) -> BrakingModel:
         """
         the belief for the next stop: carried_model() with the carried trend of a
         """
+    @typing.overload
+    def predicted_model(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
+        ...
+    def prior(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
+        ...
     def reset(self) -> None:
         ...
     def revise_drive_motion(self, acceleration: typing.SupportsFloat | typing.SupportsIndex, kick: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
         replace begin_stop's acceleration through the dead time and onset kick [rad/s², rad/s]
+        """
+    def scatter(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingScatter:
+        """
+        the brake's learned stop-to-stop spread along direction (+1 / −1)
         """
     def set_brake_share(self, share: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         ...
@@ -2141,12 +2189,24 @@ class BrakingLearner:
         ...
     def set_measurement_noise(self, angle_noise_std: typing.SupportsFloat | typing.SupportsIndex, rest_angle_std: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         ...
+    def set_prior(self, direction: typing.SupportsInt | typing.SupportsIndex, prior: BrakingModel) -> Status:
+        """
+        the prior of one direction (its belief restarts from it)
+        """
     def set_viscous_rate(self, rate: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
         b = B/J the stop's model adds to a as b·ω [1/s]
         """
+    @typing.overload
     def std_dev(self) -> BrakingModel:
         ...
+    @typing.overload
+    def std_dev(self, direction: typing.SupportsInt | typing.SupportsIndex) -> BrakingModel:
+        ...
+    def stops_in(self, direction: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        stops that updated the belief of one direction
+        """
     @property
     def frozen(self) -> bool:
         ...
@@ -3864,12 +3924,28 @@ class ControllerBelief:
     def brake_lag_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def brake_lag_std_s(self) -> float:
+        """
+        believed stop-to-stop σ of τ_b, <= brake_lag_s [s]
+        """
+    @brake_lag_std_s.setter
+    def brake_lag_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def brake_torque_nm(self) -> float:
         """
         T_b at full torque [N·m]
         """
     @brake_torque_nm.setter
     def brake_torque_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def brake_torque_std(self) -> float:
+        """
+        believed stop-to-stop σ of T_b relative to it, <= 1 [1]
+        """
+    @brake_torque_std.setter
+    def brake_torque_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def coulomb_torque_nm(self) -> float:
@@ -3886,6 +3962,14 @@ class ControllerBelief:
         """
     @dead_time_s.setter
     def dead_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_time_std_s(self) -> float:
+        """
+        believed stop-to-stop σ of τ_d (the landing band), <= dead_time_s [s]
+        """
+    @dead_time_std_s.setter
+    def dead_time_std_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def inductance_h(self) -> float:
@@ -4158,7 +4242,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """
@@ -4266,5 +4350,5 @@ def with_braking_model(params: PredictiveStopParams, model: BrakingModel, direct
     """
 MAX_HARMONIC: int = 8
 PLANT_STATE_NAMES: tuple = ('theta_rad', 'omega_rad_s', 'current_a', 'bristle_rad', 'brake_level_nm', 'brake_bristle', 'friction_work_j', 'brake_work_j')
-STATUS_COUNT: int = 71
+STATUS_COUNT: int = 73
 __version__: str = '0.1.0'

@@ -55,10 +55,9 @@ Experiment::Experiment(const ExperimentConfig& config)
   controller_.select(config_);
   supervision_.configure(config_.brake_monitor, brake_expectation(config_));
   scatter_.configure(config_.actuation_scatter, config_.drive.dead_time_s, config_.plant.brake_lag_s);
-  BrakingLearnerParams<double> learner = config_.adaptation.learner;
   // A belief per direction of motion, each from the commissioned model for that direction (a
   // load helps one and resists the other).
-  learner.prior = braking_model_of(config_.predictive, 1.0);
+  BrakingLearnerParams<double> learner = learner_params(config_, 1.0);
   if (config_.sensor.model == SensorModel::Ideal)
     learner.angle_noise_std = std::max(sample_angle_noise_rad(config_.sensor), 1e-6);
   learner_.configure(learner);  // validated above (both directions) when adaptation uses it

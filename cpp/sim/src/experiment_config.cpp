@@ -337,11 +337,9 @@ void validate(const ExperimentConfig& config) {
       fail_core("blend.observer", s);
   }
   if (c.controller == ControllerKind::Predictive && c.adaptation.kind == AdaptationKind::Braking) {
-    for (const double dir : {1.0, -1.0}) {  // the prior (the belief) inside the learner's band
-      BrakingLearnerParams<double> l = c.adaptation.learner;
-      l.prior = braking_model_of(c.predictive, dir);
-      if (const Status s = predstop::validate(l); s != Status::Ok) fail_core("adaptation.learner", s);
-    }
+    for (const double dir : {1.0, -1.0})  // the prior (the belief) inside the learner's band
+      if (const Status s = predstop::validate(learner_params(c, dir)); s != Status::Ok)
+        fail_core("adaptation.learner", s);
     if (c.adaptation.identify_drive) {
       check::positive(c.adaptation.identifier_memory_s, "adaptation", "identifier_memory_s", "s");
       check::positive(c.adaptation.identifier_observer_bandwidth_rad_s, "adaptation",
@@ -355,6 +353,21 @@ void validate(const ExperimentConfig& config) {
       if (const Status s = predstop::validate(bridge_cutoff_params(c)); s != Status::Ok)
         fail_core("adaptation.bridge_cutoff", s);
   }
+}
+
+BrakingLearnerParams<double> learner_params(const ExperimentConfig& c, double direction) noexcept {
+  // A spread prior of a brake that repeats itself stays this small, so that the spread is what
+  // the stops show (a fade is then followed, not taken for scatter) [s], [1].
+  constexpr double kDelaySpreadFloor = 1e-6;
+  constexpr double kDecelerationSpreadFloor = 1e-4;
+  BrakingLearnerParams<double> l = c.adaptation.learner;
+  l.prior = braking_model_of(c.predictive, direction);
+  const double share = brake_share_of(c.predictive, direction);
+  const ControllerBelief& b = c.belief;
+  l.scatter_prior.dead_time_std =
+      std::max(std::hypot(b.dead_time_std_s, share * b.brake_lag_std_s), kDelaySpreadFloor);
+  l.scatter_prior.deceleration_rel_std = std::max(share * b.brake_torque_std, kDecelerationSpreadFloor);
+  return l;
 }
 
 DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexcept {

@@ -263,7 +263,8 @@ struct AdaptationParams {
   //! Braking by default: learning across stops is never worse than none on a plant that equals
   //! the model (docs/adaptation.md), and a single move is the same either way.
   AdaptationKind kind{AdaptationKind::Braking};
-  BrakingLearnerParams<double> learner{paper_learner()};  //!< band, prior σ, drift σ; prior set by the engine
+  //! band, prior σ, drift σ; the prior and the spread prior set by the engine (learner_params())
+  BrakingLearnerParams<double> learner{paper_learner()};
   TerminalCorrectionParams<double> terminal{};    //!< kind = Terminal
   bool frozen{false};  //!< fit and report, but never change the belief
   //! kind = Braking: also identify J and the resisting torque while the drive drives (eq. 1,
@@ -349,6 +350,12 @@ int move_count(const MoveSequenceParams& sequence) noexcept;
 //! Ts into the controllers and observers, the drive's own settings into the drive-aware stop's
 //! loop model.
 ExperimentConfig prepared(const ExperimentConfig& config);
+
+//! The braking learner's settings for a direction (±1): the configured band, σ and memory; the
+//! prior braking_model_of the controller's model, the spread prior from the scatter it believes
+//! (belief.dead_time_std_s with the lag's share, belief.brake_torque_std through the brake's share
+//! of a), floored for a brake that repeats itself (`paper`).
+BrakingLearnerParams<double> learner_params(const ExperimentConfig& c, double direction) noexcept;
 
 //! The drive-aware stop's parameters of a configuration (before the move's target and belief).
 DriveAwareStopParams<double> drive_aware_params(const ExperimentConfig& c) noexcept;
