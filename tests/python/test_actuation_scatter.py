@@ -17,10 +17,11 @@ from predstop.scenario import builtin_names, load_scenario
 SCATTER_KEYS = ("brake.dead_time_std_s", "brake.lag_std_s", "brake.torque_std_pct", "brake.asymmetry_pct",
                 "brake.thermal_capacity_j_per_k", "brake.thermal_time_s", "brake.torque_loss_pct_per_k")
 
-# sha256 of `predstop run --csv` on `paper` (seed 1) before the actuation scatter existed: zero
-# scatter must keep these bytes. A deliberate change of `paper`'s behaviour updates it.
-PAPER_CSV_SHA256 = "aa58445a5243b86ab57d38ce4381501b967a16dd4e1bdcbf9c6bc95445900ad4"
-PAPER_BLEND_CSV_SHA256 = "5de394aaec28c1b873d7ccc9719b4bef037d9084d7bb226f5e06a3e50bd215bf"
+# sha256 of `predstop run --csv` on `paper` (seed 1) without scatter: zero scatter must keep
+# these bytes. A deliberate change of `paper`'s behaviour updates it (last: the drive-aware stop's
+# response tables, angles within 4e-7°; the battery's run_paper.csv).
+PAPER_CSV_SHA256 = "80549f89c893e69b04b53905fb3b87ce625a79b2163ce0607818f4275bda7938"
+PAPER_BLEND_CSV_SHA256 = "29275222796e7734b79850172fadab510f309427ebf4ba8d5b7a59230515c1d3"
 
 
 def _csv_sha256(tmp_path, *args):
