@@ -511,8 +511,10 @@ void run_brake_monitor(Report& rep, Reader& r) {
               "unexpected monitor status", k);
     rep.check((c.status != Status::Ok) == (c.phase == BrakeMonitorPhase::Fault),
               "status and phase disagree", k);
-    rep.check(!c.motor_braking || (c.status == Status::BrakeFault && p.motor_braking),
-              "motor braking without a BrakeFault", k);
+    // Motor braking acts on a suspicion (a fault is one too) and only where configured.
+    rep.check(!c.motor_braking || (p.motor_braking && (c.suspected || c.status == Status::BrakeFault)),
+              "motor braking without a suspicion or a BrakeFault", k);
+    rep.check(c.status != Status::BrakeFault || c.suspected, "a BrakeFault not suspected", k);
     if (latched) rep.check(c.status != Status::Ok, "monitor fault not latched", k);
     if (c.status != Status::Ok) latched = true;
     if (s != Status::Ok && k >= arm_at) rep.check(c.status != Status::Ok, "unconfigured Ok", k);
