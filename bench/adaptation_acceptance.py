@@ -252,9 +252,11 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
         "",
         f"The fade case runs with the brake monitor off ({out['fade_on_moves_run']} of {20 * a.seeds} moves "
         f"run). With it on (as in `paper`), {out['fade_monitor_on_sequences_ended']} of {a.seeds} sequences "
-        "end in a BrakeFault before move 20, at move (brake torque there, % of nominal) "
-        + ", ".join(f"{m} ({100 * 0.98 ** (m - 1):.1f} %)" for m in out["fade_monitor_on_ended_at_moves"])
-        + "; the monitor's threshold, 68 % of the nominal (T_b + T_c)/J, is a brake at about 65 %.",
+        "end in a BrakeFault before move 20"
+        + ((", at move (brake torque there, % of nominal) "
+            + ", ".join(f"{m} ({100 * 0.98 ** (m - 1):.1f} %)" for m in out["fade_monitor_on_ended_at_moves"]))
+           if out["fade_monitor_on_ended_at_moves"] else "")
+        + "; the monitor judges each move against that move's belief (the learned one).",
         "",
         "First stop on the mismatch plant, one move, by predictive mode (blend: p99 ≤ 0.2°, stop time "
         "within 1.3× of brake mode):",
