@@ -103,6 +103,9 @@ py::dict result_dict(const ps::Result& r) {
     x["overshoot_rad"] = mv.overshoot_rad;
     x["final_error_rad"] = mv.final_error_rad;
     x["predicted_error_std_rad"] = mv.predicted_error_std_rad;
+    x["landing"] = mv.landing;
+    x["brake_landing_std_rad"] = mv.brake_landing_std_rad;
+    x["landing_fits"] = mv.landing_fits;
     x["at_rest"] = mv.at_rest;
     x["fault_time_s"] = mv.fault_time_s;
     x["brake_suspect_time_s"] = mv.brake_suspect_time_s;
@@ -485,6 +488,22 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("observer_bandwidth_rad_s", &BLP::observer_bandwidth_rad_s,
                      "bandwidth of the landing's current-input observer (the model's brake an input), at most 0.5/Ts [rad/s]");
 
+  py::enum_<ps::LandingKind>(m, "LandingKind", "the landing a move's stop made")
+      .value("NONE", ps::LandingKind::None, "no stop of the predictive kind")
+      .value("BRAKE", ps::LandingKind::Brake, "the brake alone")
+      .value("BLEND", ps::LandingKind::Blend, "brake + the motor's trim");
+  using LP = ps::LandingParams;
+  py::class_<LP>(m, "LandingParams",
+                 "the tolerance a move must land within and, in mode auto, the landing chosen "
+                 "per move to fit it (the predicted 99 % band, kToleranceBandZ·σ)")
+      .def(py::init<>())
+      .def_readwrite("tolerance_rad", &LP::tolerance_rad, "± on the final angle [rad]; 0 = none")
+      .def_readwrite("automatic", &LP::automatic,
+                     "mode auto: per move the brake alone when its band fits, else the trim")
+      .def_readwrite("can_trim", &LP::can_trim,
+                     "the drive's bridge may stay on while the brake acts (mode blend, auto)");
+  m.attr("TOLERANCE_BAND_Z") = ps::kToleranceBandZ;
+
   using AS = ps::ActuationScatterParams;
   py::class_<AS>(m, "ActuationScatterParams",
                  "per-stop scatter of the true actuation: each stop's dead time, brake lag and "
@@ -577,6 +596,7 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("sequence", &EC::sequence, "MoveSequenceParams (one move by default)")
       .def_readwrite("adaptation", &EC::adaptation, "AdaptationParams (off by default)")
       .def_readwrite("blend", &EC::blend, "BlendParams (off by default: brake mode)")
+      .def_readwrite("landing", &EC::landing, "LandingParams (no tolerance by default)")
       .def_readwrite("actuation_scatter", &EC::actuation_scatter,
                      "ActuationScatterParams (none by default)");
 
@@ -617,7 +637,8 @@ void bind_experiment(py::module_& m) {
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
-          "overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, brake_suspect_time_s, "
+          "overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, "
+          "landing_fits, at_rest, fault_*, brake_suspect_time_s, "
           "brake_fault_time_s, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BrakingScatter', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerBelief', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'prepared', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
+__all__: list[str] = ['ActuationScatterParams', 'AdaptationKind', 'AdaptationParams', 'BlendLanding', 'BlendLandingParams', 'BlendParams', 'BrakeSupervisionParams', 'BrakingFit', 'BrakingLearner', 'BrakingLearnerParams', 'BrakingModel', 'BrakingScatter', 'BridgeCutoff', 'BridgeCutoffParams', 'CalibrationFit', 'CalibrationSource', 'Command', 'CommandKind', 'ControllerBelief', 'ControllerKind', 'CurrentObserver', 'CurrentObserverParams', 'CurrentSensorParams', 'DecoderFlag', 'DecoderMode', 'DriveAwareStop', 'DriveAwareStopParams', 'DriveIdentifier', 'DriveIdentifierParams', 'DriveModelParams', 'DriveParams', 'DriveSignals', 'Estimate', 'Experiment', 'ExperimentConfig', 'KalmanObserver', 'KalmanObserverParams', 'LandingKind', 'LandingParams', 'LoadKind', 'LoadParams', 'MAX_HARMONIC', 'MagnetCalibration', 'MagnetDecoder', 'MagnetDecoderParams', 'MagnetReading', 'MagnetSensorParams', 'MoveSequenceParams', 'ObserverKind', 'PLANT_STATE_NAMES', 'ParameterError', 'Pid', 'PidParams', 'PlantParams', 'PlantState', 'PredictiveStop', 'PredictiveStopParams', 'PredictorKind', 'RampStop', 'RampStopParams', 'ReactiveStop', 'ReactiveStopParams', 'STATUS_COUNT', 'SensorModel', 'SensorParams', 'SimulationError', 'SimulationParams', 'Status', 'StopPhase', 'TOLERANCE_BAND_Z', 'TerminalCorrection', 'TerminalCorrectionParams', 'TrackingObserver', 'TrackingObserverParams', 'acceleration_noise_gain', 'brake_share_of', 'brake_transient_stop_time', 'brake_transient_travel', 'brake_transient_viscous_loss', 'braking_distance_constant', 'braking_distance_coulomb_viscous', 'braking_model_of', 'bridge_cutoff_params', 'calibrate', 'prepared', 'replay', 'simulate_plant', 'solve_event_time', 'solve_event_time_many', 'status_field', 'status_message', 'status_name', 'stop_time_coulomb_viscous', 'travel_during_delay', 'validate_calibration', 'with_braking_model']
 class ParameterError(ValueError):
     """
     An invalid parameter: .field names it (for the engine, its dotted path in the engine's
@@ -4141,6 +4141,14 @@ class ExperimentConfig:
     def kalman(self, arg0: KalmanObserverParams) -> None:
         ...
     @property
+    def landing(self) -> LandingParams:
+        """
+        LandingParams (no tolerance by default)
+        """
+    @landing.setter
+    def landing(self, arg0: LandingParams) -> None:
+        ...
+    @property
     def observer(self) -> TrackingObserverParams:
         """
         TrackingObserverParams (observer_kind = TRACKING)
@@ -4242,7 +4250,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """
@@ -4352,3 +4360,84 @@ MAX_HARMONIC: int = 8
 PLANT_STATE_NAMES: tuple = ('theta_rad', 'omega_rad_s', 'current_a', 'bristle_rad', 'brake_level_nm', 'brake_bristle', 'friction_work_j', 'brake_work_j')
 STATUS_COUNT: int = 73
 __version__: str = '0.1.0'
+class LandingKind:
+    """
+    the landing a move's stop made
+    
+    Members:
+    
+      NONE : no stop of the predictive kind
+    
+      BRAKE : the brake alone
+    
+      BLEND : brake + the motor's trim
+    """
+    BLEND: typing.ClassVar[LandingKind]
+    BRAKE: typing.ClassVar[LandingKind]
+    NONE: typing.ClassVar[LandingKind]
+    __members__: typing.ClassVar[dict[str, LandingKind]]
+    @typing.overload
+    def __eq__(self, other: LandingKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: LandingKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class LandingParams:
+    """
+    the tolerance a move must land within and, in mode auto, the landing chosen per move to fit it (the predicted 99 % band, kToleranceBandZ·σ)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def automatic(self) -> bool:
+        """
+        mode auto: per move the brake alone when its band fits, else the trim
+        """
+    @automatic.setter
+    def automatic(self, arg0: bool) -> None:
+        ...
+    @property
+    def can_trim(self) -> bool:
+        """
+        the drive's bridge may stay on while the brake acts (mode blend, auto)
+        """
+    @can_trim.setter
+    def can_trim(self, arg0: bool) -> None:
+        ...
+    @property
+    def tolerance_rad(self) -> float:
+        """
+        ± on the final angle [rad]; 0 = none
+        """
+    @tolerance_rad.setter
+    def tolerance_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+TOLERANCE_BAND_Z: float = 2.5758293035489004

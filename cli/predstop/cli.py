@@ -100,6 +100,13 @@ def main() -> None:
     """
 
 
+def _warn(results: Any) -> None:
+    """Each distinct warning line of the runs (e.g. a tolerance below the drive's floor), once,
+    on stderr."""
+    for line in dict.fromkeys(w for r in results for w in r.warnings):
+        click.echo(line, err=True)
+
+
 def _exit_unless_stopped(results: Any) -> None:
     """Exit with EXIT_NOT_STOPPED when any run's status is not `stopped`."""
     if any(r.status != "stopped" for r in results):
@@ -143,6 +150,7 @@ def run(scenario_name: str, overrides: tuple[str, ...], seed: int | None, contro
         click.echo(experiments.format_table([result]))
         if result.moves:
             click.echo(experiments.format_moves_table(result))
+    _warn([result])
     _exit_unless_stopped([result])
 
 
@@ -170,6 +178,7 @@ def compare(scenario_name: str, overrides: tuple[str, ...], seed: int | None, co
         click.echo(json.dumps(experiments.comparison_json(scenario, results), indent=2, sort_keys=True))
     else:
         click.echo(experiments.format_table(results))
+    _warn(results)
     _exit_unless_stopped(results)
 
 

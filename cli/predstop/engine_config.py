@@ -214,7 +214,10 @@ def build_config(scenario, controller: str, mode: str) -> "_core.ExperimentConfi
         value = rule.value(scenario, cfg)
         if value is not SKIP:
             _put(tree, rule.engine, value)
-    _put(tree, "blend.enabled", controller == "predictive" and mode == "blend")
+    # mode auto: the trim is available where the drive can trim; the engine chooses per move
+    _put(tree, "blend.enabled", controller == "predictive" and (
+        mode == "blend" or (mode == "auto" and bool(scenario["drive.can_trim"]))))
+    _put(tree, "landing.automatic", controller == "predictive" and mode == "auto")
     _put(tree, "controller", _controller_kind(controller, mode))
     _apply(cfg, tree)
     return cfg

@@ -47,12 +47,14 @@ def _cell(args: tuple[Scenario, float, float, int, Sequence[str], str | None]) -
     base = int(scenario["simulation.seed"])
     rows = []
     for controller in controllers:
-        errors, overshoots, not_stopped = [], [], 0
+        errors, overshoots, cycles, not_stopped = [], [], [], 0
         for k in range(seeds):
             summary = experiments.run(cell_scenario(scenario, speed, target, base + k), controller, mode).summary()
             if summary.get("at_rest") and summary["final_error_deg"] is not None:
                 errors.append(abs(summary["final_error_deg"]))
                 overshoots.append(summary["overshoot_deg"])
+                if summary["cycle_time_s"] is not None:
+                    cycles.append(summary["cycle_time_s"])
             else:
                 not_stopped += 1
         rows.append({
@@ -64,6 +66,7 @@ def _cell(args: tuple[Scenario, float, float, int, Sequence[str], str | None]) -
             "abs_final_error_deg_p99": float(np.percentile(errors, 99)) if errors else None,
             "abs_final_error_deg_max": float(max(errors)) if errors else None,
             "overshoot_deg_p99": float(np.percentile(overshoots, 99)) if overshoots else None,
+            "cycle_time_s_mean": float(np.mean(cycles)) if cycles else None,  # move start → at rest
         })
     return rows
 

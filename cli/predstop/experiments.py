@@ -17,6 +17,7 @@ from predstop import _core
 # scripts have always found them.
 from predstop.engine_config import (AUTO_MAX_S, AUTO_MAX_SAMPLES, auto_duration_s, build_config,  # noqa: F401
                                     move_speeds_dps, run_duration_s, scenario_error)
+from predstop.landing import landing_fields, tolerance_warning
 from predstop.metrics import StopMetrics, compute_metrics
 from predstop.mpc import MpcController, MpcParams
 from predstop.output import write_columns_csv, write_rows_csv
@@ -67,14 +68,20 @@ class RunResult:
     # σ of the landing the stop predicted at its command (the last move's) [deg]; NaN when the
     # controller's landing is no prediction of its own (reactive, PID, ramp, blend, MPC)
     predicted_error_std_deg: float = math.nan
+    # The last move's landing and its verdict against controller.tolerance_deg (landing.py):
+    # landing, landing_reason, tolerance_met (every move's, for a sequence)
+    landing: Mapping[str, Any] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()  # one line each, for the CLI's stderr (tolerance below the floor)
 
     def summary(self) -> dict[str, Any]:
-        """Flat metrics dict (JSON-ready); predicted_error_std_deg beside final_error_deg."""
+        """Flat metrics dict (JSON-ready); predicted_error_std_deg beside final_error_deg, the
+        landing's fields (landing.py) after it."""
         out: dict[str, Any] = {"controller": self.controller, "mode": self.mode}
         for key, value in self.metrics.as_dict().items():
             out[key] = value
             if key == "final_error_deg":
                 out["predicted_error_std_deg"] = _finite(self.predicted_error_std_deg)
+                out.update(self.landing)
         out["status"] = self.status
         out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
         out.update(self.brake_json())
@@ -159,7 +166,8 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
         raise scenario_error(exc) from None
     raw = experiment.run(mpc)
     arrays = {k: np.asarray(v) for k, v in raw.items() if isinstance(v, np.ndarray)}
-    moves = tuple(move_rows(raw["moves"])) if scenario["motion.moves"] > 1 else ()
+    tolerance = float(scenario["controller.tolerance_deg"])
+    moves = tuple(move_rows(raw["moves"], mode, tolerance)) if scenario["motion.moves"] > 1 else ()
     # A sequence: the run's metrics are its last move's, in time from that move's start.
     last = raw["moves"][-1]
     rows = slice(last["first_sample"], last["first_sample"] + last["samples"])
@@ -177,6 +185,7 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
         float(raw["overshoot_rad"]),
         command_time_s=command_time, speed_reference_rad_s=arrays["speed_reference_rad_s"][rows],
         ramp_mask=ramp_mask, rest_window_s=scenario["simulation.settle_s"],
+        cycle_time_s=float(last["stop_time_s"]),
     )
     extras: dict[str, Any] = {"cvode_steps": int(raw["cvode_steps"])}
     if mpc is not None:
@@ -190,12 +199,18 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
     band, missed = judge_reach(scenario, raw["moves"], arrays["theta_rad"], metrics.final_error_deg * RAD)
     if status == STOPPED and missed:
         status = FOLLOWING_ERROR
+    landing = landing_fields(last, mode, tolerance, _finite(metrics.final_error_deg), metrics.at_rest)
+    if moves:  # a sequence meets its tolerance when every move does
+        verdicts = [m["tolerance_met"] for m in moves]
+        landing["tolerance_met"] = None if tolerance <= 0.0 else all(verdicts)
+    warning = tolerance_warning(raw["moves"], tolerance)
     return RunResult(scenario.name, controller, mode if controller == "predictive" else "-",
                      target_rad, arrays, metrics, extras, status=status, fault_time_s=fault_time,
                      brake_suspect_time_s=float(raw["brake_suspect_time_s"]),
                      brake_fault_time_s=float(raw["brake_fault_time_s"]), moves=moves,
                      target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed,
-                     predicted_error_std_deg=float(raw["predicted_error_std_rad"]) / RAD)
+                     predicted_error_std_deg=float(raw["predicted_error_std_rad"]) / RAD,
+                     landing=landing, warnings=(warning,) if warning else ())
 
 
 def judge_reach(scenario: Scenario, moves: Sequence[Mapping[str, Any]], theta_rad: np.ndarray,
@@ -220,10 +235,13 @@ def _finite(x: float, scale: float = 1.0) -> float | None:
     return float(x) * scale if math.isfinite(x) else None
 
 
-def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def move_rows(moves: Sequence[Mapping[str, Any]], mode: str = "brake",
+              tolerance_deg: float = 0.0) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
     final_error_deg, predicted_error_std_deg (the band the stop predicted at its command, 1σ),
-    overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's start), the true brake torque and load of the move (drift), the true actuation of its stop
+    landing, landing_reason and tolerance_met (landing.py, against `tolerance_deg` in `mode`),
+    overshoot_deg, at_rest, command_time_s, stop_time_s and cycle_time_s (from the move's start;
+    cycle_time_s = stop_time_s, the move's whole time), the true brake torque and load of the move (drift), the true actuation of its stop
     (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
     the actuation scatter), the brake monitor's suspicion and confirmed fault in the move's stop
     (brake_suspect_time_s, brake_fault_time_s, from the run start), and the braking model: the belief
@@ -237,10 +255,12 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "target_deg": float(m["target_rad"]) * deg,
             "final_error_deg": _finite(m["final_error_rad"], deg),
             "predicted_error_std_deg": _finite(m["predicted_error_std_rad"], deg),
+            **landing_fields(m, mode, tolerance_deg, _finite(m["final_error_rad"], deg), bool(m["at_rest"])),
             "overshoot_deg": float(m["overshoot_rad"]) * deg,
             "at_rest": bool(m["at_rest"]),
             "command_time_s": _finite(m["command_time_s"]),
             "stop_time_s": _finite(m["stop_time_s"]),
+            "cycle_time_s": _finite(m["stop_time_s"]),
             "start_time_s": float(m["start_time_s"]),
             "first_sample": int(m["first_sample"]),
             "samples": int(m["samples"]),
@@ -328,8 +348,9 @@ def compare(scenario: Scenario, controllers: Sequence[str], mode: str | None = N
     return [run(scenario, c, mode) for c in controllers]
 
 
-RESULT_KEYS = ("controller", "overshoot_deg", "final_error_deg", "predicted_error_std_deg", "settle_time_s", "command_time_s",
-               "stop_time_s", "speed_tracking_error_pct")
+RESULT_KEYS = ("controller", "overshoot_deg", "final_error_deg", "predicted_error_std_deg", "landing",
+               "landing_reason", "tolerance_met", "settle_time_s", "command_time_s", "stop_time_s", "cycle_time_s",
+               "speed_tracking_error_pct")
 
 
 def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[str, Any]:

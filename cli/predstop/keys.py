@@ -21,7 +21,7 @@ from predstop.errors import ScenarioError
 
 RAD = math.pi / 180.0
 CONTROLLERS: tuple[str, ...] = ("reactive", "predictive", "pid", "mpc")
-MODES: tuple[str, ...] = ("brake", "ramp", "blend")
+MODES: tuple[str, ...] = ("brake", "ramp", "blend", "auto")
 OBSERVERS: tuple[str, ...] = ("tracking", "kalman", "current")
 PREDICTORS: tuple[str, ...] = ("drive", "constant_speed")
 AUTO = "auto"  # a key declared with auto=True takes this string: predstop derives the value
@@ -207,6 +207,9 @@ SCHEMA: tuple[Key, ...] = (
     _k('drive', 'speed_ki_v_per_rad', float, 'V/rad',
        'PI speed loop integral gain',
        5.0, engine=('drive.speed_ki_v_per_rad',), **NONNEG),
+    _k('drive', 'can_trim', bool, '',
+       "the drive's bridge may stay on while the brake acts (the motor's trim of mode blend / auto)",
+       True, engine=('landing.can_trim',)),
     # [brake]
     _k('brake', 'torque_nm', float, 'N·m',
        'full brake torque T_b',
@@ -435,8 +438,13 @@ SCHEMA: tuple[Key, ...] = (
        'controller of `predstop run`',
        'predictive', choices=CONTROLLERS),
     _k('controller', 'mode', str, '',
-       "predictive stop: open-loop brake, closed-loop ramp, or blend (brake + the motor's trim of the landing)",
+       "predictive stop: open-loop brake, closed-loop ramp, blend (brake + the motor's trim of the landing), "
+       "or auto (per move the fastest of brake and blend whose predicted 99 % band fits controller.tolerance_deg)",
        'brake', choices=MODES),
+    _k('controller', 'tolerance_deg', float, 'deg',
+       "± the final angle must land within (each move's tolerance_met); mode auto chooses the landing "
+       "to fit it (0 = none)",
+       0.0, engine=('landing.tolerance_rad',), si=DEG, **NONNEG),
     _k('controller', 'predictor', str, '',
        "predictive stop: drive (the drive's own loop through the dead time) or constant_speed (eq. 15–16)",
        'drive', engine=('predictor',), si=PREDICTOR, choices=PREDICTORS),

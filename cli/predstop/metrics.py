@@ -8,6 +8,9 @@
   target with |ω| below rest_speed_dps [s];
 - command time: instant the stop (brake or ramp) command was issued [s];
 - stop time: first instant after the command from which |ω| stays below rest_speed_dps [s];
+- cycle time: from the move's start until the shaft is at rest for good (the engine's start of the
+  final rest, |ω| <= 1e-3 rad/s = 0.057 °/s), for every controller: what the landing costs in
+  time [s]; NaN when it did not come to rest;
 - speed tracking error (ramp mode): mean |ω − ω_ref| / ω_c over the ramp, in percent, where ω_c
   is the speed at the ramp start.
 """
@@ -34,6 +37,7 @@ class StopMetrics:
     stop_time_s: float
     speed_tracking_error_pct: float
     at_rest: bool
+    cycle_time_s: float = math.nan
 
     def as_dict(self) -> dict[str, float | bool | None]:
         """Plain dict with NaN replaced by None (JSON null)."""
@@ -60,9 +64,11 @@ def compute_metrics(
     settle_band_deg: float = SETTLE_BAND_DEG,
     rest_speed_dps: float = REST_SPEED_DPS,
     rest_window_s: float = 0.0,
+    cycle_time_s: float = math.nan,
 ) -> StopMetrics:
-    """Metrics of a trajectory sampled at `time_s` (true plant angle and speed). The overshoot is
-    the engine's (Result.overshoot_rad, same definition as above), not computed a second time."""
+    """Metrics of a trajectory sampled at `time_s` (true plant angle and speed). The overshoot and
+    the cycle time are the engine's (Result.overshoot_rad, MoveResult.stop_time_s; same definitions
+    as above), not computed a second time."""
     t = np.asarray(time_s, dtype=float)
     theta = np.asarray(angle_rad, dtype=float)
     omega = np.asarray(speed_rad_s, dtype=float)
@@ -102,4 +108,5 @@ def compute_metrics(
         stop_time_s=stop_time,
         speed_tracking_error_pct=tracking,
         at_rest=at_rest,
+        cycle_time_s=float(cycle_time_s) if at_rest else math.nan,
     )

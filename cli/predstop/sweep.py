@@ -238,6 +238,10 @@ class SweepSummary:
         self._runs = Counter[str]()
         self._at_rest = Counter[str]()
         self._suspected = Counter[str]()  # runs in which the brake monitor suspected the brake
+        # controller.tolerance_deg: runs judged (tolerance_met not None) and met
+        self._judged = Counter[str]()
+        self._met = Counter[str]()
+        self._cycle: dict[str, array] = {c: array("d") for c in self.controllers}
         self._statuses: dict[str, Counter[str]] = {c: Counter() for c in self.controllers}
         self._err: dict[str, array] = {c: array("d") for c in self.controllers}
         self._over: dict[str, array] = {c: array("d") for c in self.controllers}
@@ -250,11 +254,16 @@ class SweepSummary:
             self._runs[name] += 1
             self._at_rest[name] += bool(r["at_rest"])
             self._suspected[name] += r.get("brake_suspect_time_s") is not None
+            if r.get("tolerance_met") is not None:
+                self._judged[name] += 1
+                self._met[name] += bool(r["tolerance_met"])
             status = r.get("status", STOPPED)
             self._statuses[name][status] += 1
             if status == STOPPED and r["final_error_deg"] is not None:
                 self._err[name].append(float(r["final_error_deg"]))
                 self._over[name].append(float(r["overshoot_deg"]))
+                if r.get("cycle_time_s") is not None:
+                    self._cycle[name].append(float(r["cycle_time_s"]))
             if status == STOPPED and r.get("late_moves_max_abs_error_deg") is not None:
                 self._late[name].append(float(r["late_moves_max_abs_error_deg"]))
 
@@ -263,7 +272,8 @@ class SweepSummary:
         error (the bias) per controller [deg], over the stopped runs (None when none stopped);
         `stopped`, `excluded` and `statuses` (count per status) over all runs, and
         `brake_suspected`: the runs whose brake the monitor suspected (a suspicion is no fault:
-        such a run can be `stopped`)."""
+        such a run can be `stopped`); `cycle_time_s_mean` over the stopped runs [s]; with
+        controller.tolerance_deg, `tolerance_met`: the runs that met it."""
         out = []
         for name in self.controllers:
             err = np.frombuffer(self._err[name], dtype=float) if len(self._err[name]) else np.empty(0)
@@ -280,6 +290,10 @@ class SweepSummary:
             entry["final_error_deg_mean"] = float(np.mean(err)) if err.size else None
             entry["at_rest_fraction"] = self._at_rest[name] / runs if runs else None
             entry["brake_suspected"] = self._suspected[name]
+            cycle = self._cycle[name]
+            entry["cycle_time_s_mean"] = float(np.mean(np.frombuffer(cycle, dtype=float))) if len(cycle) else None
+            if self._judged[name]:
+                entry["tolerance_met"] = self._met[name]
             if len(self._late[name]):  # a sweep over sequences (motion.moves > 1)
                 late = np.frombuffer(self._late[name], dtype=float)
                 for p in PERCENTILES:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <type_traits>
 
 #include "predstop/current_observer.hpp"
 #include "predstop/estimate_covariance.hpp"
@@ -167,6 +168,41 @@ TEST(EstimateCovariance, CurrentObserverSteadyStateMatchesMonteCarlo) {
   EXPECT_NEAR(s_ww / n / predicted.speed, 1.0, tol);
   EXPECT_NEAR(s_aw / n / std::sqrt(predicted.angle * predicted.speed),
               predicted.angle_speed / std::sqrt(predicted.angle * predicted.speed), tol);
+}
+
+// The creep speed for a tolerance: at it the band's scatter terms (landing_error_std's, at a
+// settled creep) sum to exactly (tolerance/z)²; it falls as the scatter grows; the edge cases.
+TYPED_TEST(LandingBandTest, CreepSpeedFitsTheToleranceAndFallsAsTheScatterGrows) {
+  using S = TypeParam;
+  const S z = S(2.5758293035489004), tol = S(0.1 * 3.14159265358979 / 180), floor = S(1e-4);
+  const S a = S(44), share = S(0.9), top = S(7);
+  const S rel = std::is_same_v<S, float> ? S(1e-4) : S(1e-10);
+  ActuationSpread<S> spread{S(5e-4), S(0.04), S(5e-4)};
+  const S w = predstop::creep_speed_for(tol, z, floor, spread, a, share, top);
+  ASSERT_GT(w, S(0));
+  ASSERT_LT(w, top);
+  const S lag = share * spread.brake_lag_std;
+  const S d = w * w / (S(2) * a);
+  const S sigma2 = floor * floor + w * w * (spread.dead_time_std * spread.dead_time_std + lag * lag) +
+                   d * d * spread.deceleration_rel_std * spread.deceleration_rel_std;
+  EXPECT_NEAR(z * std::sqrt(sigma2) / tol, S(1), rel);
+  S last = w;
+  for (const S grow : {S(1.5), S(2), S(4)}) {  // more learned scatter: a lower creep
+    ActuationSpread<S> more{spread.dead_time_std * grow, spread.deceleration_rel_std * grow,
+                            spread.brake_lag_std * grow};
+    const S slower = predstop::creep_speed_for(tol, z, floor, more, a, share, top);
+    EXPECT_LT(slower, last) << grow;
+    last = slower;
+  }
+  // nil scatter: any speed; a floor above the tolerance: none; a high cap: the cap holds
+  EXPECT_EQ(predstop::creep_speed_for(tol, z, floor, ActuationSpread<S>{}, a, share, top), top);
+  EXPECT_EQ(predstop::creep_speed_for(tol, z, tol, spread, a, share, top), S(0));
+  EXPECT_EQ(predstop::creep_speed_for(tol, z, floor, spread, a, share, w / S(2)), w / S(2));
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(predstop::creep_speed_for(nan, z, floor, spread, a, share, top)));
+  EXPECT_TRUE(std::isnan(predstop::creep_speed_for(tol, z, floor, spread, S(0), share, top)));
+  spread.dead_time_std = -spread.dead_time_std;
+  EXPECT_TRUE(std::isnan(predstop::creep_speed_for(tol, z, floor, spread, a, share, top)));
 }
 
 }  // namespace

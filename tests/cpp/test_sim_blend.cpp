@@ -24,6 +24,16 @@ ps::ExperimentConfig nominal(bool blend, unsigned seed) {
   return c;
 }
 
+// The configuration's error, "" when it is accepted.
+std::string message(const ps::ExperimentConfig& c) {
+  try {
+    ps::Experiment e(c);
+  } catch (const ps::ConfigError& err) {
+    return err.what();
+  }
+  return "";
+}
+
 ps::ExperimentConfig mismatch(bool blend, unsigned seed) {
   ps::ExperimentConfig c = nominal(blend, seed);
   c.plant.inertia_kgm2 *= 1.3;
@@ -104,14 +114,6 @@ TEST(SimBlend, BlendedStopsAreNotLearnedFrom) {
 }
 
 TEST(SimBlend, BadSettingsNameTheField) {
-  const auto message = [](const ps::ExperimentConfig& c) -> std::string {
-    try {
-      ps::Experiment e(c);
-    } catch (const ps::ConfigError& err) {
-      return err.what();
-    }
-    return "";
-  };
   ps::ExperimentConfig c = nominal(true, 1);
   c.blend.landing.torque_limit = 0.0;
   EXPECT_EQ(message(c).rfind("blend.torque_limit", 0), 0u) << message(c);
@@ -126,6 +128,63 @@ TEST(SimBlend, BadSettingsNameTheField) {
   EXPECT_EQ(message(c), "");
   c.blend.enabled = true;
   c.controller = ps::ControllerKind::Reactive;
+  EXPECT_EQ(message(c), "");
+}
+
+// Mode auto (LandingParams::automatic): at the command the brake alone when its predicted 99 %
+// band fits the tolerance (then the run is brake mode's, bit for bit), else the trim (blend's).
+TEST(SimBlend, AutoChoosesTheBrakeWhereItsBandFitsAndTheTrimWhereNot) {
+  ps::ExperimentConfig c = mismatch(true, 2);
+  c.belief.dead_time_std_s = 1e-3;  // 1 ms believed: ±2.576·0.14° ≈ ±0.37° at paper's speed
+  c.landing.automatic = true;
+  c.landing.tolerance_rad = 5.0 * kDeg;
+  ps::ExperimentConfig brake_mode = c;
+  brake_mode.blend.enabled = false;
+  brake_mode.landing.automatic = false;
+  ps::ExperimentConfig blend_mode = c;
+  blend_mode.landing.automatic = false;
+  const ps::Result loose = ps::Experiment(c).run();
+  const ps::Result brake = ps::Experiment(brake_mode).run();
+  ASSERT_EQ(loose.moves.size(), 1u);
+  EXPECT_EQ(loose.moves[0].landing, ps::LandingKind::Brake);
+  EXPECT_TRUE(loose.moves[0].landing_fits);
+  EXPECT_EQ(loose.final_error_rad, brake.final_error_rad);
+  EXPECT_EQ(loose.theta_rad, brake.theta_rad);
+  const double band = loose.moves[0].brake_landing_std_rad;
+  EXPECT_EQ(loose.moves[0].predicted_error_std_rad, band);
+  EXPECT_GT(ps::kToleranceBandZ * band, 0.3 * kDeg);
+
+  c.landing.tolerance_rad = 0.1 * kDeg;  // below the brake's band: the trim
+  const ps::Result tight = ps::Experiment(c).run();
+  const ps::Result blend = ps::Experiment(blend_mode).run();
+  EXPECT_EQ(tight.moves[0].landing, ps::LandingKind::Blend);
+  EXPECT_TRUE(tight.moves[0].landing_fits);  // the estimate's floor is far below 0.1°
+  EXPECT_TRUE(std::isnan(tight.moves[0].predicted_error_std_rad));
+  EXPECT_EQ(tight.moves[0].brake_landing_std_rad, band);
+  EXPECT_EQ(tight.theta_rad, blend.theta_rad);
+  EXPECT_LT(std::abs(tight.final_error_rad), 0.2 * kDeg);
+
+  c.landing.tolerance_rad = 1e-7;  // below the sensor's floor: trimmed, but no promise
+  const ps::Result floor = ps::Experiment(c).run();
+  EXPECT_EQ(floor.moves[0].landing, ps::LandingKind::Blend);
+  EXPECT_FALSE(floor.moves[0].landing_fits);
+
+  c.blend.enabled = false;  // a drive that cannot trim: the brake alone, not promised
+  const ps::Result untrimmed = ps::Experiment(c).run();
+  EXPECT_EQ(untrimmed.moves[0].landing, ps::LandingKind::Brake);
+  EXPECT_FALSE(untrimmed.moves[0].landing_fits);
+}
+
+TEST(SimBlend, LandingSettingsAreChecked) {
+  ps::ExperimentConfig c = nominal(false, 1);
+  c.landing.automatic = true;  // auto without a tolerance
+  EXPECT_EQ(message(c).rfind("landing.tolerance_rad", 0), 0u) << message(c);
+  c.landing.tolerance_rad = -1.0;
+  EXPECT_EQ(message(c).rfind("landing.tolerance_rad", 0), 0u) << message(c);
+  c = nominal(true, 1);
+  c.landing.can_trim = false;  // blend on a drive that cannot trim
+  EXPECT_EQ(message(c).rfind("landing.can_trim", 0), 0u) << message(c);
+  c.blend.enabled = false;
   EXPECT_EQ(message(c), "");
 }
 

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/estimate_covariance.hpp"
@@ -129,6 +130,37 @@ inline Scalar landing_error_std(const LandingSensitivity<Scalar>& s,
   var += d * d + dead * dead + decel * decel + lag * lag;
   if (var < Scalar(0)) var = Scalar(0);  // rounding of a nearly singular P
   return std::sqrt(var);
+}
+
+//! The highest creep speed ω_c <= max_speed [rad/s] at which a brake stop fired from a settled
+//! creep lands within ±tolerance at z·σ (z = 2.576: 99 %), with the band's scatter terms at that
+//! speed (landing_error_std, eq. 5's D = ω²/2a at a settled creep, no drive transient):
+//!   σ²(ω) = σ_0² + ω²·(σ_τd² + (s·σ_τb)²) + (ω²/(2a))²·(σ_a/a)²,
+//! σ_0 the speed-independent share (the estimate's), s = a_b/a the brake's share of the braking
+//! deceleration a [rad/s²]. Solved for ω² in the cancellation-free form 2R/(A + √(A² + 4BR)),
+//! R = (tolerance/z)² − σ_0². 0 when even ω → 0 does not fit (R <= 0); max_speed when the scatter
+//! is nil; NaN when an input is NaN or not positive where it must be.
+template <class Scalar>
+inline Scalar creep_speed_for(Scalar tolerance, Scalar z, Scalar floor_std,
+                              const ActuationSpread<Scalar>& spread, Scalar deceleration,
+                              Scalar brake_share, Scalar max_speed) noexcept {
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+  if (!(tolerance >= Scalar(0)) || !(z > Scalar(0)) || !(floor_std >= Scalar(0)) ||
+      !(deceleration > Scalar(0)) || !(brake_share >= Scalar(0)) || !(max_speed >= Scalar(0)) ||
+      !(spread.dead_time_std >= Scalar(0)) || !(spread.deceleration_rel_std >= Scalar(0)) ||
+      !(spread.brake_lag_std >= Scalar(0)))
+    return nan;
+  const Scalar allowed = tolerance / z;
+  const Scalar r = allowed * allowed - floor_std * floor_std;
+  if (!(r > Scalar(0))) return Scalar(0);
+  const Scalar lag = brake_share * spread.brake_lag_std;
+  const Scalar a = spread.dead_time_std * spread.dead_time_std + lag * lag;
+  const Scalar q = spread.deceleration_rel_std / (Scalar(2) * deceleration);
+  const Scalar b = q * q;
+  const Scalar denominator = a + std::sqrt(a * a + Scalar(4) * b * r);
+  if (!(denominator > Scalar(0))) return max_speed;  // no scatter: any speed fits
+  const Scalar speed = std::sqrt(Scalar(2) * r / denominator);
+  return speed < max_speed ? speed : max_speed;
 }
 
 }  // namespace predstop

@@ -270,6 +270,9 @@ void Experiment::begin_move(const MoveSetup& move) {
   stop_recorded_ = false;
   stop_motion_saved_ = false;
   predicted_error_std_ = kNaN;
+  landing_ = LandingKind::None;
+  brake_landing_std_ = kNaN;
+  landing_fits_ = false;
   rest_angle_sum_ = 0.0;
   rest_angle_count_ = 0;
 }
@@ -379,7 +382,7 @@ void Experiment::actuate(const MoveSetup& move, double actuation_time) {
   apply(actuation_, plant_);  // this stop's τ_b and T_b
   loop_.set_actuated();
   supervision_.arm(actuation_time);
-  if (controller_.traits().blends) blend_.start(actuation_time, move.direction);
+  if (trims()) blend_.start(actuation_time, move.direction);
 }
 
 double Experiment::predicted_error_std(const MoveSetup& move,
@@ -421,9 +424,29 @@ double Experiment::predicted_error_std(const MoveSetup& move,
   return landing_error_std(s, u);
 }
 
+void Experiment::choose_landing() noexcept {
+  if (config_.controller != ControllerKind::Predictive) return;  // no landing of the stop's own
+  const LandingParams& want = config_.landing;
+  // The brake alone fits when its 99 % band does (NaN, e.g. after a fault: it does not).
+  const bool brake_fits = kToleranceBandZ * brake_landing_std_ <= want.tolerance_rad;
+  if (!controller_.traits().blends) landing_ = LandingKind::Brake;
+  else if (!want.automatic) landing_ = LandingKind::Blend;
+  else landing_ = brake_fits ? LandingKind::Brake : LandingKind::Blend;
+  if (!(want.tolerance_rad > 0.0)) return;
+  if (landing_ == LandingKind::Brake) {
+    landing_fits_ = brake_fits;
+  } else {  // the trim closes the loop on the shaft's angle: what is left is the estimate's own σ
+    const double noise = sample_angle_noise_rad(config_.sensor);
+    const double floor = std::sqrt(std::max(observer_.covariance(noise * noise).angle, 0.0));
+    landing_fits_ = kToleranceBandZ * floor <= want.tolerance_rad;
+  }
+}
+
 void Experiment::record_stop(const MoveSetup& move, const Estimate<double>& est, double t,
                              double current, Result& r) {
-  predicted_error_std_ = predicted_error_std(move, est);
+  brake_landing_std_ = predicted_error_std(move, est);
+  choose_landing();
+  predicted_error_std_ = trims() ? kNaN : brake_landing_std_;  // the trim's landing: no band
   r.predicted_error_std_rad = predicted_error_std_;
   r.brake_fire_time_s = loop_.fire_time();
   actuation_ = scatter_.draw(r.brake_fire_time_s, move.direction, plant_.params().brake_torque_nm,
@@ -436,7 +459,7 @@ void Experiment::record_stop(const MoveSetup& move, const Estimate<double>& est,
   // A blended stop's deceleration is the brake's and the motor's: the learner's model is the
   // brake alone, so it learns from brake-mode stops only.
   const ControllerTraits& traits = controller_.traits();
-  if (!traits.learns_braking || traits.blends) return;
+  if (!traits.learns_braking || trims()) return;
   // The drive's acceleration through the dead time as the stop predicted it: the drive-aware
   // stop's chord to its onset speed (its closed loop, so that the learner fits the model the
   // stop uses), else the observer's α̂ at the command.
@@ -491,7 +514,7 @@ Experiment::Applied Experiment::drive_sample(const Command<double>& cmd,
     plant_.set_voltage(out.voltage_v);
     a.voltage = out.voltage_v;
     if (std::isnan(r.motor_braking_time_s)) r.motor_braking_time_s = t;
-  } else if (controller_.traits().blends && blend_.landing()) {  // the motor trims the landing
+  } else if (trims() && blend_.landing()) {  // the motor trims the landing
     const BlendTrim::Trim trim = blend_.step(meas.flags != 0);
     if (trim.command.kind == CommandKind::TorqueReference) {
       const DriveOutput out = drive_.update(trim.command, trim.speed);
@@ -554,7 +577,7 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
     r.final_error_rad = plant_.y(kAngle) - move.target;
   }
   r.fault_status = controller_.fault_reason();
-  if (controller_.traits().blends && blend_.faulted() && r.fault_status == Status::Ok)
+  if (trims() && blend_.faulted() && r.fault_status == Status::Ok)
     r.fault_status = blend_.fault_reason();
   if (state.brake_fault_first) r.fault_status = Status::BrakeFault;
   if (supervision_.check().required_deceleration > 0.0) {
@@ -564,6 +587,9 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
   mr.samples = r.t_s.size() - mr.first_sample;
   mr.command_time_s = r.brake_fire_time_s - t0;
   mr.predicted_error_std_rad = predicted_error_std_;
+  mr.landing = landing_;
+  mr.brake_landing_std_rad = brake_landing_std_;
+  mr.landing_fits = landing_fits_;
   mr.stop_time_s = r.stop_time_s - t0;
   mr.overshoot_rad = state.overshoot;
   mr.final_error_rad = r.final_error_rad;
@@ -593,7 +619,7 @@ void Experiment::run_move(const MoveSetup& move, double t0, Result& r) {
     const double t = t0 + static_cast<double>(k) * ts;
     if (loop_.due(t)) actuate(move, r.actuation_time_s);
     // While the drive runs, its voltage changes at every sample; afterwards the inputs stay.
-    const bool trimming = traits.blends && blend_.landing();  // the motor's trim in effect
+    const bool trimming = trims() && blend_.landing();  // the motor's trim in effect
     if (trimming) blend_.advance(ts);
     plant_.advance_to(t, loop_.actuated() && !supervision_.motor_braking() && !trimming
                              ? Landing::Interpolated

@@ -328,6 +328,12 @@ void validate(const ExperimentConfig& config) {
       throw ConfigError("controller", "unknown controller kind");
   }
   validate(c.brake_monitor, brake_expectation(c));
+  check::non_negative(c.landing.tolerance_rad, "landing", "tolerance_rad", "rad");
+  if (c.landing.automatic && !(c.landing.tolerance_rad > 0.0))
+    check::fail("landing", "tolerance_rad", "must be > 0 in mode auto (the landing it chooses must fit it)");
+  if (c.controller == ControllerKind::Predictive && c.blend.enabled && !c.landing.can_trim)
+    check::fail("landing", "can_trim",
+                "must be true for mode blend (the motor trims the landing while the brake acts)");
   if (c.controller == ControllerKind::Predictive && c.blend.enabled) {
     if (const Status s = predstop::validate(blend_landing_params(c, c.predictive, c.target_rad));
         s != Status::Ok)

@@ -67,7 +67,6 @@ StopPhase SelectedController::phase(const Command<double>& command, bool latched
 
 bool SelectedController::landing_sensitivity(const Estimate<double>& est,
                                              LandingSensitivity<double>& out) const noexcept {
-  if (traits_.blends) return false;
   switch (active_) {
     case Active::ConstantSpeed: {
       const double acc = predictive_.params().use_acceleration ? est.acceleration : 0.0;

@@ -109,6 +109,16 @@ struct MoveResult {
   //! landing is no prediction of the controller's (reactive, PID, ramp, blend, callback), without
   //! a stop, or after a fault
   double predicted_error_std_rad{kNaN};
+  //! The landing of the move's stop (brake mode: Brake, blend: Blend, auto: the one chosen at
+  //! the command), None without a predictive stop
+  LandingKind landing{LandingKind::None};
+  //! σ of the brake alone's landing the stop predicted at its command [rad] (the automatic
+  //! choice's input; also when the landing trims), NaN as predicted_error_std_rad
+  double brake_landing_std_rad{kNaN};
+  //! With a tolerance (LandingParams): the made landing's predicted 99 % band fits it (the brake:
+  //! kToleranceBandZ·brake_landing_std_rad; the trim: the estimate's own angle σ, the floor the
+  //! sensor leaves), false without a stop
+  bool landing_fits{false};
   double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
   double overshoot_rad{0.0};     //!< largest excursion past θ_ref along the move, >= 0 [rad]
   double final_error_rad{kNaN};  //!< θ_end − θ_ref once at rest, else NaN [rad]
@@ -278,6 +288,9 @@ class Experiment {
   //! σ of the landing the stop predicts at the command from `est` (landing_band.hpp) [rad]; NaN
   //! when the controller's landing is no prediction of its own, or after a fault.
   double predicted_error_std(const MoveSetup& move, const Estimate<double>& est) const noexcept;
+  //! The move's landing (landing_, landing_fits_) from the brake alone's band at the command
+  //! (brake_landing_std_) and the configured LandingParams.
+  void choose_landing() noexcept;
   //! The learner's braking samples, and the bridge's cut-off dating the actuation.
   void record_braking(double t, const Measurement& meas, bool fault, double current, Result& r);
   //! The drive's voltage over the sample: its speed loop before the actuation, then motor
@@ -318,6 +331,11 @@ class Experiment {
   ActuationScatter scatter_{};      // each stop's true τ_d, τ_b, T_b
   ActuationDraw actuation_{};       // the latched stop's draw
   double predicted_error_std_{0.0};  // the latched stop's band [rad] (NaN: none)
+  // The move's landing: Blend in mode blend; in mode auto chosen at the command (record_stop)
+  LandingKind landing_{LandingKind::None};
+  double brake_landing_std_{0.0};  // the brake alone's band at the command [rad]
+  bool landing_fits_{false};
+  bool trims() const noexcept { return landing_ == LandingKind::Blend; }
   BrakingLearner<double, kLearnerCapacity> learner_{};
   BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
   TerminalCorrection<double> terminal_{};

@@ -227,6 +227,25 @@ struct BlendParams {
   double observer_bandwidth_rad_s{150.0};
 };
 
+//! The landing a move is asked for (docs/predictors.md, "Tolerance and the automatic landing"):
+//! a tolerance ±tolerance_rad on the final angle, and with `automatic` (mode "auto") the choice,
+//! at each stop's command, of the fastest landing whose predicted 99 % band
+//! (kToleranceBandZ·predicted_error_std, landing_band.hpp) fits it: the brake alone; else, when
+//! the drive may trim (its bridge stays on while the brake acts), brake + the motor's trim
+//! (blend). The choice is reported per move (MoveResult::landing).
+struct LandingParams {
+  double tolerance_rad{0.0};  //!< ± on the final angle [rad]; 0 = none (no choice, no verdict)
+  bool automatic{false};      //!< mode "auto": choose the landing per move (needs tolerance_rad > 0)
+  bool can_trim{true};        //!< the drive's bridge may stay on with the brake (mode blend, auto)
+};
+
+//! The landing a move's stop made: none (no stop of the predictive kind, or no stop at all), the
+//! brake alone, or brake + the motor's trim.
+enum class LandingKind : std::uint8_t { None, Brake, Blend };
+
+//! The 99 % two-sided normal quantile: a landing "fits" a tolerance when 2.576·σ <= tolerance.
+inline constexpr double kToleranceBandZ = 2.5758293035489004;
+
 //! A run as N consecutive moves (one run = one move by default). Move m (0-based) starts from rest
 //! where move m − 1 ended — the plant's state carries over, the brake is released, the drive's
 //! ramp restarts from rest, observer and controller are configured afresh — towards target_m:
@@ -319,6 +338,7 @@ struct ExperimentConfig {
   MoveSequenceParams sequence{};  //!< one move by default
   AdaptationParams adaptation{};  //!< off by default
   BlendParams blend{};            //!< off by default (brake mode)
+  LandingParams landing{};        //!< no tolerance by default
   //! per-stop scatter of the true dead time, brake lag and torque, asymmetry, lining heat
   ActuationScatterParams actuation_scatter{};  //!< none by default
 };

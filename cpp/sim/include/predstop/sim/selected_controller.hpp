@@ -31,7 +31,9 @@ struct ControllerTraits {
   bool stop_based{false};   //!< armed once ω̂ points towards the target (predictive, reactive, ramp)
   bool ramp{false};         //!< its first SpeedReference command is the ramp start
   bool drive_aware{false};  //!< predicts the drive's loop through τ_d (onset_speed, onset_kick)
-  bool blends{false};       //!< the predictive stop in mode "blend": the motor trims the landing
+  //! the predictive stop in mode "blend" (or "auto" on a drive that can trim): the motor may
+  //! trim the landing (Experiment::choose_landing decides per move)
+  bool blends{false};
   bool adapts{false};       //!< the predictive stop with an adaptation (braking or terminal)
   bool learns_braking{false};     //!< adaptation = Braking: the learner's belief is applied
   bool corrects_terminal{false};  //!< adaptation = Terminal: the aim offset is applied
@@ -69,9 +71,9 @@ class SelectedController {
   double onset_speed() const noexcept { return drive_aware_.onset_speed(); }
   double onset_kick() const noexcept { return drive_aware_.onset_kick(); }
   //! The sensitivities of the landing the predictive stop predicted at its last step from `est`
-  //! (landing_band.hpp) into `out`; false for a controller whose landing is not its prediction
-  //! (reactive, PID, ramp, callback, and the predictive stop in mode "blend", whose trim closes
-  //! the loop after the actuation).
+  //! (landing_band.hpp) into `out`: the brake alone's landing (in mode "blend" too, whose trim
+  //! then closes the loop after the actuation); false for a controller whose landing is not its
+  //! prediction (reactive, PID, ramp, callback).
   bool landing_sensitivity(const Estimate<double>& est,
                            LandingSensitivity<double>& out) const noexcept;
 

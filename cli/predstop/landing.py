@@ -1,0 +1,70 @@
+"""The landing a move's stop made and its verdict against `controller.tolerance_deg`.
+
+The engine (Experiment::choose_landing) reports per move the landing (none, brake, blend), the
+brake alone's predicted σ at the command and whether the landing's predicted 99 % band
+(TOLERANCE_BAND_Z·σ) fits the tolerance. This module turns that into the results' fields:
+
+- ``landing``: "brake", "blend" (brake + the motor's trim), None for a controller without a
+  predictive stop (reactive, PID, MPC, ramp);
+- ``landing_reason``: one line, with the band that decided it;
+- ``tolerance_met``: with a tolerance, true when the move came to rest within ±tolerance_deg and
+  its landing was predicted to fit it (a landing the prediction could not promise is never "met",
+  even when it happened to land inside); None without a tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from predstop import _core
+
+Z = float(_core.TOLERANCE_BAND_Z)  # 99 % two-sided normal quantile
+DEG = 180.0 / math.pi
+
+
+def _name(kind: Any) -> str | None:
+    return None if kind == _core.LandingKind.NONE else kind.name.lower()
+
+
+def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
+                   final_error_deg: float | None, at_rest: bool) -> dict[str, Any]:
+    """landing, landing_reason and tolerance_met of one engine move dict (Experiment.run()'s
+    ``moves`` entries), its final error [deg] (None: not at rest) and the run's mode."""
+    landing = _name(move["landing"])
+    brake_band = Z * float(move["brake_landing_std_rad"]) * DEG  # the brake alone's 99 % band [deg]
+    tolerance = tolerance_deg > 0.0
+    fits = bool(move["landing_fits"])
+    band = f"±{brake_band:.3g}°" if math.isfinite(brake_band) else "none (no prediction)"
+    if landing is None:
+        reason = None
+    elif mode != "auto":
+        reason = f"mode {mode}"
+    elif landing == "brake":
+        reason = f"the brake alone's 99 % band {band} fits ±{tolerance_deg:g}°"
+    else:
+        reason = f"the brake alone's 99 % band {band} exceeds ±{tolerance_deg:g}°: brake + trim"
+    if landing is not None and tolerance and not fits:
+        reason = f"{reason}; no landing is predicted to fit ±{tolerance_deg:g}°: best effort"
+    met = None
+    if tolerance:
+        inside = at_rest and final_error_deg is not None and abs(final_error_deg) <= tolerance_deg
+        met = bool(inside and (landing is None or fits))
+    return {"landing": landing, "landing_reason": reason, "tolerance_met": met}
+
+
+def tolerance_warning(moves: Sequence[Mapping[str, Any]], tolerance_deg: float) -> str | None:
+    """One warning line when a move's predictive landing was not predicted to fit the tolerance
+    (engine move dicts, as landing_fields() reads them), else None."""
+    if not tolerance_deg > 0.0:
+        return None
+    unfit = sum(1 for m in moves if _name(m["landing"]) is not None and not m["landing_fits"])
+    if not unfit:
+        return None
+    return (f"warning: controller.tolerance_deg ±{tolerance_deg:g}° is below what this drive is predicted "
+            f"to land within on {unfit} of {len(moves)} move(s): landed as well as possible, "
+            "tolerance_met false")
+
+
+__all__ = ["Z", "landing_fields", "tolerance_warning"]

@@ -1,0 +1,116 @@
+"""controller.tolerance_deg, mode auto and drive.can_trim (landing.py, Experiment::choose_landing):
+per move the fastest landing whose predicted 99 % band fits; the verdict tolerance_met; the
+warning when nothing can fit; cycle_time_s in every result."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from click.testing import CliRunner
+
+import predstop
+from predstop import api
+from predstop.cli import main
+from predstop.landing import Z
+
+# `field` at 400 °/s: the brake alone's 99 % band (±2.576σ) is ≈ 0.5° (dead-time σ 0.5 ms × 400 °/s
+# alone is 0.2° at 1σ); at 30 °/s it is a few hundredths of a degree
+FAST = ["motion.speed_dps=400", "motion.target_deg=360"]
+SLOW = ["motion.speed_dps=30", "motion.target_deg=30"]
+
+
+def _run(overrides, mode="auto"):
+    return api.run("field", mode=mode, overrides=overrides).summary()
+
+
+def test_auto_takes_the_brake_alone_where_its_band_fits_and_the_trim_where_not():
+    fast = _run(FAST + ["controller.tolerance_deg=0.1"])
+    slow = _run(SLOW + ["controller.tolerance_deg=0.3"])
+    assert fast["landing"] == "blend" and "exceeds ±0.1°" in fast["landing_reason"]
+    assert fast["predicted_error_std_deg"] is None  # the trim's landing: no band of the stop's
+    assert slow["landing"] == "brake" and "fits ±0.3°" in slow["landing_reason"]
+    assert Z * slow["predicted_error_std_deg"] <= 0.3
+    for r in (fast, slow):
+        assert r["status"] == "stopped"
+        assert r["tolerance_met"] is (abs(r["final_error_deg"]) <= float(r["landing_reason"].split("±")[-1].split("°")[0]))
+
+
+def test_the_choice_follows_the_band_against_the_tolerance():
+    # the same move: a tolerance above the brake's band keeps the brake, one below it trims
+    brake = api.run("field", mode="brake", overrides=FAST).to_json()
+    band99 = Z * brake["predicted_error_std_deg"]
+    loose = _run(FAST + [f"controller.tolerance_deg={1.05 * band99}"])
+    tight = _run(FAST + [f"controller.tolerance_deg={0.95 * band99}"])
+    assert loose["landing"] == "brake"
+    assert tight["landing"] == "blend"
+    # the brake landing is the brake mode's, to the byte of its final error
+    assert loose["final_error_deg"] == brake["final_error_deg"]
+
+
+def test_a_drive_that_cannot_trim_lands_on_the_brake_and_says_when_it_does_not_fit():
+    r = CliRunner().invoke(
+        main, ["run", "--scenario", "field", "--mode", "auto", "--json", "--set", "drive.can_trim=false",
+               "--set", "controller.tolerance_deg=0.001", *sum((["--set", o] for o in FAST), [])])
+    assert r.exit_code == 0, r.output + r.stderr
+    out = json.loads(r.stdout)
+    assert out["landing"] == "brake"
+    assert out["tolerance_met"] is False
+    assert out["landing_reason"].endswith("best effort")
+    warning = [line for line in r.stderr.splitlines() if line.startswith("warning:")]
+    assert len(warning) == 1 and "controller.tolerance_deg" in warning[0]
+
+
+def test_a_tolerance_below_the_sensor_floor_warns_once_for_a_sequence_and_runs():
+    r = CliRunner().invoke(
+        main, ["run", "--mode", "auto", "--json", "--set", "controller.tolerance_deg=0.0001",
+               "--set", "motion.moves=3"])
+    assert r.exit_code == 0, r.output + r.stderr
+    out = json.loads(r.stdout)
+    assert [m["tolerance_met"] for m in out["moves"]] == [False, False, False]
+    assert out["tolerance_met"] is False
+    assert sum(line.startswith("warning:") for line in r.stderr.splitlines()) == 1
+
+
+def test_without_a_tolerance_nothing_is_judged_and_brake_mode_reports_its_landing():
+    r = api.run("paper").to_json()
+    assert r["landing"] == "brake" and r["landing_reason"] == "mode brake"
+    assert r["tolerance_met"] is None
+    pid = api.run("paper", controller="pid").summary()
+    assert pid["landing"] is None and pid["landing_reason"] is None
+
+
+def test_a_tolerance_in_brake_mode_judges_the_move():
+    r = api.run("paper", overrides=["controller.tolerance_deg=0.5"]).summary()
+    assert r["landing"] == "brake" and r["tolerance_met"] is True
+    tight = api.run("paper", overrides=["controller.tolerance_deg=0.0001"]).summary()
+    assert tight["tolerance_met"] is False
+
+
+def test_cycle_time_in_every_result_for_every_controller():
+    for controller in ("predictive", "reactive", "pid"):
+        s = api.run("paper", controller=controller).summary()
+        assert 0.0 < s["cycle_time_s"] < 5.0, controller
+    s = api.run("paper").summary()
+    # the engine's final rest (|ω| <= 0.057 °/s) comes at or after the metric's
+    # stop time (|ω| < 1 °/s), within the last few creeping hundredths of a second
+    assert s["stop_time_s"] <= s["cycle_time_s"] < s["stop_time_s"] + 0.05
+    moves = api.run("paper", overrides=["motion.moves=2"]).to_json()["moves"]
+    assert all(m["cycle_time_s"] == m["stop_time_s"] for m in moves)
+
+
+@pytest.mark.parametrize("args,key", [
+    (["--mode", "auto"], "controller.tolerance_deg"),  # auto needs a tolerance
+    (["--mode", "blend", "--set", "drive.can_trim=false"], "drive.can_trim"),
+    (["--set", "controller.tolerance_deg=-0.1"], "controller.tolerance_deg"),
+])
+def test_bad_landing_settings_are_one_line_exit_2(args, key):
+    r = CliRunner().invoke(main, ["run", *args])
+    assert r.exit_code == 2
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and key in lines[0], r.stderr
+
+
+def test_the_api_raises_a_typed_error_naming_the_key():
+    with pytest.raises(predstop.ParameterError, match=r"controller\.tolerance_deg"):
+        api.run("paper", mode="auto")
