@@ -31,6 +31,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/creep_approach.hpp"
 #include "predstop/detail/drive_response.hpp"
 #include "predstop/detail/fire_time_average.hpp"
 #include "predstop/detail/stop_lifecycle.hpp"
@@ -122,6 +123,12 @@ class DriveAwareStop {
       horizon_samples_ = static_cast<int>(std::ceil(params_.horizon / ts));
       fire_weight_ = ts / (params_.stop.fire_time_filter + ts);
       configure_tables();
+      // The travel from a command at ω_c: the dead time at ω_c, then the braking (eq. 12–16).
+      const Scalar wc = params_.stop.creep_speed;
+      const Scalar delay = wc * params_.stop.dead_time;
+      creep_.configure(wc, params_.stop.creep_deceleration, params_.stop.creep_settle_time, ts,
+                       delay + std::abs(brake_.reach(-wc, Scalar(0))),
+                       delay + std::abs(brake_.reach(wc, Scalar(0))));
     }
     reset();
     return s;
@@ -135,6 +142,9 @@ class DriveAwareStop {
     onset_speed_ = onset_kick_ = std::numeric_limits<Scalar>::quiet_NaN();
     hint_ = 0;
     closed_form_steps_ = 0;
+    if (creep_.enabled() && creep_.started()) head_for(params_.drive.cruise_speed,
+                                                       params_.drive.start_acceleration, Scalar(0));
+    creep_.reset();
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -160,8 +170,30 @@ class DriveAwareStop {
     return d.torque_constant * a.current * d.inductance / (d.resistance * d.inertia);
   }
 
-  //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free.
+  //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free. With a
+  //! creep approach (creep_speed > 0) a driving sample commands the creep's SpeedReference once
+  //! its drop has begun (creep_approach.hpp), and the drive model predicts that reference.
   Command<Scalar> step(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive) noexcept {
+    if (!creep_.enabled()) return plan(est, drive);
+    Command<Scalar> out = plan(est, drive);
+    if (out.kind == CommandKind::Drive && creep_.started()) {
+      creep_.command(est.time, params_.stop.inertia, out);
+      out = life_.checked(out);
+    }
+    return out;
+  }
+
+  //! This move's creep approach (creep_speed > 0): its plan and reference.
+  const CreepApproach<Scalar>& creep() const noexcept { return creep_; }
+  //! The brake command of this move came from the settled creep (false: no creep, not fired
+  //! yet, or fired before the creep had settled: the move was too short for the plan).
+  bool creep_settled() const noexcept {
+    return creep_.started() && life_.phase != StopPhase::Driving && creep_.settled(life_.fire_time);
+  }
+
+ private:
+  //! step() before the creep's command.
+  Command<Scalar> plan(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive) noexcept {
     Command<Scalar> out;
     root_iterations_ = 0;
     const bool drive_finite = is_finite(drive.speed_reference) && is_finite(drive.integral) &&
@@ -177,6 +209,8 @@ class DriveAwareStop {
     const Scalar target = params_.stop.target;
     const Scalar move = life_.move_direction(target, est.angle);
     const Scalar dir = sign(est.speed);
+    // The creep's drop: a feed-forward ramp that the response tables do not hold.
+    const bool dropping = creep_.enabled() && creep_plan(est, drive, move, dir);
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
     const Time<Scalar> t = est.time;
     if (!predicting_) {
@@ -193,7 +227,7 @@ class DriveAwareStop {
     // dead time and the look-ahead), the state one dead time ahead from the window's table;
     // else (or when the model's speed has turned by then) sample by sample.
     bool closed_form = false;
-    if (closed_form_enabled_ && tables_ready_) {
+    if (closed_form_enabled_ && tables_ready_ && !dropping) {
       const detail::DriveResponseInput<Scalar> in = window_.input(s, dir);
       if (window_.linear(in)) {
         const int w = whole_samples_;
@@ -269,6 +303,33 @@ class DriveAwareStop {
     return decide(t, fire, stop_now, late);
   }
 
+  //! The creep approach at a driving sample: start its drop when due (from the drive's
+  //! reference), the drive model then heading for sgn·ω_c with the drop's feed-forward; the
+  //! command instant is averaged from the held creep on. true while the drive's reference has
+  //! not reached ω_c (the stepped model predicts the drop).
+  bool creep_plan(const Estimate<Scalar>& est, const DriveSignals<Scalar>& drive, Scalar move,
+                  Scalar dir) noexcept {
+    if (!creep_.started()) {
+      if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return false;
+      if (!creep_.plan(est.time, dir, dir * (params_.stop.target - est.angle), est.speed,
+                       drive.speed_reference))
+        return false;
+      const DriveModelParams<Scalar>& d = model_.params();
+      head_for(dir * creep_.speed(), params_.stop.creep_deceleration,
+               d.resistance * d.inertia / (d.torque_constant * d.sample_period));
+    }
+    if (!creep_.holding(est.time)) average_.reset();
+    return creep_.started() && drive.speed_reference != model_.params().cruise_speed;
+  }
+
+  //! The drive model's and the tables' heading (DriveModel::set_heading()).
+  void head_for(Scalar cruise, Scalar acceleration, Scalar feed_forward) noexcept {
+    model_.set_heading(cruise, acceleration, feed_forward);
+    window_.set_heading(cruise, acceleration);
+    look_.set_heading(cruise, acceleration);
+  }
+
+ public:
   StopPhase phase() const noexcept { return life_.phase; }
   Status fault_reason() const noexcept { return life_.fault_reason; }
   //! Speed the drive's loop reaches one dead time after the last driving sample, the brake fired
@@ -513,6 +574,7 @@ class DriveAwareStop {
   detail::DriveResponse<Scalar, 3, kMaxLookAheadSamples> look_{};  // (θ, ω, ω + kick) ahead
   int hint_{0};               // the last sample's crossing in look_ (0: none)
   int closed_form_steps_{0};  // see closed_form_steps()
+  CreepApproach<Scalar> creep_{};  // creep_speed > 0: the drop to ω_c before the command
   bool tables_ready_{false};
   bool closed_form_enabled_{true};
   bool configured_{false};

@@ -79,6 +79,7 @@ class DriveModel {
   Status configure(const DriveModelParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
     if (s != Status::Ok) return s;
+    feed_forward_ = Scalar(0);
     discretize(params_.sample_period, phi_, gamma_);
     discretize(params_.sample_period / Scalar(kSubsteps), phi_sub_, gamma_sub_);
     // The transitions over j sub-steps (j = 1 … kSubsteps − 1): state_after() jumps there.
@@ -88,15 +89,33 @@ class DriveModel {
     return s;
   }
 
-  //! The drive's update at a sample instant (sim::SpeedDrive::update in Drive mode): ramp the
-  //! reference, run the PI on e = ω_ref − ω; returns the voltage held until the next sample.
+  //! The reference the drive heads for from now on: `cruise` [rad/s] (signed, non-zero) at the
+  //! ramp rate `acceleration` [rad/s²], each update with the inertia feed-forward voltage
+  //! `feed_forward`·Δr of the reference's step to the next update [V per rad/s] (R·J/(K_t·T_s)
+  //! for T_ff = J·Δr/T_s; 0: none, the start ramp's). The creep approach's drop (creep_approach.hpp) is such a ramp. Real-time: the
+  //! discretization does not depend on it.
+  void set_heading(Scalar cruise, Scalar acceleration, Scalar feed_forward) noexcept {
+    params_.cruise_speed = cruise;
+    params_.start_acceleration = acceleration;
+    feed_forward_ = feed_forward;
+  }
+  //! The feed-forward of set_heading() [V per rad/s].
+  Scalar feed_forward() const noexcept { return feed_forward_; }
+
+  //! The drive's update at a sample instant (sim::SpeedDrive::update in Drive mode, or in
+  //! SpeedReference mode on a creep's drop): ramp the reference, run the PI on e = ω_ref − ω;
+  //! returns the voltage held until the next sample.
   Scalar drive_update(DriveState<Scalar>& s) const noexcept {
     const DriveModelParams<Scalar>& p = params_;
     const Scalar step = p.start_acceleration * p.sample_period;
     const Scalar gap = p.cruise_speed - s.reference;
     s.reference += gap > step ? step : (gap < -step ? -step : gap);
     const Scalar error = s.reference - s.speed;
-    const Scalar unsaturated = p.back_emf * s.reference + p.speed_kp * error + s.integral;
+    Scalar unsaturated = p.back_emf * s.reference + p.speed_kp * error + s.integral;
+    if (feed_forward_ != Scalar(0)) {  // the step to the next update
+      const Scalar next = p.cruise_speed - s.reference;
+      unsaturated += feed_forward_ * (next > step ? step : (next < -step ? -step : next));
+    }
     const Scalar vs = p.supply_voltage;
     const bool pushing_out =
         (unsaturated > vs && error > Scalar(0)) || (unsaturated < -vs && error < Scalar(0));
@@ -224,6 +243,7 @@ class DriveModel {
   }
 
   DriveModelParams<Scalar> params_{};
+  Scalar feed_forward_{0};  // set_heading() [V per rad/s]
   Matrix3 phi_{Matrix3::Identity()};
   Matrix32 gamma_{Matrix32::Zero()};
   Matrix3 phi_sub_{Matrix3::Identity()};

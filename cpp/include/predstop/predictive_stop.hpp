@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "predstop/creep_approach.hpp"
 #include "predstop/detail/fire_time_average.hpp"
 #include "predstop/detail/stop_lifecycle.hpp"
 #include "predstop/detail/validate.hpp"
@@ -41,6 +42,17 @@ struct PredictiveStopParams {
   //! to the load's share, so the shaft settles back by C·(T_b + T_c ± T_L) = C·J·a against the
   //! motion, and the stop aims that far past the target. 0 = a rigid contact (no spring-back).
   Scalar rest_compliance{0};
+  //! ω_c [rad/s]: creep approach (creep_approach.hpp): the stop drops the speed reference it
+  //! gives the drive to ω_c before it fires, and fires from the settled creep (eq. 12–16 at ω_c).
+  //! 0 = none: the stop commands Drive until it brakes, as without it.
+  Scalar creep_speed{0};
+  //! a_c [rad/s²]: the rate of the creep reference's drop (a drive tracks its own start ramp's
+  //! rate: paper's 25 rad/s²); with its inertia feed-forward J·a_c.
+  Scalar creep_deceleration{Scalar(25)};
+  //! T_settle [s]: the creep the plan keeps before the command. 50 ms: after the drop's corner the
+  //! speed estimate's transient (the observers' ≈ 10 ms) and ε̂'s are over, so eq. 12–16 see the
+  //! steady ω_c; at 10 °/s it costs 0.5° of travel.
+  Scalar creep_settle_time{Scalar(0.05)};
 };
 
 //! Validate predictive-stop parameters; the Status names the first bad field.
@@ -63,6 +75,12 @@ inline Status validate(const PredictiveStopParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.rest_compliance) ||
       !detail::spring_back_fits(p.rest_compliance, p.brake_torque + p.coulomb_torque))
     return Status::InvalidRestCompliance;
+  // a creep at or below the rest speed would count as stopped
+  if (!detail::finite_non_negative(p.creep_speed) ||
+      (p.creep_speed > Scalar(0) && !(p.creep_speed > p.rest_speed)))
+    return Status::InvalidCreepSpeed;
+  if (!detail::finite_positive(p.creep_deceleration)) return Status::InvalidCreepDeceleration;
+  if (!detail::finite_non_negative(p.creep_settle_time)) return Status::InvalidCreepSettleTime;
   return Status::Ok;
 }
 
@@ -72,7 +90,13 @@ class PredictiveStop {
   //! Validate and adopt parameters; resets the state machine. Not real-time.
   Status configure(const PredictiveStopParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
-    if (configured_) precompute();
+    if (configured_) {
+      precompute();
+      const Scalar wc = params_.creep_speed;  // the travel from a command at ω_c (eq. 12–16)
+      creep_.configure(wc, params_.creep_deceleration, params_.creep_settle_time,
+                       params_.sample_period, std::abs(reach(-wc, Scalar(0))),
+                       std::abs(reach(wc, Scalar(0))));
+    }
     reset();
     return s;
   }
@@ -81,6 +105,7 @@ class PredictiveStop {
   void reset() noexcept {
     life_.reset();
     average_.reset();
+    creep_.reset();
   }
 
   //! Change the target of a move that has not been stopped yet. Non-finite → fault.
@@ -110,6 +135,7 @@ class PredictiveStop {
     const Scalar move = life_.move_direction(params_.target, est.angle);
     const Scalar dir = w > Scalar(0) ? Scalar(1) : (w < Scalar(0) ? Scalar(-1) : Scalar(0));
     // Not approaching (at rest, or moving away while starting): nothing to predict yet.
+    if (creep_.enabled()) creep_step(est, move, dir, out);
     if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return out;
     const Time<Scalar> t = est.time;
 
@@ -171,6 +197,13 @@ class PredictiveStop {
   StopPhase phase() const noexcept { return life_.phase; }
   Status fault_reason() const noexcept { return life_.fault_reason; }
   const PredictiveStopParams<Scalar>& params() const noexcept { return params_; }
+  //! This move's creep approach (creep_speed > 0): its plan and reference.
+  const CreepApproach<Scalar>& creep() const noexcept { return creep_; }
+  //! The brake command of this move came from the settled creep (false: no creep, not fired
+  //! yet, or fired before the creep had settled: the move was too short for the plan).
+  bool creep_settled() const noexcept {
+    return creep_.started() && life_.phase != StopPhase::Driving && creep_.settled(life_.fire_time);
+  }
 
   //! Full-brake deceleration magnitude for motion in direction dir: (T_b + T_c ± T_L)/J.
   Scalar brake_deceleration(Scalar dir) const noexcept {
@@ -346,6 +379,20 @@ class PredictiveStop {
     return true;
   }
 
+  //! The creep approach at a driving sample: start its drop when due (creep_approach.hpp, from
+  //! the estimated speed), then command its reference; the command instant is averaged from the
+  //! held creep on (a drop's instants are those of a speed that is leaving).
+  void creep_step(const Estimate<Scalar>& est, Scalar move, Scalar dir,
+                  Command<Scalar>& out) noexcept {
+    if (!creep_.started()) {
+      if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return;
+      if (!creep_.plan(est.time, dir, dir * (params_.target - est.angle), est.speed, est.speed))
+        return;
+    }
+    creep_.command(est.time, params_.inertia, out);
+    if (!creep_.holding(est.time)) average_.reset();
+  }
+
   Scalar acceleration_of(const Estimate<Scalar>& est) const noexcept {
     return params_.use_acceleration ? est.acceleration : Scalar(0);
   }
@@ -357,6 +404,7 @@ class PredictiveStop {
   Scalar viscous_rate_{0};         // b = B/J [1/s]
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
   detail::FireTimeAverage<Scalar> average_{};  // t̄, the averaged command instant
+  CreepApproach<Scalar> creep_{};  // creep_speed > 0: the drop to ω_c before the command
   bool configured_{false};
 };
 

@@ -5,6 +5,7 @@
 #include "predstop/types.hpp"
 #include "predstop/kinematics.hpp"
 #include "predstop/event_time.hpp"
+#include "predstop/creep_approach.hpp"
 #include "predstop/predictive_stop.hpp"
 #include "predstop/drive_model.hpp"
 #include "predstop/drive_aware_stop.hpp"

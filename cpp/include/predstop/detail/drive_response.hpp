@@ -122,6 +122,14 @@ class DriveResponse {
   bool ready() const noexcept { return ready_; }
   int samples() const noexcept { return samples_; }
 
+  //! The cruise speed and ramp rate the inputs head for (DriveModel::set_heading()); the tables
+  //! do not depend on them. A ramp with a feed-forward is not in the tables: the caller uses them
+  //! only once such a reference has reached its heading (input().gap = 0).
+  void set_heading(Scalar cruise, Scalar acceleration) noexcept {
+    params_.cruise_speed = cruise;
+    params_.start_acceleration = acceleration;
+  }
+
   //! The table's input from a state before the drive's update, moving in `dir` (±1).
   DriveResponseInput<Scalar> input(const DriveState<Scalar>& s, Scalar dir) const noexcept {
     const DriveModelParams<Scalar>& p = params_;

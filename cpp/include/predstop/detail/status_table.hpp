@@ -174,5 +174,11 @@
     "deceleration_std/brake_lag_std: must be finite and >= 0")                                     \
   X(InvalidDeadband, invalid_deadband, "deadband",                                                 \
     "deadband: must be finite and >= 0 [rad]")                                                     \
+  X(InvalidCreepSpeed, invalid_creep_speed, "creep_speed",                                        \
+    "creep_speed: must be finite, 0 (none) or > rest_speed [rad/s]")                                \
+  X(InvalidCreepDeceleration, invalid_creep_deceleration, "creep_deceleration",                    \
+    "creep_deceleration: must be finite and > 0 [rad/s^2]")                                        \
+  X(InvalidCreepSettleTime, invalid_creep_settle_time, "creep_settle_time",                        \
+    "creep_settle_time: must be finite and >= 0 [s]")                                              \
   /* new rows go above this line */
 // clang-format on
