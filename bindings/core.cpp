@@ -179,14 +179,23 @@ void bind_controllers(py::module_& m) {
       .def_readwrite("fire_time_filter", &PP::fire_time_filter,
                      "T_f, time constant of the averaged command instant [s]; 0 = off")
       .def_readwrite("rest_compliance", &PP::rest_compliance,
-                     "C, spring-back at rest per braking torque [rad/(N·m)]; 0 = none");
+                     "C, spring-back at rest per braking torque [rad/(N·m)]; 0 = none")
+      .def_readwrite("creep_speed", &PP::creep_speed,
+                     "ω_c, creep approach: the speed reference drops to it before the command "
+                     "[rad/s]; 0 = none")
+      .def_readwrite("creep_deceleration", &PP::creep_deceleration,
+                     "a_c, rate of the creep reference's drop [rad/s²]")
+      .def_readwrite("creep_settle_time", &PP::creep_settle_time,
+                     "T_settle, creep kept before the command [s]");
   py::class_<PredictiveStop<double>> ps(m, "PredictiveStop", "predictive stop, eq. 12–16");
   bind_controller_common<PredictiveStop<double>, PP>(ps, "PredictiveStopParams");
   ps.def_property_readonly("phase", &PredictiveStop<double>::phase)
       .def_property_readonly("fault_reason", &PredictiveStop<double>::fault_reason)
       .def("reach", &PredictiveStop<double>::reach, py::arg("speed"), py::arg("acceleration"),
            "signed travel from command to rest [rad]")
-      .def("set_target", &PredictiveStop<double>::set_target, py::arg("target"));
+      .def("set_target", &PredictiveStop<double>::set_target, py::arg("target"))
+      .def_property_readonly("creep_settled", &PredictiveStop<double>::creep_settled,
+                             "the brake command came from the settled creep");
 
   using RP = ReactiveStopParams<double>;
   py::class_<RP>(m, "ReactiveStopParams")

@@ -145,6 +145,8 @@ void bind_drive(py::module_& m) {
                              "predicted speed at the stop's onset, fire time + τ_d [rad/s]; NaN before")
       .def_property_readonly("onset_kick", &DA::onset_kick,
                              "the onset's kick of the current's decay [rad]; NaN before")
+      .def_property_readonly("creep_settled", &DA::creep_settled,
+                             "the brake command came from the settled creep")
       .def_property_readonly("params", &DA::params);
 }
 

@@ -100,6 +100,8 @@ py::dict result_dict(const ps::Result& r) {
     x["lining_temperature_rise_k"] = mv.actuation.lining_temperature_rise_k;
     x["command_time_s"] = mv.command_time_s;
     x["stop_time_s"] = mv.stop_time_s;
+    x["creep_speed_rad_s"] = mv.creep_speed_rad_s;
+    x["creep_settled"] = mv.creep_settled;
     x["overshoot_rad"] = mv.overshoot_rad;
     x["final_error_rad"] = mv.final_error_rad;
     x["predicted_error_std_rad"] = mv.predicted_error_std_rad;
@@ -617,6 +619,7 @@ void bind_experiment(py::module_& m) {
           "brake_required_deceleration_rad_s2, motor_braking_time_s; those of the "
           "last move of a sequence) and moves: a list of per-move dicts (move, first_sample, "
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
+          "creep_speed_rad_s, creep_settled, "
           "overshoot_rad, final_error_rad, predicted_error_std_rad, at_rest, fault_*, brake_suspect_time_s, "
           "brake_fault_time_s, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "

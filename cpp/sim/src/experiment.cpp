@@ -342,7 +342,8 @@ void Experiment::learn(const MoveSetup& move, MoveResult& out) {
 bool Experiment::repredict_drive_motion(const PredictiveStopParams<double>& identified,
                                         const MoveSetup& move, double& acceleration,
                                         double& kick) const noexcept {
-  if (!stop_motion_saved_) return false;
+  // A creep's drop is not the cruise this re-prediction starts from: the stop's own chord stays.
+  if (!stop_motion_saved_ || move.predictive.creep_speed > 0.0) return false;
   DriveAwareStopParams<double> d = drive_aware_params(config_);
   d.stop = identified;
   // Far ahead along the move: the stop only predicts (Drive), whatever its braking belief.
@@ -565,6 +566,8 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
   mr.command_time_s = r.brake_fire_time_s - t0;
   mr.predicted_error_std_rad = predicted_error_std_;
   mr.stop_time_s = r.stop_time_s - t0;
+  mr.creep_speed_rad_s = controller_.creep_speed();
+  mr.creep_settled = controller_.creep_settled();
   mr.overshoot_rad = state.overshoot;
   mr.final_error_rad = r.final_error_rad;
   mr.at_rest = !std::isnan(state.rest_since);

@@ -128,6 +128,8 @@ ExperimentConfig prepared(const ExperimentConfig& c) {
   // The drive knows its own settings: the drive-aware stop's loop model takes them from it.
   out.drive_model.cruise_speed = c.drive.cruise_speed_rad_s;
   out.drive_model.start_acceleration = c.drive.start_acceleration_rad_s2;
+  // A creep's drop at the rate of the drive's own start ramp, which it is tuned to follow.
+  out.predictive.creep_deceleration = c.drive.start_acceleration_rad_s2;
   out.drive_model.speed_kp = c.drive.speed_kp_v_s_per_rad;
   out.drive_model.speed_ki = c.drive.speed_ki_v_per_rad;
   out.drive_model.supply_voltage = c.drive.supply_voltage_v;

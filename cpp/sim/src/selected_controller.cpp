@@ -79,6 +79,24 @@ bool SelectedController::landing_sensitivity(const Estimate<double>& est,
   }
 }
 
+double SelectedController::creep_speed() const noexcept {
+  switch (active_) {
+    case Active::ConstantSpeed:
+      return predictive_.creep().started() ? predictive_.creep().speed() : 0.0;
+    case Active::DriveAware:
+      return drive_aware_.creep().started() ? drive_aware_.creep().speed() : 0.0;
+    default: return 0.0;
+  }
+}
+
+bool SelectedController::creep_settled() const noexcept {
+  switch (active_) {
+    case Active::ConstantSpeed: return predictive_.creep_settled();
+    case Active::DriveAware: return drive_aware_.creep_settled();
+    default: return false;
+  }
+}
+
 Status SelectedController::fault_reason() const noexcept {
   switch (active_) {
     case Active::ConstantSpeed: return predictive_.fault_reason();

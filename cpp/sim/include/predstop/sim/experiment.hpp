@@ -110,6 +110,11 @@ struct MoveResult {
   //! a stop, or after a fault
   double predicted_error_std_rad{kNaN};
   double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
+  //! The creep approach of the move's stop (controller.creep_speed): ω_c once its drop to the
+  //! creep began, 0 without one [rad/s]; creep_settled: its brake command came from the settled
+  //! creep (false: none, or the move was too short for the plan and it fired from the drop)
+  double creep_speed_rad_s{0.0};
+  bool creep_settled{false};
   double overshoot_rad{0.0};     //!< largest excursion past θ_ref along the move, >= 0 [rad]
   double final_error_rad{kNaN};  //!< θ_end − θ_ref once at rest, else NaN [rad]
   bool at_rest{false};           //!< at rest at the move's end

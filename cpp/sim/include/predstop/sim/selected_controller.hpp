@@ -62,6 +62,10 @@ class SelectedController {
   //! The phase after the sample's step; a callback's from its `command`, whether a stop was
   //! `latched` and the time `t` [s].
   StopPhase phase(const Command<double>& command, bool latched, double t) const noexcept;
+  //! The predictive stop's creep approach this move (creep_approach.hpp): ω_c once its drop has
+  //! begun, else 0 [rad/s]; and whether its brake command came from the settled creep.
+  double creep_speed() const noexcept;
+  bool creep_settled() const noexcept;
   //! The latched fault reason (Fault for the PID, Ok for a callback).
   Status fault_reason() const noexcept;
   //! The drive-aware stop's predicted speed at the stop's onset and its current's kick (NaN
