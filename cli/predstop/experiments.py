@@ -67,14 +67,21 @@ class RunResult:
     # σ of the landing the stop predicted at its command (the last move's) [deg]; NaN when the
     # controller's landing is no prediction of its own (reactive, PID, ramp, blend, MPC)
     predicted_error_std_deg: float = math.nan
+    # The creep approach (controller.creep_speed_dps > 0; None without one, and then not in the
+    # output): the creep speed the last move's stop used [deg/s] (0: its drop did not begin) and
+    # whether its brake fired from the settled creep
+    creep_speed_dps: float | None = None
+    creep_settled: bool | None = None
 
     def summary(self) -> dict[str, Any]:
-        """Flat metrics dict (JSON-ready); predicted_error_std_deg beside final_error_deg."""
+        """Flat metrics dict (JSON-ready); predicted_error_std_deg beside final_error_deg, with a
+        creep approach creep_speed_dps and creep_settled after it."""
         out: dict[str, Any] = {"controller": self.controller, "mode": self.mode}
         for key, value in self.metrics.as_dict().items():
             out[key] = value
             if key == "final_error_deg":
                 out["predicted_error_std_deg"] = _finite(self.predicted_error_std_deg)
+                out.update(self.creep_json())
         out["status"] = self.status
         out["fault_time_s"] = self.fault_time_s if math.isfinite(self.fault_time_s) else None
         out.update(self.brake_json())
@@ -91,6 +98,12 @@ class RunResult:
         if self.moves:
             out["moves"] = [dict(m) for m in self.moves]
         return out
+
+    def creep_json(self) -> dict[str, Any]:
+        """creep_speed_dps and creep_settled with a creep approach, else nothing."""
+        if self.creep_speed_dps is None:
+            return {}
+        return {"creep_speed_dps": self.creep_speed_dps, "creep_settled": self.creep_settled}
 
     def brake_json(self) -> dict[str, Any]:
         """The brake monitor's times [s from the run start, None without]: brake_suspect_time_s
@@ -159,7 +172,8 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
         raise scenario_error(exc) from None
     raw = experiment.run(mpc)
     arrays = {k: np.asarray(v) for k, v in raw.items() if isinstance(v, np.ndarray)}
-    moves = tuple(move_rows(raw["moves"])) if scenario["motion.moves"] > 1 else ()
+    creep = scenario["controller.creep_speed_dps"] > 0.0
+    moves = tuple(move_rows(raw["moves"], creep)) if scenario["motion.moves"] > 1 else ()
     # A sequence: the run's metrics are its last move's, in time from that move's start.
     last = raw["moves"][-1]
     rows = slice(last["first_sample"], last["first_sample"] + last["samples"])
@@ -195,7 +209,9 @@ def run_config(scenario: Scenario, cfg: "_core.ExperimentConfig", controller: st
                      brake_suspect_time_s=float(raw["brake_suspect_time_s"]),
                      brake_fault_time_s=float(raw["brake_fault_time_s"]), moves=moves,
                      target_band_deg=(band[0] / RAD, band[1] / RAD), following_error_moves=missed,
-                     predicted_error_std_deg=float(raw["predicted_error_std_rad"]) / RAD)
+                     predicted_error_std_deg=float(raw["predicted_error_std_rad"]) / RAD,
+                     creep_speed_dps=float(last["creep_speed_rad_s"]) / RAD if creep else None,
+                     creep_settled=bool(last["creep_settled"]) if creep else None)
 
 
 def judge_reach(scenario: Scenario, moves: Sequence[Mapping[str, Any]], theta_rad: np.ndarray,
@@ -220,14 +236,16 @@ def _finite(x: float, scale: float = 1.0) -> float | None:
     return float(x) * scale if math.isfinite(x) else None
 
 
-def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def move_rows(moves: Sequence[Mapping[str, Any]], creep: bool = False) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
     final_error_deg, predicted_error_std_deg (the band the stop predicted at its command, 1σ),
     overshoot_deg, at_rest, command_time_s and stop_time_s (from the move's start), the true brake torque and load of the move (drift), the true actuation of its stop
     (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
     the actuation scatter), the brake monitor's suspicion and confirmed fault in the move's stop
     (brake_suspect_time_s, brake_fault_time_s, from the run start), and the braking model: the belief
-    the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*)."""
+    the stop used (model_*) and the learner's estimate after the move with its σ (estimate_*);
+    with a creep approach (`creep`), creep_speed_dps (the creep speed the move used, 0 when its
+    drop did not begin) and creep_settled after stop_time_s."""
     deg = 180.0 / math.pi
     out = []
     for m in moves:
@@ -241,6 +259,8 @@ def move_rows(moves: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "at_rest": bool(m["at_rest"]),
             "command_time_s": _finite(m["command_time_s"]),
             "stop_time_s": _finite(m["stop_time_s"]),
+        } | ({"creep_speed_dps": float(m["creep_speed_rad_s"]) * deg,
+              "creep_settled": bool(m["creep_settled"])} if creep else {}) | {
             "start_time_s": float(m["start_time_s"]),
             "first_sample": int(m["first_sample"]),
             "samples": int(m["samples"]),
@@ -338,6 +358,7 @@ def comparison_json(scenario: Scenario, results: Sequence[RunResult]) -> dict[st
     for r in results:
         summary = r.summary()
         row = {k: summary[k] for k in RESULT_KEYS}
+        row.update(r.creep_json())
         row["mode"] = r.mode
         row["at_rest"] = summary["at_rest"]
         row["status"] = summary["status"]
