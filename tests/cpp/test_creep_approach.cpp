@@ -111,6 +111,19 @@ Loop<Scalar> run_loop(Stop& stop, const DriveAwareStopParams<Scalar>& p, bool co
   return out;
 }
 
+// run_loop() of the drive-aware stop or of the constant-speed one on the same parameters.
+template <class Scalar>
+Loop<Scalar> run_either(const DriveAwareStopParams<Scalar>& p, bool drive_aware) {
+  if (drive_aware) {
+    DriveAwareStop<Scalar> stop;
+    EXPECT_EQ(stop.configure(p), Status::Ok);
+    return run_loop<Scalar>(stop, p, false);
+  }
+  PredictiveStop<Scalar> stop;
+  EXPECT_EQ(stop.configure(p.stop), Status::Ok);
+  return run_loop<Scalar>(stop, p, true);
+}
+
 }  // namespace
 
 TEST(CreepApproach, TheReferenceDropsAtItsRateAndHoldsTheCreep) {
@@ -161,16 +174,7 @@ TEST(CreepApproach, PlansTheDropSettlesAndLandsFromTheCreep) {
         for (bool drive_aware : {true, false}) {
           const double target = dir * 4.0, cruise = dir * 5.0;
           DriveAwareStopParams<double> p = creep_params<double>(target, cruise, ts, wc);
-          Loop<double> loop;
-          if (drive_aware) {
-            DriveAwareStop<double> stop;
-            ASSERT_EQ(stop.configure(p), Status::Ok);
-            loop = run_loop<double>(stop, p, false);
-          } else {
-            PredictiveStop<double> stop;
-            ASSERT_EQ(stop.configure(p.stop), Status::Ok);
-            loop = run_loop<double>(stop, p, true);
-          }
+          const Loop<double> loop = run_either<double>(p, drive_aware);
           const auto label = [&] {
             return std::to_string(ts) + " " + std::to_string(dir) + " " + std::to_string(wc) +
                    (drive_aware ? " drive" : " constant");
@@ -234,23 +238,8 @@ TEST(CreepApproach, FloatLandsAsDouble) {
     for (bool drive_aware : {true, false}) {
       DriveAwareStopParams<float> pf = creep_params<float>(-4.0, -5.0, ts, 0.35);
       DriveAwareStopParams<double> pd = creep_params<double>(-4.0, -5.0, ts, 0.35);
-      Loop<float> f;
-      Loop<double> d;
-      if (drive_aware) {
-        DriveAwareStop<float> sf;
-        DriveAwareStop<double> sd;
-        ASSERT_EQ(sf.configure(pf), Status::Ok);
-        ASSERT_EQ(sd.configure(pd), Status::Ok);
-        f = run_loop<float>(sf, pf, false);
-        d = run_loop<double>(sd, pd, false);
-      } else {
-        PredictiveStop<float> sf;
-        PredictiveStop<double> sd;
-        ASSERT_EQ(sf.configure(pf.stop), Status::Ok);
-        ASSERT_EQ(sd.configure(pd.stop), Status::Ok);
-        f = run_loop<float>(sf, pf, true);
-        d = run_loop<double>(sd, pd, true);
-      }
+      const Loop<float> f = run_either<float>(pf, drive_aware);
+      const Loop<double> d = run_either<double>(pd, drive_aware);
       EXPECT_TRUE(f.settled) << ts << " " << drive_aware;
       EXPECT_TRUE(d.settled) << ts << " " << drive_aware;
       EXPECT_NEAR(f.miss, d.miss, 2e-4) << ts << " " << drive_aware;
@@ -264,16 +253,7 @@ TEST(CreepApproach, FloatLandsAsDouble) {
 TEST(CreepApproach, AMoveTooShortForThePlanFiresFromTheDropAndSaysSo) {
   for (bool drive_aware : {true, false}) {
     DriveAwareStopParams<double> p = creep_params<double>(0.3, 6.0, 1e-3, 0.17);
-    Loop<double> loop;
-    if (drive_aware) {
-      DriveAwareStop<double> stop;
-      ASSERT_EQ(stop.configure(p), Status::Ok);
-      loop = run_loop<double>(stop, p, false);
-    } else {
-      PredictiveStop<double> stop;
-      ASSERT_EQ(stop.configure(p.stop), Status::Ok);
-      loop = run_loop<double>(stop, p, true);
-    }
+    const Loop<double> loop = run_either<double>(p, drive_aware);
     ASSERT_TRUE(std::isfinite(loop.miss)) << drive_aware;
     EXPECT_FALSE(loop.settled) << drive_aware;
     EXPECT_LT(std::abs(loop.miss), drive_aware ? 1e-5 : 0.05) << drive_aware << " " << loop.miss;
