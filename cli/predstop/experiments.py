@@ -239,7 +239,8 @@ def move_rows(moves: Sequence[Mapping[str, Any]], mode: str = "brake",
               tolerance_deg: float = 0.0) -> list[dict[str, Any]]:
     """The engine's per-move results in scenario units (deg, s; NaN → None): move, target_deg,
     final_error_deg, predicted_error_std_deg (the band the stop predicted at its command, 1σ),
-    landing, landing_reason and tolerance_met (landing.py, against `tolerance_deg` in `mode`),
+    landing, landing_reason, tolerance_met, creep_speed_dps and creep_settled (landing.py, against
+    `tolerance_deg` in `mode`),
     overshoot_deg, at_rest, command_time_s, stop_time_s and cycle_time_s (from the move's start;
     cycle_time_s = stop_time_s, the move's whole time), the true brake torque and load of the move (drift), the true actuation of its stop
     (plant_dead_time_s, plant_brake_lag_s, plant_stop_brake_torque_nm, lining_temperature_rise_k:
@@ -349,7 +350,7 @@ def compare(scenario: Scenario, controllers: Sequence[str], mode: str | None = N
 
 
 RESULT_KEYS = ("controller", "overshoot_deg", "final_error_deg", "predicted_error_std_deg", "landing",
-               "landing_reason", "tolerance_met", "settle_time_s", "command_time_s", "stop_time_s", "cycle_time_s",
+               "landing_reason", "tolerance_met", "creep_speed_dps", "creep_settled", "settle_time_s", "command_time_s", "stop_time_s", "cycle_time_s",
                "speed_tracking_error_pct")
 
 

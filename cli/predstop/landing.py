@@ -4,12 +4,16 @@ The engine (Experiment::choose_landing) reports per move the landing (none, brak
 brake alone's predicted σ at the command and whether the landing's predicted 99 % band
 (TOLERANCE_BAND_Z·σ) fits the tolerance. This module turns that into the results' fields:
 
-- ``landing``: "brake", "blend" (brake + the motor's trim), None for a controller without a
-  predictive stop (reactive, PID, MPC, ramp);
+- ``landing``: "brake", "blend" (brake + the motor's trim), "creep" (the brake from a creep
+  approach, creep_approach.hpp), None for a controller without a predictive stop (reactive, PID,
+  MPC, ramp);
 - ``landing_reason``: one line, with the band that decided it;
 - ``tolerance_met``: with a tolerance, true when the move came to rest within ±tolerance_deg and
   its landing was predicted to fit it (a landing the prediction could not promise is never "met",
-  even when it happened to land inside); None without a tolerance.
+  even when it happened to land inside); None without a tolerance;
+- ``creep_speed_dps``: the creep speed the move's stop dropped to [deg/s] (0: no creep, or its drop
+  did not begin), ``creep_settled``: whether its brake fired from the settled creep (None without
+  a creep).
 """
 
 from __future__ import annotations
@@ -33,6 +37,9 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     """landing, landing_reason and tolerance_met of one engine move dict (Experiment.run()'s
     ``moves`` entries), its final error [deg] (None: not at rest) and the run's mode."""
     landing = _name(move["landing"])
+    creep = float(move["creep_speed_rad_s"]) * DEG
+    if landing == "brake" and creep > 0.0:
+        landing = "creep"
     brake_band = Z * float(move["brake_landing_std_rad"]) * DEG  # the brake alone's 99 % band [deg]
     tolerance = tolerance_deg > 0.0
     fits = bool(move["landing_fits"])
@@ -40,7 +47,7 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     if landing is None:
         reason = None
     elif mode != "auto":
-        reason = f"mode {mode}"
+        reason = f"mode {mode}" + (f", creep {creep:.3g}°/s" if landing == "creep" else "")
     elif landing == "brake":
         reason = f"the brake alone's 99 % band {band} fits ±{tolerance_deg:g}°"
     else:
@@ -51,7 +58,8 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     if tolerance:
         inside = at_rest and final_error_deg is not None and abs(final_error_deg) <= tolerance_deg
         met = bool(inside and (landing is None or fits))
-    return {"landing": landing, "landing_reason": reason, "tolerance_met": met}
+    return {"landing": landing, "landing_reason": reason, "tolerance_met": met, "creep_speed_dps": creep,
+            "creep_settled": bool(move["creep_settled"]) if creep > 0.0 else None}
 
 
 def tolerance_warning(moves: Sequence[Mapping[str, Any]], tolerance_deg: float) -> str | None:
