@@ -16,7 +16,9 @@ and the mean cycle_time_s (move start → at rest) with its ratio to brake mode'
 Acceptance (issue 27): auto ±0.1°, every run stopped, p99 |final error| <= 0.1°, mean cycle time
 <= 1.3 × brake mode's, at both rates; the same without the trim (creep), p99 <= 0.1°.
 
-Writes bench/tolerance_acceptance.json and the "Tolerance" section of bench/RESULTS.md.
+Writes bench/tolerance_acceptance.json, the "Tolerance" section of bench/RESULTS.md and the
+figure docs/img/tolerance_landings.png (p99 |final error| against the mean cycle time, per case
+and rate).
 
 Usage: python bench/tolerance_acceptance.py [--runs 150] [--jobs 2]
 """
@@ -124,6 +126,35 @@ def section(out: dict, command: str) -> str:
     return "\n".join(lines)
 
 
+def figure(out: dict, path: Path) -> None:
+    """p99 |final error| [deg] against the mean cycle time ÷ brake mode's, one marker per case
+    and rate, the tolerance as a line."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    markers = {"1000": "o", "250": "s"}
+    for rate, cases in out["rates"].items():
+        for name, r in cases.items():
+            if r["p99_abs_error_deg"] is None:
+                continue
+            ratio = r["cycle_ratio_to_brake"] or 1.0
+            ax.scatter(ratio, r["p99_abs_error_deg"], marker=markers.get(rate, "^"))
+            ax.annotate(f"{name} {rate} Hz", (ratio, r["p99_abs_error_deg"]), fontsize=7,
+                        xytext=(4, 3), textcoords="offset points")
+    ax.axhline(out["tolerance_deg"], color="grey", lw=0.8, ls="--")
+    ax.set_yscale("log")
+    ax.set_xlabel("mean cycle time (move start → at rest) ÷ brake mode's")
+    ax.set_ylabel("p99 |final error| [deg]")
+    ax.set_title(f"field, 30–400 °/s × 5–720°, both directions; tolerance ±{out['tolerance_deg']:g}°",
+                 fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--runs", type=int, default=150, help="runs per direction and case")
@@ -137,6 +168,7 @@ def main() -> None:
     if not a.no_write:
         (HERE / "tolerance_acceptance.json").write_text(json.dumps(out, indent=2, sort_keys=True) + "\n")
         write_section(BEGIN, END, section(out, command) + "\n")
+        figure(out, HERE.parent / "docs" / "img" / "tolerance_landings.png")
 
 
 if __name__ == "__main__":

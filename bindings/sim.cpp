@@ -493,7 +493,8 @@ void bind_experiment(py::module_& m) {
   py::enum_<ps::LandingKind>(m, "LandingKind", "the landing a move's stop made")
       .value("NONE", ps::LandingKind::None, "no stop of the predictive kind")
       .value("BRAKE", ps::LandingKind::Brake, "the brake alone")
-      .value("BLEND", ps::LandingKind::Blend, "brake + the motor's trim");
+      .value("BLEND", ps::LandingKind::Blend, "brake + the motor's trim")
+      .value("CREEP", ps::LandingKind::Creep, "the brake from a creep approach");
   using LP = ps::LandingParams;
   py::class_<LP>(m, "LandingParams",
                  "the tolerance a move must land within and, in mode auto, the landing chosen "

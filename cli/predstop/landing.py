@@ -38,8 +38,6 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     ``moves`` entries), its final error [deg] (None: not at rest) and the run's mode."""
     landing = _name(move["landing"])
     creep = float(move["creep_speed_rad_s"]) * DEG
-    if landing == "brake" and creep > 0.0:
-        landing = "creep"
     brake_band = Z * float(move["brake_landing_std_rad"]) * DEG  # the brake alone's 99 % band [deg]
     tolerance = tolerance_deg > 0.0
     fits = bool(move["landing_fits"])
@@ -50,6 +48,9 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
         reason = f"mode {mode}" + (f", creep {creep:.3g}°/s" if landing == "creep" else "")
     elif landing == "brake":
         reason = f"the brake alone's 99 % band {band} fits ±{tolerance_deg:g}°"
+    elif landing == "creep":
+        reason = (f"no trim: creep at {creep:.3g}°/s, where the brake's 99 % band is {band} "
+                  f"(±{tolerance_deg:g}° asked)")
     else:
         reason = f"the brake alone's 99 % band {band} exceeds ±{tolerance_deg:g}°: brake + trim"
     if landing is not None and tolerance and not fits:

@@ -103,6 +103,25 @@ def test_motor_braking_still_stops_the_shaft(pct):
     assert r.fault_time_s - r.metrics.command_time_s <= BOUND_S + 0.012
 
 
+# Healthy stops at 250 Hz that the monitor suspected: with motor braking on, the motor's travel
+# taken off the fit came from the commanded torque, held over each 4 ms sample, and over-counted
+# it enough to confirm these healthy brakes as faulty (speed [°/s], target [°], seed).
+SUSPECTED_AT_250_HZ = [(147.4070760439339, 7.178496100619635, 1736134621),
+                       (100.46968222442644, 652.5178998902481, 520236136),
+                       (105.51569810181691, 668.3705351422145, 896758948)]
+
+
+@pytest.mark.parametrize("speed,target,seed", SUSPECTED_AT_250_HZ)
+def test_motor_braking_on_a_suspicion_never_confirms_a_healthy_brake(speed, target, seed):
+    r = _run(["simulation.sample_rate_hz=250", "brake.motor_braking_nm=0.05", f"motion.speed_dps={speed}",
+              f"motion.target_deg={target}"], seed=seed)
+    assert math.isfinite(r.brake_suspect_time_s)  # suspected, so the motor braked
+    assert r.status == "stopped", r.status
+    weak = _run(["simulation.sample_rate_hz=250", "brake.motor_braking_nm=0.05", f"motion.speed_dps={speed}",
+                 f"motion.target_deg={target}", *WEAK], seed=seed)
+    assert weak.status == "brake_fault"  # and a weak brake still is one
+
+
 def test_a_dead_brake_without_motor_braking_is_a_brake_fault_and_exits_3():
     runner = CliRunner()
     coasting = ["--set", "brake.delivered_pct=0", "--set", "plant.coulomb_torque_nm=0",

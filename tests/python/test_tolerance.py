@@ -48,13 +48,13 @@ def test_the_choice_follows_the_band_against_the_tolerance():
     assert loose["final_error_deg"] == brake["final_error_deg"]
 
 
-def test_a_drive_that_cannot_trim_lands_on_the_brake_and_says_when_it_does_not_fit():
+def test_a_drive_that_cannot_trim_creeps_and_says_when_it_does_not_fit():
     r = CliRunner().invoke(
         main, ["run", "--scenario", "field", "--mode", "auto", "--json", "--set", "drive.can_trim=false",
                "--set", "controller.tolerance_deg=0.001", *sum((["--set", o] for o in FAST), [])])
     assert r.exit_code == 0, r.output + r.stderr
     out = json.loads(r.stdout)
-    assert out["landing"] == "brake"
+    assert out["landing"] == "creep" and out["creep_speed_dps"] > 0.0  # the slowest creep: best effort
     assert out["tolerance_met"] is False
     assert out["landing_reason"].endswith("best effort")
     warning = [line for line in r.stderr.splitlines() if line.startswith("warning:")]
@@ -114,3 +114,25 @@ def test_bad_landing_settings_are_one_line_exit_2(args, key):
 def test_the_api_raises_a_typed_error_naming_the_key():
     with pytest.raises(predstop.ParameterError, match=r"controller\.tolerance_deg"):
         api.run("paper", mode="auto")
+
+
+def test_without_the_trim_auto_creeps_at_the_speed_the_tolerance_allows():
+    # field at 400 °/s: the brake alone's band does not fit ±0.1°; the creep's speed is the highest
+    # whose band does, and the band predicted at the command (from the creep) fits
+    r = _run(FAST + ["controller.tolerance_deg=0.1", "drive.can_trim=false"])
+    assert r["landing"] == "creep" and 5.0 < r["creep_speed_dps"] < 400.0
+    assert r["creep_settled"] is True
+    assert Z * r["predicted_error_std_deg"] <= 0.1 * 1.02  # the command's band, at the settled creep
+    assert r["status"] == "stopped"
+    # a looser tolerance creeps faster; one the brake alone fits does not creep
+    loose = _run(FAST + ["controller.tolerance_deg=0.3", "drive.can_trim=false"])
+    assert loose["creep_speed_dps"] > r["creep_speed_dps"]
+    none = _run(SLOW + ["controller.tolerance_deg=0.3", "drive.can_trim=false"])
+    assert none["landing"] == "brake" and none["creep_speed_dps"] == 0.0
+
+
+def test_the_creep_chosen_falls_as_the_believed_scatter_grows():
+    speeds = [_run(FAST + ["controller.tolerance_deg=0.1", "drive.can_trim=false",
+                           f"controller.model_dead_time_std_s={sigma}"])["creep_speed_dps"]
+              for sigma in (2e-4, 5e-4, 1e-3)]
+    assert speeds[0] > speeds[1] > speeds[2] > 0.0

@@ -83,6 +83,10 @@ void BrakeSupervision::configure(const BrakeSupervisionParams& params,
   params_ = params;
   latency_s_ = expectation.latency_s;
   inertia_kgm2_ = expectation.inertia_kgm2;
+  torque_constant_ = expectation.torque_constant_nm_per_a;
+  expected_deceleration_ = expectation.deceleration_rad_s2;
+  current_time_constant_ = expectation.current_time_constant_s;
+  sample_period_ = expectation.sample_period_s;
   if (!params_.monitor) return;
   // Validated above: both return Ok.
   observer_.configure(safety_observer(params_, expectation));
@@ -98,6 +102,10 @@ Status BrakeSupervision::set_expectation(const BrakeExpectation& expectation) no
     return s != Status::Ok ? s : Status::InvalidInertia;
   monitor_.configure(m);
   inertia_kgm2_ = expectation.inertia_kgm2;
+  torque_constant_ = expectation.torque_constant_nm_per_a;
+  expected_deceleration_ = expectation.deceleration_rad_s2;
+  current_time_constant_ = expectation.current_time_constant_s;
+  sample_period_ = expectation.sample_period_s;
   return Status::Ok;
 }
 
@@ -113,16 +121,27 @@ void BrakeSupervision::arm(double actuation_time) noexcept {
   if (params_.monitor) monitor_.arm(actuation_time);
 }
 
-const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) noexcept {
+const BrakeCheck<double>& BrakeSupervision::update(double time, double angle,
+                                                   double current) noexcept {
   if (!params_.monitor) return monitor_.last();
-  // The motor braking's travel over the sample since the last one (its torque held).
-  if (travel_.started) {
+  // The motor braking's travel over the sample since the last one, K_t·i/J of the current the
+  // voltage held over it drives: i(s) = i_∞ − (i_∞ − i_0)·e^{−s/τ_e} (eq. 1, τ_e = L/R of the
+  // belief), i_∞ from the two measured currents, integrated exactly (a NaN current: held).
+  if (travel_.counting) {
+    const double i1 = std::isfinite(current) ? current : travel_.current;
+    const double i0 = travel_.current;
     const double dt = time - travel_.time;
-    travel_.angle += travel_.speed * dt + 0.5 * travel_.acceleration * dt * dt;
-    travel_.speed += travel_.acceleration * dt;
+    const double tau = current_time_constant_;
+    const double decay = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
+    const double settled = decay < 1.0 ? (i1 - i0 * decay) / (1.0 - decay) : i1;  // i_∞
+    const double lag = tau * (1.0 - decay);  // ∫ e^{−s/τ} ds over the sample
+    const double k = torque_constant_ / inertia_kgm2_;
+    travel_.angle += travel_.speed * dt +
+                     k * (0.5 * settled * dt * dt - (settled - i0) * (tau * dt - tau * lag));
+    travel_.speed += k * (settled * dt - (settled - i0) * lag);
+    travel_.current = i1;
   }
   travel_.time = time;
-  travel_.started = true;
   const Status seen = observer_.update(time, angle);
   Estimate<double> est = observer_.estimate();
   // A faulted channel (flagged sample) is nothing the monitor can judge: NaN latches its fault.
@@ -130,7 +149,11 @@ const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) no
   // The fit takes the raw angle less the motor's travel, at the instant it was measured; a
   // spike the gate rejected is left out of it (its sample is skipped, the observer's prediction
   // is not data).
-  if (seen != Status::OutlierRejected) {
+  // Once the motor braking has brought the shaft to rest, the brake's own stop (the angle less
+  // the motor's travel) no longer continues what the real shaft does: the brake holds a shaft
+  // at rest instead of decelerating one that moves, and the fit would read that as a weak
+  // brake. The stop is over: the monitor's last judgement stands.
+  if (seen != Status::OutlierRejected && !motor_braking_done_) {
     est.time = time - latency_s_;
     est.angle = angle - travel_.angle;
     monitor_.update(est);
@@ -146,12 +169,33 @@ const BrakeCheck<double>& BrakeSupervision::update(double time, double angle) no
     motor_braking_ = false;  // the suspicion cleared, or the channel faulted while braking
     if (!judged) motor_braking_done_ = true;  // the speed is unknown
   }
-  travel_.acceleration = motor_torque_nm() / inertia_kgm2_;
+  if (motor_braking_ && !travel_.counting) {  // the bridge comes on: count its current from here
+    travel_.counting = true;
+    travel_.current = std::isfinite(current) ? current : 0.0;
+  }
   return c;
 }
 
 double BrakeSupervision::motor_torque_nm() const noexcept {
-  return motor_braking_ ? -monitor_.last().direction * params_.motor_braking_nm : 0.0;
+  if (!motor_braking_) return 0.0;
+  const BrakeCheck<double>& c = monitor_.last();
+  // The brake decelerates as the fit measures it (its own stop: the angle less the motor's
+  // travel). While it is only suspected, the motor makes up what it lacks of a healthy brake's
+  // a_e, so a healthy brake suspected from noise costs little (the full torque on a suspicion
+  // landed healthy 250 Hz stops 2–7° short); once the fault is confirmed, the full torque.
+  const double brake = c.measured_deceleration > 0.0 ? c.measured_deceleration : expected_deceleration_;
+  const double wanted = brake_fault() ? params_.motor_braking_nm
+                                      : inertia_kgm2_ * std::max(expected_deceleration_ - brake, 0.0);
+  // At most what brings the shaft to rest by the next sample on top of the brake: held over a
+  // sample, the full torque drove a healthy brake's shaft backwards (at 250 Hz and 0.05 N·m,
+  // 0.58 rad/s per sample against 0.56 rad/s left), and its brake, now opposing the reversal,
+  // read as a weak one. The speed left is the fit's less the motor's Δω from its measured
+  // current (travel_); the safety estimate's lag under the motor's torque step is larger.
+  const double fitted = c.fitted_speed > 0.0 ? c.fitted_speed : std::abs(observer_.estimate().speed);
+  const double left = fitted + c.direction * travel_.speed;  // travel_.speed is against the motion
+  const double stop = inertia_kgm2_ * (left / sample_period_ - brake);
+  const double torque = std::min({params_.motor_braking_nm, wanted, std::max(stop, 0.0)});
+  return -c.direction * torque;
 }
 
 }  // namespace predstop::sim

@@ -250,8 +250,11 @@ void Experiment::begin_move(const MoveSetup& move) {
   supervision_.reset();
   ControllerSettings s;
   s.predictive = move.predictive;
+  creep_speed_ = automatic_creep_speed(move);
+  if (creep_speed_ > 0.0) s.predictive.creep_speed = creep_speed_;
+  else creep_speed_ = move.predictive.creep_speed;
   s.drive_aware = drive_aware_params(config_);
-  s.drive_aware.stop = move.predictive;
+  s.drive_aware.stop = s.predictive;
   s.drive_aware.drive.cruise_speed = move.cruise;
   s.reactive = config_.reactive;
   s.reactive.target = move.aim;
@@ -346,7 +349,7 @@ bool Experiment::repredict_drive_motion(const PredictiveStopParams<double>& iden
                                         const MoveSetup& move, double& acceleration,
                                         double& kick) const noexcept {
   // A creep's drop is not the cruise this re-prediction starts from: the stop's own chord stays.
-  if (!stop_motion_saved_ || move.predictive.creep_speed > 0.0) return false;
+  if (!stop_motion_saved_ || creep_speed_ > 0.0) return false;
   DriveAwareStopParams<double> d = drive_aware_params(config_);
   d.stop = identified;
   // Far ahead along the move: the stop only predicts (Drive), whatever its braking belief.
@@ -410,19 +413,50 @@ double Experiment::predicted_error_std(const MoveSetup& move,
   // stops than its prior counts as, the learned one (its delay τ_d + (a_b/a)·τ_b includes the
   // lag's share); before, the one the controller believes, σ_a/a from the torque's through the
   // brake's share of the deceleration, T_b/(T_b + T_c ± T_L).
+  u.spread = actuation_spread(move);
+  return landing_error_std(s, u);
+}
+
+ActuationSpread<double> Experiment::actuation_spread(const MoveSetup& move) const noexcept {
+  const int direction = move.direction < 0.0 ? -1 : 1;
+  const bool learned = controller_.traits().learns_braking && learner_.stops(direction) > 0;
   const BrakingScatter<double> spread = learner_.scatter(direction);
+  ActuationSpread<double> out;
   if (learned && spread.stops >= kLearnedScatterStops) {
-    u.spread.dead_time_std = spread.dead_time_std;
-    u.spread.deceleration_rel_std = spread.deceleration_rel_std;
-    u.spread.brake_lag_std = 0.0;
+    out.dead_time_std = spread.dead_time_std;
+    out.deceleration_rel_std = spread.deceleration_rel_std;
+    out.brake_lag_std = 0.0;
   } else {
     const ControllerBelief& b = config_.belief;
-    u.spread.dead_time_std = b.dead_time_std_s;
-    u.spread.deceleration_rel_std =
-        b.brake_torque_std * brake_share_of(move.predictive, move.direction);
-    u.spread.brake_lag_std = b.brake_lag_std_s;
+    out.dead_time_std = b.dead_time_std_s;
+    out.deceleration_rel_std = b.brake_torque_std * brake_share_of(move.predictive, move.direction);
+    out.brake_lag_std = b.brake_lag_std_s;
   }
-  return landing_error_std(s, u);
+  return out;
+}
+
+double Experiment::automatic_creep_speed(const MoveSetup& move) const noexcept {
+  const LandingParams& want = config_.landing;
+  if (!want.automatic || config_.controller != ControllerKind::Predictive ||
+      controller_.traits().blends)
+    return 0.0;  // the trim lands it, or no choice to make
+  // The band at a settled creep ω (landing_band.hpp): the estimate's share at the sensitivities
+  // (1, τ_d) of a slow stop, the scatter's at ω; the highest ω that fits, if it is below the
+  // move's cruise (else the brake alone fits: no creep). Nothing fits: the slowest creep the stop
+  // takes, twice its rest speed (best effort; the command's band says it does not fit).
+  const double noise = sample_angle_noise_rad(config_.sensor);
+  const EstimateCovariance<double> p = observer_.covariance(noise * noise);
+  const double td = move.predictive.dead_time;
+  const double floor2 = p.angle + 2.0 * td * p.angle_speed + td * td * p.speed;
+  const double floor = std::sqrt(std::max(floor2, 0.0));
+  const double deceleration = braking_model_of(move.predictive, move.direction).deceleration;
+  const double cruise = std::abs(move.cruise);
+  const double fit = creep_speed_for(want.tolerance_rad, kToleranceBandZ, floor, actuation_spread(move),
+                                     deceleration, brake_share_of(move.predictive, move.direction),
+                                     cruise);
+  if (!(fit < cruise)) return 0.0;
+  const double slowest = 2.0 * move.predictive.rest_speed;
+  return fit > slowest ? fit : std::min(slowest, cruise);
 }
 
 void Experiment::choose_landing() noexcept {
@@ -430,11 +464,11 @@ void Experiment::choose_landing() noexcept {
   const LandingParams& want = config_.landing;
   // The brake alone fits when its 99 % band does (NaN, e.g. after a fault: it does not).
   const bool brake_fits = kToleranceBandZ * brake_landing_std_ <= want.tolerance_rad;
-  if (!controller_.traits().blends) landing_ = LandingKind::Brake;
+  if (!controller_.traits().blends) landing_ = controller_.creep_speed() > 0.0 ? LandingKind::Creep : LandingKind::Brake;
   else if (!want.automatic) landing_ = LandingKind::Blend;
   else landing_ = brake_fits ? LandingKind::Brake : LandingKind::Blend;
   if (!(want.tolerance_rad > 0.0)) return;
-  if (landing_ == LandingKind::Brake) {
+  if (landing_ != LandingKind::Blend) {  // the brake, from the cruise or from the creep
     landing_fits_ = brake_fits;
   } else {  // the trim closes the loop on the shaft's angle: what is left is the estimate's own σ
     const double noise = sample_angle_noise_rad(config_.sensor);
@@ -649,7 +683,7 @@ void Experiment::run_move(const MoveSetup& move, double t0, Result& r) {
     if (step.latched_now) record_stop(move, est, t, current, r);
     // The drive's brake monitor, on its own estimate of the flagged-as-NaN measurement.
     const BrakeCheck<double>& brake =
-        supervision_.update(t, meas.flags == 0 ? meas.angle - blend_.travel() : kNaN);
+        supervision_.update(t, meas.flags == 0 ? meas.angle - blend_.travel() : kNaN, current);
     if (brake.suspected && std::isnan(state.brake_suspect_time)) {
       state.brake_suspect_time = t;  // the suspecting sample: no fault
       if (std::isnan(r.brake_suspect_time_s)) r.brake_suspect_time_s = t;

@@ -167,6 +167,8 @@ BrakeExpectation brake_expectation(const ExperimentConfig& c, const PredictiveSt
   e.deceleration_std_rad_s2 = b.brake_torque / b.inertia * c.belief.brake_torque_std;
   e.brake_lag_std_s = c.belief.brake_lag_std_s;
   e.inertia_kgm2 = b.inertia;
+  e.torque_constant_nm_per_a = c.belief.torque_constant_nm_per_a;
+  e.current_time_constant_s = c.belief.inductance_h / c.belief.resistance_ohm;
   return e;
 }
 

@@ -19,12 +19,20 @@
 //! τ_d + τ_b + window_s of the fire time and starts the safe reaction; its BrakeFault, latched
 //! once the fit is sure, is what the run reports. Motor braking: while the monitor suspects the
 //! brake, and after a BrakeFault, with motor_braking_nm > 0, the bridge is re-enabled in torque
-//! mode against the motion (T = −d·motor_braking_nm, V = R·T/K_t + K_e·ω̂, saturated at the
-//! supply: the motor's limit) from that sample on, until the safety estimate reads rest
+//! mode against the motion (V = R·T/K_t + K_e·ω̂, saturated at the supply: the motor's limit)
+//! from that sample on, until the safety estimate reads rest: while suspected, T makes up what
+//! the measured deceleration lacks of a healthy brake's, after a BrakeFault T = motor_braking_nm;
+//! never more than motor_braking_nm, nor than stops the shaft by the next sample on top of the
+//! brake (motor_torque_nm())
 //! (|ω̂| <= rest speed) or has reversed; then the bridge is off again for good. A suspicion the
 //! fit clears (a healthy brake after all) ends the motor braking, and the brake stops alone. The
-//! motor's own travel (its torque over the belief's J, held over each sample) is taken off the
-//! angle the monitor fits, so that the motor's share never makes a weak brake look healthy. A
+//! motor's own travel is taken off the angle the monitor fits, so that the motor's share never
+//! makes a weak brake look healthy: from the measured current (K_t·i/J of the belief, the
+//! current between samples its exponential rise over τ_e = L/R) since the first motor-braking
+//! sample, since the torque the drive commands is
+//! not the one the motor makes (the current's rise over L/R, the voltage's limit, ω̂'s error in
+//! the back-EMF term): the commanded torque, held over each sample, over-counted it by enough at
+//! 250 Hz to confirm a healthy brake as faulty (3 of 60 `paper` stops with 0.05 N·m). A
 //! sample the decoder flags reaches the channel as NaN: the monitor latches NonFiniteMeasurement
 //! (not a BrakeFault) and any motor braking ends, since the drive no longer knows the speed.
 
@@ -66,6 +74,10 @@ struct BrakeExpectation {
   double deceleration_std_rad_s2{0.0};
   double brake_lag_std_s{0.0};      //!< σ of the brake lag from stop to stop [s]
   double inertia_kgm2{paper::inertia_kgm2};  //!< J of the belief: the motor braking's travel [kg·m²]
+  //! K_t of the belief: the motor braking's torque from the measured current [N·m/A]
+  double torque_constant_nm_per_a{paper::torque_constant_nm_per_a};
+  //! τ_e = L/R of the belief: the current's rise within a sample of motor braking [s]
+  double current_time_constant_s{paper::inductance_h / paper::resistance_ohm};
 };
 
 
@@ -85,8 +97,9 @@ class BrakeSupervision {
   //! The drive disabled the bridge and commanded the brake at `actuation_time` [s] (fire time
   //! + the drive's dead time). Ignored when the monitor is off.
   void arm(double actuation_time) noexcept;
-  //! One sample: the measured angle at `time` (NaN for a flagged sample). noexcept.
-  const BrakeCheck<double>& update(double time, double angle) noexcept;
+  //! One sample: the measured angle at `time` (NaN for a flagged sample) and the measured motor
+  //! current [A] (the motor braking's torque). noexcept.
+  const BrakeCheck<double>& update(double time, double angle, double current) noexcept;
 
   bool enabled() const noexcept { return params_.monitor; }
   const BrakeCheck<double>& check() const noexcept { return monitor_.last(); }
@@ -108,10 +121,15 @@ class BrakeSupervision {
   BrakeMonitor<double> monitor_{};
   double latency_s_{0.0};  // age of the angle measurement [s]
   double inertia_kgm2_{paper::inertia_kgm2};  // J of the belief [kg·m²]
-  // The motor braking's travel along θ since the move's start, held over each sample.
+  double torque_constant_{paper::torque_constant_nm_per_a};  // K_t of the belief [N·m/A]
+  double expected_deceleration_{0.0};  // a_e of a healthy brake [rad/s²]
+  double current_time_constant_{0.0};  // τ_e = L/R of the belief [s]
+  double sample_period_{paper::sample_period_s};  // T_s [s]
+  // The motor braking's travel along θ since its first sample: K_t·i/J of the measured current,
+  // trapezoidal between samples (counting: from the first motor-braking sample to the reset).
   struct {
-    double angle{0}, speed{0}, acceleration{0}, time{0};
-    bool started{false};
+    double angle{0}, speed{0}, current{0}, time{0};
+    bool counting{false};
   } travel_;
   bool motor_braking_{false};
   bool motor_braking_done_{false};

@@ -296,6 +296,13 @@ class Experiment {
   //! The move's landing (landing_, landing_fits_) from the brake alone's band at the command
   //! (brake_landing_std_) and the configured LandingParams.
   void choose_landing() noexcept;
+  //! The stop-to-stop scatter of the actuation the move's stop believes (landing_band.hpp's
+  //! ActuationSpread): the learned one once this direction's spread rests on enough stops, else
+  //! the ControllerBelief's.
+  ActuationSpread<double> actuation_spread(const MoveSetup& move) const noexcept;
+  //! Mode auto on a drive that cannot trim: the creep speed whose band fits the tolerance
+  //! (creep_speed_for), 0 when the brake alone fits at the cruise or there is no choice [rad/s].
+  double automatic_creep_speed(const MoveSetup& move) const noexcept;
   //! The learner's braking samples, and the bridge's cut-off dating the actuation.
   void record_braking(double t, const Measurement& meas, bool fault, double current, Result& r);
   //! The drive's voltage over the sample: its speed loop before the actuation, then motor
@@ -341,6 +348,7 @@ class Experiment {
   double brake_landing_std_{0.0};  // the brake alone's band at the command [rad]
   bool landing_fits_{false};
   bool trims() const noexcept { return landing_ == LandingKind::Blend; }
+  double creep_speed_{0.0};  // the move's creep speed, configured or chosen (mode auto) [rad/s]
   BrakingLearner<double, kLearnerCapacity> learner_{};
   BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
   TerminalCorrection<double> terminal_{};

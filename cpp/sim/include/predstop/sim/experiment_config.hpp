@@ -232,7 +232,9 @@ struct BlendParams {
 //! at each stop's command, of the fastest landing whose predicted 99 % band
 //! (kToleranceBandZ·predicted_error_std, landing_band.hpp) fits it: the brake alone; else, when
 //! the drive may trim (its bridge stays on while the brake acts), brake + the motor's trim
-//! (blend). The choice is reported per move (MoveResult::landing).
+//! (blend); on a drive that cannot, at move start, a creep approach at the highest creep speed
+//! whose band fits (creep_speed_for, landing_band.hpp). The choice is reported per move
+//! (MoveResult::landing).
 struct LandingParams {
   double tolerance_rad{0.0};  //!< ± on the final angle [rad]; 0 = none (no choice, no verdict)
   bool automatic{false};      //!< mode "auto": choose the landing per move (needs tolerance_rad > 0)
@@ -240,8 +242,8 @@ struct LandingParams {
 };
 
 //! The landing a move's stop made: none (no stop of the predictive kind, or no stop at all), the
-//! brake alone, or brake + the motor's trim.
-enum class LandingKind : std::uint8_t { None, Brake, Blend };
+//! brake alone, brake + the motor's trim, or the brake from a creep approach (creep_approach.hpp).
+enum class LandingKind : std::uint8_t { None, Brake, Blend, Creep };
 
 //! The 99 % two-sided normal quantile: a landing "fits" a tolerance when 2.576·σ <= tolerance.
 inline constexpr double kToleranceBandZ = 2.5758293035489004;
