@@ -36,6 +36,12 @@
 //! is within two samples of rest, or the estimated speed is at rest: samples of a shaft at rest do
 //! not fit the model. A stop that ends before the first judgement is not judged. Suspicion comes
 //! within τ_d + τ_b + T_w of t_c, whatever the sample period; the fault when the fit is sure.
+//!
+//! Cost per sample is bounded: the samples of the history within reach are not fitted at once on
+//! the first sample after arm() but queued with the new ones, and each update fits at most
+//! kBrakeMonitorCatchUp of them, oldest first (the backlog shrinks by one per sample), the rest
+//! at the first judgement. The fit sees the same samples in the same order as a fit of the whole
+//! history at arming, so its sums and decisions are identical.
 
 #include <Eigen/Dense>
 #include <array>
@@ -75,8 +81,14 @@ struct BrakeMonitorParams {
   bool motor_braking{false};
 };
 
-//! Samples kept from before the command for the fit (history / Ts, capped here).
+//! Samples kept from before the command for the fit (history / Ts, capped here); also the queue
+//! of samples not yet fitted after arm().
 inline constexpr std::size_t kBrakeMonitorHistory = 64;
+//! Samples fitted per update while the queue is not empty (the new one and one of the backlog):
+//! `paper`'s history (20 samples at 1 kHz) is fitted by the 20th sample after arming, the first
+//! judgement at τ_d + τ_b + T_w = 45 ms; a backlog left then (a history longer than that) is
+//! fitted at the judgement.
+inline constexpr std::size_t kBrakeMonitorCatchUp = 2;
 //! Standard deviations σ between a healthy brake and the threshold before the fault is judged
 //! (with angle_noise > 0).
 inline constexpr double kBrakeMonitorConfidence = 3.0;
@@ -199,11 +211,16 @@ class BrakeMonitor {
     }
     if (std::abs(est.speed) <= params_.rest_speed) return stopped();
     if (!fit_open_) open_fit(est.speed);
-    add(est.time, est.angle);
+    if (history_count_ == kBrakeMonitorHistory) fit_queued(1);  // room for the new sample
+    remember(est.time, est.angle);
     const Scalar u = elapsed<Scalar>(est.time, command_time_);
     // The first judgement: the last sample at or before τ_d + τ_b + T_w (the next one is later).
     const Scalar first = params_.dead_time + params_.brake_lag + params_.window;
-    if (u < first && !(dt > Scalar(0) && u + dt > first)) return check_;
+    if (u < first && !(dt > Scalar(0) && u + dt > first)) {
+      fit_queued(kBrakeMonitorCatchUp);
+      return check_;
+    }
+    fit_queued(history_count_);
     Scalar decel = 0;
     Scalar speed = 0;
     Scalar deviation = 0;
@@ -271,17 +288,35 @@ class BrakeMonitor {
     samples_ = 0;
   }
 
-  //! First sample after arm(): the direction, the scale, then the history within reach.
+  //! Ring index of the i-th oldest queued sample.
+  std::size_t queued(std::size_t i) const noexcept {
+    return (history_next_ + kBrakeMonitorHistory - history_count_ + i) % kBrakeMonitorHistory;
+  }
+
+  //! First sample after arm(): the direction, the scale, and the history out of reach dropped
+  //! (the instants do not decrease: a binary search for the first at or after t_c − history).
   void open_fit(Scalar speed) noexcept {
     fit_open_ = true;
     check_.direction = speed > Scalar(0) ? Scalar(1) : Scalar(-1);
     scale_ = params_.dead_time + params_.brake_lag + params_.window;
-    const std::size_t first = (history_next_ + kBrakeMonitorHistory - history_count_) %
-                              kBrakeMonitorHistory;
-    for (std::size_t i = 0; i < history_count_; ++i) {
-      const std::size_t k = (first + i) % kBrakeMonitorHistory;
-      if (history_time_[k] >= after<Scalar>(command_time_, -params_.history))
-        add(history_time_[k], history_angle_[k]);
+    const Time<Scalar> reach = after<Scalar>(command_time_, -params_.history);
+    std::size_t lo = 0, hi = history_count_;
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (history_time_[queued(mid)] >= reach)
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    history_count_ -= lo;
+  }
+
+  //! Fit up to n queued samples, oldest first.
+  void fit_queued(std::size_t n) noexcept {
+    for (; n > 0 && history_count_ > 0; --n) {
+      const std::size_t k = queued(0);
+      --history_count_;
+      add(history_time_[k], history_angle_[k]);
     }
   }
 
