@@ -25,6 +25,11 @@
 
 namespace {
 
+using predstop_fw::begin_measure;
+using predstop_fw::calibrate_counter;
+using predstop_fw::Line;
+using predstop_fw::measured_stack;
+using predstop_fw::measured_ticks;
 using predstop::Command;
 using predstop::Estimate;
 using predstop::Status;
@@ -56,40 +61,12 @@ struct Chain {
 };
 
 Chain g_chain;  // .bss, as in a drive
-std::uint32_t g_start = 0;
-const std::uint32_t* g_sp = nullptr;
 int g_failures = 0;
-
-__attribute__((always_inline)) inline void begin_measure() {
-  predstop_fw::paint_stack();
-  g_sp = predstop_fw::stack_pointer();
-  asm volatile("" ::: "memory");
-  g_start = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-}
-
-__attribute__((always_inline)) inline std::uint32_t measured_ticks() {
-  asm volatile("" ::: "memory");
-  const std::uint32_t end = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-  return predstop_fw::elapsed(g_start, end);
-}
 
 void report(std::uint32_t call, std::uint32_t category, std::uint32_t ticks, std::uint32_t c,
             int k) {
-  const auto used = static_cast<std::uint32_t>(
-      reinterpret_cast<std::uintptr_t>(g_sp) -
-      reinterpret_cast<std::uintptr_t>(predstop_fw::stack_low_water()));
-  char buf[96];
-  char* p = buf;
-  *p++ = 'N';
-  for (std::uint32_t v : {call, category, ticks, used, c, static_cast<std::uint32_t>(k)}) {
-    *p++ = ' ';
-    p = predstop_fw::put_unsigned(p, v);
-  }
-  *p++ = '\n';
-  *p = '\0';
-  predstop_fw::write(buf);
+  Line().tag('N').u(call).u(category).u(ticks).u(measured_stack()).u(c).u(static_cast<std::uint32_t>(k))
+      .send();
 }
 
 // One noinline function per measured call (the region is bl + call + return).
@@ -233,22 +210,6 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
   if (!latched) ++g_failures;  // every replayed move fires
 }
 
-void calibrate_counter() {
-  begin_measure();
-  const std::uint32_t empty = measured_ticks();
-  begin_measure();
-  asm volatile(".rept 200\n nop\n .endr" ::: "memory");
-  const std::uint32_t block = measured_ticks();
-  char buf[48] = "K 0 ";
-  *predstop_fw::put_unsigned(buf + 4, empty) = '\0';
-  std::strcat(buf, "\n");
-  predstop_fw::write(buf);
-  char buf2[48] = "K 200 ";
-  *predstop_fw::put_unsigned(buf2 + 6, block) = '\0';
-  std::strcat(buf2, "\n");
-  predstop_fw::write(buf2);
-}
-
 }  // namespace
 
 int main() {
@@ -260,11 +221,7 @@ int main() {
   run_case(2, configure_slow, k_slow, kSamples_slow);
   run_case(3, configure_short_in_ramp, k_short_in_ramp, kSamples_short_in_ramp);
   run_case(4, configure_reverse, k_reverse, kSamples_reverse);
-  char line[32] = "H ";
-  char* end = predstop_fw::put_unsigned(line + 2, predstop_fw::stack_high_water());
-  *end++ = '\n';
-  *end = '\0';
-  predstop_fw::write(line);
+  Line().tag('H').u(predstop_fw::stack_high_water()).send();
   predstop_fw::write(g_failures == 0 ? "done\n" : "chain failed\n");
   return g_failures == 0 ? 0 : 1;
 }

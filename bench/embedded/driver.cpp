@@ -16,11 +16,7 @@
 #include <cstring>
 #include <limits>
 
-#if defined(__arm__)
-#include "firmware.hpp"
-#else
-#include "host_platform.hpp"
-#endif
+#include "firmware.hpp"  // host_platform.hpp on the host
 
 #include "inputs.inc"
 #include "predstop/kalman_observer.hpp"
@@ -31,6 +27,10 @@
 
 namespace {
 
+using predstop_fw::begin_measure;
+using predstop_fw::calibrate_counter;
+using predstop_fw::Line;
+using predstop_fw::measured_ticks;
 using predstop::Command;
 using predstop::Estimate;
 using predstop::Status;
@@ -45,38 +45,6 @@ float f32(std::uint32_t bits) noexcept {
 float seconds_f(const predstop::Time<float>& t) noexcept {
   return static_cast<float>(t.whole()) + t.fraction();
 }
-
-std::uint32_t bits_of(float x) noexcept {
-  std::uint32_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
-
-// --- output -------------------------------------------------------------------------------
-
-struct Line {
-  char buf[160];
-  char* p = buf;
-  Line& tag(char c) {
-    *p++ = c;
-    return *this;
-  }
-  Line& u(std::uint32_t v) {
-    *p++ = ' ';
-    p = predstop_fw::put_unsigned(p, v);
-    return *this;
-  }
-  Line& f(float v) {
-    *p++ = ' ';
-    p = predstop_fw::put_hex(p, bits_of(v));
-    return *this;
-  }
-  void send() {
-    *p++ = '\n';
-    *p = '\0';
-    predstop_fw::write(buf);
-  }
-};
 
 // --- measured calls -----------------------------------------------------------------------
 
@@ -100,36 +68,10 @@ __attribute__((always_inline)) inline void pin(float& x) {
 #endif
 }
 
-std::uint32_t g_start = 0;  // counter at the start of the measured region
-const std::uint32_t* g_sp = nullptr;
-
-//! Paint the free stack and read the counter: everything after this is the measured call.
-__attribute__((always_inline)) inline void begin_measure() {
-  if constexpr (predstop_fw::kMeasures) {
-    predstop_fw::paint_stack();
-    g_sp = predstop_fw::stack_pointer();
-  }
-  asm volatile("" ::: "memory");
-  g_start = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-}
-
-//! Counter ticks since begin_measure().
-__attribute__((always_inline)) inline std::uint32_t measured_ticks() {
-  asm volatile("" ::: "memory");
-  const std::uint32_t end = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-  return predstop_fw::elapsed(g_start, end);
-}
-
 __attribute__((always_inline)) inline void end_measure(Call call, Category category) {
   const std::uint32_t ticks = measured_ticks();
-  if constexpr (predstop_fw::kMeasures) {
-    const auto used = static_cast<std::uint32_t>(
-        reinterpret_cast<std::uintptr_t>(g_sp) -
-        reinterpret_cast<std::uintptr_t>(predstop_fw::stack_low_water()));
-    Line().tag('N').u(call).u(category).u(ticks).u(used).send();
-  }
+  if constexpr (predstop_fw::kMeasures)
+    Line().tag('N').u(call).u(category).u(ticks).u(predstop_fw::measured_stack()).send();
 }
 
 // One noinline function per core call: the measured region is exactly bl + call + return.
@@ -353,19 +295,6 @@ void run_faults(Chain& c) {
     if (k == 23) bx = 10.0f * bx;         // saturating: FieldHigh
     if (k >= 40) by = nan;                // the sensor dies: the chain latches its faults
     chain_sample(3, k, c, static_cast<float>(300 + k) * ts, bx, by);
-  }
-}
-
-// Counter calibration: the empty region and a block of known length.
-void calibrate_counter() {
-  if constexpr (predstop_fw::kMeasures) {
-    begin_measure();
-    const std::uint32_t empty = measured_ticks();
-    begin_measure();
-    asm volatile(".rept 200\n nop\n .endr" ::: "memory");
-    const std::uint32_t block = measured_ticks();
-    Line().tag('K').u(0).u(empty).send();
-    Line().tag('K').u(200).u(block).send();
   }
 }
 

@@ -3,11 +3,18 @@
 //! Bare-metal support for the mps2-an386 images: semihosting output and exit, the SysTick
 //! instruction counter (QEMU -icount: every instruction advances virtual time by 2^shift ns,
 //! SysTick counts the 25 MHz processor clock, so ticks/instructions is a constant > 2 and the
-//! count of a region is recovered exactly), and the painted stack's high-water mark.
+//! count of a region is recovered exactly), and the painted stack's high-water mark. On the
+//! host (the driver's x86 build) the platform is host_platform.hpp, without counter or paint.
+//! Below the platform: the benchmarks' one copy of the measured region (begin_measure(),
+//! measured_ticks(), measured_stack()), the output line and the counter's calibration.
 //! Formatting is integer-only: no printf, so no soft-double helper is linked.
 
 #include <cstdint>
+#include <cstring>
 
+#if !defined(__arm__)
+#include "host_platform.hpp"
+#else
 extern "C" std::uint32_t __stack_bottom[];
 extern "C" std::uint32_t __stack_top[];
 
@@ -101,6 +108,80 @@ inline char* put_hex(char* buf, std::uint32_t v) noexcept {
     *buf++ = static_cast<char>(d < 10 ? '0' + d : 'a' + d - 10);
   }
   return buf;
+}
+
+}  // namespace predstop_fw
+#endif  // __arm__
+
+namespace predstop_fw {
+
+inline std::uint32_t g_start = 0;         //!< counter at the start of the measured region
+inline const std::uint32_t* g_sp = nullptr;  //!< stack pointer there
+
+//! Paint the free stack and read the counter: everything after this is the measured call.
+__attribute__((always_inline)) inline void begin_measure() {
+  if constexpr (kMeasures) {
+    paint_stack();
+    g_sp = stack_pointer();
+  }
+  asm volatile("" ::: "memory");
+  g_start = counter();
+  asm volatile("" ::: "memory");
+}
+
+//! Counter ticks since begin_measure().
+__attribute__((always_inline)) inline std::uint32_t measured_ticks() {
+  asm volatile("" ::: "memory");
+  const std::uint32_t end = counter();
+  asm volatile("" ::: "memory");
+  return elapsed(g_start, end);
+}
+
+//! Stack bytes the measured region used below the stack pointer of begin_measure().
+__attribute__((always_inline)) inline std::uint32_t measured_stack() {
+  if constexpr (!kMeasures) return 0;
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(g_sp) -
+                                    reinterpret_cast<std::uintptr_t>(stack_low_water()));
+}
+
+//! One output line: a tag, then unsigned numbers and floats (as 8 hex digits of their bits).
+struct Line {
+  char buf[160];
+  char* p = buf;
+  Line& tag(char c) {
+    *p++ = c;
+    return *this;
+  }
+  Line& u(std::uint32_t v) {
+    *p++ = ' ';
+    p = put_unsigned(p, v);
+    return *this;
+  }
+  Line& f(float v) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    *p++ = ' ';
+    p = put_hex(p, bits);
+    return *this;
+  }
+  void send() {
+    *p++ = '\n';
+    *p = '\0';
+    write(buf);
+  }
+};
+
+//! Counter calibration (K lines): the empty region and a block of 200 NOPs.
+inline void calibrate_counter() {
+  if constexpr (kMeasures) {
+    begin_measure();
+    const std::uint32_t empty = measured_ticks();
+    begin_measure();
+    asm volatile(".rept 200\n nop\n .endr" ::: "memory");
+    const std::uint32_t block = measured_ticks();
+    Line().tag('K').u(0).u(empty).send();
+    Line().tag('K').u(200).u(block).send();
+  }
 }
 
 }  // namespace predstop_fw

@@ -16,6 +16,12 @@
 
 namespace {
 
+using predstop_fw::begin_measure;
+using predstop_fw::calibrate_counter;
+using predstop_fw::Line;
+using predstop_fw::measured_stack;
+using predstop_fw::measured_ticks;
+
 // 256 samples: the longest stop here (400 °/s, a = 38 rad/s²) lasts 20 ms + 190 ms, plus rest.
 constexpr int kCapacity = 256;
 using Learner = predstop::BrakingLearner<float, kCapacity>;
@@ -35,46 +41,6 @@ struct Lcg {  // deterministic noise without libc's rand
   }
 };
 Lcg g_rng;
-
-struct Line {
-  char buf[96];
-  char* p = buf;
-  Line& tag(char c) {
-    *p++ = c;
-    return *this;
-  }
-  Line& u(std::uint32_t v) {
-    *p++ = ' ';
-    p = predstop_fw::put_unsigned(p, v);
-    return *this;
-  }
-  void send() {
-    *p++ = '\n';
-    *p = '\0';
-    predstop_fw::write(buf);
-  }
-};
-
-std::uint32_t g_start = 0;
-const std::uint32_t* g_sp = nullptr;
-
-__attribute__((always_inline)) inline void begin_measure() {
-  predstop_fw::paint_stack();
-  g_sp = predstop_fw::stack_pointer();
-  asm volatile("" ::: "memory");
-  g_start = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-}
-__attribute__((always_inline)) inline std::uint32_t measured_ticks() {
-  asm volatile("" ::: "memory");
-  const std::uint32_t end = predstop_fw::counter();
-  asm volatile("" ::: "memory");
-  return predstop_fw::elapsed(g_start, end);
-}
-__attribute__((always_inline)) inline std::uint32_t measured_stack() {
-  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(g_sp) -
-                                    reinterpret_cast<std::uintptr_t>(predstop_fw::stack_low_water()));
-}
 
 // The measured region is exactly bl + finish_stop + return.
 __attribute__((noinline)) predstop::Status call_finish_stop(Learner& l, float rest) {
@@ -138,15 +104,7 @@ void feed(const StopCase& c, std::uint32_t id) {
 
 int main() {
   predstop_fw::start_counter();
-  {  // counter calibration: the empty region and a block of known length
-    begin_measure();
-    const std::uint32_t empty = measured_ticks();
-    begin_measure();
-    asm volatile(".rept 200\n nop\n .endr" ::: "memory");
-    const std::uint32_t block = measured_ticks();
-    Line().tag('K').u(0).u(empty).send();
-    Line().tag('K').u(200).u(block).send();
-  }
+  calibrate_counter();
   if (!configure_learner()) {
     predstop_fw::write("configure failed\n");
     return 1;

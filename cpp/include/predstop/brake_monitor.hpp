@@ -38,10 +38,12 @@
 //! within τ_d + τ_b + T_w of t_c, whatever the sample period; the fault when the fit is sure.
 //!
 //! Cost per sample is bounded: the samples of the history within reach are not fitted at once on
-//! the first sample after arm() but queued with the new ones, and each update fits at most
-//! kBrakeMonitorCatchUp of them, oldest first (the backlog shrinks by one per sample), the rest
-//! at the first judgement. The fit sees the same samples in the same order as a fit of the whole
-//! history at arming, so its sums and decisions are identical.
+//! the first sample after arm() but queued with the new ones, and each update before the first
+//! judgement fits a few of them, oldest first: 1 + ⌈backlog / samples left before the first
+//! judgement⌉ (at the sample interval of arming), so the backlog is gone by the judgement
+//! (`paper`: 60 samples of history, the judgement 23 samples after arming: 4 a sample). The fit
+//! sees the same samples in the same order as a fit of the whole history at arming, so its sums
+//! and decisions are identical.
 
 #include <Eigen/Dense>
 #include <array>
@@ -84,11 +86,6 @@ struct BrakeMonitorParams {
 //! Samples kept from before the command for the fit (history / Ts, capped here); also the queue
 //! of samples not yet fitted after arm().
 inline constexpr std::size_t kBrakeMonitorHistory = 64;
-//! Samples fitted per update while the queue is not empty (the new one and one of the backlog):
-//! `paper`'s history (20 samples at 1 kHz) is fitted by the 20th sample after arming, the first
-//! judgement at τ_d + τ_b + T_w = 45 ms; a backlog left then (a history longer than that) is
-//! fitted at the judgement.
-inline constexpr std::size_t kBrakeMonitorCatchUp = 2;
 //! Standard deviations σ between a healthy brake and the threshold before the fault is judged
 //! (with angle_noise > 0).
 inline constexpr double kBrakeMonitorConfidence = 3.0;
@@ -210,14 +207,14 @@ class BrakeMonitor {
       return check_;
     }
     if (std::abs(est.speed) <= params_.rest_speed) return stopped();
-    if (!fit_open_) open_fit(est.speed);
-    if (history_count_ == kBrakeMonitorHistory) fit_queued(1);  // room for the new sample
-    remember(est.time, est.angle);
     const Scalar u = elapsed<Scalar>(est.time, command_time_);
     // The first judgement: the last sample at or before τ_d + τ_b + T_w (the next one is later).
     const Scalar first = params_.dead_time + params_.brake_lag + params_.window;
+    if (!fit_open_) open_fit(est.speed, first - u, dt);
+    if (history_count_ == kBrakeMonitorHistory) fit_queued(1);  // room for the new sample
+    remember(est.time, est.angle);
     if (u < first && !(dt > Scalar(0) && u + dt > first)) {
-      fit_queued(kBrakeMonitorCatchUp);
+      fit_queued(catch_up_);
       return check_;
     }
     fit_queued(history_count_);
@@ -293,9 +290,10 @@ class BrakeMonitor {
     return (history_next_ + kBrakeMonitorHistory - history_count_ + i) % kBrakeMonitorHistory;
   }
 
-  //! First sample after arm(): the direction, the scale, and the history out of reach dropped
-  //! (the instants do not decrease: a binary search for the first at or after t_c − history).
-  void open_fit(Scalar speed) noexcept {
+  //! First sample after arm(): the direction, the scale, the history out of reach dropped (the
+  //! instants do not decrease: a binary search for the first at or after t_c − history) and the
+  //! samples to fit per update, with `left` [s] to the first judgement at the interval dt.
+  void open_fit(Scalar speed, Scalar left, Scalar dt) noexcept {
     fit_open_ = true;
     check_.direction = speed > Scalar(0) ? Scalar(1) : Scalar(-1);
     scale_ = params_.dead_time + params_.brake_lag + params_.window;
@@ -309,6 +307,11 @@ class BrakeMonitor {
         lo = mid + 1;
     }
     history_count_ -= lo;
+    const Scalar ahead = dt > Scalar(0) ? left / dt : Scalar(0);  // samples before the judgement
+    const std::size_t n = ahead >= Scalar(kBrakeMonitorHistory)
+                              ? kBrakeMonitorHistory
+                              : (ahead >= Scalar(1) ? static_cast<std::size_t>(ahead) : 1);
+    catch_up_ = 1 + (history_count_ + n - 1) / n;
   }
 
   //! Fit up to n queued samples, oldest first.
@@ -407,6 +410,7 @@ class BrakeMonitor {
   std::array<Scalar, kBrakeMonitorHistory> history_angle_{};
   std::size_t history_count_{0};
   std::size_t history_next_{0};
+  std::size_t catch_up_{1};  // queued samples fitted per update before the first judgement
   Matrix normal_{Matrix::Zero()};  // Σ x·xᵀ
   Vector moment_{Vector::Zero()};  // Σ x·y
   Vector lag_moment_{Vector::Zero()};  // Σ x·∂y/∂τ_b (brake_lag_std > 0)

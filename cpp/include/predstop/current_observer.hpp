@@ -167,6 +167,7 @@ class CurrentObserver {
  public:
   Status configure(const CurrentObserverParams<Scalar>& params) noexcept {
     const Status s = detail::adopt_params(params, params_, configured_);
+    pole_d_bandwidth_ = std::numeric_limits<Scalar>::quiet_NaN();
     if (configured_) {
       const Scalar ts = params_.sample_period;
       // Weights of the current's exponential approach over one sample (see the file comment).
@@ -356,7 +357,12 @@ class CurrentObserver {
   void gains(Scalar bw, Scalar bw_d) noexcept {
     const Scalar ts = params_.sample_period;
     const Scalar p = std::exp(-bw * ts);
-    const Scalar pd = bw_d > Scalar(0) ? std::exp(-bw_d * ts) : p;
+    // p_d's bandwidth changes only while the gate opens: its exp is kept from the last sample.
+    if (!(bw_d == pole_d_bandwidth_)) {
+      pole_d_bandwidth_ = bw_d;
+      pole_d_ = std::exp(-bw_d * ts);
+    }
+    const Scalar pd = bw_d > Scalar(0) ? pole_d_ : p;
     const Scalar s1 = Scalar(2) * p + pd;
     const Scalar s2 = p * p + Scalar(2) * p * pd;
     const Scalar s3 = p * p * pd;
@@ -452,6 +458,8 @@ class CurrentObserver {
 
   CurrentObserverParams<Scalar> params_{};
   Scalar k1_{0}, k2_{0}, k3_{0};
+  //! e^{−bw_d·Ts} of the last gains() and its bw_d (NaN: none yet, or Ts changed)
+  Scalar pole_d_{0}, pole_d_bandwidth_{std::numeric_limits<Scalar>::quiet_NaN()};
   Time<Scalar> moving_since_{};  // instant |ω̂| last rose to stick_speed [s]
   Scalar pair_bandwidth_{0};      // bw(τ) of the angle/speed pair now [rad/s]
   Scalar innovation_mean_{0};     // m, the innovations' mean over kInnovationWindow [rad]

@@ -121,8 +121,9 @@ class DriveModel {
     if (!(offset > Scalar(0))) return s;
     const Scalar h = params_.sample_period / Scalar(kSubsteps);
     // Whole sub-steps in one jump (the transition over j·Ts/kSubsteps, precomputed), at most
-    // kSubsteps of them (a whole sample).
-    const Scalar whole = std::floor(offset / h);
+    // kSubsteps of them (a whole sample). offset/h > 0: the truncation is ⌊offset/h⌋ (no
+    // libm floor call on the hot path).
+    const Scalar whole = offset / h;
     int n = whole < Scalar(kSubsteps) ? static_cast<int>(whole) : kSubsteps;
     Scalar rest = offset - static_cast<Scalar>(n) * h;
     if (rest < Scalar(0) && n > 0) {  // offset/h rounded up to a whole number

@@ -118,17 +118,18 @@ constexpr const char* phase_name(StopPhase p) noexcept {
   return "unknown";
 }
 
-//! A controller's output for one sample.
+//! A controller's output for one sample. (status sits beside kind: 28 bytes in float, which
+//! GCC clears with a few stores where 32 took a memset call on every step.)
 template <class Scalar>
 struct Command {
   CommandKind kind{CommandKind::Drive};
+  Status status{Status::Ok};
   Time<Scalar> fire_time{};       //!< absolute instant to issue the brake command [s] (Brake)
   Scalar speed_reference{0};      //!< speed reference [rad/s] (SpeedReference)
   Scalar torque_reference{0};     //!< torque reference (TorqueReference) or feed-forward
                                   //!< added to the speed loop (SpeedReference) [N·m]
   Scalar predicted_stop_angle{0}; //!< where the shaft is predicted to come to rest [rad]
   Scalar predicted_overshoot{0};  //!< predicted travel past the target, >= 0 [rad]
-  Status status{Status::Ok};
 };
 
 //! True when x is neither NaN nor ±Inf.

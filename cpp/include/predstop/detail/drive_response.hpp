@@ -140,7 +140,7 @@ class DriveResponse {
     if (in.gap == Scalar(0)) {
       in.ramp_samples = 0;  // at the cruise speed (in.ramp = 0)
     } else if (ramp_updates < static_cast<Scalar>(Capacity + 1)) {
-      in.ramp_samples = static_cast<int>(std::floor(ramp_updates));
+      in.ramp_samples = static_cast<int>(ramp_updates);  // ⌊p⌋: p > 0 (no libm floor call)
       in.ramp_fraction = ramp_updates - static_cast<Scalar>(in.ramp_samples);
     } else {
       in.ramp_samples = Capacity + 1;  // the ramp outlasts the table (or p is not finite)
@@ -161,7 +161,9 @@ class DriveResponse {
     const Scalar at_rest[2] = {std::abs(integral + p.back_emf * in.reference),
                                std::abs(integral)};  // |V*|, |I*|
     for (int q = 0; q < 2; ++q) {
-      const Scalar ramp = std::fmin(std::abs(in.ramp) * step_sum_[q], in.gap * step_max_[q]);
+      // the smaller, without libm's fminf (a call and two fpclassify); a NaN gap: not linear
+      const Scalar by_step = std::abs(in.ramp) * step_sum_[q], by_gap = in.gap * step_max_[q];
+      const Scalar ramp = by_step < by_gap ? by_step : by_gap;
       const Scalar bound = at_rest[q] + bound_[q][0] * deviation[0] + bound_[q][1] * deviation[1] +
                            bound_[q][2] * deviation[2] + ramp;
       if (!(bound <= p.supply_voltage)) return false;  // also NaN
