@@ -516,12 +516,12 @@ CHAIN_SAMPLE_ROOTS = ["call_observe", "call_identify", "call_stop", "call_monito
 CHAIN_ROOTS = CHAIN_SAMPLE_ROOTS + ["run_case"]  # + configure (and the bench's replay loop)
 # Acceptance of the issue (instructions, bytes) and the CI bound just above the measured values.
 CHAIN_BOUNDS = [
-    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2150),
-    ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 2900),
-    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4700),
-    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 16500),
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 47000),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29000),
+    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2000),
+    ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 3000),
+    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4300),
+    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4300),
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 46500),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 28000),
 ]
 
 

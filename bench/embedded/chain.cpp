@@ -65,8 +65,8 @@ int g_failures = 0;
 
 void report(std::uint32_t call, std::uint32_t category, std::uint32_t ticks, std::uint32_t c,
             int k) {
-  Line().tag('N').u(call).u(category).u(ticks).u(measured_stack()).u(c).u(static_cast<std::uint32_t>(k))
-      .send();
+  const std::uint32_t used = measured_stack();  // before the line's buffer covers the paint
+  Line().tag('N').u(call).u(category).u(ticks).u(used).u(c).u(static_cast<std::uint32_t>(k)).send();
 }
 
 // One noinline function per measured call (the region is bl + call + return).

@@ -70,8 +70,10 @@ __attribute__((always_inline)) inline void pin(float& x) {
 
 __attribute__((always_inline)) inline void end_measure(Call call, Category category) {
   const std::uint32_t ticks = measured_ticks();
-  if constexpr (predstop_fw::kMeasures)
-    Line().tag('N').u(call).u(category).u(ticks).u(predstop_fw::measured_stack()).send();
+  if constexpr (predstop_fw::kMeasures) {
+    const std::uint32_t used = predstop_fw::measured_stack();  // before the line's buffer
+    Line().tag('N').u(call).u(category).u(ticks).u(used).send();
+  }
 }
 
 // One noinline function per core call: the measured region is exactly bl + call + return.
