@@ -14,6 +14,10 @@ move sequences through predstop.experiments, each case over seeded runs:
              between 90° and 0° (both directions), brake mode, adaptation on vs off: p99 |final
              error| of moves 6–20 (on within off + 0.02°), and the learner's spread per direction
              after the 20 moves against the plant's (delay τ_d + share·τ_b, relative a)
+  thermal    `field` with a lining that heats enough for its torque to fall ≈ 10 % over 50 stops
+             (THERMAL below), 50-move sequences alternating between 90° and 0°, brake mode,
+             adaptation on: p99 |final error| of moves 10–50 against the same run without heat
+             (lining capacity 0), which must be no worse than + 0.05°
   blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
              and ramp mode: p99 |final error| and the mean stop duration (command → rest and
              move start → rest); the same plant at a random speed, distance and direction per
@@ -21,6 +25,7 @@ move sequences through predstop.experiments, each case over seeded runs:
 
 Usage: python bench/adaptation_acceptance.py [--seeds 20] [--nominal-runs 200] [--jobs 2] [--json] [--results]
        python bench/adaptation_acceptance.py --field-only [--seeds 20] [--jobs 2]   (the field case alone)
+       python bench/adaptation_acceptance.py --thermal-only [--seeds 20] [--jobs 2]   (the thermal case alone)
 (--results also writes the "Unknown plants" section of bench/RESULTS.md between its markers)
 """
 
@@ -65,19 +70,33 @@ def _moves(args: tuple[list[str], int, str | None]) -> list[dict]:
 
 
 FIELD_MOVES = 20
+THERMAL_MOVES = 50
+# The thermal case's lining. `field`'s own (2 J/K, 120 s, 0.1 %/K) heats < 0.03 K over 50 stops:
+# each of paper's stops dissipates ≈ 1.3 mJ. Kept: the cooling time and the loss per kelvin (an
+# organic lining ≈ 5 % weaker 50 K hot); the capacity is scaled down to 0.53 mJ/K so that 50 such
+# stops heat the lining ≈ 100 K, i.e. the torque falls ≈ 10 % — what many more stops of a drive
+# with a larger J·ω² do to a real lining, compressed into one 50-stop sequence.
+THERMAL_LOSS_PCT_PER_K = 0.1
+THERMAL = ["brake.thermal_capacity_j_per_k=5.3e-4", "brake.thermal_time_s=120",
+           f"brake.torque_loss_pct_per_k={THERMAL_LOSS_PCT_PER_K}"]
+NO_HEAT = ["brake.thermal_capacity_j_per_k=0"]
 
 
-def _field(args: tuple[str, int]) -> dict:
-    """One `field` sequence alternating 90° / 0°: its moves' final errors and, adaptation on,
-    the learner's spread per direction after it."""
-    kind, seed = args
-    scenario = load_scenario("field", [f"motion.moves={FIELD_MOVES}", f"controller.adaptation={kind}"],
+def _field(args: tuple[str, int] | tuple[str, int, list[str], int]) -> dict:
+    """One `field` sequence alternating 90° / 0° (FIELD_MOVES moves, or `moves` with the extra
+    `keys`): its moves' final errors and lining temperature rise and, adaptation on, the
+    learner's spread per direction after it."""
+    kind, seed, keys, moves = args if len(args) == 4 else (*args, [], FIELD_MOVES)
+    scenario = load_scenario("field", [f"motion.moves={moves}", f"controller.adaptation={kind}", *keys],
                              seed=seed)
     cfg = experiments.build_config(scenario, "predictive", "brake")
-    cfg.sequence.targets_rad = [math.radians(90.0 if m % 2 == 0 else 0.0) for m in range(FIELD_MOVES)]
+    cfg.sequence.targets_rad = [math.radians(90.0 if m % 2 == 0 else 0.0) for m in range(moves)]
     experiment = _core.Experiment(cfg)
     raw = experiment.run()
-    out = {"errors": [m["final_error_deg"] for m in experiments.move_rows(raw["moves"])]}
+    rows = experiments.move_rows(raw["moves"])
+    out = {"errors": [m["final_error_deg"] for m in rows],
+           "heat_k": [m["lining_temperature_rise_k"] for m in rows],
+           "faults": sum(m["brake_fault_time_s"] is not None for m in rows)}
     if kind == "on":
         learner = experiment.learner
         for d in (1, -1):
@@ -113,6 +132,25 @@ def field_case(pool: ProcessPoolExecutor, seeds: range) -> dict[str, float]:
     return out
 
 
+def thermal_case(pool: ProcessPoolExecutor, seeds: range) -> dict[str, float]:
+    """The thermal fade followed: moves 10–50 with the heating lining against the same sequences
+    without heat (adaptation on in both), and how far the torque fell (1 − κ·ΔT at each stop)."""
+    out: dict[str, float] = {}
+    for name, keys in (("heat", THERMAL), ("no_heat", NO_HEAT)):
+        runs = list(pool.map(_field, [("on", s, keys, THERMAL_MOVES) for s in seeds]))
+        errors = [e for r in runs for m, e in enumerate(r["errors"], start=1) if 10 <= m <= THERMAL_MOVES]
+        out[f"thermal_{name}_moves10_50_p99_deg"] = _p99(errors)
+        out[f"thermal_{name}_moves_run"] = sum(len(r["errors"]) for r in runs)
+        out[f"thermal_{name}_brake_faults"] = sum(r["faults"] for r in runs)
+        if name == "heat":
+            last = [r["heat_k"][-1] for r in runs if len(r["heat_k"]) == THERMAL_MOVES]
+            out["thermal_heat_move50_rise_k_mean"] = float(np.mean(last))
+            out["thermal_heat_move50_torque_loss_pct_mean"] = THERMAL_LOSS_PCT_PER_K * float(np.mean(last))
+    out["thermal_heat_minus_no_heat_p99_deg"] = (out["thermal_heat_moves10_50_p99_deg"]
+                                                 - out["thermal_no_heat_moves10_50_p99_deg"])
+    return out
+
+
 def _all(pool: ProcessPoolExecutor, keys: list[str], seeds: range, mode: str | None = None) -> list[list[dict]]:
     return list(pool.map(_moves, [(keys, s, mode) for s in seeds]))
 
@@ -141,17 +179,19 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--results", action="store_true", help="write the section of bench/RESULTS.md")
     ap.add_argument("--field-only", action="store_true", help="run the field case alone")
+    ap.add_argument("--thermal-only", action="store_true", help="run the thermal case alone")
     a = ap.parse_args()
     seeds = range(1, a.seeds + 1)
     out: dict[str, float] = {}
-    if a.field_only:
+    if a.field_only or a.thermal_only:
         with ProcessPoolExecutor(a.jobs) as pool:
-            out = field_case(pool, seeds)
+            out = field_case(pool, seeds) if a.field_only else thermal_case(pool, seeds)
         print(json.dumps(out, indent=2, sort_keys=True) if a.json else
               "\n".join(f"{k:<44}{v:10.4f}" for k, v in out.items()))
         return
     with ProcessPoolExecutor(a.jobs) as pool:
         out.update(field_case(pool, seeds))
+        out.update(thermal_case(pool, seeds))
         for kind in ("on", "off", "terminal"):
             runs = _all(pool, MISMATCH + ["motion.moves=10", f"controller.adaptation={kind}"], seeds)
             out[f"mismatch_{kind}_moves6_10_p99_deg"] = _p99(_errors(runs, 6, 10))
