@@ -42,30 +42,40 @@ def cell_scenario(scenario: Scenario, speed_dps: float, target_deg: float, seed:
     return validate(scenario.name, values)
 
 
+def cell_summaries(scenario: Scenario, speed_dps: float, target_deg: float, seeds: int, controller: str,
+                   mode: str | None = None) -> list[dict[str, Any]]:
+    """The run summaries of one cell and controller: run k on seed simulation.seed + k."""
+    base = int(scenario["simulation.seed"])
+    return [experiments.run(cell_scenario(scenario, speed_dps, target_deg, base + k), controller, mode).summary()
+            for k in range(seeds)]
+
+
+def cell_row(controller: str, speed_dps: float, target_deg: float,
+             summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One cell's row from its run summaries: p99 (and max) of |final error| and p99 overshoot over
+    the runs at rest, and how many were not."""
+    errors, overshoots, not_stopped = [], [], 0
+    for summary in summaries:
+        if summary.get("at_rest") and summary["final_error_deg"] is not None:
+            errors.append(abs(summary["final_error_deg"]))
+            overshoots.append(summary["overshoot_deg"])
+        else:
+            not_stopped += 1
+    return {
+        "controller": controller,
+        "speed_dps": speed_dps,
+        "target_deg": target_deg,
+        "runs": len(summaries),
+        "not_stopped": not_stopped,
+        "abs_final_error_deg_p99": float(np.percentile(errors, 99)) if errors else None,
+        "abs_final_error_deg_max": float(max(errors)) if errors else None,
+        "overshoot_deg_p99": float(np.percentile(overshoots, 99)) if overshoots else None,
+    }
+
+
 def _cell(args: tuple[Scenario, float, float, int, Sequence[str], str | None]) -> list[dict[str, Any]]:
     scenario, speed, target, seeds, controllers, mode = args
-    base = int(scenario["simulation.seed"])
-    rows = []
-    for controller in controllers:
-        errors, overshoots, not_stopped = [], [], 0
-        for k in range(seeds):
-            summary = experiments.run(cell_scenario(scenario, speed, target, base + k), controller, mode).summary()
-            if summary.get("at_rest") and summary["final_error_deg"] is not None:
-                errors.append(abs(summary["final_error_deg"]))
-                overshoots.append(summary["overshoot_deg"])
-            else:
-                not_stopped += 1
-        rows.append({
-            "controller": controller,
-            "speed_dps": speed,
-            "target_deg": target,
-            "runs": seeds,
-            "not_stopped": not_stopped,
-            "abs_final_error_deg_p99": float(np.percentile(errors, 99)) if errors else None,
-            "abs_final_error_deg_max": float(max(errors)) if errors else None,
-            "overshoot_deg_p99": float(np.percentile(overshoots, 99)) if overshoots else None,
-        })
-    return rows
+    return [cell_row(c, speed, target, cell_summaries(scenario, speed, target, seeds, c, mode)) for c in controllers]
 
 
 def run_envelope(scenario: Scenario, speeds: Iterable[float], targets: Iterable[float], seeds: int = 5,
