@@ -151,11 +151,13 @@ def main() -> None:
     }
     (HERE / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
     # Keep the sections bench/embedded/run (two), bench/sweep_throughput.py,
-    # bench/adaptation_acceptance.py, bench/envelope_results.py and bench/band_calibration.py write
-    # (between their markers) across regenerations.
+    # bench/adaptation_acceptance.py, bench/envelope_results.py, bench/field_envelope.py,
+    # bench/band_calibration.py and bench/brake_monitor_rates.py write (between their markers)
+    # across regenerations.
     old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
     kept = ""
-    for marker in ("embedded", "default-chain", "sweep", "adaptation", "envelope", "band"):
+    for marker in ("embedded", "default-chain", "sweep", "adaptation", "envelope", "field-envelope", "band",
+                   "brake-monitor"):
         begin, end = old.find(f"<!-- {marker}:begin"), old.find(f"<!-- {marker}:end -->")
         section = old[begin:end + len(f"<!-- {marker}:end -->\n")] if 0 <= begin < end else ""
         kept += ("\n" + section) if section else ""
