@@ -17,7 +17,7 @@ move sequences through predstop.experiments, each case over seeded runs:
   thermal    `field` with a lining that heats enough for its torque to fall ≈ 10 % over 50 stops
              (THERMAL below), 50-move sequences alternating between 90° and 0°, brake mode,
              adaptation on: p99 |final error| of moves 10–50 against the same run without heat
-             (lining capacity 0), which must be no worse than + 0.05°
+             (lining capacity 0), which must be no worse than + 0.05°; both also with adaptation off
   blend      closed-loop landing on the first stop: the mismatch plant, one move, in brake, blend
              and ramp mode: p99 |final error| and the mean stop duration (command → rest and
              move start → rest); the same plant at a random speed, distance and direction per
@@ -148,6 +148,11 @@ def thermal_case(pool: ProcessPoolExecutor, seeds: range) -> dict[str, float]:
             out["thermal_heat_move50_torque_loss_pct_mean"] = THERMAL_LOSS_PCT_PER_K * float(np.mean(last))
     out["thermal_heat_minus_no_heat_p99_deg"] = (out["thermal_heat_moves10_50_p99_deg"]
                                                  - out["thermal_no_heat_moves10_50_p99_deg"])
+    # What following the fade is worth: the same sequences with adaptation off.
+    for name, keys in (("heat", THERMAL), ("no_heat", NO_HEAT)):
+        runs = list(pool.map(_field, [("off", s, keys, THERMAL_MOVES) for s in seeds]))
+        out[f"thermal_{name}_adaptation_off_moves10_50_p99_deg"] = _p99(
+            [e for r in runs for m, e in enumerate(r["errors"], start=1) if 10 <= m <= THERMAL_MOVES])
     return out
 
 
@@ -289,9 +294,21 @@ def render(out: dict[str, float], a: argparse.Namespace) -> str:
         "|---|---|---|---|",
         *(f"| {name} | {deg(off)} | {deg(on)} | {target} |" for name, off, on, target in rows),
         f"| mismatch, terminal-correction baseline, moves 6–10 | | {deg('mismatch_terminal_moves6_10_p99_deg')} | |",
+        f"| `field`, 20 moves alternating 90°/0°, moves 6–20 | {deg('field_off_moves6_20_p99_deg')} | "
+        f"{deg('field_on_moves6_20_p99_deg')} | on ≤ off + 0.02 |",
+        f"| `field`, lining fade over {THERMAL_MOVES} stops alternating, moves 10–{THERMAL_MOVES} (adaptation on "
+        f"in both; off column: without heat, on column: with heat) | {deg('thermal_no_heat_moves10_50_p99_deg')} | "
+        f"{deg('thermal_heat_moves10_50_p99_deg')} | heat ≤ no heat + 0.05 |",
+        "",
+        f"The thermal row's lining ({', '.join(f'`{k}`' for k in THERMAL)}) heats "
+        f"{out['thermal_heat_move50_rise_k_mean']:.1f} K by stop {THERMAL_MOVES} (mean over the seeds), so "
+        f"its torque has fallen {out['thermal_heat_move50_torque_loss_pct_mean']:.1f} %; the rest is `field` "
+        f"(its per-stop scatter and asymmetry, brake monitor on): {out['thermal_heat_moves_run']} of "
+        f"{THERMAL_MOVES * a.seeds} moves run, {out['thermal_heat_brake_faults']} BrakeFaults "
+        f"(without heat {out['thermal_no_heat_moves_run']}, {out['thermal_no_heat_brake_faults']}).",
         "",
         f"The fade case runs with the brake monitor off ({out['fade_on_moves_run']} of {20 * a.seeds} moves "
-        f"run). With it on (as in `paper`), {out['fade_monitor_on_sequences_ended']} of {a.seeds} sequences "
+        f"run; p99 of moves 6–20: off {deg('fade_off_moves6_20_p99_deg')}, on {deg('fade_on_moves6_20_p99_deg')}). With it on (as in `paper`), {out['fade_monitor_on_sequences_ended']} of {a.seeds} sequences "
         "end in a BrakeFault before move 20"
         + ((", at move (brake torque there, % of nominal) "
             + ", ".join(f"{m} ({100 * 0.98 ** (m - 1):.1f} %)" for m in out["fade_monitor_on_ended_at_moves"]))
