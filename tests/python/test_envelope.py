@@ -60,3 +60,13 @@ def test_parse_axis():
     assert envelope.parse_axis("1:3:3", "x") == [1.0, 2.0, 3.0]
     with pytest.raises(ScenarioError):
         envelope.parse_axis("1:inf:3", "x")
+
+
+def test_cell_row_counts_runs_not_at_rest_and_takes_the_p99_of_the_rest():
+    rested = [{"at_rest": True, "final_error_deg": e, "overshoot_deg": max(e, 0.0)} for e in (-0.2, 0.1)]
+    moving = {"at_rest": False, "final_error_deg": None, "overshoot_deg": 0.0}
+    row = envelope.cell_row("predictive", 100.0, 90.0, [*rested, moving])
+    assert (row["runs"], row["not_stopped"]) == (3, 1)
+    assert row["abs_final_error_deg_max"] == pytest.approx(0.2)
+    assert 0.1 < row["abs_final_error_deg_p99"] < 0.2  # interpolated between the two at rest
+    assert envelope.cell_row("predictive", 100.0, 90.0, [moving])["abs_final_error_deg_p99"] is None
