@@ -520,8 +520,9 @@ CHAIN_BOUNDS = [
     ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 3000),
     ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4300),
     ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4300),
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 46500),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 28000),
+    # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 49152),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29696),
 ]
 
 
@@ -691,11 +692,11 @@ def main() -> int:
                     "met": newton_stack <= STACK_TARGET, "ci_bound": 420})
     targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
                     "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
-                    "ci_bound": 14336})
+                    "ci_bound": 15872})  # 14336 before the creep approach (≈ +1.7 KB)
     core_text = image["classes_text_union"]
     targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
                     "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET,
-                    "ci_bound": 13312})
+                    "ci_bound": 14848})  # 13312 before the creep approach
     targets.append({"name": "braking_learner.finish_stop worst (once per stop) <= 1,000,000 instructions",
                     "measured": learner["instructions_worst"], "bound": LEARNER_INSTRUCTIONS_BOUND,
                     "met": learner["instructions_worst"] <= LEARNER_INSTRUCTIONS_BOUND})

@@ -168,6 +168,12 @@ class Status:
       INVALID_MONITOR_SPREAD
     
       INVALID_DEADBAND
+    
+      INVALID_CREEP_SPEED
+    
+      INVALID_CREEP_DECELERATION
+    
+      INVALID_CREEP_SETTLE_TIME
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -187,6 +193,9 @@ class Status:
     INVALID_CALIBRATION: typing.ClassVar[Status]
     INVALID_COAST_DECELERATION: typing.ClassVar[Status]
     INVALID_COVARIANCE_BOUND: typing.ClassVar[Status]
+    INVALID_CREEP_DECELERATION: typing.ClassVar[Status]
+    INVALID_CREEP_SETTLE_TIME: typing.ClassVar[Status]
+    INVALID_CREEP_SPEED: typing.ClassVar[Status]
     INVALID_CRUISE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_CURRENT_CORRECTION: typing.ClassVar[Status]
@@ -492,6 +501,30 @@ class PredictiveStopParams:
     def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def creep_deceleration(self) -> float:
+        """
+        a_c, rate of the creep reference's drop [rad/s²]
+        """
+    @creep_deceleration.setter
+    def creep_deceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def creep_settle_time(self) -> float:
+        """
+        T_settle, creep kept before the command [s]
+        """
+    @creep_settle_time.setter
+    def creep_settle_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def creep_speed(self) -> float:
+        """
+        ω_c, creep approach: the speed reference drops to it before the command [rad/s]; 0 = none
+        """
+    @creep_speed.setter
+    def creep_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def dead_time(self) -> float:
         """
         τ_d [s]
@@ -584,6 +617,11 @@ class PredictiveStop:
     def step_many(self, time: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], acceleration: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.int32], numpy.typing.NDArray[numpy.float64]]:
         """
         step over arrays of samples → (CommandKind codes, fire times [s])
+        """
+    @property
+    def creep_settled(self) -> bool:
+        """
+        the brake command came from the settled creep
         """
     @property
     def fault_reason(self) -> Status:
@@ -1810,6 +1848,11 @@ class DriveAwareStop:
         ...
     def step(self, estimate: Estimate, drive: DriveSignals) -> Command:
         ...
+    @property
+    def creep_settled(self) -> bool:
+        """
+        the brake command came from the settled creep
+        """
     @property
     def fault_reason(self) -> Status:
         ...
@@ -4250,7 +4293,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, creep_speed_rad_s, creep_settled, overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """
@@ -4358,7 +4401,7 @@ def with_braking_model(params: PredictiveStopParams, model: BrakingModel, direct
     """
 MAX_HARMONIC: int = 8
 PLANT_STATE_NAMES: tuple = ('theta_rad', 'omega_rad_s', 'current_a', 'bristle_rad', 'brake_level_nm', 'brake_bristle', 'friction_work_j', 'brake_work_j')
-STATUS_COUNT: int = 73
+STATUS_COUNT: int = 76
 __version__: str = '0.1.0'
 class LandingKind:
     """
@@ -4371,9 +4414,12 @@ class LandingKind:
       BRAKE : the brake alone
     
       BLEND : brake + the motor's trim
+    
+      CREEP : the brake from a creep approach
     """
     BLEND: typing.ClassVar[LandingKind]
     BRAKE: typing.ClassVar[LandingKind]
+    CREEP: typing.ClassVar[LandingKind]
     NONE: typing.ClassVar[LandingKind]
     __members__: typing.ClassVar[dict[str, LandingKind]]
     @typing.overload
