@@ -136,13 +136,14 @@ def figure(out: dict, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     markers = {"1000": "o", "250": "s"}
     for rate, cases in out["rates"].items():
-        for name, r in cases.items():
+        for k, (name, r) in enumerate(cases.items()):
             if r["p99_abs_error_deg"] is None:
                 continue
             ratio = r["cycle_ratio_to_brake"] or 1.0
             ax.scatter(ratio, r["p99_abs_error_deg"], marker=markers.get(rate, "^"))
+            # cases that land on the same point (auto = blend where it trims) stack their labels
             ax.annotate(f"{name} {rate} Hz", (ratio, r["p99_abs_error_deg"]), fontsize=7,
-                        xytext=(4, 3), textcoords="offset points")
+                        xytext=(5, 8 * k - 12), textcoords="offset points")
     ax.axhline(out["tolerance_deg"], color="grey", lw=0.8, ls="--")
     ax.set_yscale("log")
     ax.set_xlabel("mean cycle time (move start → at rest) ÷ brake mode's")
@@ -160,7 +161,13 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=150, help="runs per direction and case")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--no-write", action="store_true", help="print only; do not write the JSON or RESULTS.md")
+    ap.add_argument("--figure-only", action="store_true",
+                    help="redraw docs/img/tolerance_landings.png from bench/tolerance_acceptance.json")
     a = ap.parse_args()
+    if a.figure_only:
+        figure(json.loads((HERE / "tolerance_acceptance.json").read_text()),
+               HERE.parent / "docs" / "img" / "tolerance_landings.png")
+        return
     out = measure(a.runs, a.jobs)
     command = f"python bench/tolerance_acceptance.py --runs {a.runs} --jobs {a.jobs}"
     out["command"] = command
