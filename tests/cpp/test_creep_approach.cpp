@@ -10,6 +10,7 @@
 #include "predstop/creep_approach.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/predictive_stop.hpp"
+#include "drive_loop_params.hpp"
 
 using namespace predstop;
 
@@ -42,14 +43,8 @@ Scalar commanded_update(const DriveModelParams<Scalar>& p, DriveState<Scalar>& s
 
 template <class Scalar>
 DriveAwareStopParams<Scalar> creep_params(double target, double cruise, double ts, double creep) {
-  DriveAwareStopParams<Scalar> p;
-  p.stop.target = Scalar(target);
-  p.stop.sample_period = Scalar(ts);
-  p.stop.coulomb_torque = Scalar(2e-3);
-  p.stop.viscous_coefficient = Scalar(1e-5);
-  p.stop.brake_lag = Scalar(5e-3);
+  DriveAwareStopParams<Scalar> p = loop_params<Scalar>(target, cruise, ts);
   p.stop.creep_speed = Scalar(creep);
-  p.drive.cruise_speed = Scalar(cruise);
   return p;
 }
 

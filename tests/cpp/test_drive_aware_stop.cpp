@@ -12,6 +12,7 @@
 #include "predstop/current_observer.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/drive_model.hpp"
+#include "drive_loop_params.hpp"
 
 namespace {
 
@@ -164,19 +165,6 @@ double closed_loop_miss(double target, double cruise, double ts, double filter,
     truth.propagate_sample(s, v);
   }
   return NAN;
-}
-
-// The stops' parameters of the closed loops below: the paper drive with friction and brake lag.
-template <class Scalar>
-DriveAwareStopParams<Scalar> loop_params(double target, double cruise, double ts) {
-  DriveAwareStopParams<Scalar> p;
-  p.stop.target = Scalar(target);
-  p.stop.sample_period = Scalar(ts);
-  p.stop.coulomb_torque = Scalar(2e-3);
-  p.stop.viscous_coefficient = Scalar(1e-5);
-  p.stop.brake_lag = Scalar(5e-3);
-  p.drive.cruise_speed = Scalar(cruise);
-  return p;
 }
 
 // The firing sample's root search (Illinois regula falsi, at most kMaxRootIterations): the miss
