@@ -136,3 +136,19 @@ def test_the_creep_chosen_falls_as_the_believed_scatter_grows():
                            f"controller.model_dead_time_std_s={sigma}"])["creep_speed_dps"]
               for sigma in (2e-4, 5e-4, 1e-3)]
     assert speeds[0] > speeds[1] > speeds[2] > 0.0
+
+
+def test_the_creep_chosen_falls_as_the_learned_scatter_grows():
+    # the same believed scatter; plants whose dead time scatters more: once a direction has
+    # learned from 5 stops (moves 6 on), its learned spread sets the creep
+    def creeps(dead_time_std_s):
+        r = api.run("field", mode="auto", overrides=[
+            "motion.speed_dps=400", "motion.target_deg=90", "motion.step_deg=90", "motion.moves=10",
+            "controller.adaptation=on", "drive.can_trim=false", "controller.tolerance_deg=0.1",
+            f"brake.dead_time_std_s={dead_time_std_s}"]).to_json()
+        assert r["status"] == "stopped"
+        return [m["creep_speed_dps"] for m in r["moves"]]
+
+    quiet, scattered = creeps(2e-4), creeps(1.5e-3)
+    assert quiet[:5] == pytest.approx(scattered[:5], rel=0.02)  # the believed scatter alone
+    assert max(scattered[6:]) < min(quiet[6:])
