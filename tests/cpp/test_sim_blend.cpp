@@ -169,10 +169,16 @@ TEST(SimBlend, AutoChoosesTheBrakeWhereItsBandFitsAndTheTrimWhereNot) {
   EXPECT_EQ(floor.moves[0].landing, ps::LandingKind::Blend);
   EXPECT_FALSE(floor.moves[0].landing_fits);
 
-  c.blend.enabled = false;  // a drive that cannot trim: the brake alone, not promised
+  c.blend.enabled = false;  // a drive that cannot trim: the slowest creep, not promised
   const ps::Result untrimmed = ps::Experiment(c).run();
-  EXPECT_EQ(untrimmed.moves[0].landing, ps::LandingKind::Brake);
+  EXPECT_EQ(untrimmed.moves[0].landing, ps::LandingKind::Creep);
+  EXPECT_GT(untrimmed.moves[0].creep_speed_rad_s, 0.0);
   EXPECT_FALSE(untrimmed.moves[0].landing_fits);
+  c.landing.tolerance_rad = 5.0 * kDeg;  // ... and the brake alone where its band fits
+  const ps::Result fits = ps::Experiment(c).run();
+  EXPECT_EQ(fits.moves[0].landing, ps::LandingKind::Brake);
+  EXPECT_EQ(fits.moves[0].creep_speed_rad_s, 0.0);
+  EXPECT_TRUE(fits.moves[0].landing_fits);
 }
 
 TEST(SimBlend, LandingSettingsAreChecked) {
