@@ -54,7 +54,8 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     else:
         reason = f"the brake alone's 99 % band {band} exceeds ±{tolerance_deg:g}°: brake + trim"
     if landing is not None and tolerance and not fits:
-        reason = f"{reason}; no landing is predicted to fit ±{tolerance_deg:g}°: best effort"
+        reason = (f"{reason}; no landing is predicted to fit ±{tolerance_deg:g}°: best effort" if mode == "auto"
+                  else f"{reason}; its 99 % band is not predicted to fit ±{tolerance_deg:g}°")
     met = None
     if tolerance:
         inside = at_rest and final_error_deg is not None and abs(final_error_deg) <= tolerance_deg
