@@ -451,9 +451,9 @@ double Experiment::automatic_creep_speed(const MoveSetup& move) const noexcept {
   const double floor = std::sqrt(std::max(floor2, 0.0));
   const double deceleration = braking_model_of(move.predictive, move.direction).deceleration;
   const double cruise = std::abs(move.cruise);
-  const double fit = creep_speed_for(want.tolerance_rad, kToleranceBandZ, floor, actuation_spread(move),
-                                     deceleration, brake_share_of(move.predictive, move.direction),
-                                     cruise);
+  const double fit =
+      creep_speed_for(want.tolerance_rad, kToleranceBandZ, floor, actuation_spread(move),
+                      deceleration, brake_share_of(move.predictive, move.direction), cruise);
   if (!(fit < cruise)) return 0.0;
   const double slowest = 2.0 * move.predictive.rest_speed;
   return fit > slowest ? fit : std::min(slowest, cruise);
@@ -464,9 +464,12 @@ void Experiment::choose_landing() noexcept {
   const LandingParams& want = config_.landing;
   // The brake alone fits when its 99 % band does (NaN, e.g. after a fault: it does not).
   const bool brake_fits = kToleranceBandZ * brake_landing_std_ <= want.tolerance_rad;
-  if (!controller_.traits().blends) landing_ = controller_.creep_speed() > 0.0 ? LandingKind::Creep : LandingKind::Brake;
-  else if (!want.automatic) landing_ = LandingKind::Blend;
-  else landing_ = brake_fits ? LandingKind::Brake : LandingKind::Blend;
+  if (!controller_.traits().blends)  // the brake, from the cruise or from a creep it dropped to
+    landing_ = controller_.creep_speed() > 0.0 ? LandingKind::Creep : LandingKind::Brake;
+  else if (!want.automatic)
+    landing_ = LandingKind::Blend;
+  else
+    landing_ = brake_fits ? LandingKind::Brake : LandingKind::Blend;
   if (!(want.tolerance_rad > 0.0)) return;
   if (landing_ != LandingKind::Blend) {  // the brake, from the cruise or from the creep
     landing_fits_ = brake_fits;
