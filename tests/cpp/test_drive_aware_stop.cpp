@@ -129,15 +129,9 @@ template <class Scalar>
 double closed_loop_miss(double target, double cruise, double ts, double filter,
                         double start_bias = 0.0, double average_delay = 0.0,
                         double start_time_s = 0.1) {
-  DriveAwareStopParams<Scalar> p;
+  DriveAwareStopParams<Scalar> p = loop_params<Scalar>(target, cruise, ts);
   p.average_delay = Scalar(average_delay);
-  p.stop.target = Scalar(target);
-  p.stop.sample_period = Scalar(ts);
-  p.stop.coulomb_torque = Scalar(2e-3);
-  p.stop.viscous_coefficient = Scalar(1e-5);
-  p.stop.brake_lag = Scalar(5e-3);
   p.stop.fire_time_filter = Scalar(filter);
-  p.drive.cruise_speed = Scalar(cruise);
   DriveAwareStop<Scalar> stop;
   EXPECT_EQ(stop.configure(p), Status::Ok);
   DriveModel<Scalar> truth;

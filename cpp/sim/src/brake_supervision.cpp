@@ -148,11 +148,9 @@ const BrakeCheck<double>& BrakeSupervision::update(double time, double angle,
   if (observer_.faulted()) est.speed = std::numeric_limits<double>::quiet_NaN();
   // The fit takes the raw angle less the motor's travel, at the instant it was measured; a
   // spike the gate rejected is left out of it (its sample is skipped, the observer's prediction
-  // is not data).
-  // Once the motor braking has brought the shaft to rest, the brake's own stop (the angle less
-  // the motor's travel) no longer continues what the real shaft does: the brake holds a shaft
-  // at rest instead of decelerating one that moves, and the fit would read that as a weak
-  // brake. The stop is over: the monitor's last judgement stands.
+  // is not data). Once motor braking has brought the shaft to rest, that angle no longer
+  // continues what the real shaft does (the brake holds a shaft at rest instead of decelerating
+  // one that moves, which the fit would read as a weak brake): the monitor's last judgement stands.
   if (seen != Status::OutlierRejected && !motor_braking_done_) {
     est.time = time - latency_s_;
     est.angle = angle - travel_.angle;

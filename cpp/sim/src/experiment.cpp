@@ -398,8 +398,7 @@ double Experiment::predicted_error_std(const MoveSetup& move,
   LandingUncertainty<double> u;
   // (a) the estimate (θ̂, ω̂): the Kalman filter's covariance, or the fixed-gain observer's under
   // the sensor's white angle noise (one sample's σ: noise and quantization)
-  const double noise = sample_angle_noise_rad(config_.sensor);
-  u.estimate = observer_.covariance(noise * noise);
+  u.estimate = estimate_covariance();
   // (b) the braking model: once the learner has set it, its posterior; the commissioned model
   // before (its own uncertainty is what the commissioned scatter states, below). The drive-aware
   // stop carries the current observer's d̂ through the dead time: an acceleration the model does
@@ -415,6 +414,11 @@ double Experiment::predicted_error_std(const MoveSetup& move,
   // brake's share of the deceleration, T_b/(T_b + T_c ± T_L).
   u.spread = actuation_spread(move);
   return landing_error_std(s, u);
+}
+
+EstimateCovariance<double> Experiment::estimate_covariance() const noexcept {
+  const double noise = sample_angle_noise_rad(config_.sensor);
+  return observer_.covariance(noise * noise);
 }
 
 ActuationSpread<double> Experiment::actuation_spread(const MoveSetup& move) const noexcept {
@@ -444,8 +448,7 @@ double Experiment::automatic_creep_speed(const MoveSetup& move) const noexcept {
   // (1, τ_d) of a slow stop, the scatter's at ω; the highest ω that fits, if it is below the
   // move's cruise (else the brake alone fits: no creep). Nothing fits: the slowest creep the stop
   // takes, twice its rest speed (best effort; the command's band says it does not fit).
-  const double noise = sample_angle_noise_rad(config_.sensor);
-  const EstimateCovariance<double> p = observer_.covariance(noise * noise);
+  const EstimateCovariance<double> p = estimate_covariance();
   const double td = move.predictive.dead_time;
   const double floor2 = p.angle + 2.0 * td * p.angle_speed + td * td * p.speed;
   const double floor = std::sqrt(std::max(floor2, 0.0));
@@ -474,8 +477,7 @@ void Experiment::choose_landing() noexcept {
   if (landing_ != LandingKind::Blend) {  // the brake, from the cruise or from the creep
     landing_fits_ = brake_fits;
   } else {  // the trim closes the loop on the shaft's angle: what is left is the estimate's own σ
-    const double noise = sample_angle_noise_rad(config_.sensor);
-    const double floor = std::sqrt(std::max(observer_.covariance(noise * noise).angle, 0.0));
+    const double floor = std::sqrt(std::max(estimate_covariance().angle, 0.0));
     landing_fits_ = kToleranceBandZ * floor <= want.tolerance_rad;
   }
 }

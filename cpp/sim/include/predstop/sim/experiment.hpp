@@ -296,6 +296,9 @@ class Experiment {
   //! The move's landing (landing_, landing_fits_) from the brake alone's band at the command
   //! (brake_landing_std_) and the configured LandingParams.
   void choose_landing() noexcept;
+  //! The observer's covariance of (θ̂, ω̂) under the sensor's white angle noise (one sample's σ:
+  //! noise and quantization; the Kalman filter's own P).
+  EstimateCovariance<double> estimate_covariance() const noexcept;
   //! The stop-to-stop scatter of the actuation the move's stop believes (landing_band.hpp's
   //! ActuationSpread): the learned one once this direction's spread rests on enough stops, else
   //! the ControllerBelief's.
