@@ -46,8 +46,9 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
         reason = None
     elif mode != "auto":
         reason = f"mode {mode}" + (f", creep {creep:.3g}°/s" if landing == "creep" else "")
-    elif landing == "brake":
-        reason = f"the brake alone's 99 % band {band} fits ±{tolerance_deg:g}°"
+    elif landing == "brake":  # chosen because it fits, or because a planned creep never began
+        verdict = "fits" if fits else "does not fit"
+        reason = f"the brake alone's 99 % band {band} {verdict} ±{tolerance_deg:g}°"
     elif landing == "creep":
         reason = (f"no trim: creep at {creep:.3g}°/s, where the brake's 99 % band is {band} "
                   f"(±{tolerance_deg:g}° asked)")
