@@ -152,12 +152,13 @@ def main() -> None:
     (HERE / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
     # Keep the sections bench/embedded/run (two), bench/sweep_throughput.py,
     # bench/adaptation_acceptance.py, bench/envelope_results.py, bench/field_envelope.py,
-    # bench/band_calibration.py, bench/brake_monitor_rates.py, bench/tolerance_acceptance.py and
-    # bench/suspicion_cost.py write (between their markers) across regenerations.
+    # bench/band_calibration.py, bench/brake_monitor_rates.py, bench/tolerance_acceptance.py,
+    # bench/suspicion_cost.py and bench/uptime_envelope.py write (between their markers) across
+    # regenerations.
     old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
     kept = ""
     for marker in ("embedded", "default-chain", "sweep", "adaptation", "envelope", "field-envelope", "band",
-                   "brake-monitor", "tolerance", "suspicion-cost"):
+                   "brake-monitor", "tolerance", "suspicion-cost", "uptime"):
         begin, end = old.find(f"<!-- {marker}:begin"), old.find(f"<!-- {marker}:end -->")
         section = old[begin:end + len(f"<!-- {marker}:end -->\n")] if 0 <= begin < end else ""
         kept += ("\n" + section) if section else ""
