@@ -219,15 +219,15 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersSensorAWeakBrakeIsSuspectedInTimeAndConf
   const double noise = 0.05 * kPi / 180.0;
   const auto p = papers_sensor_params<S>();
   // Per rate: the healthy stops' suspicion rate expected from the fit's σ at its first
-  // judgement with these 40 ms of history (σ ≈ 4 rad/s² at 1 kHz: 14/σ − k_s = 2 σ, 2.3 %; at
-  // 250 Hz σ ≈ 8–13 by the phase: ~40 %), at most.
+  // judgement with these 40 ms of history (σ ≈ 4 rad/s² at 1 kHz: 14/σ − k_s = 1.5 σ, 6.7 %; at
+  // 250 Hz σ ≈ 8–13 by the phase: ~62 %), at most.
   struct Rate {
     double ts;
     int healthy;
     int weak;
     double suspicion;  // design rate of a healthy stop's (false) suspicion, at most
   };
-  for (const Rate rate : {Rate{1e-3, 2000, 200, 0.025}, Rate{4e-3, 2000, 200, 0.45}}) {
+  for (const Rate rate : {Rate{1e-3, 2000, 200, 0.067}, Rate{4e-3, 2000, 200, 0.62}}) {
     int suspected = 0, confirmed = 0, weak_in_time = 0, weak_confirmed = 0, weak_late = 0;
     double latest_confirmation = 0;
     for (int i = 0; i < rate.healthy; ++i) {
@@ -261,8 +261,8 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersSensorAWeakBrakeIsSuspectedInTimeAndConf
     EXPECT_LE(confirmed, count_bound(rate.healthy, 1e-5) - 1.0);
     // It is suspected at most at the design rate (its band for this many stops).
     EXPECT_LE(suspected, count_bound(rate.healthy, rate.suspicion));
-    // A 30 % brake is suspected within τ_d + τ_b + 20 ms (missed with <= 2e-3 a stop) ...
-    EXPECT_LE(weak_late, count_bound(rate.weak, 2e-3) - 1.0);
+    // A 30 % brake is suspected within τ_d + τ_b + 20 ms (missed with <= 4e-4 a stop) ...
+    EXPECT_LE(weak_late, count_bound(rate.weak, 4e-4) - 1.0);
     EXPECT_EQ(weak_in_time + weak_late, rate.weak);
     // ... and the fault is confirmed before the stop ends (156 ms at 16 rad/s² from 2.5 rad/s).
     EXPECT_EQ(weak_confirmed, rate.weak);
@@ -272,6 +272,41 @@ TYPED_TEST(BrakeMonitorTest, OnThePapersSensorAWeakBrakeIsSuspectedInTimeAndConf
                 1.0 / rate.ts, suspected, rate.healthy, confirmed, weak_in_time, rate.weak,
                 weak_confirmed, 1e3 * latest_confirmation);
   }
+}
+
+TYPED_TEST(BrakeMonitorTest, ASlowStopsWeakBrakeIsSuspectedEvenWhenItsNoisyFitReadsRest) {
+  // From 30–45 °/s a healthy brake rests within ~15 ms of the onset, a 30 % one after ~40 ms:
+  // at 250 Hz the first judgement has five noisy samples past the onset, and their curvature
+  // often reads the weak brake's shaft at rest within two samples (the fitted speed). The shaft
+  // still moves under a brake at the threshold, which the fit cannot rule out: suspected in
+  // time. (Before that rule, 27 of these 200 passed unsuspected.) A healthy one at the
+  // same speeds is never confirmed faulty.
+  using S = TypeParam;
+  const double noise = 0.05 * kPi / 180.0;
+  const auto p = papers_sensor_params<S>();
+  constexpr int kStops = 200;
+  int weak_in_time = 0, healthy_confirmed = 0;
+  for (int i = 0; i < kStops; ++i) {
+    const unsigned seed = 7 + static_cast<unsigned>(i);
+    SyntheticStop weak;
+    weak.speed0 = (30.0 + 15.0 * i / kStops) * kPi / 180.0;
+    weak.friction = 4.0;
+    weak.share = 0.3;
+    BrakeMonitor<S> w;
+    ASSERT_EQ(w.configure(p), Status::Ok);
+    Seen seen;
+    run(w, weak, noise, seed, true, 4e-3, &seen);
+    weak_in_time += seen.suspect_time <= kDeadline + 1e-9;
+    SyntheticStop healthy = weak;
+    healthy.share = 1.0;
+    BrakeMonitor<S> h;
+    ASSERT_EQ(h.configure(p), Status::Ok);
+    healthy_confirmed += run(h, healthy, noise, 50000 + seed, true, 4e-3).status != Status::Ok;
+  }
+  EXPECT_EQ(weak_in_time, kStops);
+  EXPECT_EQ(healthy_confirmed, 0);
+  std::printf("30-45 deg/s at 250 Hz: 30 %% brake suspected in time %d / %d\n", weak_in_time,
+              kStops);
 }
 
 TYPED_TEST(BrakeMonitorTest, TheHealthySpreadWidensTheJudgementAndTheLagsShareFades) {

@@ -34,7 +34,10 @@
 //! regression of b·∂G/∂τ_b on the regressors: large right after the onset, fading with the
 //! samples). Judging ends (phase Stopped, the stop passed) when the fitted speed says the shaft
 //! is within two samples of rest, or the estimated speed is at rest: samples of a shaft at rest do
-//! not fit the model. A stop that ends before the first judgement is not judged. Suspicion comes
+//! not fit the model. A fit that reads rest while it cannot rule out a brake below the threshold
+//! under which the shaft would still move (a_c + b̂ − k_s·σ) suspects instead, until the
+//! estimated speed is at rest (a slow stop's few noisy samples past the onset read a weak
+//! brake's shaft at rest too); from the first such reading on no fault is judged. A stop that ends before the first judgement is not judged. Suspicion comes
 //! within τ_d + τ_b + T_w of t_c, whatever the sample period; the fault when the fit is sure.
 //!
 //! Cost per sample is bounded: the samples of the history within reach are not fitted at once on
@@ -98,9 +101,11 @@ inline constexpr double kBrakeMonitorFaultMargin = 1.5;
 //! Standard deviations within which a deceleration above the threshold is still suspected: the
 //! fit must be that sure of a healthy brake, or the drive reacts. At 250 Hz on `paper` the fit's
 //! σ at τ_d + τ_b + 20 ms is 5.5–10 rad/s² (by the sample's phase), the threshold 14 from a
-//! healthy and from a 30 % brake: a 30 % brake is missed with ≤ 2e-3 (2.9 σ), a healthy one
-//! suspected in about a third of the stops; at 1 kHz (σ ≈ 3.2) in ~2e-3.
-inline constexpr double kBrakeMonitorSuspicionMargin = 1.5;
+//! healthy and from a 30 % brake: a 30 % brake is missed with ≤ 3.4e-4 (3.4 σ; with 1.5, 2e-3
+//! missed 1 of 100 envelope stops at 250 Hz), a healthy one suspected in about 60 % of the
+//! stops; at 1 kHz (σ ≈ 3.2–4) in ~6 %. A suspicion costs at most the healthy brake's deficit
+//! in motor torque (brake_supervision.cpp), nothing without motor braking.
+inline constexpr double kBrakeMonitorSuspicionMargin = 2.0;
 
 template <class Scalar>
 inline Status validate(const BrakeMonitorParams<Scalar>& p) noexcept {
@@ -142,11 +147,15 @@ struct BrakeCheck {
   bool suspected{false};
   bool motor_braking{false};         //!< ask the drive for braking torque against `direction`
   Scalar direction{0};               //!< direction of the motion being stopped (±1; 0 unknown)
-  Scalar measured_deceleration{0};   //!< a_c + b̂ along the motion, last judgement [rad/s²]
+  //! a_c + b̂ along the motion, last judgement; where the fit reads rest but suspects, the
+  //! weakest it allows, a_c + b̂ − k_s·σ [rad/s²]
+  Scalar measured_deceleration{0};
   Scalar required_deceleration{0};   //!< fraction × a_e [rad/s²]
   //! σ of measured_deceleration: the fit's (angle_noise > 0) and the healthy spread [rad/s²]
   Scalar deceleration_std{0};
-  Scalar fitted_speed{0};            //!< speed along the motion of the fit, last judgement [rad/s]
+  //! speed along the motion of the fit, last judgement (where the fit reads rest but
+  //! suspects, under the weakest brake it allows) [rad/s]
+  Scalar fitted_speed{0};
   Time<Scalar> suspect_time{};       //!< sample instant the last suspicion began [s]
   Time<Scalar> fault_time{};         //!< sample instant the fault was detected [s]
 };
@@ -168,6 +177,7 @@ class BrakeMonitor {
     last_time_ = Time<Scalar>{};
     has_sample_ = false;
     fit_open_ = false;
+    resting_ = false;
     history_count_ = 0;
     history_next_ = 0;
     clear_fit();
@@ -225,14 +235,32 @@ class BrakeMonitor {
     check_.measured_deceleration = decel;
     check_.deceleration_std = deviation;
     check_.fitted_speed = speed;
+    const Scalar required = check_.required_deceleration;
+    const bool unsure = decel - Scalar(kBrakeMonitorSuspicionMargin) * deviation < required;
     // Within two samples of rest by the fit: later samples of a shaft at rest do not fit.
     const Scalar ending = Scalar(2) * dt * (decel > Scalar(0) ? decel : Scalar(0));
-    if (speed <= ending) return stopped();
-    const Scalar required = check_.required_deceleration;
+    if (speed <= ending || resting_) {
+      // The fit reads rest: from here samples may be of a shaft at rest, which do not fit, so
+      // no fault is judged. But a noisy fit of a slow stop reads a weak brake's shaft at rest
+      // too (its few samples past the onset curve too much). Under the weakest brake the fit
+      // allows, a_lo = a_c + b̂ − k_s·σ, the fitted speed would be speed + k_s·σ·∫(1 − e^{−s/τ_b}):
+      // while a_lo is below the threshold and that shaft still moves, suspect, and let the
+      // drive react to that brake (its deceleration and speed); the estimated speed's rest ends
+      // the stop.
+      resting_ = true;
+      const Scalar weakest = decel - Scalar(kBrakeMonitorSuspicionMargin) * deviation;
+      const Scalar moving = speed + Scalar(kBrakeMonitorSuspicionMargin) * deviation * brake_ramp(u);
+      if (!unsure || !(moving > Scalar(0))) return stopped();
+      suspect(est.time);
+      check_.measured_deceleration = weakest;
+      check_.fitted_speed = moving;
+      check_.motor_braking = params_.motor_braking;
+      return check_;
+    }
     // Precise enough to tell a healthy brake from the threshold: the fault may be judged.
     const bool precise = Scalar(kBrakeMonitorConfidence) * deviation <=
                          params_.expected_deceleration - required;
-    if (decel - Scalar(kBrakeMonitorSuspicionMargin) * deviation < required)
+    if (unsure)
       suspect(est.time);
     else if (precise)
       check_.suspected = false;
@@ -385,12 +413,19 @@ class BrakeMonitor {
     const Scalar c = p(2) / t2;
     const Scalar b = p(3) / t2;
     const Scalar td = params_.dead_time;
+    const Scalar s = u > td ? u - td : Scalar(0);
+    decel = params_.coast_deceleration + b;
+    speed = omega0 + c * (u < td ? u : td) - params_.coast_deceleration * s - b * brake_ramp(u);
+    return is_finite(decel) && is_finite(speed) && is_finite(deviation);
+  }
+
+  //! ∫ (1 − e^{−s/τ_b}) ds from the brake's onset (s = u − τ_d) to u: the speed a unit of brake
+  //! deceleration has taken by u [s].
+  Scalar brake_ramp(Scalar u) const noexcept {
+    const Scalar td = params_.dead_time;
     const Scalar lag = params_.brake_lag;
     const Scalar s = u > td ? u - td : Scalar(0);
-    const Scalar ramp = lag > Scalar(0) ? s + lag * std::expm1(-s / lag) : s;  // ∫ (1 − e^{−s/τ_b})
-    decel = params_.coast_deceleration + b;
-    speed = omega0 + c * (u < td ? u : td) - params_.coast_deceleration * s - b * ramp;
-    return is_finite(decel) && is_finite(speed) && is_finite(deviation);
+    return lag > Scalar(0) ? s + lag * std::expm1(-s / lag) : s;
   }
 
   BrakeCheck<Scalar> latch(Status s, Time<Scalar> t) noexcept {
@@ -417,6 +452,7 @@ class BrakeMonitor {
   long samples_{0};
   bool has_sample_{false};
   bool fit_open_{false};
+  bool resting_{false};  // the fit has read the shaft within two samples of rest
   bool configured_{false};
 };
 
