@@ -70,13 +70,18 @@ def atomic_writer(path: str | os.PathLike[str]) -> Iterator[IO[str]]:
 
 
 def _format(value: Any) -> str:
+    """One CSV cell: numbers in NUMBER_FORMAT, booleans as 1/0, text quoted as RFC 4180 asks when
+    it holds a comma, a quote or a line break (e.g. a `landing_reason`)."""
     if isinstance(value, (bool, np.bool_)):
         return "1" if value else "0"
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     if isinstance(value, (float, np.floating)):
         return NUMBER_FORMAT.format(float(value))
-    return str(value)
+    text = str(value)
+    if any(c in text for c in ',"\r\n'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
 
 
 def write_columns_csv(path: str | os.PathLike[str], columns: Mapping[str, Sequence[Any] | np.ndarray],

@@ -152,3 +152,20 @@ def test_the_creep_chosen_falls_as_the_learned_scatter_grows():
     quiet, scattered = creeps(2e-4), creeps(1.5e-3)
     assert quiet[:5] == pytest.approx(scattered[:5], rel=0.02)  # the believed scatter alone
     assert max(scattered[6:]) < min(quiet[6:])
+
+
+def test_a_landing_reason_with_a_comma_keeps_the_sweep_csv_aligned(tmp_path):
+    # "no trim: creep at …°/s, where the brake's 99 % band …": one quoted cell, not two
+    out = tmp_path / "rows.csv"
+    result = CliRunner().invoke(main, [
+        "sweep", "--scenario", "field", "--runs", "2", "--jobs", "1", "--controllers", "predictive",
+        "--mode", "auto", "--set", "controller.tolerance_deg=0.1", "--set", "drive.can_trim=false",
+        "--set", "motion.speed_dps=200", "--set", "motion.target_deg=180", "--csv", str(out)])
+    assert result.exit_code == 0, result.output
+    import csv
+    with out.open(newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    assert all(len(r) == len(header) for r in rows[1:])
+    reasons = [dict(zip(header, r))["landing_reason"] for r in rows[1:]]
+    assert any("," in reason for reason in reasons), reasons
