@@ -224,9 +224,9 @@ def sweep(scenario_name: str, overrides: tuple[str, ...], seed: int | None, runs
 @main.command()
 @scenario_options
 @click.option("--speeds", default="30:400:6", show_default=True, metavar="LO:HI:N",
-              help="Cruise speeds [deg/s]: N values from LO to HI (negative: reverse).")
+              help="Cruise speeds [deg/s]: N values from LO to HI (negative: reverse, with negative --targets).")
 @click.option("--targets", default="5:720:6", show_default=True, metavar="LO:HI:N",
-              help="Move distances (targets) [deg]: N values from LO to HI.")
+              help="Move distances (targets) [deg]: N values from LO to HI (negative with negative --speeds).")
 @click.option("--seeds", type=click.IntRange(min=1, max=1000), default=5, show_default=True,
               help="Seeded runs per cell (seeds simulation.seed, +1, …).")
 @click.option("--controllers", default="predictive", show_default=True, help="Comma-separated controllers.")
