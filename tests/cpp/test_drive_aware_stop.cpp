@@ -565,6 +565,37 @@ CurrentObserverParams<double> frictionless_observer(double bw_d = 0.0, double ga
   return p;
 }
 
+// The angle arrives L late, so the state is that of t − L and the current that moved it is the
+// one L earlier: at the end of a 25 rad/s² ramp (the end of a drop to a creep speed) ω̂ then stays
+// on the shaft's speed. With the sample's own current the estimate ran L·25 rad/s² = 1.4 °/s
+// ahead there, decaying over ~1/bw. Exact model (no friction, τ_e = 0), L = 1 ms and 0.4 ms.
+TEST(CurrentObserver, TheCurrentIsDelayedByTheAnglesLatency) {
+  for (const double latency : {1e-3, 4e-4}) {
+    CurrentObserverParams<double> p = frictionless_observer();
+    p.electrical_time_constant = 0.0;
+    p.latency = latency;
+    CurrentObserver<double> o;
+    ASSERT_EQ(o.configure(p), Status::Ok);
+    const double ts = p.sample_period, J = p.inertia, kt = p.torque_constant;
+    const double ramp_end = 0.3, ramp = 25.0;  // [s], [rad/s²]
+    // The shaft under i(t) = the current of the sample that ends after t (τ_e = 0).
+    auto angle_at = [&](double t) {
+      const double u = std::min(t, ramp_end);
+      return 0.5 * ramp * u * u + ramp * ramp_end * std::max(0.0, t - ramp_end);
+    };
+    auto speed_at = [&](double t) { return ramp * std::min(t, ramp_end); };
+    double worst = 0;  // largest |ω̂ − ω| over the hold after the ramp [rad/s]
+    for (int k = 0; k <= 450; ++k) {
+      const double t = k * ts;
+      const double i = t <= ramp_end + 1e-12 && k > 0 ? ramp * J / kt : 0.0;
+      ASSERT_EQ(o.update(t, angle_at(std::max(0.0, t - latency)), i), Status::Ok);
+      if (t > ramp_end) worst = std::max(worst, std::abs(o.estimate().speed - speed_at(t)));
+    }
+    SCOPED_TRACE(latency);
+    EXPECT_LT(worst * 180.0 / M_PI, 0.05);  // [°/s]
+  }
+}
+
 // With a disturbance pole of its own the error still obeys the third-order recurrence of the
 // placed poles p, p, p_d exactly: e_{k+3} = s1·e_{k+2} − s2·e_{k+1} + s3·e_k.
 TEST(CurrentObserver, ADisturbancePoleOfItsOwnIsPlacedExactly) {

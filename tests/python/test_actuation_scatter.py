@@ -18,10 +18,10 @@ SCATTER_KEYS = ("brake.dead_time_std_s", "brake.lag_std_s", "brake.torque_std_pc
                 "brake.thermal_capacity_j_per_k", "brake.thermal_time_s", "brake.torque_loss_pct_per_k")
 
 # sha256 of `predstop run --csv` on `paper` (seed 1) without scatter: zero scatter must keep
-# these bytes. A deliberate change of `paper`'s behaviour updates it (last: the drive-aware stop's
-# response tables, angles within 4e-7°; the battery's run_paper.csv).
-PAPER_CSV_SHA256 = "80549f89c893e69b04b53905fb3b87ce625a79b2163ce0607818f4275bda7938"
-PAPER_BLEND_CSV_SHA256 = "29275222796e7734b79850172fadab510f309427ebf4ba8d5b7a59230515c1d3"
+# these bytes. A deliberate change of `paper`'s behaviour updates it (last: the current observer's
+# input delayed by the angle's 0.1 ms latency; the battery's run_paper.csv).
+PAPER_CSV_SHA256 = "c7dc9e8349015d55ba812a17b0e767b198d704173d7290bafe82359d7eaa743b"
+PAPER_BLEND_CSV_SHA256 = "7fd7cad3fa282e6899bb948eddad1a541f02054c112ed85528c677aa6edad7c1"
 
 
 def _csv_sha256(tmp_path, *args):

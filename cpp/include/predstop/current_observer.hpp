@@ -24,6 +24,11 @@
 //! sticks (|ω̂| below stick_speed and the motor torque within the breakaway band, T_s or T_c)
 //! α_u = 0. Without the breakaway a start through static friction reads as a shaft that moves
 //! early: ω̂ ran +0.95 °/s ahead 30 ms into a `paper` start (T_s = 1.5 T_c).
+//! The angle is measured L (latency) before the sample instant, so the state (θ, ω, d) is that of
+//! t − L, and the current that moved it over a sample is the path L earlier: i_ω and i_θ are
+//! taken from the kept paths of the last samples, L/Ts samples back (linear between two; up to
+//! kCurrentDelaySamples − 2 whole samples). Without that delay the current led the angle by L: at
+//! the end of a 25 rad/s² drop to a creep speed ω̂ ran 1.5 °/s ahead for ~60 ms at L = 1 ms.
 //! Outlier gating and latency extrapolation as in the tracking observer (observer.hpp); a time
 //! that does not increase is skipped and re-acquired after a few, as in the Kalman observer.
 //! Optionally the pole narrows while the shaft keeps moving (cruise_bandwidth, narrowing_time):
@@ -36,7 +41,9 @@
 //! whole: at 250 Hz with 5 mA rms the pole can narrow and ω̂'s error halves. R, K_e errors and
 //! the current offset end up in b̂ (DC) or, faster than ω_c, in d̂.
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "predstop/detail/current_path.hpp"
@@ -154,6 +161,10 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
 //! exact as with the triple pole (p99 0.94° against 0.92°; 5.2° with the slow pole alone).
 inline constexpr double kInnovationWindow = 0.1;
 
+//! Current paths kept for the latency: L up to kCurrentDelaySamples − 2 samples is delayed
+//! exactly (interpolated), a longer one by that much.
+inline constexpr std::size_t kCurrentDelaySamples = 4;
+
 //! The correction gains a current-input observer applies to the innovation e = θ_m − θ̂.
 template <class Scalar>
 struct CurrentObserverGains {
@@ -173,6 +184,15 @@ class CurrentObserver {
       // Weights of the current's exponential approach over one sample (see the file comment).
       path_ = detail::CurrentPath<Scalar>::of(params_.electrical_time_constant, ts);
       correction_gain_ = Scalar(1) - std::exp(-params_.current_correction_bandwidth * ts);
+      const Scalar delay = params_.latency / ts;  // L in samples
+      constexpr std::size_t kMostWhole = kCurrentDelaySamples - 2;
+      if (!(delay < Scalar(kMostWhole))) {
+        delay_whole_ = kMostWhole;
+        delay_fraction_ = Scalar(1);
+      } else {
+        delay_whole_ = static_cast<std::size_t>(delay);
+        delay_fraction_ = delay - Scalar(delay_whole_);
+      }
     }
     reset();
     return s;
@@ -268,6 +288,8 @@ class CurrentObserver {
     time_ = time;
     angle_ = measured_angle;
     current_ = measured_current;
+    past_speed_current_.fill(measured_current);
+    past_angle_current_.fill(measured_current);
     speed_ = disturbance_ = Scalar(0);
     outliers_ = 0;
     stale_ = 0;
@@ -297,10 +319,12 @@ class CurrentObserver {
         modeled ? (applied_voltage - params_.back_emf * speed_) / params_.resistance + current_bias_
                 : path_.settled(current_, measured_current);
     const Scalar start = current_ - settled;
-    const Scalar a_speed =
-        input_acceleration(settled + path_.speed * start, speed_) + disturbance_;
-    const Scalar a_angle =
-        input_acceleration(settled + path_.angle * start, speed_) + disturbance_;
+    // This sample's path kept; the state at t − L moves with the one L earlier.
+    past_next_ = (past_next_ + 1) % kCurrentDelaySamples;
+    past_speed_current_[past_next_] = settled + path_.speed * start;
+    past_angle_current_[past_next_] = settled + path_.angle * start;
+    const Scalar a_speed = input_acceleration(delayed(past_speed_current_), speed_) + disturbance_;
+    const Scalar a_angle = input_acceleration(delayed(past_angle_current_), speed_) + disturbance_;
     if (modeled) {  // the model's î_k, corrected by the measurement through g
       const Scalar correction =
           correction_gain_ * (measured_current - (settled + start * path_.settle));
@@ -336,6 +360,13 @@ class CurrentObserver {
     speed_ += k2_ * innovation;
     disturbance_ += k3_ * innovation;
     return Status::Ok;
+  }
+
+  //! The kept path's average L back: (1 − f)·of sample k − n + f·of k − n − 1, L/Ts = n + f.
+  Scalar delayed(const std::array<Scalar, kCurrentDelaySamples>& past) const noexcept {
+    const std::size_t newer = (past_next_ + kCurrentDelaySamples - delay_whole_) % kCurrentDelaySamples;
+    const std::size_t older = (newer + kCurrentDelaySamples - 1) % kCurrentDelaySamples;
+    return (Scalar(1) - delay_fraction_) * past[newer] + delay_fraction_ * past[older];
   }
 
   //! α_u = (K_t i − B ω − T_f(ω) sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
@@ -477,6 +508,12 @@ class CurrentObserver {
   Scalar current_{0};       // î, current of the last sample [A]
   Scalar current_bias_{0};  // b̂, the measured current's excess over the voltage model [A]
   Scalar correction_gain_{0};  // g = 1 − e^{−ω_c·Ts}
+  // i_ω and i_θ of the last kCurrentDelaySamples samples (ring, newest at past_next_) [A]
+  std::array<Scalar, kCurrentDelaySamples> past_speed_current_{};
+  std::array<Scalar, kCurrentDelaySamples> past_angle_current_{};
+  std::size_t past_next_{0};
+  std::size_t delay_whole_{0};  // n of L/Ts = n + f
+  Scalar delay_fraction_{0};    // f
   int outliers_{0};
   int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};
