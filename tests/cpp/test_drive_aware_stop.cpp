@@ -76,6 +76,23 @@ TEST(DriveModel, SubstepsAndInterpolationAgreeWithTheSampleTransition) {
   EXPECT_NEAR(mid.speed, ref.speed, 2e-5);
 }
 
+// The current observer skips the Stribeck curve's exp where e^{−r²} is 0 in the Scalar
+// (r² > 1 − ln(smallest positive)): that must hold for the libm in use, on both sides of it.
+template <class Scalar>
+void expect_exp_is_zero_past_the_cutoff() {
+  using L = std::numeric_limits<Scalar>;
+  const Scalar smallest = L::has_denorm == std::denorm_present ? L::denorm_min() : L::min();
+  const Scalar cutoff = Scalar(1) - std::log(smallest);
+  for (Scalar r2 = cutoff; r2 < Scalar(4) * cutoff; r2 += cutoff / Scalar(97))
+    EXPECT_EQ(std::exp(-r2), Scalar(0)) << r2;
+  EXPECT_GT(std::exp(-(cutoff - Scalar(2))), Scalar(0));  // the cutoff is not far past it
+}
+
+TEST(CurrentObserver, StribeckExpIsZeroPastItsCutoff) {
+  expect_exp_is_zero_past_the_cutoff<double>();
+  expect_exp_is_zero_past_the_cutoff<float>();
+}
+
 TEST(DriveModel, DriveUpdateRampsAndSaturates) {
   DriveModel<double> m;
   DriveModelParams<double> p = paper_drive<double>();

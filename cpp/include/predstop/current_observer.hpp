@@ -173,6 +173,11 @@ class CurrentObserver {
       // Weights of the current's exponential approach over one sample (see the file comment).
       path_ = detail::CurrentPath<Scalar>::of(params_.electrical_time_constant, ts);
       correction_gain_ = Scalar(1) - std::exp(-params_.current_correction_bandwidth * ts);
+      // e^{−r²} rounds to 0 once r² > 1 − ln(smallest positive Scalar): no libm call there
+      const Scalar smallest = std::numeric_limits<Scalar>::has_denorm == std::denorm_present
+                                  ? std::numeric_limits<Scalar>::denorm_min()
+                                  : std::numeric_limits<Scalar>::min();
+      stribeck_cutoff_ = Scalar(1) - std::log(smallest);
     }
     reset();
     return s;
@@ -297,10 +302,11 @@ class CurrentObserver {
         modeled ? (applied_voltage - params_.back_emf * speed_) / params_.resistance + current_bias_
                 : path_.settled(current_, measured_current);
     const Scalar start = current_ - settled;
+    Scalar friction = Scalar(-1);  // T_f(ω̂), once for both averages (same ω̂)
     const Scalar a_speed =
-        input_acceleration(settled + path_.speed * start, speed_) + disturbance_;
+        input_acceleration(settled + path_.speed * start, speed_, friction) + disturbance_;
     const Scalar a_angle =
-        input_acceleration(settled + path_.angle * start, speed_) + disturbance_;
+        input_acceleration(settled + path_.angle * start, speed_, friction) + disturbance_;
     if (modeled) {  // the model's î_k, corrected by the measurement through g
       const Scalar correction =
           correction_gain_ * (measured_current - (settled + start * path_.settle));
@@ -340,16 +346,33 @@ class CurrentObserver {
 
   //! α_u = (K_t i − B ω − T_f(ω) sgn ω − T_L)/J; 0 while stuck (friction balances the torque).
   Scalar input_acceleration(Scalar current, Scalar speed) const noexcept {
+    Scalar friction = Scalar(-1);
+    return input_acceleration(current, speed, friction);
+  }
+
+  //! The same, with T_f(ω) from `friction` when it is >= 0, else computed into it: the calls of
+  //! one sample at the same ω share the Stribeck curve's exp.
+  Scalar input_acceleration(Scalar current, Scalar speed, Scalar& friction) const noexcept {
     const CurrentObserverParams<Scalar>& p = params_;
     const Scalar drive = p.torque_constant * current - p.load_torque;
     if (std::abs(speed) < p.stick_speed && std::abs(drive) <= breakaway_torque(p)) return Scalar(0);
     const Scalar friction_sign = speed != Scalar(0) ? sign(speed) : sign(drive);
-    Scalar friction = p.coulomb_torque;
-    if (p.static_torque > p.coulomb_torque) {  // the Stribeck curve
-      const Scalar r = speed / p.stribeck_speed;
-      friction += (p.static_torque - p.coulomb_torque) * std::exp(-r * r);
-    }
+    if (friction < Scalar(0)) friction = friction_torque(speed);
     return (drive - p.viscous_coefficient * speed - friction * friction_sign) / p.inertia;
+  }
+
+  //! T_f(ω) = T_c + (T_s − T_c)·e^{−(ω/ω_s)²} (the Stribeck curve; T_c alone for T_s <= T_c).
+  Scalar friction_torque(Scalar speed) const noexcept {
+    const CurrentObserverParams<Scalar>& p = params_;
+    Scalar friction = p.coulomb_torque;
+    if (p.static_torque > p.coulomb_torque) {
+      const Scalar r = speed / p.stribeck_speed;
+      const Scalar r2 = r * r;
+      // past the cutoff the exp is 0 (a NaN still goes through it)
+      if (!(r2 > stribeck_cutoff_))
+        friction += (p.static_torque - p.coulomb_torque) * std::exp(-r2);
+    }
+    return friction;
   }
 
   //! The gains that place the error poles at p, p, p_d (p = e^{−bw·Ts}, p_d = e^{−bw_d·Ts}; bw_d
@@ -477,6 +500,7 @@ class CurrentObserver {
   Scalar current_{0};       // î, current of the last sample [A]
   Scalar current_bias_{0};  // b̂, the measured current's excess over the voltage model [A]
   Scalar correction_gain_{0};  // g = 1 − e^{−ω_c·Ts}
+  Scalar stribeck_cutoff_{std::numeric_limits<Scalar>::infinity()};  // r² past which e^{−r²} = 0
   int outliers_{0};
   int stale_{0};  // samples in a row whose time did not increase
   bool initialized_{false};
