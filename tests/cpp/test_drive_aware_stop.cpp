@@ -76,6 +76,47 @@ TEST(DriveModel, SubstepsAndInterpolationAgreeWithTheSampleTransition) {
   EXPECT_NEAR(mid.speed, ref.speed, 2e-5);
 }
 
+// A root search asks state_after() for several offsets after one state; the span it keeps
+// (the sub-step's ends) must give the numbers of a fresh call, bit for bit, in any order.
+template <class Scalar>
+void expect_span_reuse_is_exact() {
+  DriveModel<Scalar> m;
+  ASSERT_EQ(m.configure(paper_drive<Scalar>()), Status::Ok);
+  const Scalar ts = m.params().sample_period;
+  const Scalar h = ts / Scalar(DriveModel<Scalar>::kSubsteps);
+  const DriveState<Scalar> s{Scalar(0.3), Scalar(4.0), Scalar(0.6), Scalar(4.2), Scalar(0.3),
+                             Scalar(0.1)};
+  const Scalar v = Scalar(2.5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> any(0.0, 1.0);
+  typename DriveModel<Scalar>::SubstepSpan span;
+  int reused = 0;
+  for (int k = 0; k < 400; ++k) {
+    Scalar offset;
+    switch (k % 5) {
+      case 0: offset = static_cast<Scalar>(any(rng)) * ts; break;            // anywhere
+      case 1: offset = static_cast<Scalar>(k % 9) * h; break;                // a sub-step's end
+      case 2: offset = ts; break;                                            // the whole sample
+      default: offset = Scalar(3.3) * h + static_cast<Scalar>(any(rng)) * Scalar(0.1) * h;  // one sub-step
+    }
+    const int before = span.substeps;
+    const DriveState<Scalar> kept = m.state_after(s, v, offset, span);
+    const DriveState<Scalar> fresh = m.state_after(s, v, offset);
+    reused += before == span.substeps;
+    EXPECT_EQ(kept.angle, fresh.angle) << k;
+    EXPECT_EQ(kept.speed, fresh.speed) << k;
+    EXPECT_EQ(kept.current, fresh.current) << k;
+    EXPECT_EQ(kept.reference, fresh.reference) << k;
+    EXPECT_EQ(kept.integral, fresh.integral) << k;
+  }
+  EXPECT_GT(reused, 100);  // the same sub-step came back (the case the span is for)
+}
+
+TEST(DriveModel, StateAfterWithAKeptSpanIsBitIdentical) {
+  expect_span_reuse_is_exact<double>();
+  expect_span_reuse_is_exact<float>();
+}
+
 // The current observer skips the Stribeck curve's exp where e^{−r²} is 0 in the Scalar
 // (r² > 1 − ln(smallest positive)): that must hold for the libm in use, on both sides of it.
 template <class Scalar>

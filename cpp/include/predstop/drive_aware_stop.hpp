@@ -250,17 +250,20 @@ class DriveAwareStop {
     const DriveState<Scalar> second_before_update = second;
     const Scalar v_second = model_.drive_update(second);
 
-    // Signed miss of the rest angle past the target when firing at t + delta, delta ∈ [0, Ts].
+    // Signed miss of the rest angle past the target when firing at t + delta, delta ∈ [0, Ts]
+    // (the offsets of the root search below mostly share a sub-step: its ends are kept).
+    near_.forget();
+    far_.forget();
     auto miss = [&](Scalar delta) noexcept {
       const Scalar offset = dead_time_phase_ + delta;
       const DriveState<Scalar> a = offset < ts
-                                       ? model_.state_after(first, v_first, offset)
-                                       : model_.state_after(second, v_second, offset - ts);
+                                       ? model_.state_after(first, v_first, offset, near_)
+                                       : model_.state_after(second, v_second, offset - ts, far_);
       return dir * (rest_angle(a) - target);
     };
 
     // The actuation state of firing now (dead_time_phase_ < Ts: inside the first interval).
-    const DriveState<Scalar> onset = model_.state_after(first, v_first, dead_time_phase_);
+    const DriveState<Scalar> onset = model_.state_after(first, v_first, dead_time_phase_, near_);
     const Scalar late = dir * (rest_angle(onset) - target);  // miss(0)
     onset_speed_ = onset.speed;
     onset_kick_ = kick(onset);
@@ -573,6 +576,8 @@ class DriveAwareStop {
   detail::DriveResponse<Scalar, 4, kMaxDeadTimeSamples> window_{};  // (θ, ω, i, I) at τ_d
   detail::DriveResponse<Scalar, 3, kMaxLookAheadSamples> look_{};  // (θ, ω, ω + kick) ahead
   int hint_{0};               // the last sample's crossing in look_ (0: none)
+  //! the sub-steps of this sample's in-sample offsets after `first` and `second` (plan())
+  typename DriveModel<Scalar>::SubstepSpan near_{}, far_{};
   int closed_form_steps_{0};  // see closed_form_steps()
   CreepApproach<Scalar> creep_{};  // creep_speed > 0: the drop to ω_c before the command
   bool tables_ready_{false};

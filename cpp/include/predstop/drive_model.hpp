@@ -132,9 +132,29 @@ class DriveModel {
     propagate(s, v, phi_sub_, gamma_sub_);
   }
 
+  //! The ends of the sub-step an offset falls in (state_after()), kept by a caller that asks
+  //! for several offsets after the same state and voltage (a root search inside a sample), so
+  //! that offsets in the same sub-step propagate once. Valid for that one state and voltage
+  //! (forget() before the next).
+  struct SubstepSpan {
+    int substeps{-1};    // n whole sub-steps to `start` (< 0: none yet)
+    bool ended{false};   // `end` and the accelerations hold
+    Scalar start[3]{}, end[3]{};  // (θ, ω, i) after n and n + 1 sub-steps
+    Scalar start_acceleration{0}, end_acceleration{0};  // ω̇ there [rad/s²]
+    void forget() noexcept { substeps = -1; }
+  };
+
   //! The state `offset` (in [0, Ts]) after `s` with v held: whole sub-steps, then cubic Hermite
   //! interpolation of θ (from θ, ω) and ω (from ω, ω̇) inside the last sub-step.
-  DriveState<Scalar> state_after(DriveState<Scalar> s, Scalar v, Scalar offset) const noexcept {
+  DriveState<Scalar> state_after(const DriveState<Scalar>& s, Scalar v, Scalar offset) const noexcept {
+    SubstepSpan span;
+    return state_after(s, v, offset, span);
+  }
+
+  //! The same, the sub-step's ends taken from `span` when the offset falls in the sub-step of
+  //! its last call (with the same `s` and `v`), and kept there otherwise: the same numbers.
+  DriveState<Scalar> state_after(const DriveState<Scalar>& s, Scalar v, Scalar offset,
+                                 SubstepSpan& span) const noexcept {
     // Nothing to propagate (also when Ts/8 underflows to 0 for a subnormal Ts, where the loop
     // below would take substeps for a zero offset).
     if (!(offset > Scalar(0))) return s;
@@ -149,24 +169,48 @@ class DriveModel {
       --n;
       rest += h;
     }
-    if (n == kSubsteps) {
-      propagate_sample(s, v);
-    } else if (n > 0) {
-      propagate(s, v, phi_subs_[n - 1], gamma_subs_[n - 1]);
+    DriveState<Scalar> from = s;
+    if (span.substeps < 0 || span.substeps != n) {
+      if (n == kSubsteps) {
+        propagate_sample(from, v);
+      } else if (n > 0) {
+        propagate(from, v, phi_subs_[n - 1], gamma_subs_[n - 1]);
+      }
+      span.substeps = n;
+      span.ended = false;
+      span.start[0] = from.angle;
+      span.start[1] = from.speed;
+      span.start[2] = from.current;
+    } else {
+      from.angle = span.start[0];
+      from.speed = span.start[1];
+      from.current = span.start[2];
     }
-    if (rest <= Scalar(0)) return s;
-    DriveState<Scalar> next = s;
-    propagate_substep(next, v);
+    if (rest <= Scalar(0)) return from;
+    DriveState<Scalar> next = from;
+    if (!span.ended) {
+      propagate_substep(next, v);
+      span.ended = true;
+      span.end[0] = next.angle;
+      span.end[1] = next.speed;
+      span.end[2] = next.current;
+      span.start_acceleration = acceleration(from);
+      span.end_acceleration = acceleration(next);
+    } else {
+      next.angle = span.end[0];
+      next.speed = span.end[1];
+      next.current = span.end[2];
+    }
     const Scalar u = rest / h;
     const Scalar h00 = (Scalar(1) + Scalar(2) * u) * (Scalar(1) - u) * (Scalar(1) - u);
     const Scalar h10 = u * (Scalar(1) - u) * (Scalar(1) - u);
     const Scalar h01 = u * u * (Scalar(3) - Scalar(2) * u);
     const Scalar h11 = u * u * (u - Scalar(1));
-    DriveState<Scalar> out = s;
-    out.angle = h00 * s.angle + h10 * h * s.speed + h01 * next.angle + h11 * h * next.speed;
-    out.speed = h00 * s.speed + h10 * h * acceleration(s) + h01 * next.speed +
-                h11 * h * acceleration(next);
-    out.current = s.current + u * (next.current - s.current);
+    DriveState<Scalar> out = from;
+    out.angle = h00 * from.angle + h10 * h * from.speed + h01 * next.angle + h11 * h * next.speed;
+    out.speed = h00 * from.speed + h10 * h * span.start_acceleration + h01 * next.speed +
+                h11 * h * span.end_acceleration;
+    out.current = from.current + u * (next.current - from.current);
     return out;
   }
 
