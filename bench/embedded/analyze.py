@@ -518,8 +518,8 @@ CHAIN_ROOTS = CHAIN_SAMPLE_ROOTS + ["run_case"]  # + configure (and the bench's 
 CHAIN_BOUNDS = [
     ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2000),
     ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 3000),
-    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4300),
-    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4300),
+    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4000),
+    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4000),
     # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB
     ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 49152),
     ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29696),
