@@ -103,7 +103,7 @@ inline constexpr double kBrakeMonitorFaultMargin = 1.5;
 //! σ at τ_d + τ_b + 20 ms is 5.5–10 rad/s² (by the sample's phase), the threshold 14 from a
 //! healthy and from a 30 % brake: a 30 % brake is missed with ≤ 3.4e-4 (3.4 σ; with 1.5, 2e-3
 //! missed 1 of 100 envelope stops at 250 Hz), a healthy one suspected in about 60 % of the
-//! stops; at 1 kHz (σ ≈ 3.2–4) in ~6 %. A suspicion costs at most the healthy brake's deficit
+//! stops; at 1 kHz (σ ≈ 3.2–4) in ~6 % of synthetic stops, 10.7 % over `paper`'s envelope. A suspicion costs at most the healthy brake's deficit
 //! in motor torque (brake_supervision.cpp), nothing without motor braking.
 inline constexpr double kBrakeMonitorSuspicionMargin = 2.0;
 
