@@ -37,8 +37,9 @@
 //! not fit the model. A fit that reads rest while it cannot rule out a brake below the threshold
 //! under which the shaft would still move (a_c + b̂ − k_s·σ) suspects instead, until the
 //! estimated speed is at rest (a slow stop's few noisy samples past the onset read a weak
-//! brake's shaft at rest too); from the first such reading on no fault is judged. A stop that ends before the first judgement is not judged. Suspicion comes
-//! within τ_d + τ_b + T_w of t_c, whatever the sample period; the fault when the fit is sure.
+//! brake's shaft at rest too); from the first such reading on no fault is judged. A stop that
+//! ends before the first judgement is not judged. Suspicion comes within τ_d + τ_b + T_w of t_c,
+//! whatever the sample period; the fault when the fit is sure.
 //!
 //! Cost per sample is bounded: the samples of the history within reach are not fitted at once on
 //! the first sample after arm() but queued with the new ones, and each update before the first
@@ -103,8 +104,9 @@ inline constexpr double kBrakeMonitorFaultMargin = 1.5;
 //! σ at τ_d + τ_b + 20 ms is 5.5–10 rad/s² (by the sample's phase), the threshold 14 from a
 //! healthy and from a 30 % brake: a 30 % brake is missed with ≤ 3.4e-4 (3.4 σ; with 1.5, 2e-3
 //! missed 1 of 100 envelope stops at 250 Hz), a healthy one suspected in about 60 % of the
-//! stops; at 1 kHz (σ ≈ 3.2–4) in ~6 % of synthetic stops, 10.7 % over `paper`'s envelope. A suspicion costs at most the healthy brake's deficit
-//! in motor torque (brake_supervision.cpp), nothing without motor braking.
+//! stops; at 1 kHz (σ ≈ 3.2–4) in ~6 % of synthetic stops, 10.7 % over `paper`'s envelope. A
+//! suspicion costs at most the healthy brake's deficit in motor torque (brake_supervision.cpp),
+//! nothing without motor braking.
 inline constexpr double kBrakeMonitorSuspicionMargin = 2.0;
 
 template <class Scalar>
@@ -249,7 +251,8 @@ class BrakeMonitor {
       // the stop.
       resting_ = true;
       const Scalar weakest = decel - Scalar(kBrakeMonitorSuspicionMargin) * deviation;
-      const Scalar moving = speed + Scalar(kBrakeMonitorSuspicionMargin) * deviation * brake_ramp(u);
+      const Scalar moving =
+          speed + Scalar(kBrakeMonitorSuspicionMargin) * deviation * brake_ramp(u);
       if (!unsure || !(moving > Scalar(0))) return stopped();
       suspect(est.time);
       check_.measured_deceleration = weakest;

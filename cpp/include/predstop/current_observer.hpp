@@ -372,7 +372,8 @@ class CurrentObserver {
 
   //! The kept path's average L back: (1 − f)·of sample k − n + f·of k − n − 1, L/Ts = n + f.
   Scalar delayed(const std::array<Scalar, kCurrentDelaySamples>& past) const noexcept {
-    const std::size_t newer = (past_next_ + kCurrentDelaySamples - delay_whole_) % kCurrentDelaySamples;
+    const std::size_t newer =
+        (past_next_ + kCurrentDelaySamples - delay_whole_) % kCurrentDelaySamples;
     const std::size_t older = (newer + kCurrentDelaySamples - 1) % kCurrentDelaySamples;
     return (Scalar(1) - delay_fraction_) * past[newer] + delay_fraction_ * past[older];
   }
