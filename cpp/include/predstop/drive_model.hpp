@@ -170,7 +170,7 @@ class DriveModel {
       rest += h;
     }
     DriveState<Scalar> from = s;
-    if (span.substeps < 0 || span.substeps != n) {
+    if (span.substeps != n) {  // n >= 0: a forgotten span (-1) never matches
       if (n == kSubsteps) {
         propagate_sample(from, v);
       } else if (n > 0) {
