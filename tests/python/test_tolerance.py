@@ -4,6 +4,7 @@ warning when nothing can fit; cycle_time_s in every result."""
 
 from __future__ import annotations
 
+import csv
 import json
 
 import pytest
@@ -162,7 +163,6 @@ def test_a_landing_reason_with_a_comma_keeps_the_sweep_csv_aligned(tmp_path):
         "--mode", "auto", "--set", "controller.tolerance_deg=0.1", "--set", "drive.can_trim=false",
         "--set", "motion.speed_dps=200", "--set", "motion.target_deg=180", "--csv", str(out)])
     assert result.exit_code == 0, result.output
-    import csv
     with out.open(newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
