@@ -238,7 +238,14 @@ void bind_controllers(py::module_& m) {
                      "the trim fades out below this speed towards the target [rad/s]")
       .def_readwrite("rest_speed", &BP::rest_speed, "the landing ends at or below it [rad/s]")
       .def_readwrite("filter_time", &BP::filter_time,
-                     "low-pass time constant of the disturbance d̂ in the trim; 0 = none [s]");
+                     "low-pass time constant of the disturbance d̂ in the trim; 0 = none [s]")
+      .def_readwrite("sample_period", &BP::sample_period, "Ts of the landing's samples [s]")
+      .def_readwrite("angle_std", &BP::angle_std, "σ of the angle estimate the landing reads [rad]")
+      .def_readwrite("speed_std", &BP::speed_std, "σ of the speed estimate [rad/s]")
+      .def_readwrite("disturbance_std", &BP::disturbance_std,
+                     "σ of d̂ after its low-pass [rad/s²]")
+      .def_readwrite("engage_z", &BP::engage_z,
+                     "miss / its σ that refutes the stop's band and engages the trim [1]");
   py::class_<BlendLanding<double>> bl(m, "BlendLanding",
                                       "the motor's trim of a brake stop onto the target");
   bl.def(py::init([](const BP& p) {
@@ -256,15 +263,21 @@ void bind_controllers(py::module_& m) {
       .def("reset", &BlendLanding<double>::reset)
       .def("set_target", &BlendLanding<double>::set_target, py::arg("target"))
       .def("start", &BlendLanding<double>::start, py::arg("actuation_time"), py::arg("direction"),
-           "the brake acts from actuation_time [s]; the move goes in direction (±1)")
+           py::arg("brake_landing_std") = std::numeric_limits<double>::infinity(),
+           "the brake acts from actuation_time [s]; the move goes in direction (±1); "
+           "brake_landing_std: the σ of the brake alone's landing error the stop predicted "
+           "[rad] (inf: unknown, the trim engages at once)")
       .def("step", &BlendLanding<double>::step, py::arg("estimate"), py::arg("disturbance") = 0.0,
-           "TORQUE_REFERENCE while landing, HOLD at rest, BRAKE when idle or faulted; "
+           "TORQUE_REFERENCE while landing, HOLD at rest, BRAKE until the trim engages and when "
+           "idle or faulted; "
            "disturbance: the acceleration along +θ the model does not explain [rad/s²]")
       .def("brake_torque_at", &BlendLanding<double>::brake_torque_at, py::arg("time"),
            "the model's lagged brake torque against the motion while landing [N·m]")
       .def_property_readonly("landing", &BlendLanding<double>::landing)
       .def_property_readonly("at_rest", &BlendLanding<double>::at_rest)
       .def_property_readonly("faulted", &BlendLanding<double>::faulted)
+      .def_property_readonly("engaged", &BlendLanding<double>::engaged,
+                             "the trim has engaged in this landing")
       .def_property_readonly("fault_reason", &BlendLanding<double>::fault_reason)
       .def_property_readonly("required_deceleration", &BlendLanding<double>::required_deceleration,
                              "a_req of the last sample [rad/s²]")

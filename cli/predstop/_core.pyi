@@ -174,6 +174,8 @@ class Status:
       INVALID_CREEP_DECELERATION
     
       INVALID_CREEP_SETTLE_TIME
+    
+      INVALID_LANDING_NOISE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -218,6 +220,7 @@ class Status:
     INVALID_INITIAL_UNCERTAINTY: typing.ClassVar[Status]
     INVALID_ITERATIONS: typing.ClassVar[Status]
     INVALID_LANDING_FILTER_TIME: typing.ClassVar[Status]
+    INVALID_LANDING_NOISE: typing.ClassVar[Status]
     INVALID_LATENCY: typing.ClassVar[Status]
     INVALID_LOAD_TORQUE: typing.ClassVar[Status]
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
@@ -764,6 +767,14 @@ class BlendLandingParams:
     def __init__(self) -> None:
         ...
     @property
+    def angle_std(self) -> float:
+        """
+        σ of the angle estimate the landing reads [rad]
+        """
+    @angle_std.setter
+    def angle_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def brake_lag(self) -> float:
         """
         τ_b of the model [s]
@@ -786,6 +797,22 @@ class BlendLandingParams:
         """
     @coulomb_torque.setter
     def coulomb_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def disturbance_std(self) -> float:
+        """
+        σ of d̂ after its low-pass [rad/s²]
+        """
+    @disturbance_std.setter
+    def disturbance_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def engage_z(self) -> float:
+        """
+        miss / its σ that refutes the stop's band and engages the trim [1]
+        """
+    @engage_z.setter
+    def engage_z(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def filter_time(self) -> float:
@@ -818,6 +845,22 @@ class BlendLandingParams:
         """
     @rest_speed.setter
     def rest_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period(self) -> float:
+        """
+        Ts of the landing's samples [s]
+        """
+    @sample_period.setter
+    def sample_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_std(self) -> float:
+        """
+        σ of the speed estimate [rad/s]
+        """
+    @speed_std.setter
+    def speed_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def taper_speed(self) -> float:
@@ -859,17 +902,22 @@ class BlendLanding:
         ...
     def set_target(self, target: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-    def start(self, actuation_time: typing.SupportsFloat | typing.SupportsIndex, direction: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def start(self, actuation_time: typing.SupportsFloat | typing.SupportsIndex, direction: typing.SupportsFloat | typing.SupportsIndex, brake_landing_std: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
         """
-        the brake acts from actuation_time [s]; the move goes in direction (±1)
+        the brake acts from actuation_time [s]; the move goes in direction (±1); brake_landing_std: the σ of the brake alone's landing error the stop predicted [rad] (inf: unknown, the trim engages at once)
         """
     def step(self, estimate: Estimate, disturbance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Command:
         """
-        TORQUE_REFERENCE while landing, HOLD at rest, BRAKE when idle or faulted; disturbance: the acceleration along +θ the model does not explain [rad/s²]
+        TORQUE_REFERENCE while landing, HOLD at rest, BRAKE until the trim engages and when idle or faulted; disturbance: the acceleration along +θ the model does not explain [rad/s²]
         """
     @property
     def at_rest(self) -> bool:
         ...
+    @property
+    def engaged(self) -> bool:
+        """
+        the trim has engaged in this landing
+        """
     @property
     def fault_reason(self) -> Status:
         ...

@@ -1,11 +1,15 @@
 // Closed-loop landing (predictive mode blend): from the actuation state of a stop planned on the
 // model, the motor's trim lands a shaft whose brake and inertia differ from the model on the
-// target, where the brake alone misses it by degrees; it holds at rest, names bad settings, and
+// target, where the brake alone misses it by degrees; on the model's own plant, read through a
+// noisy estimate, it leaves the landing to the brake; it holds at rest, names bad settings, and
 // faults (no motor torque) on a sample it cannot use.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "predstop/blend_landing.hpp"
 
@@ -72,15 +76,46 @@ struct Landing {
 // model's brake as an input would see: the true acceleration less the model's for the same
 // motor torque.
 enum class Trim { None, Guidance, Observed };
+
+// What the landing reads besides the truth: white noise on θ̂, ω̂ and d̂ of the σ it is told
+// (BlendLandingParams angle_std/speed_std/disturbance_std; 0 = an exact estimate told nothing),
+// the stop's predicted σ_p of the brake's landing (+∞: unknown), and the noise's seed.
+struct Reading {
+  double angle_std{0}, speed_std{0}, disturbance_std{0};
+  bool noisy{false};
+  double prior_std{std::numeric_limits<double>::infinity()};
+  std::uint64_t seed{1};
+};
+
+// A standard normal draw (Box–Muller on a 64-bit LCG): deterministic across platforms.
+struct Normal {
+  std::uint64_t state;
+  double uniform() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (static_cast<double>(state >> 11) + 0.5) / 9007199254740992.0;
+  }
+  double operator()() {
+    const double u = uniform(), v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
+  }
+};
+
 template <class S>
-Landing land(Shaft shaft, double speed, Trim trim) {
+Landing land(Shaft shaft, double speed, Trim trim, const Reading& reading = Reading{},
+             bool* engaged = nullptr) {
   const double d = speed > 0 ? 1.0 : -1.0;
   const double a_model = (0.02 + 2e-3) / 5e-4;                        // (T_b + T_c)/J of the model
   const double reach = speed * speed / (2.0 * a_model) + std::abs(speed) * 5e-3 * 0.02 / 0.022;
   const double target = d * reach;  // the model's stop lands here from θ = 0
+  BlendLandingParams<S> params = nominal_params<S>(target);
+  params.angle_std = S(reading.angle_std);
+  params.speed_std = S(reading.speed_std);
+  params.disturbance_std = S(reading.disturbance_std);
   BlendLanding<S> landing;
-  EXPECT_EQ(landing.configure(nominal_params<S>(target)), Status::Ok);
-  landing.start(S(0), S(d));
+  EXPECT_EQ(landing.configure(params), Status::Ok);
+  landing.start(S(0), S(d), S(reading.prior_std));
+  Normal noise{reading.seed};
+  const double noisy = reading.noisy ? 1.0 : 0.0;
   shaft.speed = speed;
   Landing out{0, 0, 0, false};
   double torque = 0.0;
@@ -90,8 +125,10 @@ Landing land(Shaft shaft, double speed, Trim trim) {
     const double truth = (torque - d * (shaft.brake_torque * shaft.brake_level + shaft.coulomb)) /
                          shaft.inertia;
     const double disturbance = trim == Trim::Observed && shaft.speed != 0.0 ? truth - model : 0.0;
-    const auto cmd = landing.step(Estimate<S>{S(t), S(shaft.angle), S(shaft.speed), S(0)},
-                                  S(disturbance));
+    const double angle = shaft.angle + noisy * reading.angle_std * noise();
+    const double rate = shaft.speed + noisy * reading.speed_std * noise();
+    const double seen = disturbance + noisy * reading.disturbance_std * noise();
+    const auto cmd = landing.step(Estimate<S>{S(t), S(angle), S(rate), S(0)}, S(seen));
     torque = 0.0;
     if (cmd.kind == CommandKind::TorqueReference && trim != Trim::None)
       torque = double(cmd.torque_reference);
@@ -104,7 +141,21 @@ Landing land(Shaft shaft, double speed, Trim trim) {
     if (shaft.speed == 0.0 && out.held) break;
   }
   out.final_error = shaft.angle - target;
+  if (engaged) *engaged = landing.engaged();
   return out;
+}
+
+// The landing observer's σ on `paper` at 1 kHz (BlendTrim: 150 rad/s, the sensor's angle and
+// current noise): θ̂ 0.03°, ω̂ 0.075 rad/s, d̂ 2 rad/s²; the stop's predicted σ_p there 0.014°.
+Reading paper_reading(std::uint64_t seed) {
+  Reading r;
+  r.angle_std = 0.03 * kDegree;
+  r.speed_std = 0.075;
+  r.disturbance_std = 2.0;
+  r.noisy = true;
+  r.prior_std = 0.014 * kDegree;
+  r.seed = seed;
+  return r;
 }
 
 TYPED_TEST(BlendLandingTest, LandsAnUnknownBrakeAndInertiaWhereTheBrakeAloneMissesByDegrees) {
@@ -139,6 +190,75 @@ TYPED_TEST(BlendLandingTest, OnTheModelsOwnPlantTheTrimStaysSmall) {
   EXPECT_LT(l.peak_torque, 0.05 * 0.02);  // 5 % of the brake's torque at most
   // And not slower than the brake's own stop (ω/a plus the lag).
   EXPECT_LT(l.duration, 2.4 / 44.0 + 0.02);
+}
+
+TYPED_TEST(BlendLandingTest, OnTheModelsOwnPlantReadThroughNoiseTheBrakeAloneLands) {
+  using S = TypeParam;
+  // The estimate's noise near the end is larger than the stop's own prediction error: a trim
+  // that follows it lands worse than the brake. Told the σ, the landing leaves it to the brake.
+  const Shaft exact{5e-4, 0.02, 5e-3, 2e-3};
+  const double brake_alone = std::abs(land<S>(exact, 2.4, Trim::None).final_error);
+  std::vector<double> told, untold;
+  int engaged_count = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    bool engaged = true;
+    Reading r = paper_reading(seed);
+    told.push_back(std::abs(land<S>(exact, 2.4, Trim::Observed, r, &engaged).final_error));
+    engaged_count += engaged ? 1 : 0;
+    r.prior_std = std::numeric_limits<double>::infinity();  // σ_p unknown: it trims at once
+    untold.push_back(std::abs(land<S>(exact, 2.4, Trim::Observed, r).final_error));
+  }
+  std::sort(told.begin(), told.end());
+  std::sort(untold.begin(), untold.end());
+  EXPECT_LE(engaged_count, 10);  // ≤ 5 % of the landings
+  EXPECT_LT(told[197], brake_alone + 0.01 * kDegree);  // p99 at the brake's own
+  EXPECT_GT(untold[197], 0.03 * kDegree);               // what following the noise costs
+}
+
+TYPED_TEST(BlendLandingTest, ABrakeTheBandNeverAllowedEngagesTheTrimAndLands) {
+  using S = TypeParam;
+  // The stop's band says ±0.014°; a brake 25 % weak (J +30 %) or 30 % strong misses by degrees,
+  // which its first samples already refute: the trim engages and lands as without the rule.
+  for (const double speed : {2.4, -2.4, 5.0}) {
+    for (const Shaft& shaft : {Shaft{6.5e-4, 0.015, 5e-3, 2e-3}, Shaft{4e-4, 0.026, 5e-3, 2e-3}}) {
+      Reading r = paper_reading(1);
+      r.noisy = false;
+      bool engaged = false;
+      const Landing l = land<S>(shaft, speed, Trim::Observed, r, &engaged);
+      EXPECT_TRUE(engaged) << speed;
+      EXPECT_LT(std::abs(l.final_error), 0.05 * kDegree) << speed;
+    }
+  }
+  // Slower, the refutation comes later (σ_δ is mostly ω̂'s share, s·σ_ω, and the stop is short):
+  // at 1.2 rad/s the weak brake's 0.61° miss is refuted with ~8 ms to go and the trim lands within
+  // 0.17°; a miss below engage_z·σ_δ of the last decision (at 0.6 rad/s, ±0.13°) is not refuted
+  // at all and the brake alone lands it (a limit of judging one sample at a time).
+  {
+    const Shaft weak{6.5e-4, 0.015, 5e-3, 2e-3};
+    Reading r = paper_reading(1);
+    r.noisy = false;
+    bool engaged = false;
+    const double brake_only = land<S>(weak, 1.2, Trim::None).final_error;
+    const Landing l = land<S>(weak, 1.2, Trim::Observed, r, &engaged);
+    EXPECT_TRUE(engaged);
+    EXPECT_LT(std::abs(l.final_error), 0.3 * std::abs(brake_only));
+  }
+  // Unengaged, it commands the brake (the bridge off), with an Ok status.
+  BlendLanding<S> landing;
+  BlendLandingParams<S> p = nominal_params<S>(1.0);
+  p.angle_std = S(0.03 * kDegree);
+  p.speed_std = S(0.075);
+  ASSERT_EQ(landing.configure(p), Status::Ok);
+  landing.start(S(0), S(1), S(1e-4));
+  const double travel = 2.4 * 2.4 / (2.0 * 44.0) + 2.4 * 5e-3 * 0.02 / 0.022;  // the model's
+  const auto cmd = landing.step(Estimate<S>{S(0), S(1.0 - travel), S(2.4), S(0)});
+  EXPECT_EQ(cmd.kind, CommandKind::Brake);
+  EXPECT_EQ(cmd.status, Status::Ok);
+  EXPECT_FALSE(landing.engaged());
+  EXPECT_TRUE(landing.landing());
+  // A negative σ_p is misuse: faulted.
+  landing.start(S(0), S(1), S(-1));
+  EXPECT_TRUE(landing.faulted());
 }
 
 TYPED_TEST(BlendLandingTest, PastTheTargetTheMotorBrakesAtItsLimit) {
@@ -258,6 +378,10 @@ TYPED_TEST(BlendLandingTest, BadSettingsAreNamed) {
       {[](BlendLandingParams<S>& p) { p.taper_speed = 0; }, "taper_speed"},
       {[](BlendLandingParams<S>& p) { p.rest_speed = -1; }, "rest_speed"},
       {[](BlendLandingParams<S>& p) { p.filter_time = -1; }, "filter_time"},
+      {[](BlendLandingParams<S>& p) { p.sample_period = 0; }, "sample_period"},
+      {[](BlendLandingParams<S>& p) { p.angle_std = -1; }, "angle_std"},
+      {[](BlendLandingParams<S>& p) { p.speed_std = std::numeric_limits<S>::quiet_NaN(); }, "angle_std"},
+      {[](BlendLandingParams<S>& p) { p.engage_z = 0; }, "angle_std"},
   };
   for (const Case& c : cases) {
     BlendLandingParams<S> p = nominal_params<S>(1.0);

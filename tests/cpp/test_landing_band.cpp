@@ -170,6 +170,44 @@ TEST(EstimateCovariance, CurrentObserverSteadyStateMatchesMonteCarlo) {
               predicted.angle_speed / std::sqrt(predicted.angle * predicted.speed), tol);
 }
 
+// The same observer fed a noisy current as well: the current's white noise enters as an input
+// acceleration K_t·i/J, and the (θ, ω, d) steady state with that input's variance q matches a
+// long run (d̂'s too, disturbance_variance); without q the prediction falls short of the run.
+TEST(EstimateCovariance, CurrentNoiseEntersAsAnInputAcceleration) {
+  predstop::CurrentObserverParams<double> p;
+  p.bandwidth = 150.0;
+  p.sample_period = 1e-3;
+  p.latency = 0.0;
+  p.stick_speed = 0.0;
+  predstop::CurrentObserver<double> o;
+  ASSERT_EQ(o.configure(p), Status::Ok);
+  const double sigma = 2e-4, sigma_i = 0.2, w = 1.0, ts = p.sample_period;
+  const double accel = p.torque_constant * sigma_i / p.inertia;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const long n = 400000, warm = 5000;
+  double s_aa = 0, s_ww = 0, s_dd = 0;
+  for (long k = 0; k < n + warm; ++k) {
+    const double t = static_cast<double>(k) * ts;
+    o.update(predstop::Time<double>(t), w * t + sigma * noise(rng), sigma_i * noise(rng));
+    if (k < warm) continue;
+    const predstop::Estimate<double> e = o.estimate();
+    const double ea = e.angle - w * t, ew = e.speed - w, ed = o.disturbance();
+    s_aa += ea * ea;
+    s_ww += ew * ew;
+    s_dd += ed * ed;
+  }
+  const predstop::EstimateCovariance<double> predicted =
+      predstop::estimate_covariance(o, sigma * sigma, accel * accel);
+  const double d_var = predstop::disturbance_variance(o, sigma * sigma, accel * accel);
+  const double tau = 1.0 / (p.bandwidth * ts);
+  const double tol = 6.0 * std::sqrt(2.0 / (static_cast<double>(n) / (2.0 * tau)));
+  EXPECT_NEAR(s_aa / n / predicted.angle, 1.0, tol);
+  EXPECT_NEAR(s_ww / n / predicted.speed, 1.0, tol);
+  EXPECT_NEAR(s_dd / n / d_var, 1.0, tol);
+  EXPECT_GT(s_ww / n / predstop::estimate_covariance(o, sigma * sigma).speed, 1.0 + 2.0 * tol);
+}
+
 // The creep speed for a tolerance: at it the band's scatter terms (landing_error_std's, at a
 // settled creep) sum to exactly (tolerance/z)²; it falls as the scatter grows; the edge cases.
 TYPED_TEST(LandingBandTest, CreepSpeedFitsTheToleranceAndFallsAsTheScatterGrows) {

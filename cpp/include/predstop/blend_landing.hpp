@@ -22,8 +22,27 @@
 //! far stronger than the model still stops short.
 //! Below v_taper the trim fades out, so that at rest the motor never outweighs the brake's hold.
 //! At rest (v <= rest_speed) the bridge turns off and the brake holds the shaft (Hold).
+//!
+//! The trim engages only where it is expected to land closer than the brake alone. Each sample
+//! the brake alone is predicted to miss θ_ref by δ = e − D, D = (v + a_l)²/(2a) − a_l·τ_b the rest
+//! travel under the deceleration the model and d̂ explain, a = (T_b + T_c)/J − d·d̂. That
+//! prediction has noise σ_δ²(s) = σ_θ² + s²·σ_ω² + (s²/2)²·σ_d² at s = (v + a_l)/a before rest
+//! (the estimate's σ of θ̂, ω̂, d̂; cross-covariances left out), and the stop predicted the
+//! brake's landing error to be N(0, σ_p²) when it fired (landing_band.hpp; the start's
+//! `brake_landing_std`). Given δ the brake alone misses by g·δ, g = σ_p²/(σ_p² + σ_δ²), with
+//! variance g·σ_δ². The trim lands within its own last decision's noise, σ_t = σ_δ(N·Ts) (it
+//! decides no later than N = kBlendDecisionSamples samples before rest: over fewer it could not
+//! act, and the estimate is at its worst there). So the trim engages once
+//!   g²·δ² + g·σ_δ² > σ_t²   (the brake's expected squared miss exceeds the trim's), or
+//!   |δ| > engage_z·σ_δ      (the prediction itself is refuted: a brake the band never allowed),
+//! and stays engaged for the rest of the landing. Until then the motor adds nothing and the
+//! bridge stays off (Brake). On a plant the model describes the brake alone is the more exact
+//! landing: near the end the trim would follow the estimate's noise, larger than the stop's own
+//! prediction error. Under a scatter the band knows (σ_p ≫ σ_t) the trim engages at once. All σ
+//! = 0, or σ_p unknown (+∞): it engages at the first sample, as without the rule.
 
 #include <cmath>
+#include <limits>
 
 #include "predstop/detail/validate.hpp"
 #include "predstop/types.hpp"
@@ -44,6 +63,11 @@ struct BlendLandingParams {
   //! unfiltered); 0 = none [s]
   Scalar filter_time{Scalar(0.006)};
   Scalar rest_speed{Scalar(0.02)};    //!< |ω̂| at or below which the landing ends [rad/s]
+  Scalar sample_period{Scalar(1e-3)};  //!< Ts of the landing's samples [s]
+  Scalar angle_std{0};        //!< σ_θ of θ̂ the landing reads [rad]; 0 = none known
+  Scalar speed_std{0};        //!< σ_ω of ω̂ [rad/s]; 0 = none known
+  Scalar disturbance_std{0};  //!< σ_d of d̂ after its low-pass [rad/s²]; 0 = none known
+  Scalar engage_z{Scalar(5)};  //!< |δ|/σ_δ that refutes the stop's band and engages the trim [1]
 };
 
 template <class Scalar>
@@ -58,8 +82,15 @@ inline Status validate(const BlendLandingParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.taper_speed)) return Status::InvalidTaperSpeed;
   if (!detail::finite_non_negative(p.filter_time)) return Status::InvalidLandingFilterTime;
   if (!detail::finite_non_negative(p.rest_speed)) return Status::InvalidRestSpeed;
+  if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
+  if (!detail::finite_non_negative(p.angle_std) || !detail::finite_non_negative(p.speed_std) ||
+      !detail::finite_non_negative(p.disturbance_std) || !detail::finite_positive(p.engage_z))
+    return Status::InvalidLandingNoise;
   return Status::Ok;
 }
+
+//! The trim engages no later than this many samples before the shaft is predicted at rest.
+inline constexpr int kBlendDecisionSamples = 4;
 
 template <class Scalar>
 class BlendLanding {
@@ -80,6 +111,8 @@ class BlendLanding {
     trim_ = Scalar(0);
     last_time_ = Time<Scalar>{};
     filtering_ = false;
+    engaged_ = false;
+    prior_var_ = Scalar(0);
     torque_ = Scalar(0);
   }
 
@@ -94,12 +127,15 @@ class BlendLanding {
     params_.target = target;
   }
 
-  //! The brake acts from `actuation_time` [s]; the move goes in `direction` (±1). A direction
-  //! that is not ±1, or a time that is not finite, latches the fault.
-  void start(Time<Scalar> actuation_time, Scalar direction) noexcept {
+  //! The brake acts from `actuation_time` [s]; the move goes in `direction` (±1);
+  //! `brake_landing_std` is σ_p, the σ of the brake alone's landing error the stop predicted at
+  //! its command [rad] (+∞ or NaN: unknown, the trim engages at once). A direction that is not
+  //! ±1, a time that is not finite or a negative σ_p latches the fault.
+  void start(Time<Scalar> actuation_time, Scalar direction,
+             Scalar brake_landing_std = std::numeric_limits<Scalar>::infinity()) noexcept {
     if (phase_ == Phase::Fault) return;
     if (!configured_ || !is_finite(actuation_time) ||
-        (direction != Scalar(1) && direction != Scalar(-1))) {
+        (direction != Scalar(1) && direction != Scalar(-1)) || brake_landing_std < Scalar(0)) {
       fault(configured_ ? Status::NonFiniteMeasurement : Status::NotConfigured);
       return;
     }
@@ -110,10 +146,14 @@ class BlendLanding {
     trim_ = Scalar(0);
     last_time_ = actuation_time;
     filtering_ = false;
+    engaged_ = false;
+    prior_var_ = is_finite(brake_landing_std) ? brake_landing_std * brake_landing_std
+                                              : std::numeric_limits<Scalar>::infinity();
   }
 
   //! One sample of the landing: TorqueReference (the motor's trim) while it lands, Hold once
-  //! at rest; Brake (no motor torque, the bridge off) when idle or faulted. Never NaN or Inf.
+  //! at rest; Brake (no motor torque, the bridge off) until the trim engages (the file comment),
+  //! when idle or faulted (status Fault). Never NaN or Inf.
   //! `disturbance`: the acceleration along +θ that the model does not explain, d̂ (e.g.
   //! CurrentObserver::disturbance() of an observer given the model's brake as an input); 0 when
   //! none is known [rad/s²]. Not finite: the landing faults.
@@ -157,12 +197,6 @@ class BlendLanding {
     const Scalar carried = missing * params_.brake_lag * brake / J;         // a_l [rad/s]
     const Scalar ahead = e + carried * params_.brake_lag;  // the distance it has [rad]
     const Scalar reach = v + carried;                       // the speed it sheds [rad/s]
-    if (e < -params_.final_band) {
-      required_deceleration_ = a_max;  // past the target: brake as hard as the motor can
-    } else if (e > params_.final_band) {
-      const Scalar a = reach * reach / (Scalar(2) * ahead);  // eq. 5 with the lag's carry
-      required_deceleration_ = a < a_max ? a : a_max;
-    }  // within ±final_band of the target the last a_req holds (v²/e is noise there)
     const Scalar taper = v < params_.taper_speed ? v / params_.taper_speed : Scalar(1);
     // What the model does not explain already decelerates by −d·d̂: the motor supplies the rest.
     Scalar extra = -d * disturbance;
@@ -176,6 +210,18 @@ class BlendLanding {
     trim_ += k * (extra - trim_);
     filtering_ = true;
     last_time_ = est.time;
+    if (!engaged_) engaged_ = trim_helps(e, reach, carried, resist / J, trim_);
+    if (!engaged_) {  // the brake alone is expected to land closer: no trim, the bridge off
+      required_deceleration_ = resist / J + trim_;
+      torque_ = Scalar(0);
+      return out;
+    }
+    if (e < -params_.final_band) {
+      required_deceleration_ = a_max;  // past the target: brake as hard as the motor can
+    } else if (e > params_.final_band) {
+      const Scalar a = reach * reach / (Scalar(2) * ahead);  // eq. 5 with the lag's carry
+      required_deceleration_ = a < a_max ? a : a_max;
+    }  // within ±final_band of the target the last a_req holds (v²/e is noise there)
     Scalar t = d * (resist - J * (required_deceleration_ - trim_)) * taper;
     const Scalar lim = params_.torque_limit;
     t = t > lim ? lim : (t < -lim ? -lim : t);
@@ -207,6 +253,8 @@ class BlendLanding {
   bool landing() const noexcept { return phase_ == Phase::Landing; }
   bool at_rest() const noexcept { return phase_ == Phase::Rest; }
   bool faulted() const noexcept { return phase_ == Phase::Fault; }
+  //! The trim has engaged in this landing (the file comment).
+  bool engaged() const noexcept { return engaged_; }
   Status fault_reason() const noexcept { return fault_reason_; }
   //! a_req of the last landing sample [rad/s²]
   Scalar required_deceleration() const noexcept { return required_deceleration_; }
@@ -215,6 +263,37 @@ class BlendLanding {
 
  private:
   enum class Phase : unsigned char { Idle, Landing, Rest, Fault };
+
+  //! The engagement rule of the file comment: the brake alone, under the model's deceleration
+  //! `modeled` and the low-passed `unexplained` one (−d·d̂), `e` ahead of θ_ref at the speed
+  //! v + a_l = `reach` (a_l = `carried`).
+  bool trim_helps(Scalar e, Scalar reach, Scalar carried, Scalar modeled,
+                  Scalar unexplained) const noexcept {
+    // The last samples before the model's rest decide nothing: the trim would act over fewer
+    // samples than it needs, on the estimate's worst (the friction near rest, d̂'s noise there).
+    const Scalar last = Scalar(kBlendDecisionSamples) * params_.sample_period;
+    if (reach < last * modeled) return false;
+    const Scalar a = modeled + unexplained;
+    if (!(a > Scalar(0))) return true;  // nothing explains a stop: the trim must act
+    const Scalar reach_time = reach / a;  // ∂D/∂v [s]
+    const Scalar miss = e - (Scalar(0.5) * reach * reach_time - carried * params_.brake_lag);
+    const Scalar noise = miss_variance(reach_time);
+    if (miss * miss > params_.engage_z * params_.engage_z * noise) return true;  // band refuted
+    if (!is_finite(prior_var_)) return true;  // σ_p unknown: g = 1, E[δ²] = δ² + σ_δ² > σ_t²
+    const Scalar total = prior_var_ + noise;
+    if (!(total > Scalar(0))) return false;  // a certain prediction of no miss
+    const Scalar g = prior_var_ / total;
+    // E[δ_true² | δ] against the trim's own σ_t², its miss's noise where it last decides
+    return g * g * miss * miss + g * noise > miss_variance(last);
+  }
+
+  //! σ_δ² of the predicted miss at `reach_time` = (v + a_l)/a before rest (the file comment).
+  Scalar miss_variance(Scalar reach_time) const noexcept {
+    const Scalar sensitivity = Scalar(0.5) * reach_time * reach_time;  // −∂D/∂a [s²]
+    return params_.angle_std * params_.angle_std +
+           reach_time * reach_time * params_.speed_std * params_.speed_std +
+           sensitivity * sensitivity * params_.disturbance_std * params_.disturbance_std;
+  }
 
   void fault(Status reason) noexcept {
     phase_ = Phase::Fault;
@@ -232,6 +311,8 @@ class BlendLanding {
   Scalar trim_{0};       // low-passed deceleration the motor adds [rad/s²]
   Time<Scalar> last_time_{};  // instant of the last landing sample [s]
   bool filtering_{false};
+  bool engaged_{false};  // the trim acts (latched for the landing)
+  Scalar prior_var_{0};  // σ_p² of the brake's landing error [rad²]; +∞ unknown
   Scalar torque_{0};
 };
 

@@ -45,24 +45,36 @@ inline EstimateCovariance<Scalar> extrapolated_covariance(const Eigen::Matrix<Sc
   return EstimateCovariance<Scalar>{out(0, 0), out(1, 1), Scalar(0.5) * (out(0, 1) + out(1, 0))};
 }
 
-//! Steady-state error covariance (after the correction) of a fixed-gain observer x ← F·x, then
-//! x += K·(θ_m − x₀), driven by white angle noise of variance r [rad²]: P = A·P·Aᵀ + r·K·Kᵀ with
-//! A = (I − K·[1 0 …])·F, as Σ_k A^k·Q·(A^k)ᵀ over 2^24 samples by doubling (a pole at
-//! 1 − 1e-6 per sample is still summed over 16 of its time constants).
+//! Σ_k A^k·Q·(A^k)ᵀ, the stationary covariance of x ← A·x + (white noise of covariance Q), over
+//! 2^24 steps by doubling (a pole at 1 − 1e-6 per step is still summed over 16 of its time
+//! constants).
+template <class Scalar, int N>
+inline Eigen::Matrix<Scalar, N, N> stationary_covariance(Eigen::Matrix<Scalar, N, N> a,
+                                                         Eigen::Matrix<Scalar, N, N> q) noexcept {
+  for (int i = 0; i < 24; ++i) {
+    q += a * q * a.transpose();
+    a = a * a;
+  }
+  return q;
+}
+
+//! Steady-state error covariance (after the correction) of a fixed-gain observer x ← F·x + G·w,
+//! then x += K·(θ_m − x₀), driven by white angle noise of variance r [rad²] and, optionally, a
+//! white input w of variance q (e.g. an acceleration input's noise; G its column):
+//! P = A·P·Aᵀ + r·K·Kᵀ + q·B·Bᵀ with A = (I − K·[1 0 …])·F and B = (I − K·[1 0 …])·G
+//! (stationary_covariance).
 template <class Scalar, int N>
 inline Eigen::Matrix<Scalar, N, N> fixed_gain_error_covariance(
-    const Eigen::Matrix<Scalar, N, N>& F, const Eigen::Matrix<Scalar, N, 1>& K,
-    Scalar r) noexcept {
+    const Eigen::Matrix<Scalar, N, N>& F, const Eigen::Matrix<Scalar, N, 1>& K, Scalar r,
+    const Eigen::Matrix<Scalar, N, 1>& G = Eigen::Matrix<Scalar, N, 1>::Zero(),
+    Scalar q = Scalar(0)) noexcept {
   using Matrix = Eigen::Matrix<Scalar, N, N>;
   Matrix kh = Matrix::Zero();
   kh.col(0) = K;
-  Matrix a = (Matrix::Identity() - kh) * F;
-  Matrix p = r * K * K.transpose();
-  for (int i = 0; i < 24; ++i) {
-    p += a * p * a.transpose();
-    a = a * a;
-  }
-  return p;
+  const Matrix corrected = Matrix::Identity() - kh;
+  const Eigen::Matrix<Scalar, N, 1> b = corrected * G;
+  return stationary_covariance<Scalar, N>(corrected * F,
+                                          r * K * K.transpose() + q * b * b.transpose());
 }
 
 //! The Kalman observer's own covariance carried over its latency.
@@ -86,20 +98,39 @@ inline EstimateCovariance<Scalar> estimate_covariance(const TrackingObserver<Sca
                                             o.params().latency);
 }
 
-//! The current-input observer (current_observer.hpp): (θ, ω, d) with the gains it uses now
-//! (its pole narrows while the shaft keeps moving), driven by white angle noise of variance r
-//! [rad²]; the current's own noise and offset are not in it.
+//! The current-input observer's steady-state error covariance of (θ, ω, d) at the sample
+//! instant (current_observer.hpp), with the gains it uses now (its pole narrows while the shaft
+//! keeps moving), driven by white angle noise of variance r [rad²] and white noise of variance q
+//! on its input acceleration, K_t·i/J (the measured current's noise, (K_t·σ_i/J)²) [rad²/s⁴]; the
+//! current's offset and a model error are not in it.
 template <class Scalar>
-inline EstimateCovariance<Scalar> estimate_covariance(const CurrentObserver<Scalar>& o,
-                                                      Scalar r) noexcept {
+inline Eigen::Matrix<Scalar, 3, 3> current_observer_error_covariance(const CurrentObserver<Scalar>& o,
+                                                                     Scalar r,
+                                                                     Scalar q = Scalar(0)) noexcept {
   const Scalar ts = o.params().sample_period;
   Eigen::Matrix<Scalar, 3, 3> f;
   f << Scalar(1), ts, Scalar(0.5) * ts * ts, Scalar(0), Scalar(1), ts, Scalar(0), Scalar(0),
       Scalar(1);
   const CurrentObserverGains<Scalar> g = o.correction_gains();
   const Eigen::Matrix<Scalar, 3, 1> k(g.angle, g.speed, g.disturbance);
-  return extrapolated_covariance<Scalar, 3>(fixed_gain_error_covariance<Scalar, 3>(f, k, r),
+  const Eigen::Matrix<Scalar, 3, 1> input(Scalar(0.5) * ts * ts, ts, Scalar(0));
+  return fixed_gain_error_covariance<Scalar, 3>(f, k, r, input, q);
+}
+
+//! The current-input observer's (θ̂, ω̂) carried over its latency (the covariance above).
+template <class Scalar>
+inline EstimateCovariance<Scalar> estimate_covariance(const CurrentObserver<Scalar>& o, Scalar r,
+                                                      Scalar q = Scalar(0)) noexcept {
+  return extrapolated_covariance<Scalar, 3>(current_observer_error_covariance(o, r, q),
                                             o.params().latency);
+}
+
+//! var d̂ of the current-input observer (the covariance above; d is held over the latency)
+//! [rad²/s⁴].
+template <class Scalar>
+inline Scalar disturbance_variance(const CurrentObserver<Scalar>& o, Scalar r,
+                                   Scalar q = Scalar(0)) noexcept {
+  return current_observer_error_covariance(o, r, q)(2, 2);
 }
 
 }  // namespace predstop

@@ -1,17 +1,33 @@
 // The engine's per-sample blend landing; see blend_trim.hpp.
 #include "predstop/sim/blend_trim.hpp"
 
+#include <cmath>
 #include <limits>
+
+#include "predstop/estimate_covariance.hpp"
 
 namespace predstop::sim {
 
 void BlendTrim::configure(const BlendLandingParams<double>& landing,
-                          const CurrentObserverParams<double>& observer,
-                          double torque_constant) noexcept {
-  landing_.configure(landing);
+                          const CurrentObserverParams<double>& observer, double torque_constant,
+                          double angle_noise_var, double current_noise_std) noexcept {
   observer_.configure(observer);
   torque_constant_ = torque_constant;
   travel_ = {};
+  // The landing's σ of θ̂, ω̂ and d̂: its observer's under the angle's noise and the current's
+  // (an acceleration input K_t·i/J). For d̂ the observer's own, not that of the low-passed d̂
+  // the trim reads: the stationary figure leaves out what the filter keeps of the brake's
+  // onset and the friction model's error at low speed, and on `paper` the miss δ the trim is
+  // judged on scatters 1.0–1.5× this σ_δ over a landing (1.4× at its first sample), against
+  // 1.4–2.1× with the filtered d̂'s σ.
+  BlendLandingParams<double> p = landing;
+  const double accel = torque_constant * current_noise_std / observer.inertia;
+  const double q = accel * accel;
+  const EstimateCovariance<double> c = estimate_covariance(observer_, angle_noise_var, q);
+  p.angle_std = std::sqrt(c.angle);
+  p.speed_std = std::sqrt(c.speed);
+  p.disturbance_std = std::sqrt(disturbance_variance(observer_, angle_noise_var, q));
+  landing_.configure(p);
 }
 
 void BlendTrim::advance(double ts) noexcept {

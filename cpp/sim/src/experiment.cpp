@@ -267,7 +267,9 @@ void Experiment::begin_move(const MoveSetup& move) {
               config_.drive.dead_time_s);
   blend_.configure(blend_landing_params(config_, move.predictive, move.aim),
                    landing_observer_params(config_, move.predictive),
-                   config_.current_observer.torque_constant);
+                   config_.current_observer.torque_constant,
+                   std::pow(sample_angle_noise_rad(config_.sensor), 2),
+                   current_sample_noise_a(config_.current_sensor));
   learner_.set_brake_share(brake_share_of(move.predictive, move.direction));
   learner_.set_viscous_rate(move.predictive.viscous_coefficient / move.predictive.inertia);
   stop_recorded_ = false;
@@ -386,7 +388,7 @@ void Experiment::actuate(const MoveSetup& move, double actuation_time) {
   apply(actuation_, plant_);  // this stop's τ_b and T_b
   loop_.set_actuated();
   supervision_.arm(actuation_time);
-  if (trims()) blend_.start(actuation_time, move.direction);
+  if (trims()) blend_.start(actuation_time, move.direction, brake_landing_std_);
 }
 
 double Experiment::predicted_error_std(const MoveSetup& move,

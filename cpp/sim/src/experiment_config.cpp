@@ -221,6 +221,7 @@ BlendLandingParams<double> blend_landing_params(const ExperimentConfig& c,
   p.brake_torque = belief.brake_torque;
   p.coulomb_torque = belief.coulomb_torque;
   p.brake_lag = belief.brake_lag;
+  p.sample_period = c.simulation.sample_period_s;
   return p;
 }
 

@@ -180,5 +180,7 @@
     "creep_deceleration: must be finite and > 0 [rad/s^2]")                                        \
   X(InvalidCreepSettleTime, invalid_creep_settle_time, "creep_settle_time",                        \
     "creep_settle_time: must be finite and >= 0 [s]")                                              \
+  X(InvalidLandingNoise, invalid_landing_noise, "angle_std",                                       \
+    "angle_std/speed_std/disturbance_std/engage_z: must be finite and >= 0")                      \
   /* new rows go above this line */
 // clang-format on

@@ -15,11 +15,20 @@ namespace predstop::sim {
 
 class BlendTrim {
  public:
-  //! A move's start: the landing and its observer (validated by the caller), K_t [N·m/A].
+  //! A move's start: the landing and its observer (validated by the caller), K_t [N·m/A], the
+  //! variance of one angle sample's noise [rad²] and σ of one current sample [A]. The landing's
+  //! σ of θ̂, ω̂ and d̂ (what its trim must beat to engage, blend_landing.hpp) are the
+  //! observer's under those noises.
   void configure(const BlendLandingParams<double>& landing,
-                 const CurrentObserverParams<double>& observer, double torque_constant) noexcept;
-  //! The stop acts at t [s], moving along `direction` (±1).
-  void start(double t, double direction) noexcept { landing_.start(t, direction); }
+                 const CurrentObserverParams<double>& observer, double torque_constant,
+                 double angle_noise_var, double current_noise_std) noexcept;
+  //! The stop acts at t [s], moving along `direction` (±1); the σ of the brake alone's landing
+  //! error the stop predicted [rad] (NaN: unknown; blend_landing.hpp's engagement).
+  void start(double t, double direction, double brake_landing_std) noexcept {
+    landing_.start(t, direction, brake_landing_std);
+  }
+  //! The trim has engaged in this landing.
+  bool engaged() const noexcept { return landing_.engaged(); }
   //! The motor's trim is in effect.
   bool landing() const noexcept { return landing_.landing(); }
   //! At the start of a sample: the trim's travel over the last sample of Ts [s].
