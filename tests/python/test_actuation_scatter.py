@@ -20,9 +20,9 @@ SCATTER_KEYS = ("brake.dead_time_std_s", "brake.lag_std_s", "brake.torque_std_pc
 # sha256 of `predstop run --csv` on `paper` (seed 1) without scatter: zero scatter must keep
 # these bytes. A deliberate change of `paper`'s behaviour updates it (last: the current observer's
 # input delayed by the angle's 0.1 ms latency; the battery's run_paper.csv; blend's: its trim
-# engages only where it is expected to land closer than the brake alone).
+# engages only where it is expected to land closer than the brake alone; d̂ over 15 ms at 120 rad/s).
 PAPER_CSV_SHA256 = "c7dc9e8349015d55ba812a17b0e767b198d704173d7290bafe82359d7eaa743b"
-PAPER_BLEND_CSV_SHA256 = "2eb7e32f27813bf0baaf709aaaaf48a67aa6846ed830b2c3b3f4b7c13ba65862"
+PAPER_BLEND_CSV_SHA256 = "2dbe10cffe65351c223b4693f35c66e5232012dab9f143a12766c1a7c42fdbcb"
 
 
 def _csv_sha256(tmp_path, *args):

@@ -209,6 +209,10 @@ inline BlendLandingParams<double> paper_blend_landing() {
   BlendLandingParams<double> p;
   p.target = paper::target_rad;
   p.rest_speed = paper::controller_rest_speed_rad_s;
+  // d̂ low-passed over 15 ms and the observer below at 120 rad/s: on `field` the trim's p99 is
+  // 0.087–0.091° (0.111–0.120° at 6 ms and 150 rad/s); the mismatch plant's first stop 0.167°
+  // (0.131°), its envelope 0.187° (the same) — a slower d̂ answers a grossly wrong brake later.
+  p.filter_time = 0.015;
   return p;
 }
 
@@ -224,7 +228,7 @@ struct BlendParams {
   //! torque_limit, final_band, taper_speed, rest_speed; the rest is set by the engine per move
   BlendLandingParams<double> landing{paper_blend_landing()};
   //! bw of the landing's current-input observer, at most 0.5/Ts [rad/s]
-  double observer_bandwidth_rad_s{150.0};
+  double observer_bandwidth_rad_s{120.0};
 };
 
 //! The landing a move is asked for (docs/predictors.md, "Tolerance and the automatic landing"):
