@@ -521,9 +521,11 @@ CHAIN_BOUNDS = [
     ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4000),
     ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4000),
     # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB, the
-    # current observer's latency delay of its current input (a 4-sample ring) ≈ 0.5 KB
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 49664),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29696),
+    # current observer's latency delay of its current input (a 4-sample ring) ≈ 0.5 KB, the
+    # creep's drop held through the dead time (DriveModel's `held`, the look-ahead's own states)
+    # ≈ 0.4 KB / 0.5 KB
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 49920),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29952),
 ]
 
 

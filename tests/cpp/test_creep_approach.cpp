@@ -255,6 +255,21 @@ TEST(CreepApproach, AMoveTooShortForThePlanFiresFromTheDropAndSaysSo) {
   }
 }
 
+// Shorter still, the stop fires while the reference is dropping. From the command on the drive
+// repeats the last reference it was given (with its feed-forward) until the actuation, so the
+// stop's model must hold it too through the dead time: a model that went on dropping landed
+// these 0.22–0.53° past the target (0.0039–0.0093 rad); holding it, they land exactly.
+TEST(CreepApproach, AFireFromTheDropHoldsTheDrivesLastReferenceThroughTheDeadTime) {
+  for (const double target : {0.5, 0.8, 1.2, 1.6}) {
+    DriveAwareStopParams<double> p = creep_params<double>(target, 6.0, 1e-3, 0.17);
+    const Loop<double> loop = run_either<double>(p, true);
+    ASSERT_TRUE(std::isfinite(loop.miss)) << target;
+    EXPECT_FALSE(loop.settled) << target;
+    EXPECT_GT(loop.states.back().reference, 2.0 * 0.17) << target;  // mid-drop
+    EXPECT_LT(std::abs(loop.miss), 1e-9) << target << " " << loop.miss;
+  }
+}
+
 TEST(CreepApproach, BadValuesAreRefused) {
   PredictiveStopParams<double> p;
   PredictiveStop<double> s;

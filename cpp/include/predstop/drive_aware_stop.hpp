@@ -241,14 +241,18 @@ class DriveAwareStop {
         if (closed_form) s = a;
       }
     }
-    if (!closed_form)
-      for (int j = 0; j < whole_samples_; ++j) model_.propagate_sample(s, model_.drive_update(s));
+    // On the creep's drop a command now leaves the drive repeating the reference it was given
+    // last (with its feed-forward) through the dead time: the drop does not go on (DriveModel's
+    // `held`; sim::SpeedDrive keeps executing the last SpeedReference until the actuation).
+    const bool held = dropping;
+    const DriveState<Scalar> now = s;
+    if (!closed_form) drive_through(s, whole_samples_, held);
     DriveState<Scalar> first = s;
-    const Scalar v_first = model_.drive_update(first);
+    const Scalar v_first = model_.drive_update(first, held);
     DriveState<Scalar> second = first;
     model_.propagate_sample(second, v_first);
     const DriveState<Scalar> second_before_update = second;
-    const Scalar v_second = model_.drive_update(second);
+    const Scalar v_second = model_.drive_update(second, held);
 
     // Signed miss of the rest angle past the target when firing at t + delta, delta ∈ [0, Ts]
     // (the offsets of the root search below mostly share a sub-step: its ends are kept).
@@ -289,9 +293,17 @@ class DriveAwareStop {
     if (closed_form && smoothing && horizon_samples_ > 0)
       found = look_ahead_closed_form(second_before_update, at_next, t, ts, dir, target, fire);
     closed_form_steps_ += found != kFallBack;
+    // The look-ahead's later commands come after more of the drop: its states keep dropping.
+    DriveState<Scalar> later = second;
+    Scalar v_later = v_second;
+    if (held && found == kFallBack) {
+      later = now;
+      drive_through(later, whole_samples_ + 1, false);
+      v_later = model_.drive_update(later);
+    }
     const bool within = found != kFallBack
                             ? found == kWithin
-                            : look_ahead(second, v_second, at_next, t, ts, dir, target,
+                            : look_ahead(later, v_later, at_next, t, ts, dir, target,
                                          smoothing ? horizon_samples_ : 0, fire);
     if (!is_finite(fire)) return life_.numeric_fault();
     if (!within) {
@@ -323,6 +335,11 @@ class DriveAwareStop {
     }
     if (!creep_.holding(est.time)) average_.reset();
     return creep_.started() && drive.speed_reference != model_.params().cruise_speed;
+  }
+
+  //! `s` carried over `samples` whole samples of the drive's loop (`held`: DriveModel's).
+  void drive_through(DriveState<Scalar>& s, int samples, bool held) const noexcept {
+    for (int j = 0; j < samples; ++j) model_.propagate_sample(s, model_.drive_update(s, held));
   }
 
   //! The drive model's and the tables' heading (DriveModel::set_heading()).

@@ -104,12 +104,14 @@ class DriveModel {
 
   //! The drive's update at a sample instant (sim::SpeedDrive::update in Drive mode, or in
   //! SpeedReference mode on a creep's drop): ramp the reference, run the PI on e = ω_ref − ω;
-  //! returns the voltage held until the next sample.
-  Scalar drive_update(DriveState<Scalar>& s) const noexcept {
+  //! returns the voltage held until the next sample. `held`: the drive repeats the reference it
+  //! was given last, with that step's feed-forward (a stop command's dead time: the power stage
+  //! keeps executing the last speed reference, sim::SpeedDrive), so the reference does not move.
+  Scalar drive_update(DriveState<Scalar>& s, bool held = false) const noexcept {
     const DriveModelParams<Scalar>& p = params_;
     const Scalar step = p.start_acceleration * p.sample_period;
     const Scalar gap = p.cruise_speed - s.reference;
-    s.reference += gap > step ? step : (gap < -step ? -step : gap);
+    if (!held) s.reference += gap > step ? step : (gap < -step ? -step : gap);
     const Scalar error = s.reference - s.speed;
     Scalar unsaturated = p.back_emf * s.reference + p.speed_kp * error + s.integral;
     if (feed_forward_ != Scalar(0)) {  // the step to the next update
