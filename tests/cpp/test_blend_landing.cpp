@@ -380,7 +380,8 @@ TYPED_TEST(BlendLandingTest, BadSettingsAreNamed) {
       {[](BlendLandingParams<S>& p) { p.filter_time = -1; }, "filter_time"},
       {[](BlendLandingParams<S>& p) { p.sample_period = 0; }, "sample_period"},
       {[](BlendLandingParams<S>& p) { p.angle_std = -1; }, "angle_std"},
-      {[](BlendLandingParams<S>& p) { p.speed_std = std::numeric_limits<S>::quiet_NaN(); }, "angle_std"},
+      {[](BlendLandingParams<S>& p) { p.speed_std = std::numeric_limits<S>::quiet_NaN(); },
+       "angle_std"},
       {[](BlendLandingParams<S>& p) { p.engage_z = 0; }, "angle_std"},
   };
   for (const Case& c : cases) {

@@ -38,8 +38,8 @@
 //! and stays engaged for the rest of the landing. Until then the motor adds nothing and the
 //! bridge stays off (Brake). On a plant the model describes the brake alone is the more exact
 //! landing: near the end the trim would follow the estimate's noise, larger than the stop's own
-//! prediction error. Under a scatter the band knows (σ_p ≫ σ_t) the trim engages at once. All σ
-//! = 0, or σ_p unknown (+∞): it engages at the first sample, as without the rule.
+//! prediction error. Under a scatter the band knows (σ_p ≫ σ_t) the trim engages at once. σ_θ,
+//! σ_ω and σ_d all 0, or σ_p unknown (+∞): it engages at the first sample, as without the rule.
 
 #include <cmath>
 #include <limits>
@@ -66,7 +66,7 @@ struct BlendLandingParams {
   Scalar sample_period{Scalar(1e-3)};  //!< Ts of the landing's samples [s]
   Scalar angle_std{0};        //!< σ_θ of θ̂ the landing reads [rad]; 0 = none known
   Scalar speed_std{0};        //!< σ_ω of ω̂ [rad/s]; 0 = none known
-  Scalar disturbance_std{0};  //!< σ_d of d̂ after its low-pass [rad/s²]; 0 = none known
+  Scalar disturbance_std{0};  //!< σ_d of the low-passed d̂ (a bound will do) [rad/s²]; 0 = none
   Scalar engage_z{Scalar(5)};  //!< |δ|/σ_δ that refutes the stop's band and engages the trim [1]
 };
 
@@ -269,6 +269,11 @@ class BlendLanding {
   //! v + a_l = `reach` (a_l = `carried`).
   bool trim_helps(Scalar e, Scalar reach, Scalar carried, Scalar modeled,
                   Scalar unexplained) const noexcept {
+    // Without σ_p or without the estimate's σ there is nothing to weigh: trim at once.
+    if (!is_finite(prior_var_) || (params_.angle_std == Scalar(0) &&
+                                   params_.speed_std == Scalar(0) &&
+                                   params_.disturbance_std == Scalar(0)))
+      return true;
     // The last samples before the model's rest decide nothing: the trim would act over fewer
     // samples than it needs, on the estimate's worst (the friction near rest, d̂'s noise there).
     const Scalar last = Scalar(kBlendDecisionSamples) * params_.sample_period;
@@ -279,7 +284,6 @@ class BlendLanding {
     const Scalar miss = e - (Scalar(0.5) * reach * reach_time - carried * params_.brake_lag);
     const Scalar noise = miss_variance(reach_time);
     if (miss * miss > params_.engage_z * params_.engage_z * noise) return true;  // band refuted
-    if (!is_finite(prior_var_)) return true;  // σ_p unknown: g = 1, E[δ²] = δ² + σ_δ² > σ_t²
     const Scalar total = prior_var_ + noise;
     if (!(total > Scalar(0))) return false;  // a certain prediction of no miss
     const Scalar g = prior_var_ / total;

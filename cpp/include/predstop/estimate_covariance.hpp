@@ -104,9 +104,8 @@ inline EstimateCovariance<Scalar> estimate_covariance(const TrackingObserver<Sca
 //! on its input acceleration, K_t·i/J (the measured current's noise, (K_t·σ_i/J)²) [rad²/s⁴]; the
 //! current's offset and a model error are not in it.
 template <class Scalar>
-inline Eigen::Matrix<Scalar, 3, 3> current_observer_error_covariance(const CurrentObserver<Scalar>& o,
-                                                                     Scalar r,
-                                                                     Scalar q = Scalar(0)) noexcept {
+inline Eigen::Matrix<Scalar, 3, 3> current_observer_error_covariance(
+    const CurrentObserver<Scalar>& o, Scalar r, Scalar q = Scalar(0)) noexcept {
   const Scalar ts = o.params().sample_period;
   Eigen::Matrix<Scalar, 3, 3> f;
   f << Scalar(1), ts, Scalar(0.5) * ts * ts, Scalar(0), Scalar(1), ts, Scalar(0), Scalar(0),
