@@ -172,7 +172,7 @@ TEST(EstimateCovariance, CurrentObserverSteadyStateMatchesMonteCarlo) {
 
 // The same observer fed a noisy current as well: the current's white noise enters as an input
 // acceleration K_t·i/J, and the (θ, ω, d) steady state with that input's variance q matches a
-// long run (d̂'s too, disturbance_variance); without q the prediction falls short of the run.
+// long run (d̂'s too, the (2, 2) of current_observer_error_covariance); without q the prediction falls short of the run.
 TEST(EstimateCovariance, CurrentNoiseEntersAsAnInputAcceleration) {
   predstop::CurrentObserverParams<double> p;
   p.bandwidth = 150.0;
@@ -199,7 +199,8 @@ TEST(EstimateCovariance, CurrentNoiseEntersAsAnInputAcceleration) {
   }
   const predstop::EstimateCovariance<double> predicted =
       predstop::estimate_covariance(o, sigma * sigma, accel * accel);
-  const double d_var = predstop::disturbance_variance(o, sigma * sigma, accel * accel);
+  const double d_var =
+      predstop::current_observer_error_covariance(o, sigma * sigma, accel * accel)(2, 2);
   const double tau = 1.0 / (p.bandwidth * ts);
   const double tol = 6.0 * std::sqrt(2.0 / (static_cast<double>(n) / (2.0 * tau)));
   EXPECT_NEAR(s_aa / n / predicted.angle, 1.0, tol);

@@ -99,7 +99,7 @@ inline EstimateCovariance<Scalar> estimate_covariance(const TrackingObserver<Sca
 }
 
 //! The current-input observer's steady-state error covariance of (θ, ω, d) at the sample
-//! instant (current_observer.hpp), with the gains it uses now (its pole narrows while the shaft
+//! instant (current_observer.hpp; d is held over the latency, so its variance is (2, 2) here), with the gains it uses now (its pole narrows while the shaft
 //! keeps moving), driven by white angle noise of variance r [rad²] and white noise of variance q
 //! on its input acceleration, K_t·i/J (the measured current's noise, (K_t·σ_i/J)²) [rad²/s⁴]; the
 //! current's offset and a model error are not in it.
@@ -122,14 +122,6 @@ inline EstimateCovariance<Scalar> estimate_covariance(const CurrentObserver<Scal
                                                       Scalar q = Scalar(0)) noexcept {
   return extrapolated_covariance<Scalar, 3>(current_observer_error_covariance(o, r, q),
                                             o.params().latency);
-}
-
-//! var d̂ of the current-input observer (the covariance above; d is held over the latency)
-//! [rad²/s⁴].
-template <class Scalar>
-inline Scalar disturbance_variance(const CurrentObserver<Scalar>& o, Scalar r,
-                                   Scalar q = Scalar(0)) noexcept {
-  return current_observer_error_covariance(o, r, q)(2, 2);
 }
 
 }  // namespace predstop

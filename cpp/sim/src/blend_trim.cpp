@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Core>
+
 #include "predstop/estimate_covariance.hpp"
 
 namespace predstop::sim {
@@ -23,10 +25,12 @@ void BlendTrim::configure(const BlendLandingParams<double>& landing,
   BlendLandingParams<double> p = landing;
   const double accel = torque_constant * current_noise_std / observer.inertia;
   const double q = accel * accel;
-  const EstimateCovariance<double> c = estimate_covariance(observer_, angle_noise_var, q);
+  const Eigen::Matrix3d error = current_observer_error_covariance(observer_, angle_noise_var, q);
+  const EstimateCovariance<double> c =
+      extrapolated_covariance<double, 3>(error, observer.latency);  // (θ̂, ω̂) as handed on
   p.angle_std = std::sqrt(c.angle);
   p.speed_std = std::sqrt(c.speed);
-  p.disturbance_std = std::sqrt(disturbance_variance(observer_, angle_noise_var, q));
+  p.disturbance_std = std::sqrt(error(2, 2));
   landing_.configure(p);
 }
 

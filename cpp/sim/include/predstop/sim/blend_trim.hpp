@@ -27,8 +27,6 @@ class BlendTrim {
   void start(double t, double direction, double brake_landing_std) noexcept {
     landing_.start(t, direction, brake_landing_std);
   }
-  //! The trim has engaged in this landing.
-  bool engaged() const noexcept { return landing_.engaged(); }
   //! The motor's trim is in effect.
   bool landing() const noexcept { return landing_.landing(); }
   //! At the start of a sample: the trim's travel over the last sample of Ts [s].
