@@ -385,6 +385,9 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("rtol", &SM::rtol, "CVODE relative tolerance [1]")
       .def_readwrite("atol", &SM::atol, "CVODE absolute tolerance [SI units of each state]")
       .def_readwrite("max_steps", &SM::max_steps, "CVODE internal steps allowed per sample")
+      .def_readwrite("voltage_response", &SM::voltage_response,
+                     "the motor's exact response to each voltage step carried analytically "
+                     "instead of a CVODE restart at every sample")
       .def_readwrite("seed", &SM::seed, "sensor noise seed")
       .def_readwrite("settle_time_s", &SM::settle_time_s, "end the run once at rest this long [s]")
       .def_readwrite("rest_speed_rad_s", &SM::rest_speed_rad_s,

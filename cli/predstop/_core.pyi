@@ -3466,6 +3466,14 @@ class SimulationParams:
     @settle_time_s.setter
     def settle_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def voltage_response(self) -> bool:
+        """
+        the motor's exact response to each voltage step carried analytically instead of a CVODE restart at every sample
+        """
+    @voltage_response.setter
+    def voltage_response(self, arg0: bool) -> None:
+        ...
 class ControllerKind:
     """
     Members:
@@ -4415,7 +4423,7 @@ def replay(config: ExperimentConfig, time_s: typing.Annotated[numpy.typing.Array
     """
     Replay a recorded log through the core's pipeline (decoder when bx, by and `decoder` are given, else angle_rad; the configured observer; the predictive stop of config), sample by sample in C++. Returns a dict of per-sample arrays (theta_est_rad, omega_est_rad_s, alpha_est_rad_s2, event_time_s, fire_time_s, rest_angle_rad, angle_rad, command_kind, phase, decoder_flags) and the latched stop (command_time_s, command_rest_angle_rad, command_sample, fault_time_s, fault_status).
     """
-def simulate_plant(plant: PlantParams, times_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], voltage_v: typing.SupportsFloat | typing.SupportsIndex = 0.0, brake_command_nm: typing.SupportsFloat | typing.SupportsIndex = 0.0, drive_enabled: bool = True, initial: PlantState = ..., rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_steps: typing.SupportsInt | typing.SupportsIndex = 5000) -> dict:
+def simulate_plant(plant: PlantParams, times_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], voltage_v: typing.SupportsFloat | typing.SupportsIndex = 0.0, brake_command_nm: typing.SupportsFloat | typing.SupportsIndex = 0.0, drive_enabled: bool = True, initial: PlantState = ..., rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-07, atol: typing.SupportsFloat | typing.SupportsIndex = 1e-09, max_steps: typing.SupportsInt | typing.SupportsIndex = 5000) -> dict:
     """
     Open-loop plant from `initial` at t = 0 under fixed inputs (terminal voltage [V] or a disabled drive, brake command [N·m], the plant's load), sampled at times_s [s] (non-decreasing). Returns a dict: t_s, states (n × 8, columns PLANT_STATE_NAMES), one array per state name, and the cvode_* statistics.
     """

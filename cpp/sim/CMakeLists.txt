@@ -15,6 +15,7 @@ add_library(predstop_sim STATIC
   src/experiment.cpp
   src/experiment_config.cpp
   src/integrator.cpp
+  src/voltage_response.cpp
   src/magnet_decoding.cpp
   src/magnet_field.cpp
   src/magnet_params.cpp

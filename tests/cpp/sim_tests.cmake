@@ -2,6 +2,7 @@
 if(TARGET predstop::sim)
   predstop_add_gtest(test_sim_plant test_sim_plant.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_integrator test_sim_integrator.cpp LIBS predstop::sim)
+  predstop_add_gtest(test_sim_voltage_response test_sim_voltage_response.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_sensor test_sim_sensor.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_magnet_sensor test_sim_magnet_sensor.cpp LIBS predstop::sim)
   predstop_add_gtest(test_sim_experiment test_sim_experiment.cpp LIBS predstop::sim)

@@ -21,8 +21,13 @@ SCATTER_KEYS = ("brake.dead_time_std_s", "brake.lag_std_s", "brake.torque_std_pc
 # these bytes. A deliberate change of `paper`'s behaviour updates it (last: the current observer's
 # input delayed by the angle's 0.1 ms latency; the battery's run_paper.csv; blend's: its trim
 # engages only where it is expected to land closer than the brake alone; d̂ over 15 ms at 120 rad/s).
-PAPER_CSV_SHA256 = "c7dc9e8349015d55ba812a17b0e767b198d704173d7290bafe82359d7eaa743b"
-PAPER_BLEND_CSV_SHA256 = "2dbe10cffe65351c223b4693f35c66e5232012dab9f143a12766c1a7c42fdbcb"
+PAPER_CSV_SHA256 = "4690cadc7df044c61c60c1419f39959f0367266d99f3bc4121e7564947847347"
+PAPER_BLEND_CSV_SHA256 = "c1f10a8a986edea2fa6bc736e63ebd8cc34a740510a617051e21ab0a08a97768"
+# The same runs integrated as before the voltage response (a CVODE restart at each voltage step,
+# rtol 1e-6): the bytes `paper` had then, kept by that setting.
+RESTART_INTEGRATION = ["--set", "simulation.voltage_response=false", "--set", "simulation.rtol=1e-6"]
+PAPER_RESTART_CSV_SHA256 = "c7dc9e8349015d55ba812a17b0e767b198d704173d7290bafe82359d7eaa743b"
+PAPER_RESTART_BLEND_CSV_SHA256 = "2dbe10cffe65351c223b4693f35c66e5232012dab9f143a12766c1a7c42fdbcb"
 
 
 def _csv_sha256(tmp_path, *args):
@@ -40,6 +45,11 @@ def test_zero_scatter_keeps_papers_csv_bytes(tmp_path):
     assert _csv_sha256(tmp_path, *zeros, "--set", "brake.thermal_capacity_j_per_k=0.001") == PAPER_CSV_SHA256
     # A scatter changes them (the test can tell).
     assert _csv_sha256(tmp_path, "--set", "brake.dead_time_std_s=5e-4") != PAPER_CSV_SHA256
+
+
+def test_the_restart_integration_keeps_the_bytes_paper_had_before_the_voltage_response(tmp_path):
+    assert _csv_sha256(tmp_path, *RESTART_INTEGRATION) == PAPER_RESTART_CSV_SHA256
+    assert _csv_sha256(tmp_path, "--mode", "blend", *RESTART_INTEGRATION) == PAPER_RESTART_BLEND_CSV_SHA256
 
 
 def test_the_keys_reach_the_engine_in_si_units():

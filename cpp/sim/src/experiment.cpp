@@ -32,6 +32,7 @@ IntegratorOptions integrator_options(const SimulationParams& s) {
   o.rtol = s.rtol;
   o.atol = s.atol;
   o.max_steps = s.max_steps;
+  o.voltage_response = s.voltage_response;
   return o;
 }
 

@@ -36,6 +36,7 @@ PlantIntegrator::PlantIntegrator(const PlantParams& params, const IntegratorOpti
     : params_(params), options_(options) {
   validate(params_, "plant");
   validate(options_, "integrator");
+  response_.configure(params_);
   context_ = sundials::make_context();
   y_ = sundials::make_state_vector(context_.get());
   N_VConst(0.0, y_.get());
@@ -87,6 +88,8 @@ void PlantIntegrator::reset(const PlantState& initial, double t0,
   if (load.kind == LoadKind::StepAtAngle)
     inputs_.load_stepped = initial.angle_rad == load.step_angle_rad;
   last_error_[0] = '\0';
+  response_on_ = false;  // y_ holds the plant's state: nothing to fold
+  fold();
   // CVodeReInit cannot fail here: the memory was initialized in the constructor.
   CVodeReInit(cvode_.get(), t_, y_.get());
   finished_ = IntegratorStats{};
@@ -95,9 +98,15 @@ void PlantIntegrator::reset(const PlantState& initial, double t0,
 
 void PlantIntegrator::set_voltage(double voltage_v) noexcept {
   if (inputs_.drive_enabled && inputs_.voltage_v == voltage_v) return;
+  const bool driving = inputs_.drive_enabled;
   inputs_.drive_enabled = true;
   inputs_.voltage_v = voltage_v;
-  restart_pending_ = true;
+  // A step while driving is the voltage response's; from a disabled bridge it is a restart.
+  if (response_on_ && driving) {
+    rebase_pending_ = true;
+  } else {
+    restart_pending_ = true;
+  }
 }
 
 void PlantIntegrator::disable_drive() noexcept {
@@ -116,7 +125,9 @@ void PlantIntegrator::set_params(const PlantParams& params) {
   validate(params, "plant");
   if (params.load.kind != params_.load.kind)
     check::fail("plant", "load.kind", "cannot change after construction");
+  fold();  // the response so far is the old parameters'
   params_ = params;
+  response_.configure(params_);
   restart_pending_ = true;
 }
 
@@ -137,8 +148,18 @@ void PlantIntegrator::advance_to(double t, Landing landing) {
       t_ = target;
       restart_pending_ = true;  // CVODE's own time stays behind: restart it at t_
     } else {
-      if (restart_pending_) restart();
       double internal = t_;
+      if (!restart_pending_ && rebase_pending_) {
+        // The new voltage acts from t_: CVODE must not have stepped past t_ on the old one.
+        CVodeGetCurrentTime(mem, &internal);
+        if (internal == t_) {
+          response_.rebase(t_, inputs_.voltage_v - response_voltage_);
+          rebase_pending_ = false;
+        } else {
+          restart_pending_ = true;
+        }
+      }
+      if (restart_pending_) restart();
       CVodeGetCurrentTime(mem, &internal);
       const bool roots_active = load.kind == LoadKind::StepAtAngle && !inputs_.load_stepped;
       if (internal >= target && !roots_active) {
@@ -161,6 +182,7 @@ void PlantIntegrator::advance_to(double t, Landing landing) {
         if (flag < 0) fail(flag, "CVode");
         if (flag == CV_ROOT_RETURN) {  // θ crossed step_angle_rad: the load steps here
           t_ = reached;
+          update_state();
           inputs_.load_stepped = true;
           restart_pending_ = true;
           ++finished_.roots;
@@ -169,6 +191,7 @@ void PlantIntegrator::advance_to(double t, Landing landing) {
       }
       t_ = target;  // landed exactly, or interpolated there
     }
+    update_state();
     if (time_step_due) {
       inputs_.load_stepped = true;
       restart_pending_ = true;
@@ -176,15 +199,43 @@ void PlantIntegrator::advance_to(double t, Landing landing) {
   }
 }
 
+void PlantIntegrator::update_state() noexcept {
+  const double* y = NV_DATA_S(y_.get());
+  if (!response_on_) {
+    for (std::size_t k = 0; k < kStateSize; ++k) state_[k] = y[k];
+    return;
+  }
+  std::array<double, 3> g{}, rate{};
+  response_.at(t_, g, rate);
+  plant_state(y, g, state_);
+}
+
+void PlantIntegrator::plant_state(const double* y, const std::array<double, 3>& g,
+                                  StateVector& out) const noexcept {
+  for (std::size_t k = 0; k < kStateSize; ++k) out[k] = y[k];
+  out[kAngle] += g[0];
+  out[kSpeed] += g[1];
+  out[kCurrent] += g[2];
+}
+
+void PlantIntegrator::fold() noexcept {
+  update_state();
+  double* y = NV_DATA_S(y_.get());
+  for (std::size_t k = 0; k < kStateSize; ++k) y[k] = state_[k];
+  response_.reset(t_);
+  response_voltage_ = inputs_.voltage_v;
+  response_on_ = options_.voltage_response && inputs_.drive_enabled && response_.available();
+  rebase_pending_ = false;
+}
+
 PlantState PlantIntegrator::state() const noexcept {
-  StateVector v{};
-  for (std::size_t k = 0; k < kStateSize; ++k) v[k] = y()[k];
-  return to_state(v);
+  return to_state(state_);
 }
 
 void PlantIntegrator::restart() noexcept {
   collect_counters(finished_);
   ++finished_.restarts;
+  fold();
   // CVodeReInit cannot fail here: the memory was initialized in the constructor.
   CVodeReInit(cvode_.get(), t_, y_.get());
   restart_pending_ = false;
@@ -221,10 +272,22 @@ void PlantIntegrator::fail(int flag, const char* call) const {
   throw SimulationError(flag, message);
 }
 
-int PlantIntegrator::rhs(double, N_Vector y, N_Vector ydot, void* self) noexcept {
+int PlantIntegrator::rhs(double t, N_Vector y, N_Vector ydot, void* self) noexcept {
   const auto* me = static_cast<const PlantIntegrator*>(self);
   double* out = NV_DATA_S(ydot);
-  plant_rhs(me->params_, me->inputs_, NV_DATA_S(y), out);
+  if (me->response_on_) {
+    // f at the plant's state x̃ + g(t), less ġ (voltage_response.hpp)
+    StateVector plant{};
+    std::array<double, 3> g{}, rate{};
+    me->response_.at(t, g, rate);
+    me->plant_state(NV_DATA_S(y), g, plant);
+    plant_rhs(me->params_, me->inputs_, plant.data(), out);
+    out[kAngle] -= rate[0];
+    out[kSpeed] -= rate[1];
+    out[kCurrent] -= rate[2];
+  } else {
+    plant_rhs(me->params_, me->inputs_, NV_DATA_S(y), out);
+  }
   for (std::size_t k = 0; k < kStateSize; ++k) {
     if (!std::isfinite(out[k])) return 1;  // recoverable: CVODE retries with a smaller step
   }
@@ -235,6 +298,16 @@ int PlantIntegrator::error_weights(N_Vector y, N_Vector weights, void* self) noe
   const auto* me = static_cast<const PlantIntegrator*>(self);
   const double* in = NV_DATA_S(y);
   double* out = NV_DATA_S(weights);
+  StateVector plant{};
+  if (me->response_on_) {
+    // Relative to the plant's state, not to x̃ (CVODE asks at its current time t_n).
+    double t = me->t_;
+    CVodeGetCurrentTime(me->cvode_.get(), &t);
+    std::array<double, 3> g{}, rate{};
+    me->response_.at(t, g, rate);
+    me->plant_state(in, g, plant);
+    in = plant.data();
+  }
   // w = 1/(rtol |y| + atol), the operations of CVODE's own scalar-tolerance weights; atol > 0
   // keeps every weight finite and positive.
   for (std::size_t k = 0; k < kStateSize; ++k)
@@ -242,17 +315,32 @@ int PlantIntegrator::error_weights(N_Vector y, N_Vector weights, void* self) noe
   return 0;
 }
 
-int PlantIntegrator::jacobian(double, N_Vector y, N_Vector, SUNMatrix jac, void* self, N_Vector,
+int PlantIntegrator::jacobian(double t, N_Vector y, N_Vector, SUNMatrix jac, void* self, N_Vector,
                               N_Vector, N_Vector) noexcept {
   const auto* me = static_cast<const PlantIntegrator*>(self);
+  if (me->response_on_) {
+    // x = x̃ + g(t) with g independent of x̃: ∂f/∂x̃ is ∂f/∂x at the plant's state.
+    StateVector plant{};
+    std::array<double, 3> g{}, rate{};
+    me->response_.at(t, g, rate);
+    me->plant_state(NV_DATA_S(y), g, plant);
+    plant_jacobian(me->params_, me->inputs_, plant.data(), SUNDenseMatrix_Data(jac));
+    return 0;
+  }
   // SUNDIALS dense matrices are column-major and contiguous, the layout plant_jacobian writes.
   plant_jacobian(me->params_, me->inputs_, NV_DATA_S(y), SUNDenseMatrix_Data(jac));
   return 0;
 }
 
-int PlantIntegrator::root(double, N_Vector y, double* g, void* self) noexcept {
+int PlantIntegrator::root(double t, N_Vector y, double* g, void* self) noexcept {
   const auto* me = static_cast<const PlantIntegrator*>(self);
-  g[0] = me->inputs_.load_stepped ? 1.0 : NV_DATA_S(y)[kAngle] - me->params_.load.step_angle_rad;
+  double angle = NV_DATA_S(y)[kAngle];
+  if (me->response_on_) {
+    std::array<double, 3> response{}, rate{};
+    me->response_.at(t, response, rate);
+    angle += response[0];
+  }
+  g[0] = me->inputs_.load_stepped ? 1.0 : angle - me->params_.load.step_angle_rad;
   return 0;
 }
 

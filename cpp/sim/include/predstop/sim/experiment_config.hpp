@@ -67,6 +67,9 @@ struct SimulationParams {
   double rtol{paper::rtol};                        //!< CVODE relative tolerance [1]
   double atol{paper::atol};                        //!< CVODE absolute tolerance [SI units]
   long max_steps{paper::max_steps};                //!< CVODE internal steps per sample
+  //! IntegratorOptions::voltage_response: the motor's response to each voltage step carried
+  //! exactly instead of a CVODE restart at each sample
+  bool voltage_response{true};
   std::uint64_t seed{1};                           //!< sensor noise seed
   double settle_time_s{paper::settle_time_s};      //!< end the run once at rest this long [s]
   double rest_speed_rad_s{paper::rest_speed_rad_s};  //!< |ω_true| <= this: at rest [rad/s]

@@ -3,7 +3,12 @@
 //! The plant on SUNDIALS CVODE: BDF with Newton iteration, a dense direct linear solver and the
 //! analytic Jacobian of plant.hpp. Inputs are piecewise constant; every change of input is a
 //! discontinuity of f, so advance_to() stops exactly there (CVodeSetStopTime) and restarts the
-//! method (CVodeReInit) before integrating on. A StepAtTime load step is a scheduled stop, a
+//! method (CVodeReInit) before integrating on — except the drive's voltage steps while it drives
+//! (one per sample): with IntegratorOptions::voltage_response, CVODE integrates x̃ = x − g and the
+//! motor's exact response g to the steps (voltage_response.hpp) is added back, so a new voltage
+//! only rebases g and the method goes on with its order and step (≈ 3 steps per 1 ms sample on
+//! `paper` instead of ≈ 18 after a restart each). Any other change folds g into the state and
+//! restarts as before. A StepAtTime load step is a scheduled stop, a
 //! StepAtAngle load step is found by CVODE's root-finding on θ − θ_step. Output times inside a
 //! stretch of constant inputs need no stop: CVODE steps past them and interpolates its dense
 //! output (Landing::Interpolated). All SUNDIALS memory is allocated by the constructor; reset(),
@@ -16,6 +21,7 @@
 #include "predstop/sim/paper.hpp"
 #include "predstop/sim/plant.hpp"
 #include "predstop/sim/sundials.hpp"
+#include "predstop/sim/voltage_response.hpp"
 
 namespace predstop::sim {
 
@@ -23,6 +29,9 @@ struct IntegratorOptions {
   double rtol{paper::rtol};            //!< CVODE relative tolerance [1]
   double atol{paper::atol};            //!< CVODE absolute tolerance, every state in SI units
   long max_steps{paper::max_steps};    //!< internal steps allowed per stop-to-stop segment (mxstep)
+  //! Carry the motor's exact response to each voltage step analytically (voltage_response.hpp)
+  //! instead of restarting CVODE at each one; false: restart at every voltage step.
+  bool voltage_response{true};
 };
 
 //! Throws ConfigError naming the first bad field as "<prefix>.<field>: …".
@@ -77,7 +86,7 @@ class PlantIntegrator {
 
   double time() const noexcept { return t_; }
   //! State at time(), indexed by StateIndex.
-  const double* y() const noexcept { return NV_DATA_S(y_.get()); }
+  const double* y() const noexcept { return state_.data(); }
   double y(StateIndex i) const noexcept { return y()[i]; }
   PlantState state() const noexcept;
   const PlantInputs& inputs() const noexcept { return inputs_; }
@@ -94,6 +103,12 @@ class PlantIntegrator {
                             void* self) noexcept;
 
   void restart() noexcept;
+  // The state at t_ (CVODE's plus the voltage response) into state_.
+  void update_state() noexcept;
+  // CVODE's state becomes the plant's state at t_ and the voltage response restarts there.
+  void fold() noexcept;
+  // x = x̃ + g: CVODE's state `y` plus the voltage response g of (θ, ω, i).
+  void plant_state(const double* y, const std::array<double, 3>& g, StateVector& out) const noexcept;
   void collect_counters(IntegratorStats& into) const noexcept;
   [[noreturn]] void fail(int flag, const char* call) const;
 
@@ -102,6 +117,13 @@ class PlantIntegrator {
   PlantInputs inputs_{};
   double t_{0.0};
   bool restart_pending_{true};
+  // The voltage response (voltage_response.hpp): in use over this stretch, its V₀, and a new
+  // voltage to take up at t_ without a restart.
+  VoltageResponse response_{};
+  bool response_on_{false};
+  double response_voltage_{0.0};
+  bool rebase_pending_{false};
+  StateVector state_{};  // the plant's state at t_
   IntegratorStats finished_{};  // counters of the segments before the last restart
   std::array<char, 512> last_error_{};
   // Creation order; destroyed in reverse (CVODE memory first, context last).

@@ -210,11 +210,12 @@ inline constexpr double brake_delivered_fraction = 1.0;
 // --- simulation ---------------------------------------------------------------------------------
 //! Longest run [s]; a run ends early once at rest.
 inline constexpr double duration_s = 2.0;
-//! CVODE relative tolerance [1]: overshoot converged to 1e-5°.
-inline constexpr double rtol = 1e-6;
+//! CVODE relative tolerance [1]: with the voltage response (voltage_response.hpp) the landing
+//! is converged to 1e-5° (max over 30 `paper` runs against rtol 1e-8: 1.1e-5°).
+inline constexpr double rtol = 1e-7;
 //! CVODE absolute tolerance, every state in SI units.
 inline constexpr double atol = 1e-9;
-//! CVODE internal steps allowed per sample (a sample takes ~30).
+//! CVODE internal steps allowed per sample (a sample takes ≈ 3 while driving).
 inline constexpr long max_steps = 5000;
 //! At rest this long [s] → the run ends.
 inline constexpr double settle_time_s = 0.1;
