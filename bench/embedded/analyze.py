@@ -523,9 +523,10 @@ CHAIN_BOUNDS = [
     # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB, the
     # current observer's latency delay of its current input (a 4-sample ring) ≈ 0.5 KB, the
     # creep's drop held through the dead time (DriveModel's `held`, the look-ahead's own states)
-    # ≈ 0.4 KB / 0.5 KB
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 49920),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 29952),
+    # ≈ 0.4 KB / 0.5 KB, the creep plan's speed-loop windup (speed_loop_windup.hpp, its Taylor
+    # series at configure and Φᴺ by squaring, in a noinline helper) ≈ 1.3 KB / 0.9 KB
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 51072),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 30976),
 ]
 
 

@@ -3,6 +3,7 @@
 // perfect model, in float too, bad values are refused, and creep_speed 0 commands as without it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "predstop/creep_approach.hpp"
 #include "predstop/drive_aware_stop.hpp"
 #include "predstop/predictive_stop.hpp"
+#include "predstop/speed_loop_windup.hpp"
 #include "drive_loop_params.hpp"
 
 using namespace predstop;
@@ -243,6 +245,54 @@ TEST(CreepApproach, FloatLandsAsDouble) {
   }
 }
 
+// The speed loop's windup (speed_loop_windup.hpp) against a fine simulation of its own
+// equations: a wound-up integral and a shaft ahead of its reference travel what ė = −a·e − b·ΔI,
+// Δİ = K_i·e says, over a few samples and over the whole unwinding ((ΔI − e·0)/K_i at the end).
+TEST(SpeedLoopWindup, TravelsWhatTheLoopsEquationsSay) {
+  DriveModelParams<double> d;  // paper's loop: K_p 1 V·s/rad, K_i 5 V/rad
+  SpeedLoopWindup<double> windup;
+  windup.configure(d);
+  const double a = d.torque_constant * (d.back_emf + d.speed_kp) / (d.inertia * d.resistance);
+  const double b = d.torque_constant / (d.inertia * d.resistance);
+  for (const auto& start : {std::array<double, 2>{-0.6, 0.6}, std::array<double, 2>{0.4, 0.2}}) {
+    double e = start[0], di = start[1], travel = 0.0;
+    const double h = 1e-6;
+    for (int n = 1; n <= 2000; ++n) {  // 2 s in 1 µs Euler steps, compared every 0.5 s
+      for (int k = 0; k < 1000; ++k) {
+        const double de = -a * e - b * di, ddi = d.speed_ki * e;
+        travel -= e * h;  // ∫(ω − r) = −∫e
+        e += h * de;
+        di += h * ddi;
+      }
+      if (n % 500 == 0) {
+        EXPECT_NEAR(windup.travel(start[0], start[1], n), travel, 2e-4 * (1.0 + std::abs(travel)))
+            << n;
+      }
+    }
+    // Unwound: K_i·∫e = −ΔI(0).
+    EXPECT_NEAR(windup.travel(start[0], start[1], 4000), start[1] / d.speed_ki, 1e-4);
+  }
+  DriveModelParams<double> p_only = d;
+  p_only.speed_ki = 0.0;
+  windup.configure(p_only);
+  EXPECT_EQ(windup.travel(-0.6, 0.6, 100), 0.0);
+  EXPECT_EQ(SpeedLoopWindup<double>{}.travel(-0.6, 0.6, 0), 0.0);
+}
+
+// With the windup known, a start ramp's overshoot no longer makes the plan fire from the drop:
+// these moves (6 rad/s, ω_c = 0.17 rad/s) fired with the reference still at ≈ 3–3.7 rad/s
+// before; now the reference holds the creep for T_settle/2 first. The loop is still unwinding
+// then (the shaft at 0.46–0.53 rad/s here: the windup's distance is reserved, not its time).
+TEST(CreepApproach, TheLoopsWindupLetsAStartRampsOvershootSettle) {
+  for (const double target : {1.4, 1.6}) {
+    DriveAwareStopParams<double> p = creep_params<double>(target, 6.0, 1e-3, 0.17);
+    const Loop<double> loop = run_either<double>(p, true);
+    EXPECT_TRUE(loop.settled) << target;
+    EXPECT_LT(std::abs(loop.miss), 1e-9) << target;
+    EXPECT_LT(loop.fire_speed, 4.0 * 0.17) << target;  // (before: ≈ 3 rad/s)
+  }
+}
+
 // A move too short for the plan: the drop starts at once and the stop fires when it must, from
 // the drop, and says so (creep_settled() false); it still lands.
 TEST(CreepApproach, AMoveTooShortForThePlanFiresFromTheDropAndSaysSo) {
@@ -255,13 +305,14 @@ TEST(CreepApproach, AMoveTooShortForThePlanFiresFromTheDropAndSaysSo) {
   }
 }
 
-// Shorter still, the stop fires while the reference is dropping. From the command on the drive
-// repeats the last reference it was given (with its feed-forward) until the actuation, so the
-// stop's model must hold it too through the dead time: a model that went on dropping landed
-// these 0.22–0.53° past the target (0.0039–0.0093 rad); holding it, they land exactly.
+// A drop too slow for the move (a_c = 5 rad/s²), the stop fires while the reference is dropping.
+// From the command on the drive repeats the last reference it was given (with its feed-forward)
+// until the actuation, so the stop's model must hold it too through the dead time: a model that
+// went on dropping landed such fires 0.22–0.53° past the target; holding it, they land exactly.
 TEST(CreepApproach, AFireFromTheDropHoldsTheDrivesLastReferenceThroughTheDeadTime) {
-  for (const double target : {0.5, 0.8, 1.2, 1.6}) {
+  for (const double target : {1.6, 2.0}) {
     DriveAwareStopParams<double> p = creep_params<double>(target, 6.0, 1e-3, 0.17);
+    p.stop.creep_deceleration = 5.0;
     const Loop<double> loop = run_either<double>(p, true);
     ASSERT_TRUE(std::isfinite(loop.miss)) << target;
     EXPECT_FALSE(loop.settled) << target;

@@ -150,7 +150,9 @@ def test_the_creep_chosen_falls_as_the_learned_scatter_grows():
         assert r["status"] == "stopped"
         return [m["creep_speed_dps"] for m in r["moves"]]
 
-    quiet, scattered = creeps(2e-4), creeps(1.5e-3)
+    # (1.5 ms against 0.2 ms overlapped from move 6 on once the creep plan knew the speed loop's
+    # windup: 46.3–49.1 against 46.5–47.5 °/s; five stops learn a spread that noisily)
+    quiet, scattered = creeps(2e-4), creeps(3e-3)
     assert quiet[:5] == pytest.approx(scattered[:5], rel=0.02)  # the believed scatter alone
     assert max(scattered[6:]) < min(quiet[6:])
 

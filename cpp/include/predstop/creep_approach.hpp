@@ -70,15 +70,23 @@ class CreepApproach {
   //! At a driving sample at t, moving in `dir` towards the target: start the drop if it is due
   //! before the next sample, `remaining` [rad] the distance left to the target, `speed` the
   //! shaft's approach speed [rad/s] and `reference` the speed the drop starts from [rad/s]
-  //! (both signed). true once started (this sample or before).
-  bool plan(Time<Scalar> t, Scalar dir, Scalar remaining, Scalar speed,
-            Scalar reference) noexcept {
+  //! (both signed), `windup` [rad] how much further than its reference the speed loop carries
+  //! the shaft by the plan's command (speed_loop_windup.hpp: its integral and its error now;
+  //! >= 0, or < 0 without a drive model). true once started (this sample or before).
+  bool plan(Time<Scalar> t, Scalar dir, Scalar remaining, Scalar speed, Scalar reference,
+            Scalar windup = Scalar(-1)) noexcept {
     if (started_ || !enabled()) return started_;
     const Scalar w = std::abs(speed);
     // From the faster of shaft and reference: a shaft still ahead of its reference (a start
-    // ramp's overshoot) keeps some of its lead through the drop.
-    const Scalar from = w > std::abs(reference) ? w : std::abs(reference);
-    const Scalar ahead = remaining - distance(dir, from);  // [rad] before t*
+    // ramp's overshoot) keeps some of its lead through the drop. With the loop's windup, at
+    // least the reference's plan plus the shaft's travel beyond it (a shaft behind a ramp it
+    // followed late, whose integral carries it past the drop; the larger of the two, since the
+    // windup's model may not know the plant's own friction and load).
+    const Scalar r0 = std::abs(reference);
+    const Scalar from = w > r0 ? w : r0;
+    Scalar needed = distance(dir, from);
+    if (windup >= Scalar(0) && distance(dir, r0) + windup > needed) needed = distance(dir, r0) + windup;
+    const Scalar ahead = remaining - needed;  // [rad] before t*
     const Scalar due = w > Scalar(0) ? ahead / w : (ahead > Scalar(0) ? sample_period_ : Scalar(0));
     if (!(due < sample_period_)) return false;  // later (a NaN never starts a drop)
     started_ = true;
@@ -86,6 +94,11 @@ class CreepApproach {
     start_ = after<Scalar>(t, due > Scalar(0) ? due : Scalar(0));
     start_speed_ = std::abs(reference);
     return true;
+  }
+
+  //! From `reference` [rad/s] to the plan's command: the drop, then T_settle [s].
+  Scalar time_to_settle(Scalar reference) const noexcept {
+    return std::abs(std::abs(reference) - speed_) / rate_ + settle_time_;
   }
 
   //! The reference r(t) of the plan at a sample at t [rad/s] (signed); after started().

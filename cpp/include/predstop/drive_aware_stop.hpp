@@ -32,6 +32,7 @@
 #include <limits>
 
 #include "predstop/creep_approach.hpp"
+#include "predstop/speed_loop_windup.hpp"
 #include "predstop/detail/drive_response.hpp"
 #include "predstop/detail/fire_time_average.hpp"
 #include "predstop/detail/stop_lifecycle.hpp"
@@ -126,6 +127,7 @@ class DriveAwareStop {
       // The travel from a command at ω_c: the dead time at ω_c, then the braking (eq. 12–16).
       const Scalar wc = params_.stop.creep_speed;
       const Scalar delay = wc * params_.stop.dead_time;
+      windup_.configure(model_.params());
       creep_.configure(wc, params_.stop.creep_deceleration, params_.stop.creep_settle_time, ts,
                        delay + std::abs(brake_.reach(-wc, Scalar(0))),
                        delay + std::abs(brake_.reach(wc, Scalar(0))));
@@ -327,7 +329,7 @@ class DriveAwareStop {
     if (!creep_.started()) {
       if (dir == Scalar(0) || (move != Scalar(0) && dir != move)) return false;
       if (!creep_.plan(est.time, dir, dir * (params_.stop.target - est.angle), est.speed,
-                       drive.speed_reference))
+                       drive.speed_reference, creep_windup(est, drive, dir)))
         return false;
       const DriveModelParams<Scalar>& d = model_.params();
       head_for(dir * creep_.speed(), params_.stop.creep_deceleration,
@@ -335,6 +337,26 @@ class DriveAwareStop {
     }
     if (!creep_.holding(est.time)) average_.reset();
     return creep_.started() && drive.speed_reference != model_.params().cruise_speed;
+  }
+
+  //! How much further than its reference the drive's loop carries the shaft along `dir` by
+  //! the creep plan's command [rad] (>= 0): its integral settles at I_c = R·(d·(T_c + B·ω_c) +
+  //! T_L)/K_t on the creep (e = 0: i = I/R carries friction and load), and its excess and the
+  //! speed error now unwind as speed_loop_windup.hpp says. Kept out of step()'s code.
+  __attribute__((noinline)) Scalar creep_windup(const Estimate<Scalar>& est,
+                                                const DriveSignals<Scalar>& drive,
+                                                Scalar dir) const noexcept {
+    const DriveModelParams<Scalar>& d = model_.params();
+    const Scalar settled_integral =
+        d.resistance *
+        (dir * (d.coulomb_torque + d.viscous_coefficient * creep_.speed()) + d.load_torque) /
+        d.torque_constant;
+    const Scalar until = creep_.time_to_settle(drive.speed_reference) / d.sample_period;
+    const int samples =
+        until < Scalar(kMaxWindupSamples) ? static_cast<int>(until) : kMaxWindupSamples;
+    const Scalar windup = dir * windup_.travel(drive.speed_reference - est.speed,
+                                               drive.integral - settled_integral, samples);
+    return windup > Scalar(0) ? windup : Scalar(0);
   }
 
   //! `s` carried over `samples` whole samples of the drive's loop (`held`: DriveModel's).
@@ -376,6 +398,8 @@ class DriveAwareStop {
   //! sample by sample, as is any state outside the linear regime.
   static constexpr int kMaxDeadTimeSamples = 64;
   static constexpr int kMaxLookAheadSamples = 128;
+  //! The windup's look-ahead is capped at this many samples (4 s at 1 kHz).
+  static constexpr int kMaxWindupSamples = 4096;
   //! false: always predict sample by sample (the reference the tables are tested against).
   void use_closed_form(bool on) noexcept { closed_form_enabled_ = on; }
   //! The tables were built at configure (the sizes fit and the model is finite).
@@ -597,6 +621,7 @@ class DriveAwareStop {
   typename DriveModel<Scalar>::SubstepSpan near_{}, far_{};
   int closed_form_steps_{0};  // see closed_form_steps()
   CreepApproach<Scalar> creep_{};  // creep_speed > 0: the drop to ω_c before the command
+  SpeedLoopWindup<Scalar> windup_{};  // the drive's loop unwinding its integral on the drop
   bool tables_ready_{false};
   bool closed_form_enabled_{true};
   bool configured_{false};
