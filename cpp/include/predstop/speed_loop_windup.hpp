@@ -16,6 +16,7 @@
 //! free, O(log N) 2×2 products per call.
 
 #include <array>
+#include <cstddef>
 
 #include "predstop/drive_model.hpp"
 
@@ -40,8 +41,8 @@ class SpeedLoopWindup {
       term = product(term, m);
       for (auto& row : term)
         for (auto& x : row) x /= Scalar(k);
-      for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) phi_[i][j] += term[i][j];
+      for (std::size_t i = 0; i < 2; ++i)
+        for (std::size_t j = 0; j < 2; ++j) phi_[i][j] += term[i][j];
     }
   }
 
@@ -64,8 +65,8 @@ class SpeedLoopWindup {
   static Matrix identity() noexcept { return Matrix{{{Scalar(1), Scalar(0)}, {Scalar(0), Scalar(1)}}}; }
   static Matrix product(const Matrix& x, const Matrix& y) noexcept {
     Matrix out{};
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) out[i][j] = x[i][0] * y[0][j] + x[i][1] * y[1][j];
+    for (std::size_t i = 0; i < 2; ++i)
+      for (std::size_t j = 0; j < 2; ++j) out[i][j] = x[i][0] * y[0][j] + x[i][1] * y[1][j];
     return out;
   }
 

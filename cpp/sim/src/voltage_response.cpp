@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace predstop::sim {
 namespace {
@@ -30,23 +31,23 @@ void VoltageResponse::configure(const PlantParams& p) noexcept {
     // The small root without cancellation: λ₁ = −2ke/(r + √disc).
     lambda_ = {0.0, -2.0 * k * e / (r + root), -(r + root) / 2.0};
     const double scale = std::max({std::abs(lambda_[1]), std::abs(lambda_[2])});
-    for (int j = 0; j < 3 && available_; ++j)
-      for (int m = j + 1; m < 3; ++m)
+    for (std::size_t j = 0; j < 3 && available_; ++j)
+      for (std::size_t m = j + 1; m < 3; ++m)
         if (!(std::abs(lambda_[j] - lambda_[m]) > kSeparation * scale)) available_ = false;
   }
   if (available_) {
-    for (int j = 0; j < 3; ++j) {
+    for (std::size_t j = 0; j < 3; ++j) {
       Matrix pj{};
-      for (int i = 0; i < 3; ++i) pj[i][i] = 1.0;
-      for (int m = 0; m < 3; ++m) {
+      for (std::size_t i = 0; i < 3; ++i) pj[i][i] = 1.0;
+      for (std::size_t m = 0; m < 3; ++m) {
         if (m == j) continue;
         // pj ← pj · (A − λ_m I)/(λ_j − λ_m)
         Matrix next{};
         const double d = lambda_[j] - lambda_[m];
-        for (int i = 0; i < 3; ++i)
-          for (int c = 0; c < 3; ++c) {
+        for (std::size_t i = 0; i < 3; ++i)
+          for (std::size_t c = 0; c < 3; ++c) {
             double sum = 0.0;
-            for (int n = 0; n < 3; ++n) sum += pj[i][n] * (a_[n][c] - (n == c ? lambda_[m] : 0.0));
+            for (std::size_t n = 0; n < 3; ++n) sum += pj[i][n] * (a_[n][c] - (n == c ? lambda_[m] : 0.0));
             next[i][c] = sum / d;
           }
         pj = next;
@@ -75,18 +76,18 @@ void VoltageResponse::at(double t, std::array<double, 3>& g,
                          std::array<double, 3>& rate) const noexcept {
   const double s = t - t_start_;
   g = {0.0, 0.0, 0.0};
-  for (int j = 0; j < 3; ++j) {
+  for (std::size_t j = 0; j < 3; ++j) {
     const double decay = std::exp(lambda_[j] * s);
     const double integral = phi1(lambda_[j], s) * b_ * input_;
     // P_j (e^{λ_j s} g(t_k) + φ₁(λ_j, s) b u): b has only the current's entry.
-    for (int i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < 3; ++i) {
       double sum = integral * p_[j][i][2];
-      for (int c = 0; c < 3; ++c) sum += decay * p_[j][i][c] * g_start_[c];
+      for (std::size_t c = 0; c < 3; ++c) sum += decay * p_[j][i][c] * g_start_[c];
       g[i] += sum;
     }
   }
   // ġ = A g + b u
-  for (int i = 0; i < 3; ++i) rate[i] = a_[i][0] * g[0] + a_[i][1] * g[1] + a_[i][2] * g[2];
+  for (std::size_t i = 0; i < 3; ++i) rate[i] = a_[i][0] * g[0] + a_[i][1] * g[1] + a_[i][2] * g[2];
   rate[2] += b_ * input_;
 }
 
