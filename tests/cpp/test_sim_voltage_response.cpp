@@ -80,7 +80,7 @@ TEST(VoltageResponse, MatchesTheLinearPartsSolutionAcrossSteps) {
   ps::VoltageResponse response;
   response.configure(p);
   ASSERT_TRUE(response.available());
-  response.reset(0.0);
+  response.reset(0.0, 0.0);  // V₀ = 0: the inputs below are the voltages
   std::array<double, 3> reference{0.0, 0.0, 0.0};
   const double inputs[] = {1.5, -0.7, 3.0, 0.0, 2.2};
   double t = 0.0;

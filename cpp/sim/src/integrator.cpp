@@ -153,7 +153,7 @@ void PlantIntegrator::advance_to(double t, Landing landing) {
         // The new voltage acts from t_: CVODE must not have stepped past t_ on the old one.
         CVodeGetCurrentTime(mem, &internal);
         if (internal == t_) {
-          response_.rebase(t_, inputs_.voltage_v - response_voltage_);
+          response_.rebase(t_, inputs_.voltage_v);
           rebase_pending_ = false;
         } else {
           restart_pending_ = true;
@@ -205,25 +205,25 @@ void PlantIntegrator::update_state() noexcept {
     for (std::size_t k = 0; k < kStateSize; ++k) state_[k] = y[k];
     return;
   }
-  std::array<double, 3> g{}, rate{};
-  response_.at(t_, g, rate);
-  plant_state(y, g, state_);
+  plant_state(t_, y, state_);
 }
 
-void PlantIntegrator::plant_state(const double* y, const std::array<double, 3>& g,
-                                  StateVector& out) const noexcept {
+void PlantIntegrator::plant_state(double t, const double* y, StateVector& out,
+                                  std::array<double, 3>* rate) const noexcept {
+  std::array<double, 3> g{}, g_rate{};
+  response_.at(t, g, g_rate);
   for (std::size_t k = 0; k < kStateSize; ++k) out[k] = y[k];
   out[kAngle] += g[0];
   out[kSpeed] += g[1];
   out[kCurrent] += g[2];
+  if (rate != nullptr) *rate = g_rate;
 }
 
 void PlantIntegrator::fold() noexcept {
   update_state();
   double* y = NV_DATA_S(y_.get());
   for (std::size_t k = 0; k < kStateSize; ++k) y[k] = state_[k];
-  response_.reset(t_);
-  response_voltage_ = inputs_.voltage_v;
+  response_.reset(t_, inputs_.voltage_v);
   response_on_ = options_.voltage_response && inputs_.drive_enabled && response_.available();
   rebase_pending_ = false;
 }
@@ -278,9 +278,8 @@ int PlantIntegrator::rhs(double t, N_Vector y, N_Vector ydot, void* self) noexce
   if (me->response_on_) {
     // f at the plant's state x̃ + g(t), less ġ (voltage_response.hpp)
     StateVector plant{};
-    std::array<double, 3> g{}, rate{};
-    me->response_.at(t, g, rate);
-    me->plant_state(NV_DATA_S(y), g, plant);
+    std::array<double, 3> rate{};
+    me->plant_state(t, NV_DATA_S(y), plant, &rate);
     plant_rhs(me->params_, me->inputs_, plant.data(), out);
     out[kAngle] -= rate[0];
     out[kSpeed] -= rate[1];
@@ -303,9 +302,7 @@ int PlantIntegrator::error_weights(N_Vector y, N_Vector weights, void* self) noe
     // Relative to the plant's state, not to x̃ (CVODE asks at its current time t_n).
     double t = me->t_;
     CVodeGetCurrentTime(me->cvode_.get(), &t);
-    std::array<double, 3> g{}, rate{};
-    me->response_.at(t, g, rate);
-    me->plant_state(in, g, plant);
+    me->plant_state(t, in, plant);
     in = plant.data();
   }
   // w = 1/(rtol |y| + atol), the operations of CVODE's own scalar-tolerance weights; atol > 0
@@ -321,9 +318,7 @@ int PlantIntegrator::jacobian(double t, N_Vector y, N_Vector, SUNMatrix jac, voi
   if (me->response_on_) {
     // x = x̃ + g(t) with g independent of x̃: ∂f/∂x̃ is ∂f/∂x at the plant's state.
     StateVector plant{};
-    std::array<double, 3> g{}, rate{};
-    me->response_.at(t, g, rate);
-    me->plant_state(NV_DATA_S(y), g, plant);
+    me->plant_state(t, NV_DATA_S(y), plant);
     plant_jacobian(me->params_, me->inputs_, plant.data(), SUNDenseMatrix_Data(jac));
     return 0;
   }

@@ -55,21 +55,22 @@ void VoltageResponse::configure(const PlantParams& p) noexcept {
       p_[j] = pj;
     }
   }
-  reset(0.0);
+  reset(0.0, 0.0);
 }
 
-void VoltageResponse::reset(double t0) noexcept {
+void VoltageResponse::reset(double t0, double voltage_v) noexcept {
   t_start_ = t0;
   g_start_ = {0.0, 0.0, 0.0};
+  base_voltage_ = voltage_v;
   input_ = 0.0;
 }
 
-void VoltageResponse::rebase(double t, double input_v) noexcept {
+void VoltageResponse::rebase(double t, double voltage_v) noexcept {
   std::array<double, 3> g{}, rate{};
   at(t, g, rate);
   g_start_ = g;
   t_start_ = t;
-  input_ = input_v;
+  input_ = voltage_v - base_voltage_;
 }
 
 void VoltageResponse::at(double t, std::array<double, 3>& g,

@@ -107,8 +107,10 @@ class PlantIntegrator {
   void update_state() noexcept;
   // CVODE's state becomes the plant's state at t_ and the voltage response restarts there.
   void fold() noexcept;
-  // x = x̃ + g: CVODE's state `y` plus the voltage response g of (θ, ω, i).
-  void plant_state(const double* y, const std::array<double, 3>& g, StateVector& out) const noexcept;
+  // x = x̃ + g(t): CVODE's state `y` at t plus the voltage response g of (θ, ω, i); its ġ into
+  // `rate` when given. Only while response_on_.
+  void plant_state(double t, const double* y, StateVector& out,
+                   std::array<double, 3>* rate = nullptr) const noexcept;
   void collect_counters(IntegratorStats& into) const noexcept;
   [[noreturn]] void fail(int flag, const char* call) const;
 
@@ -117,11 +119,10 @@ class PlantIntegrator {
   PlantInputs inputs_{};
   double t_{0.0};
   bool restart_pending_{true};
-  // The voltage response (voltage_response.hpp): in use over this stretch, its V₀, and a new
-  // voltage to take up at t_ without a restart.
+  // The voltage response (voltage_response.hpp): in use over this stretch, and a new voltage to
+  // take up at t_ without a restart.
   VoltageResponse response_{};
   bool response_on_{false};
-  double response_voltage_{0.0};
   bool rebase_pending_{false};
   StateVector state_{};  // the plant's state at t_
   IntegratorStats finished_{};  // counters of the segments before the last restart

@@ -34,10 +34,10 @@ class VoltageResponse {
   void configure(const PlantParams& params) noexcept;
   bool available() const noexcept { return available_; }
 
-  //! g = 0 from t0 with the input V − V₀ = 0.
-  void reset(double t0) noexcept;
-  //! From t on, the input V − V₀ is `input_v` [V] (g continues from its value at t).
-  void rebase(double t, double input_v) noexcept;
+  //! g = 0 from t0, the drive holding V₀ = `voltage_v` [V] there.
+  void reset(double t0, double voltage_v) noexcept;
+  //! From t on the drive holds `voltage_v` [V] (g continues from its value at t).
+  void rebase(double t, double voltage_v) noexcept;
 
   //! g(t) and ġ(t) for the components (θ, ω, i) [rad, rad/s, A] and their rates.
   void at(double t, std::array<double, 3>& g, std::array<double, 3>& rate) const noexcept;
@@ -51,6 +51,7 @@ class VoltageResponse {
   std::array<Matrix, 3> p_{};       // spectral projectors P_j
   double t_start_{0.0};             // t_k
   std::array<double, 3> g_start_{}; // g(t_k)
+  double base_voltage_{0.0};        // V₀ [V]
   double input_{0.0};               // V_k − V₀ [V]
 };
 
