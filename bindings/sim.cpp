@@ -107,6 +107,7 @@ py::dict result_dict(const ps::Result& r) {
     x["predicted_error_std_rad"] = mv.predicted_error_std_rad;
     x["landing"] = mv.landing;
     x["brake_landing_std_rad"] = mv.brake_landing_std_rad;
+    x["trim_landing_std_rad"] = mv.trim_landing_std_rad;
     x["landing_fits"] = mv.landing_fits;
     x["at_rest"] = mv.at_rest;
     x["fault_time_s"] = mv.fault_time_s;
@@ -415,7 +416,10 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("white_noise_rms_a", &CS::white_noise_rms_a, "white noise rms [A]")
       .def_readwrite("offset_a", &CS::offset_a, "constant offset [A]")
       .def_readwrite("adc_bits", &CS::adc_bits, "ADC resolution; 0 = no ADC [bit]")
-      .def_readwrite("full_scale_a", &CS::full_scale_a, "ADC range ±full scale [A]");
+      .def_readwrite("full_scale_a", &CS::full_scale_a, "ADC range ±full scale [A]")
+      .def_readwrite("calibration_s", &CS::calibration_s,
+                     "the drive's offset calibration at rest before the first move, refined while "
+                     "the bridge is off; 0 = uncalibrated [s]");
 
   using BS = ps::BrakeSupervisionParams;
   py::class_<BS>(m, "BrakeSupervisionParams",
@@ -645,7 +649,7 @@ void bind_experiment(py::module_& m) {
           "samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, "
           "creep_speed_rad_s, creep_settled, "
           "overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, "
-          "landing_fits, at_rest, fault_*, brake_suspect_time_s, "
+          "trim_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, "
           "brake_fault_time_s, belief, estimate, estimate_std, "
           "estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, "
           "plant_load_torque_nm).")

@@ -3632,6 +3632,14 @@ class CurrentSensorParams:
     def __init__(self) -> None:
         ...
     @property
+    def calibration_s(self) -> float:
+        """
+        the drive's offset calibration at rest before the first move, refined while the bridge is off; 0 = uncalibrated [s]
+        """
+    @calibration_s.setter
+    def calibration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def adc_bits(self) -> int:
         """
         ADC resolution; 0 = no ADC [bit]
@@ -4349,7 +4357,7 @@ class Experiment:
         """
     def run(self, callback: typing.Any = None) -> dict:
         """
-        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, creep_speed_rad_s, creep_settled, overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
+        Run the experiment. callback(Estimate) -> Command replaces the built-in controller (config.controller must be CALLBACK). Returns a dict of per-sample arrays (t_s, theta_rad, omega_rad_s, current_a, brake_torque_nm, voltage_v, theta_meas_rad, theta_est_rad, omega_est_rad_s, current_meas_a, fire_time_s, speed_reference_rad_s, phase, command_kind, decoder_flags) and scalars (brake_fire_time_s, actuation_time_s, stop_time_s, overshoot_rad, final_error_rad, predicted_error_std_rad, ramp_start_time_s, friction_work_j, brake_work_j, settled, cvode_*, fault_time_s, fault_decoder_flags, fault_status, brake_suspect_time_s, brake_fault_time_s, brake_measured_deceleration_rad_s2, brake_required_deceleration_rad_s2, motor_braking_time_s; those of the last move of a sequence) and moves: a list of per-move dicts (move, first_sample, samples, start_time_s, target_rad, command_time_s, stop_time_s from the move's start, creep_speed_rad_s, creep_settled, overshoot_rad, final_error_rad, predicted_error_std_rad, landing, brake_landing_std_rad, trim_landing_std_rad, landing_fits, at_rest, fault_*, brake_suspect_time_s, brake_fault_time_s, belief, estimate, estimate_std, estimate_trend, adaptation_status, aim_offset_rad, cruise_speed_rad_s, plant_brake_torque_nm, plant_load_torque_nm).
         """
     def set_adaptation_frozen(self, frozen: bool) -> None:
         """

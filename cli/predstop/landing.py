@@ -1,8 +1,9 @@
 """The landing a move's stop made and its verdict against `controller.tolerance_deg`.
 
-The engine (Experiment::choose_landing) reports per move the landing (none, brake, blend), the
-brake alone's predicted σ at the command and whether the landing's predicted 99 % band
-(TOLERANCE_BAND_Z·σ) fits the tolerance. This module turns that into the results' fields:
+The engine (Experiment::choose_landing) reports per move the landing (none, brake, blend,
+creep), the brake alone's predicted σ at the command, the trim's own σ_t where the drive may trim,
+and whether the landing's predicted 99 % band (TOLERANCE_BAND_Z·σ) fits the tolerance. Mode auto
+on a drive that can trim creeps instead where the trim's band does not fit and a creep's does. This module turns that into the results' fields:
 
 - ``landing``: "brake", "blend" (brake + the motor's trim), "creep" (the brake from a creep
   approach, creep_approach.hpp), None for a controller without a predictive stop (reactive, PID,
@@ -42,6 +43,7 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
     tolerance = tolerance_deg > 0.0
     fits = bool(move["landing_fits"])
     band = f"±{brake_band:.3g}°" if math.isfinite(brake_band) else "none (no prediction)"
+    trim_band = Z * float(move["trim_landing_std_rad"]) * DEG  # the trim's own 99 % band [deg]
     if landing is None:
         reason = None
     elif mode != "auto":
@@ -50,10 +52,13 @@ def landing_fields(move: Mapping[str, Any], mode: str, tolerance_deg: float,
         verdict = "fits" if fits else "does not fit"
         reason = f"the brake alone's 99 % band {band} {verdict} ±{tolerance_deg:g}°"
     elif landing == "creep":
-        reason = (f"no trim: creep at {creep:.3g}°/s, where the brake's 99 % band is {band} "
+        why = (f"the trim's 99 % band ±{trim_band:.3g}° exceeds ±{tolerance_deg:g}°"
+               if math.isfinite(trim_band) else "no trim")
+        reason = (f"{why}: creep at {creep:.3g}°/s, where the brake's 99 % band is {band} "
                   f"(±{tolerance_deg:g}° asked)")
     else:
-        reason = f"the brake alone's 99 % band {band} exceeds ±{tolerance_deg:g}°: brake + trim"
+        reason = (f"the brake alone's 99 % band {band} exceeds ±{tolerance_deg:g}°: brake + trim "
+                  f"(its 99 % band ±{trim_band:.3g}°)")
     if landing is not None and tolerance and not fits:
         reason = (f"{reason}; no landing is predicted to fit ±{tolerance_deg:g}°: best effort" if mode == "auto"
                   else f"{reason}; its 99 % band is not predicted to fit ±{tolerance_deg:g}°")

@@ -35,6 +35,7 @@ predstop_add_gtest(test_identification test_identification.cpp)
 predstop_add_gtest(test_adaptation test_adaptation.cpp)
 predstop_add_gtest(test_significance_gate test_significance_gate.cpp)
 predstop_add_gtest(test_bridge_cutoff test_bridge_cutoff.cpp)
+predstop_add_gtest(test_current_offset test_current_offset.cpp)
 predstop_add_gtest(test_landing_band test_landing_band.cpp)
 # A suite that replaces malloc to count allocations. A sanitizer must own malloc (its allocator
 # detects the memory errors), so such a suite is built only without PREDSTOP_SANITIZE.

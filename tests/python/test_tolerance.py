@@ -171,3 +171,33 @@ def test_a_landing_reason_with_a_comma_keeps_the_sweep_csv_aligned(tmp_path):
     assert all(len(r) == len(header) for r in rows[1:])
     reasons = [dict(zip(header, r))["landing_reason"] for r in rows[1:]]
     assert any("," in reason for reason in reasons), reasons
+
+
+def test_auto_creeps_where_the_trims_own_band_does_not_fit():
+    # `field` at 250 Hz: the trim's own 99 % band (its last decision's noise, 4 samples before
+    # rest) is ≈ 0.25°, at 1 kHz ≈ 0.07°; with ±0.1° asked, 250 Hz creeps although it could trim
+    move = ["motion.speed_dps=300", "motion.target_deg=200", "controller.tolerance_deg=0.1"]
+    fast = api.run("field", mode="auto", overrides=move).summary()
+    slow = api.run("field", mode="auto", overrides=move + ["simulation.sample_rate_hz=250"]).summary()
+    assert fast["landing"] == "blend" and "its 99 % band ±0.0" in fast["landing_reason"]
+    assert slow["landing"] == "creep" and slow["creep_speed_dps"] > 0.0
+    assert slow["landing_reason"].startswith("the trim's 99 % band ±0.2")
+    assert slow["status"] == "stopped" and slow["creep_settled"] is True
+    assert abs(slow["final_error_deg"]) <= 0.1
+    # mode blend keeps the trim at 250 Hz, and then says its band does not fit
+    blend = api.run("field", mode="blend", overrides=move + ["simulation.sample_rate_hz=250"]).summary()
+    assert blend["landing"] == "blend" and blend["tolerance_met"] is False
+    assert "not predicted to fit" in blend["landing_reason"]
+
+
+def test_the_drives_current_calibration_takes_the_offset_out_of_its_reading():
+    # `field`'s current sensor reads 0.01 A with no current; the drive averages it out at power-on
+    # (sensor.current_calibration_s = 0.1) and keeps refining it while the bridge is off
+    means = {}
+    for seconds in (0.0, 0.1):
+        c = api.run("field", overrides=[f"sensor.current_calibration_s={seconds}"]).columns()
+        off = abs(c["current_a"]) < 1e-6  # the bridge off: the winding current has decayed
+        assert off.sum() > 100
+        means[seconds] = float(c["current_meas_a"][off].mean())
+    assert abs(means[0.0] - 0.01) < 0.003
+    assert abs(means[0.1]) < 0.003

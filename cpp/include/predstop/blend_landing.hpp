@@ -249,6 +249,11 @@ class BlendLanding {
   }
 
   const BlendLandingParams<Scalar>& params() const noexcept { return params_; }
+  //! σ_t, the trim's own landing band: the noise of its last decision, σ_δ at N·Ts before rest
+  //! (N = kBlendDecisionSamples; the file comment) [rad]. 0 when no σ of the estimate is known.
+  Scalar trim_landing_std() const noexcept {
+    return std::sqrt(miss_variance(Scalar(kBlendDecisionSamples) * params_.sample_period));
+  }
   bool configured() const noexcept { return configured_; }
   bool landing() const noexcept { return phase_ == Phase::Landing; }
   bool at_rest() const noexcept { return phase_ == Phase::Rest; }

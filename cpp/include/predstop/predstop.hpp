@@ -24,3 +24,4 @@
 #include "predstop/identification.hpp"
 #include "predstop/adaptation.hpp"
 #include "predstop/bridge_cutoff.hpp"
+#include "predstop/current_offset.hpp"

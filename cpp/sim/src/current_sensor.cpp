@@ -18,6 +18,8 @@ void validate(const CurrentSensorParams& p, const std::string& prefix) {
   if (p.adc_bits < 0 || p.adc_bits > 24)
     check::fail(prefix, "adc_bits", "must be in [0, 24] (0 = no ADC) [bit]");
   check::positive(p.full_scale_a, prefix, "full_scale_a", "A");
+  check::non_negative(p.calibration_s, prefix, "calibration_s", "s");
+  if (p.calibration_s > 3600.0) check::fail(prefix, "calibration_s", "must be <= 3600 [s]");
 }
 
 CurrentSensor::CurrentSensor(const CurrentSensorParams& params, std::uint64_t seed)

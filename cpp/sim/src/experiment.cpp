@@ -67,6 +67,7 @@ Experiment::Experiment(const ExperimentConfig& config)
     identification_.configure(drive_identifier_params(config_));  // validated too
   terminal_.configure(config_.adaptation.terminal);
   cutoff_.configure(bridge_cutoff_params(config_));  // validated with the adaptation settings
+  current_offset_.configure(CurrentOffsetParams<double>{});  // the defaults: valid
   set_adaptation_frozen(config_.adaptation.frozen);
   if (config_.sensor.model == SensorModel::Ideal) return;
   const double ts = config_.simulation.sample_period_s;
@@ -160,6 +161,7 @@ Result Experiment::run_loop(const ControllerCallback* callback) {
   plant_.reset(PlantState{}, 0.0);
   sensor_.reset(sim.seed);
   current_sensor_.reset(sim.seed);
+  calibrate_current_offset();
   scatter_.reset(sim.seed);
   if (magnet_) {
     magnet_->reset(sim.seed);
@@ -251,7 +253,13 @@ void Experiment::begin_move(const MoveSetup& move) {
   supervision_.reset();
   ControllerSettings s;
   s.predictive = move.predictive;
+  blend_.configure(blend_landing_params(config_, move.predictive, move.aim),
+                   landing_observer_params(config_, move.predictive),
+                   config_.current_observer.torque_constant,
+                   std::pow(sample_angle_noise_rad(config_.sensor), 2),
+                   current_sample_noise_a(config_.current_sensor));
   creep_speed_ = automatic_creep_speed(move);
+  trim_move_ = controller_.traits().blends && !(creep_speed_ > 0.0);
   if (creep_speed_ > 0.0) s.predictive.creep_speed = creep_speed_;
   else creep_speed_ = move.predictive.creep_speed;
   s.drive_aware = drive_aware_params(config_);
@@ -266,11 +274,6 @@ void Experiment::begin_move(const MoveSetup& move) {
   controller_.configure(s);
   loop_.begin(controller_.traits().stop_based, move.direction, config_.drive.stop_arm_speed_rad_s,
               config_.drive.dead_time_s);
-  blend_.configure(blend_landing_params(config_, move.predictive, move.aim),
-                   landing_observer_params(config_, move.predictive),
-                   config_.current_observer.torque_constant,
-                   std::pow(sample_angle_noise_rad(config_.sensor), 2),
-                   current_sample_noise_a(config_.current_sensor));
   learner_.set_brake_share(brake_share_of(move.predictive, move.direction));
   learner_.set_viscous_rate(move.predictive.viscous_coefficient / move.predictive.inertia);
   stop_recorded_ = false;
@@ -444,9 +447,12 @@ ActuationSpread<double> Experiment::actuation_spread(const MoveSetup& move) cons
 
 double Experiment::automatic_creep_speed(const MoveSetup& move) const noexcept {
   const LandingParams& want = config_.landing;
-  if (!want.automatic || config_.controller != ControllerKind::Predictive ||
-      controller_.traits().blends)
-    return 0.0;  // the trim lands it, or no choice to make
+  if (!want.automatic || config_.controller != ControllerKind::Predictive)
+    return 0.0;  // no choice to make
+  // A drive that can trim: the trim, where its own band σ_t (its last decision's noise,
+  // blend_landing.hpp) fits; else a creep, if one fits (on `field` at 250 Hz 2.576·σ_t is 0.25°).
+  const bool can_trim = controller_.traits().blends;
+  if (can_trim && kToleranceBandZ * blend_.landing_std() <= want.tolerance_rad) return 0.0;
   // The band at a settled creep ω (landing_band.hpp): the estimate's share at the sensitivities
   // (1, τ_d) of a slow stop, the scatter's at ω; the highest ω that fits, if it is below the
   // move's cruise (else the brake alone fits: no creep). Nothing fits: the slowest creep the stop
@@ -462,6 +468,7 @@ double Experiment::automatic_creep_speed(const MoveSetup& move) const noexcept {
                       deceleration, brake_share_of(move.predictive, move.direction), cruise);
   if (!(fit < cruise)) return 0.0;
   const double slowest = 2.0 * move.predictive.rest_speed;
+  if (can_trim && !(fit > slowest)) return 0.0;  // no creep fits either: the trim, as it can
   return fit > slowest ? fit : std::min(slowest, cruise);
 }
 
@@ -470,7 +477,7 @@ void Experiment::choose_landing() noexcept {
   const LandingParams& want = config_.landing;
   // The brake alone fits when its 99 % band does (NaN, e.g. after a fault: it does not).
   const bool brake_fits = kToleranceBandZ * brake_landing_std_ <= want.tolerance_rad;
-  if (!controller_.traits().blends)  // the brake, from the cruise or from a creep it dropped to
+  if (!trim_move_)  // the brake, from the cruise or from a creep it dropped to
     landing_ = controller_.creep_speed() > 0.0 ? LandingKind::Creep : LandingKind::Brake;
   else if (!want.automatic)
     landing_ = LandingKind::Blend;
@@ -479,9 +486,8 @@ void Experiment::choose_landing() noexcept {
   if (!(want.tolerance_rad > 0.0)) return;
   if (landing_ != LandingKind::Blend) {  // the brake, from the cruise or from the creep
     landing_fits_ = brake_fits;
-  } else {  // the trim closes the loop on the shaft's angle: what is left is the estimate's own σ
-    const double floor = std::sqrt(std::max(estimate_covariance().angle, 0.0));
-    landing_fits_ = kToleranceBandZ * floor <= want.tolerance_rad;
+  } else {  // the trim closes the loop on the shaft's angle: what is left is its own σ_t
+    landing_fits_ = kToleranceBandZ * blend_.landing_std() <= want.tolerance_rad;
   }
 }
 
@@ -527,6 +533,23 @@ void Experiment::record_stop(const MoveSetup& move, const Estimate<double>& est,
     stop_signals_.current = current;
     stop_motion_saved_ = true;
   }
+}
+
+void Experiment::calibrate_current_offset() {
+  current_offset_.reset();
+  const double seconds = config_.current_sensor.calibration_s;
+  if (!(seconds > 0.0)) return;
+  const auto samples =
+      static_cast<std::size_t>(std::floor(seconds / config_.simulation.sample_period_s + 1e-9));
+  for (std::size_t k = 0; k < samples; ++k)
+    current_offset_.update(current_sensor_.measure(plant_.y(kCurrent)), false);
+}
+
+double Experiment::drive_current(double measured, bool bridge_on) noexcept {
+  if (!(config_.current_sensor.calibration_s > 0.0)) return measured;
+  const double current = current_offset_.corrected(measured);
+  current_offset_.update(measured, bridge_on);
+  return current;
 }
 
 void Experiment::record_braking(double t, const Measurement& meas, bool fault, double current,
@@ -632,6 +655,7 @@ void Experiment::finish_move(const MoveSetup& move, const MoveState& state, doub
   mr.predicted_error_std_rad = predicted_error_std_;
   mr.landing = landing_;
   mr.brake_landing_std_rad = brake_landing_std_;
+  mr.trim_landing_std_rad = controller_.traits().blends ? blend_.landing_std() : kNaN;
   mr.landing_fits = landing_fits_;
   mr.stop_time_s = r.stop_time_s - t0;
   mr.creep_speed_rad_s = controller_.creep_speed();
@@ -674,7 +698,8 @@ void Experiment::run_move(const MoveSetup& move, double t0, Result& r) {
 
     const Measurement meas = measure(t, theta, omega);
     const double angle = meas.flags == 0 ? meas.angle : kNaN;  // a flagged sample: NaN
-    const double current = current_sensor_.measure(plant_.y(kCurrent));
+    const double current = drive_current(current_sensor_.measure(plant_.y(kCurrent)),
+                                         !std::isnan(applied_voltage));
     // A flagged sample latches the observer's fault.
     observer_.update(t, angle, current, applied_voltage);
     const Estimate<double> est = observer_.estimate();

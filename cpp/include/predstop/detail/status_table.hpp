@@ -182,5 +182,7 @@
     "creep_settle_time: must be finite and >= 0 [s]")                                              \
   X(InvalidLandingNoise, invalid_landing_noise, "angle_std",                                       \
     "angle_std/speed_std/disturbance_std/engage_z: must be finite and >= 0")                      \
+  X(InvalidCurrentOffsetMemory, invalid_current_offset_memory, "memory_samples",                 \
+    "memory_samples/settle_samples/max_offset: must be in [1, 1e6] / [0, 1000] / finite and > 0") \
   /* new rows go above this line */
 // clang-format on

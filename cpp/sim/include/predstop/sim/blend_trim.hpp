@@ -44,6 +44,8 @@ class BlendTrim {
   //! The trim's travel so far [rad].
   double travel() const noexcept { return travel_.angle; }
   bool faulted() const noexcept { return landing_.faulted(); }
+  //! σ_t of the trim's own landing (BlendLanding::trim_landing_std) [rad]
+  double landing_std() const noexcept { return landing_.trim_landing_std(); }
   Status fault_reason() const noexcept { return landing_.fault_reason(); }
 
  private:

@@ -18,6 +18,10 @@ struct CurrentSensorParams {
   double offset_a{paper::current_offset_a};              //!< constant offset [A]
   int adc_bits{paper::current_adc_bits};                 //!< ADC resolution; 0 = no ADC [bit]
   double full_scale_a{paper::current_full_scale_a};      //!< ADC input range ±full scale [A]
+  //! The drive's offset calibration: time at rest with the bridge off, before the first move,
+  //! over which it averages the reading (predstop/current_offset.hpp), then refined whenever the
+  //! bridge is off; the estimate is subtracted from every reading. 0 = uncalibrated [s]
+  double calibration_s{0.0};
 };
 
 //! Throws ConfigError naming the first bad field as "<prefix>.<field>: …".

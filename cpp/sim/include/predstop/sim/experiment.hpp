@@ -68,6 +68,7 @@
 
 #include "predstop/adaptation.hpp"
 #include "predstop/calibration.hpp"
+#include "predstop/current_offset.hpp"
 #include "predstop/magnet_decoder.hpp"
 #include "predstop/sim/brake_supervision.hpp"
 #include "predstop/sim/current_sensor.hpp"
@@ -115,9 +116,12 @@ struct MoveResult {
   //! σ of the brake alone's landing the stop predicted at its command [rad] (the automatic
   //! choice's input; also when the landing trims), NaN as predicted_error_std_rad
   double brake_landing_std_rad{kNaN};
+  //! σ_t of the trim's own landing (BlendLanding::trim_landing_std), where the drive may trim
+  //! (mode blend, or auto on a drive that can) [rad]; NaN otherwise
+  double trim_landing_std_rad{kNaN};
   //! With a tolerance (LandingParams): the made landing's predicted 99 % band fits it (the brake:
-  //! kToleranceBandZ·brake_landing_std_rad; the trim: the estimate's own angle σ, the floor the
-  //! sensor leaves), false without a stop
+  //! kToleranceBandZ·brake_landing_std_rad; the trim: kToleranceBandZ·trim_landing_std_rad),
+  //! false without a stop
   bool landing_fits{false};
   double stop_time_s{kNaN};      //!< start of the final rest, from the move's start; NaN if moving
   //! The creep approach of the move's stop (controller.creep_speed): ω_c once its drop to the
@@ -308,6 +312,12 @@ class Experiment {
   double automatic_creep_speed(const MoveSetup& move) const noexcept;
   //! The learner's braking samples, and the bridge's cut-off dating the actuation.
   void record_braking(double t, const Measurement& meas, bool fault, double current, Result& r);
+  //! The drive's power-on offset calibration (current_sensor.calibration_s > 0): the shaft at
+  //! rest, the bridge off (i = 0) for that long before the first move; no rows (before t = 0).
+  void calibrate_current_offset();
+  //! The current the drive uses: the reading less its calibrated offset (the reading itself when
+  //! uncalibrated), refining the offset when the bridge was off over the sample before [A].
+  double drive_current(double measured, bool bridge_on) noexcept;
   //! The drive's voltage over the sample: its speed loop before the actuation, then motor
   //! braking or the blend's trim, else the bridge off.
   Applied drive_sample(const Command<double>& cmd, const Estimate<double>& est, double omega,
@@ -351,9 +361,11 @@ class Experiment {
   double brake_landing_std_{0.0};  // the brake alone's band at the command [rad]
   bool landing_fits_{false};
   bool trims() const noexcept { return landing_ == LandingKind::Blend; }
+  bool trim_move_{false};  // the move may trim (mode blend, or auto where the trim's band fits)
   double creep_speed_{0.0};  // the move's creep speed, configured or chosen (mode auto) [rad/s]
   BrakingLearner<double, kLearnerCapacity> learner_{};
   BridgeCutoff<double> cutoff_{};  // the actuation instant in the measured current
+  CurrentOffset<double> current_offset_{};  // the current reading's offset, bridge off
   TerminalCorrection<double> terminal_{};
   // The last move's braking phase as a drive sees it (measured angle), for learn().
   bool stop_recorded_{false};
