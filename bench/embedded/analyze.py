@@ -503,7 +503,7 @@ def atomic_write(path: Path, text: str) -> None:
 
 
 # --- the default chain (chain.cpp): CurrentObserver → DriveAwareStop, speed PI, brake monitor,
-# identification front end, on five replayed paper runs ----------------------------------------
+# identification front end, on six replayed paper runs ----------------------------------------
 CHAIN_CALLS = {0: "current_observer.update", 1: "identification (observer + 2 filters + DriveIdentifier)",
                2: "drive_aware_stop.step", 3: "brake_monitor (safety observer + BrakeMonitor::update)",
                4: "speed_pi (DriveModel::drive_update)"}
@@ -516,17 +516,23 @@ CHAIN_SAMPLE_ROOTS = ["call_observe", "call_identify", "call_stop", "call_monito
 CHAIN_ROOTS = CHAIN_SAMPLE_ROOTS + ["run_case"]  # + configure (and the bench's replay loop)
 # Acceptance of the issue (instructions, bytes) and the CI bound just above the measured values.
 CHAIN_BOUNDS = [
-    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2000),
+    # the sixth input creeps (controller.creep_speed_dps = 40): its held creep's look-ahead (the
+    # table's search when the crossing moves by more than a sample, 3 samples) costs up to 2,116
+    # against the paper inputs' 1,936; the CI bounds hold what is measured, the targets stay
+    # the issue's
+    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2200),
     ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 3000),
-    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4000),
-    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4000),
+    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4150),
+    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4150),
     # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB, the
     # current observer's latency delay of its current input (a 4-sample ring) ≈ 0.5 KB, the
     # creep's drop held through the dead time (DriveModel's `held`, the look-ahead's own states)
     # ≈ 0.4 KB / 0.5 KB, the creep plan's speed-loop windup (speed_loop_windup.hpp, its Taylor
-    # series at configure and Φᴺ by squaring, in a noinline helper) ≈ 1.3 KB / 0.9 KB
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 51072),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 30976),
+    # series at configure and Φᴺ by squaring, in a noinline helper) ≈ 1.3 KB / 0.9 KB, the creep's
+    # drop from the window's table (held(), no look-ahead through the horizon) and the table
+    # look-ahead's first guess from g₀ on a cold start, the windup's cached Φᴺ ≈ +0.6 KB / +0.6 KB
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 51700),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 31500),
 ]
 
 
@@ -592,8 +598,9 @@ def chain_measurements(elf: Path) -> tuple[dict, list[str]]:
                         "met": measured[key] <= bound, "ci_bound": ci_bound})
         if measured[key] > ci_bound:
             failures.append(f"bound exceeded: {what}: {measured[key]} > {ci_bound}")
-    return {"inputs": "five replayed `predstop run` paper runs (bench/embedded/make_chain_inputs.py): "
-                      "paper, 400 °/s 360°, 40 °/s 30°, 300 °/s 10° (fires in the start ramp), reverse",
+    return {"inputs": "six replayed `predstop run` paper runs (bench/embedded/make_chain_inputs.py): "
+                      "paper, 400 °/s 360°, 40 °/s 30°, 300 °/s 10° (fires in the start ramp), reverse, "
+                      "and 300 °/s 200° with a creep approach at 40 °/s (controller.creep_speed_dps)",
             "calls": calls, "per_sample_by_phase": chain, "targets": targets,
             "image": {**sizes(elf), "stack_high_water": high_water, "code_reachable": code,
                       "code_reachable_per_sample_calls": sample_code,

@@ -1,6 +1,6 @@
 // The default chain on the Cortex-M4F: per sample, as the engine calls them (experiment.cpp's
 // run_move: observer, identification, stop, brake monitor, drive), with the `paper` parameters
-// and five replayed closed-loop runs (chain_inputs.inc, make_chain_inputs.py):
+// and six replayed closed-loop runs (chain_inputs.inc, make_chain_inputs.py; the sixth creeps):
 //   CurrentObserver::update                    (the angle, the measured current, last V)
 //   identification front end                   (its tracking observer, the K_t·i and sgn ω
 //                                               double-integral filters, DriveIdentifier::update)
@@ -144,7 +144,7 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float td = d.stop.dead_time;
   float volts = nan;  // the bridge's voltage since the last sample (NaN: off)
-  bool latched = false, armed = false, first_armed = false;
+  bool latched = false, armed = false, first_armed = false, creeping = false;
   float actuation = 0;
   const float horizon = d.horizon + td + 2.0f * d.stop.sample_period;
   for (int k = 0; k < samples; ++k) {
@@ -182,7 +182,16 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
       }
     }
     report(kStop, category, stop_ticks, id, k);
-    if (!latched && cmd.kind != predstop::CommandKind::Drive) {
+    if (!latched && !creeping && cmd.kind == predstop::CommandKind::SpeedReference) {
+      // The creep's drop (creep_approach.hpp): the drive heads for ω_c at a_c with the inertia
+      // feed-forward R·J/(K_t·T_s) per rad/s, as DriveAwareStop predicts it.
+      const predstop::DriveModelParams<float>& dm = c.drive.params();
+      c.drive.set_heading(direction * d.stop.creep_speed, d.stop.creep_deceleration,
+                          dm.resistance * dm.inertia / (dm.torque_constant * dm.sample_period));
+      creeping = true;
+    }
+    if (!latched && cmd.kind != predstop::CommandKind::Drive &&
+        cmd.kind != predstop::CommandKind::SpeedReference) {
       latched = true;
       actuation = predstop::elapsed<float>(cmd.fire_time, est.time) + td + t;
     }
@@ -221,6 +230,7 @@ int main() {
   run_case(2, configure_slow, k_slow, kSamples_slow);
   run_case(3, configure_short_in_ramp, k_short_in_ramp, kSamples_short_in_ramp);
   run_case(4, configure_reverse, k_reverse, kSamples_reverse);
+  run_case(5, configure_creep, k_creep, kSamples_creep);
   Line().tag('H').u(predstop_fw::stack_high_water()).send();
   predstop_fw::write(g_failures == 0 ? "done\n" : "chain failed\n");
   return g_failures == 0 ? 0 : 1;

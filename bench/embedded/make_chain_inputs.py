@@ -1,9 +1,10 @@
 """Generate bench/embedded/chain_inputs.inc: the default chain's input set (chain.cpp).
 
-The default chain is what a drive gets with the `paper` scenario: CurrentObserver → DriveAwareStop,
+The default chain is what a drive gets with the `paper` scenario (and, in the sixth case, with a
+creep approach, controller.creep_speed_dps): CurrentObserver → DriveAwareStop,
 the drive's speed PI (DriveModel::drive_update, the algorithm sim::SpeedDrive runs), the brake
 monitor on its own tracking observer, and the identification front end (three tracking filters +
-DriveIdentifier). Its inputs are replayed from five closed-loop runs, each what `predstop run
+DriveIdentifier). Its inputs are replayed from six closed-loop runs, each what `predstop run
 --scenario paper [--set …] --csv` writes (t_s, theta_meas_rad, current_meas_a, decoder_flags),
 cut 250 samples after the brake command; the parameters are the runs' own engine configuration
 (`drive_aware_params`: the predictive belief, the drive model, horizon and average delay; the
@@ -34,6 +35,8 @@ CASES = [
     ("slow", {"motion.speed_dps": 40.0, "motion.target_deg": 30.0}),
     ("short_in_ramp", {"motion.speed_dps": 300.0, "motion.target_deg": 10.0}),
     ("reverse", {"motion.speed_dps": -200.0, "motion.target_deg": -120.0}),
+    # the creep approach: the drop to 40 °/s planned in the speed reference, the fire from the creep
+    ("creep", {"motion.speed_dps": 300.0, "motion.target_deg": 200.0, "controller.creep_speed_dps": 40.0}),
 ]
 SEED = 1
 ANGLE_NOISE_RAD = math.radians(0.05)  # σ of one angle sample the monitor judges with (paper)

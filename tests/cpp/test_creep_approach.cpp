@@ -272,11 +272,27 @@ TEST(SpeedLoopWindup, TravelsWhatTheLoopsEquationsSay) {
     // Unwound: K_i·∫e = −ΔI(0).
     EXPECT_NEAR(windup.travel(start[0], start[1], 4000), start[1] / d.speed_ki, 1e-4);
   }
+  // Φᴺ is kept for the last N: interleaved N answer as fresh objects do, to the bit; a new
+  // configure forgets it.
+  for (int n : {300, 301, 300, 7, 300}) {
+    SpeedLoopWindup<double> fresh;
+    fresh.configure(d);
+    EXPECT_EQ(windup.travel(-0.6, 0.6, n), fresh.travel(-0.6, 0.6, n)) << n;
+    EXPECT_EQ(windup.travel(0.4, 0.2, n), fresh.travel(0.4, 0.2, n)) << n;
+  }
   DriveModelParams<double> p_only = d;
   p_only.speed_ki = 0.0;
   windup.configure(p_only);
   EXPECT_EQ(windup.travel(-0.6, 0.6, 100), 0.0);
   EXPECT_EQ(SpeedLoopWindup<double>{}.travel(-0.6, 0.6, 0), 0.0);
+  DriveModelParams<double> slow = d;
+  slow.speed_ki = 2.5;  // the kept Φᴺ of the earlier loop must not answer for this one
+  windup.configure(d);
+  (void)windup.travel(-0.6, 0.6, 300);
+  windup.configure(slow);
+  SpeedLoopWindup<double> fresh;
+  fresh.configure(slow);
+  EXPECT_EQ(windup.travel(-0.6, 0.6, 300), fresh.travel(-0.6, 0.6, 300));
 }
 
 // With the windup known, a start ramp's overshoot no longer makes the plan fire from the drop:
@@ -318,6 +334,28 @@ TEST(CreepApproach, AFireFromTheDropHoldsTheDrivesLastReferenceThroughTheDeadTim
     EXPECT_FALSE(loop.settled) << target;
     EXPECT_GT(loop.states.back().reference, 2.0 * 0.17) << target;  // mid-drop
     EXPECT_LT(std::abs(loop.miss), 1e-9) << target << " " << loop.miss;
+  }
+}
+
+// On the drop the dead time's drive, holding its last reference with that step's feed-forward,
+// comes from the window's table (the integral shifted by the feed-forward voltage): the same
+// command instant as the stepped model, for a fire from the drop and from the settled creep.
+TEST(CreepApproach, TheDropsTableWindowAgreesWithTheSteppedModel) {
+  for (double ts : {1e-3, 4e-3}) {
+    for (const double target : {1.6, 2.0, 4.0}) {
+      DriveAwareStopParams<double> p = creep_params<double>(target, 6.0, ts, 0.17);
+      p.stop.creep_deceleration = 5.0;
+      DriveAwareStop<double> tables, stepped;
+      ASSERT_EQ(tables.configure(p), Status::Ok);
+      ASSERT_EQ(stepped.configure(p), Status::Ok);
+      stepped.use_closed_form(false);
+      const Loop<double> a = run_loop<double>(tables, p, false);
+      const Loop<double> b = run_loop<double>(stepped, p, false);
+      EXPECT_GT(tables.drop_table_samples(), 10) << ts << " " << target;
+      EXPECT_EQ(stepped.drop_table_samples(), 0);
+      EXPECT_NEAR(a.fire, b.fire, 1e-9) << ts << " " << target;
+      EXPECT_NEAR(a.miss, b.miss, 1e-9) << ts << " " << target;
+    }
   }
 }
 

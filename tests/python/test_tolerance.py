@@ -151,10 +151,13 @@ def test_the_creep_chosen_falls_as_the_learned_scatter_grows():
         return [m["creep_speed_dps"] for m in r["moves"]]
 
     # (1.5 ms against 0.2 ms overlapped from move 6 on once the creep plan knew the speed loop's
-    # windup: 46.3–49.1 against 46.5–47.5 °/s; five stops learn a spread that noisily)
+    # windup: 46.3–49.1 against 46.5–47.5 °/s; five stops learn a spread that noisily, so the
+    # moves after the first learned one are compared on average: 3 ms against 0.2 ms gives
+    # 44.5 against 47.2 °/s over moves 7–10, and the scattered plant's creep keeps falling)
     quiet, scattered = creeps(2e-4), creeps(3e-3)
     assert quiet[:5] == pytest.approx(scattered[:5], rel=0.02)  # the believed scatter alone
-    assert max(scattered[6:]) < min(quiet[6:])
+    assert sum(scattered[6:]) / 4 < sum(quiet[6:]) / 4 - 1.0
+    assert scattered[-1] < scattered[5]
 
 
 def test_a_landing_reason_with_a_comma_keeps_the_sweep_csv_aligned(tmp_path):

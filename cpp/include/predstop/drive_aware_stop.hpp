@@ -144,6 +144,7 @@ class DriveAwareStop {
     onset_speed_ = onset_kick_ = std::numeric_limits<Scalar>::quiet_NaN();
     hint_ = 0;
     closed_form_steps_ = 0;
+    drop_table_samples_ = 0;
     if (creep_.enabled() && creep_.started()) head_for(params_.drive.cruise_speed,
                                                        params_.drive.start_acceleration, Scalar(0));
     creep_.reset();
@@ -228,26 +229,30 @@ class DriveAwareStop {
     // In the linear regime (detail/drive_response.hpp: the bridge cannot saturate over the
     // dead time and the look-ahead), the state one dead time ahead from the window's table;
     // else (or when the model's speed has turned by then) sample by sample.
+    // On the creep's drop a command leaves the drive holding its last reference with that
+    // step's feed-forward u (below): the table's loop with the integral shifted by u.
     bool closed_form = false;
-    if (closed_form_enabled_ && tables_ready_ && !dropping) {
-      const detail::DriveResponseInput<Scalar> in = window_.input(s, dir);
-      if (window_.linear(in)) {
+    if (closed_form_enabled_ && tables_ready_) {
+      const Scalar u = dropping ? model_.feed_forward_voltage(s) : Scalar(0);
+      detail::DriveResponseInput<Scalar> in = window_.input(s, dir);
+      if (dropping) in = decltype(window_)::held(in, u);
+      if (window_.linear(in, u)) {
         const int w = whole_samples_;
         DriveState<Scalar> a = s;
         a.angle = window_.value(w, 0, in);
         a.speed = window_.value(w, 1, in);
         a.current = window_.value(w, 2, in);
-        a.integral = window_.value(w, 3, in);
-        a.reference = window_.reference_after(w, in);
+        a.integral = window_.value(w, 3, in) - u;
+        a.reference = dropping ? s.reference : window_.reference_after(w, in);
         closed_form = dir * a.speed > Scalar(0);
         if (closed_form) s = a;
+        drop_table_samples_ += closed_form && dropping;
       }
     }
     // On the creep's drop a command now leaves the drive repeating the reference it was given
     // last (with its feed-forward) through the dead time: the drop does not go on (DriveModel's
     // `held`; sim::SpeedDrive keeps executing the last SpeedReference until the actuation).
     const bool held = dropping;
-    const DriveState<Scalar> now = s;
     if (!closed_form) drive_through(s, whole_samples_, held);
     DriveState<Scalar> first = s;
     const Scalar v_first = model_.drive_update(first, held);
@@ -292,21 +297,18 @@ class DriveAwareStop {
     // Only the averaged instant needs it far ahead; otherwise extrapolate from the window.
     Time<Scalar> fire = t;
     int found = kFallBack;
-    if (closed_form && smoothing && horizon_samples_ > 0)
+    if (closed_form && smoothing && !dropping && horizon_samples_ > 0)
       found = look_ahead_closed_form(second_before_update, at_next, t, ts, dir, target, fire);
     closed_form_steps_ += found != kFallBack;
-    // The look-ahead's later commands come after more of the drop: its states keep dropping.
-    DriveState<Scalar> later = second;
-    Scalar v_later = v_second;
-    if (held && found == kFallBack) {
-      later = now;
-      drive_through(later, whole_samples_ + 1, false);
-      v_later = model_.drive_update(later);
-    }
+    // On the creep's drop the command instant is not averaged (creep_plan() resets the average
+    // until the creep holds): only a fire within this sample counts, which the root search above
+    // finds; the instant further ahead is extrapolated, not stepped through the horizon (on the
+    // M4F that stepping cost ≈ 29,000 instructions per sample of the drop).
     const bool within = found != kFallBack
                             ? found == kWithin
-                            : look_ahead(later, v_later, at_next, t, ts, dir, target,
-                                         smoothing ? horizon_samples_ : 0, fire);
+                            : look_ahead(second, v_second, at_next, t, ts, dir, target,
+                                         smoothing && !dropping ? horizon_samples_ : 0, fire);
+    if (dropping) hint_ = 0;  // the cruise's crossing tells nothing of the creep's (cold start)
     if (!is_finite(fire)) return life_.numeric_fault();
     if (!within) {
       // An extrapolation past the horizon (at the speed the model reaches there) is no
@@ -406,6 +408,8 @@ class DriveAwareStop {
   bool closed_form_ready() const noexcept { return tables_ready_; }
   //! Driving samples of this move whose look-ahead came from the table (not sample by sample).
   int closed_form_steps() const noexcept { return closed_form_steps_; }
+  //! Samples of the creep's drop whose dead time came from the window's table (held()).
+  int drop_table_samples() const noexcept { return drop_table_samples_; }
 
  private:
   Command<Scalar> decide(Time<Scalar> t, Time<Scalar> fire, Scalar stop_now, Scalar late) noexcept {
@@ -467,8 +471,14 @@ class DriveAwareStop {
     Scalar g_lo = miss_next, g_hi = Scalar(0);
     // The crossing of the last sample, one sample nearer now (past the horizon: at its end);
     // from there outwards in steps 1, 2, 4 … to a bracket, then bisection.
-    const int guess = hint_ - 1;
+    int guess = hint_ - 1;
     hint_ = 0;
+    if (guess < 1) {  // no hint (the first prediction, the first sample of a held creep): g rises
+      // by about |ω|·Ts per sample (the shaft advances, its reach changes slowly), so from g_0
+      const Scalar per_sample = std::abs(in.speed) * ts;
+      const Scalar k = per_sample > Scalar(0) ? -miss_next / per_sample : static_cast<Scalar>(n);
+      guess = !(k < static_cast<Scalar>(n)) ? n : (k < Scalar(1) ? 1 : static_cast<int>(k) + 1);
+    }
     if (guess >= 1 && guess <= n) {
       const Scalar g = miss_at(guess);
       if (g >= Scalar(0)) {
@@ -620,6 +630,7 @@ class DriveAwareStop {
   //! the sub-steps of this sample's in-sample offsets after `first` and `second` (plan())
   typename DriveModel<Scalar>::SubstepSpan near_{}, far_{};
   int closed_form_steps_{0};  // see closed_form_steps()
+  int drop_table_samples_{0};  // see drop_table_samples()
   CreepApproach<Scalar> creep_{};  // creep_speed > 0: the drop to ω_c before the command
   SpeedLoopWindup<Scalar> windup_{};  // the drive's loop unwinding its integral on the drop
   bool tables_ready_{false};

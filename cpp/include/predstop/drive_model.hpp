@@ -101,6 +101,16 @@ class DriveModel {
   }
   //! The feed-forward of set_heading() [V per rad/s].
   Scalar feed_forward() const noexcept { return feed_forward_; }
+  //! The feed-forward voltage of an update whose reference is `s.reference` (after its ramp
+  //! step): feed_forward()·Δr of the step to the next update [V]. Held (drive_update(s, true)),
+  //! the reference stays, so this voltage stays too: a constant input beside the integral.
+  Scalar feed_forward_voltage(const DriveState<Scalar>& s) const noexcept {
+    if (feed_forward_ == Scalar(0)) return Scalar(0);
+    const DriveModelParams<Scalar>& p = params_;
+    const Scalar step = p.start_acceleration * p.sample_period;
+    const Scalar next = p.cruise_speed - s.reference;
+    return feed_forward_ * (next > step ? step : (next < -step ? -step : next));
+  }
 
   //! The drive's update at a sample instant (sim::SpeedDrive::update in Drive mode, or in
   //! SpeedReference mode on a creep's drop): ramp the reference, run the PI on e = ω_ref − ω;
@@ -113,11 +123,8 @@ class DriveModel {
     const Scalar gap = p.cruise_speed - s.reference;
     if (!held) s.reference += gap > step ? step : (gap < -step ? -step : gap);
     const Scalar error = s.reference - s.speed;
-    Scalar unsaturated = p.back_emf * s.reference + p.speed_kp * error + s.integral;
-    if (feed_forward_ != Scalar(0)) {  // the step to the next update
-      const Scalar next = p.cruise_speed - s.reference;
-      unsaturated += feed_forward_ * (next > step ? step : (next < -step ? -step : next));
-    }
+    const Scalar unsaturated =
+        p.back_emf * s.reference + p.speed_kp * error + s.integral + feed_forward_voltage(s);
     const Scalar vs = p.supply_voltage;
     const bool pushing_out =
         (unsaturated > vs && error > Scalar(0)) || (unsaturated < -vs && error < Scalar(0));

@@ -29,6 +29,7 @@ class SpeedLoopWindup {
   //! holds no windup: travel() is 0.
   void configure(const DriveModelParams<Scalar>& p) noexcept {
     ki_ = p.speed_ki;
+    power_samples_ = -1;
     const Scalar jr = p.inertia * p.resistance;
     const Scalar a = p.torque_constant * (p.back_emf + p.speed_kp) / jr;
     const Scalar b = p.torque_constant / jr;
@@ -50,13 +51,17 @@ class SpeedLoopWindup {
   //! e = r − ω [rad/s] and the integral's excess ΔI = I − I_c [V] now.
   Scalar travel(Scalar error, Scalar excess_integral, int samples) const noexcept {
     if (!(ki_ > Scalar(0)) || samples <= 0) return Scalar(0);
-    Matrix power = identity();
-    Matrix base = phi_;
-    for (unsigned n = static_cast<unsigned>(samples); n != 0U; n >>= 1U) {
-      if ((n & 1U) != 0U) power = product(power, base);
-      base = product(base, base);
+    if (samples != power_samples_) {  // Φᴺ by squaring; the same N (a cruise) reuses it
+      Matrix power = identity();
+      Matrix base = phi_;
+      for (unsigned n = static_cast<unsigned>(samples); n != 0U; n >>= 1U) {
+        if ((n & 1U) != 0U) power = product(power, base);
+        base = product(base, base);
+      }
+      power_ = power;
+      power_samples_ = samples;
     }
-    const Scalar later = power[1][0] * error + power[1][1] * excess_integral;  // ΔI(N·Ts)
+    const Scalar later = power_[1][0] * error + power_[1][1] * excess_integral;  // ΔI(N·Ts)
     return (excess_integral - later) / ki_;
   }
 
@@ -72,6 +77,9 @@ class SpeedLoopWindup {
 
   Scalar ki_{0};
   Matrix phi_{identity()};
+  // Φᴺ of the last travel() and its N (−1: none): a cache, so travel() stays a const query
+  mutable Matrix power_{identity()};
+  mutable int power_samples_{-1};
 };
 
 }  // namespace predstop

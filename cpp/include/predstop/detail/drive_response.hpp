@@ -156,9 +156,24 @@ class DriveResponse {
     return in;
   }
 
+  //! `in` for a drive that holds its reference (DriveModel::drive_update(s, true)) with the
+  //! constant feed-forward voltage u: V = K_e r + k_p (r − ω) + (I + u) and (I + u)⁺ = (I + u) +
+  //! k_i T_s (r − ω), the table's loop with I + u for I and no ramp. The caller passes u to
+  //! linear() and subtracts it from the integral's value(); the reference stays in.reference.
+  static DriveResponseInput<Scalar> held(DriveResponseInput<Scalar> in, Scalar u) noexcept {
+    in.integral += u;
+    in.ramp = Scalar(0);
+    in.ramp_fraction = Scalar(0);
+    in.ramp_samples = 0;
+    in.gap = Scalar(0);
+    return in;
+  }
+
   //! The regime's bound (file comment) from `in`: true when the bridge cannot saturate over the
-  //! bounded samples, so that value() is the drive model's own prediction.
-  bool linear(const DriveResponseInput<Scalar>& in) const noexcept {
+  //! bounded samples, so that value() is the drive model's own prediction. `integral_shift`: a
+  //! constant voltage u the caller folded into in.integral (held(), I + u obeys I's update), so
+  //! that the integrator's own clamp needs |I + u| + |u| inside ±V_s [V].
+  bool linear(const DriveResponseInput<Scalar>& in, Scalar integral_shift = Scalar(0)) const noexcept {
     const DriveModelParams<Scalar>& p = params_;
     const Scalar current = (p.viscous_coefficient * in.reference - p.inertia * in.external) /
                            p.torque_constant;  // i*
@@ -172,8 +187,9 @@ class DriveResponse {
       // the smaller, without libm's fminf (a call and two fpclassify); a NaN gap: not linear
       const Scalar by_step = std::abs(in.ramp) * step_sum_[q], by_gap = in.gap * step_max_[q];
       const Scalar ramp = by_step < by_gap ? by_step : by_gap;
+      const Scalar shift = q == 1 ? std::abs(integral_shift) : Scalar(0);
       const Scalar bound = at_rest[q] + bound_[q][0] * deviation[0] + bound_[q][1] * deviation[1] +
-                           bound_[q][2] * deviation[2] + ramp;
+                           bound_[q][2] * deviation[2] + ramp + shift;
       if (!(bound <= p.supply_voltage)) return false;  // also NaN
     }
     return true;
