@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "predstop/creep_approach.hpp"
@@ -213,16 +214,23 @@ TEST(CreepApproach, PlansTheDropSettlesAndLandsFromTheCreep) {
 }
 
 // The drive-aware stop's table path from the held creep predicts as its stepped model does.
+// The closed loop of `p` twice: with the drive-aware stop's tables (`tables`) and with its
+// stepped model alone (`stepped`); the loops of each, in that order.
+std::pair<Loop<double>, Loop<double>> tables_and_stepped(const DriveAwareStopParams<double>& p,
+                                                         DriveAwareStop<double>& tables,
+                                                         DriveAwareStop<double>& stepped) {
+  EXPECT_EQ(tables.configure(p), Status::Ok);
+  EXPECT_EQ(stepped.configure(p), Status::Ok);
+  stepped.use_closed_form(false);
+  return {run_loop<double>(tables, p, false), run_loop<double>(stepped, p, false)};
+}
+
 TEST(CreepApproach, TheDriveAwareTablesAgreeWithTheSteppedModelFromTheCreep) {
   for (double ts : {1e-3, 4e-3}) {
     DriveAwareStopParams<double> p = creep_params<double>(3.0, 6.0, ts, 0.35);
     p.stop.fire_time_filter = 0.06;
     DriveAwareStop<double> tables, stepped;
-    ASSERT_EQ(tables.configure(p), Status::Ok);
-    ASSERT_EQ(stepped.configure(p), Status::Ok);
-    stepped.use_closed_form(false);
-    const Loop<double> a = run_loop<double>(tables, p, false);
-    const Loop<double> b = run_loop<double>(stepped, p, false);
+    const auto [a, b] = tables_and_stepped(p, tables, stepped);
     EXPECT_GT(tables.closed_form_steps(), 10);
     EXPECT_NEAR(a.fire, b.fire, 1e-9) << ts;
     EXPECT_LT(std::abs(a.miss), 1e-5) << ts;
@@ -346,11 +354,7 @@ TEST(CreepApproach, TheDropsTableWindowAgreesWithTheSteppedModel) {
       DriveAwareStopParams<double> p = creep_params<double>(target, 6.0, ts, 0.17);
       p.stop.creep_deceleration = 5.0;
       DriveAwareStop<double> tables, stepped;
-      ASSERT_EQ(tables.configure(p), Status::Ok);
-      ASSERT_EQ(stepped.configure(p), Status::Ok);
-      stepped.use_closed_form(false);
-      const Loop<double> a = run_loop<double>(tables, p, false);
-      const Loop<double> b = run_loop<double>(stepped, p, false);
+      const auto [a, b] = tables_and_stepped(p, tables, stepped);
       EXPECT_GT(tables.drop_table_samples(), 10) << ts << " " << target;
       EXPECT_EQ(stepped.drop_table_samples(), 0);
       EXPECT_NEAR(a.fire, b.fire, 1e-9) << ts << " " << target;
