@@ -516,14 +516,13 @@ CHAIN_SAMPLE_ROOTS = ["call_observe", "call_identify", "call_stop", "call_monito
 CHAIN_ROOTS = CHAIN_SAMPLE_ROOTS + ["run_case"]  # + configure (and the bench's replay loop)
 # Acceptance of the issue (instructions, bytes) and the CI bound just above the measured values.
 CHAIN_BOUNDS = [
-    # the sixth input creeps (controller.creep_speed_dps = 40): its held creep's look-ahead (the
-    # table's search when the crossing moves by more than a sample, 3 samples) costs up to 2,116
-    # against the paper inputs' 1,936; the CI bounds hold what is measured, the targets stay
-    # the issue's
-    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2200),
+    # the sixth input creeps (controller.creep_speed_dps = 40): its drop, its plan and its held
+    # creep are inside the bounds too (the drop from the window's table, the windup's kept Φᴺ,
+    # the look-ahead's search by 1, 1, 2, 4 … samples)
+    ("drive_aware_stop.step worst, driving (past and within the horizon) <= 2,000", "stop_driving", 2000, 2000),
     ("drive_aware_stop.step worst, firing sample <= 3,000", "stop_fire", 3000, 3000),
-    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4150),
-    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4150),
+    ("whole default chain per sample, worst while driving or firing <= 4,000", "chain_driving", 4000, 4000),
+    ("whole default chain per sample, worst over every sample <= 4,000", "chain_all", 4000, 4000),
     # code: the creep approach (creep_approach.hpp, in both stops) added ≈ 2.4 KB / 1.3 KB, the
     # current observer's latency delay of its current input (a 4-sample ring) ≈ 0.5 KB, the
     # creep's drop held through the dead time (DriveModel's `held`, the look-ahead's own states)

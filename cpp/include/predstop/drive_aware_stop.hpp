@@ -484,7 +484,9 @@ class DriveAwareStop {
       if (g >= Scalar(0)) {
         hi = guess;
         g_hi = g;
-        for (int step = 1; hi - step >= 1; step *= 2) {
+        // steps 1, 1, 2, 4 …: a crossing that moved by two samples (the estimate's noise on a
+        // slow creep) takes three evaluations, not four
+        for (int step = 1, taken = 0; hi - step >= 1; step = ++taken < 2 ? 1 : 2 * step) {
           const Scalar before = miss_at(hi - step);
           if (before < Scalar(0)) {
             lo = hi - step;
@@ -497,7 +499,7 @@ class DriveAwareStop {
       } else {
         lo = guess;
         g_lo = g;
-        for (int step = 1; lo + step < n; step *= 2) {
+        for (int step = 1, taken = 0; lo + step < n; step = ++taken < 2 ? 1 : 2 * step) {
           const Scalar later = miss_at(lo + step);
           if (later >= Scalar(0)) {
             hi = lo + step;
