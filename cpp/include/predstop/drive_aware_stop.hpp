@@ -470,7 +470,7 @@ class DriveAwareStop {
     int lo = 0, hi = -1;  // g_lo < 0 <= g_hi
     Scalar g_lo = miss_next, g_hi = Scalar(0);
     // The crossing of the last sample, one sample nearer now (past the horizon: at its end);
-    // from there outwards in steps 1, 2, 4 … to a bracket, then bisection.
+    // from there outwards in steps 1, 1, 2, 4 … to a bracket, then bisection.
     int guess = hint_ - 1;
     hint_ = 0;
     if (guess < 1) {  // no hint (the first prediction, the first sample of a held creep): g rises
