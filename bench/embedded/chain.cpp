@@ -184,10 +184,9 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
     report(kStop, category, stop_ticks, id, k);
     if (!latched && !creeping && cmd.kind == predstop::CommandKind::SpeedReference) {
       // The creep's drop (creep_approach.hpp): the drive heads for ω_c at a_c with the inertia
-      // feed-forward R·J/(K_t·T_s) per rad/s, as DriveAwareStop predicts it.
-      const predstop::DriveModelParams<float>& dm = c.drive.params();
+      // feed-forward, as DriveAwareStop predicts it.
       c.drive.set_heading(direction * d.stop.creep_speed, d.stop.creep_deceleration,
-                          dm.resistance * dm.inertia / (dm.torque_constant * dm.sample_period));
+                          c.drive.inertia_feed_forward());
       creeping = true;
     }
     if (!latched && cmd.kind != predstop::CommandKind::Drive &&

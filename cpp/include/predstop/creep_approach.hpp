@@ -85,7 +85,10 @@ class CreepApproach {
     const Scalar r0 = std::abs(reference);
     const Scalar from = w > r0 ? w : r0;
     Scalar needed = distance(dir, from);
-    if (windup >= Scalar(0) && distance(dir, r0) + windup > needed) needed = distance(dir, r0) + windup;
+    if (windup >= Scalar(0)) {
+      const Scalar planned = distance(dir, r0) + windup;
+      if (planned > needed) needed = planned;
+    }
     const Scalar ahead = remaining - needed;  // [rad] before t*
     const Scalar due = w > Scalar(0) ? ahead / w : (ahead > Scalar(0) ? sample_period_ : Scalar(0));
     if (!(due < sample_period_)) return false;  // later (a NaN never starts a drop)

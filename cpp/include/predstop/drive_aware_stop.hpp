@@ -333,9 +333,8 @@ class DriveAwareStop {
       if (!creep_.plan(est.time, dir, dir * (params_.stop.target - est.angle), est.speed,
                        drive.speed_reference, creep_windup(est, drive, dir)))
         return false;
-      const DriveModelParams<Scalar>& d = model_.params();
       head_for(dir * creep_.speed(), params_.stop.creep_deceleration,
-               d.resistance * d.inertia / (d.torque_constant * d.sample_period));
+               model_.inertia_feed_forward());
     }
     if (!creep_.holding(est.time)) average_.reset();
     return creep_.started() && drive.speed_reference != model_.params().cruise_speed;

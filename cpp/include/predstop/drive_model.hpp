@@ -101,6 +101,11 @@ class DriveModel {
   }
   //! The feed-forward of set_heading() [V per rad/s].
   Scalar feed_forward() const noexcept { return feed_forward_; }
+  //! The inertia feed-forward of a reference ramp, T_ff = J·Δr/T_s through V = R·T_ff/K_t:
+  //! R·J/(K_t·T_s) [V per rad/s] (the creep's drop, creep_approach.hpp).
+  Scalar inertia_feed_forward() const noexcept {
+    return params_.resistance * params_.inertia / (params_.torque_constant * params_.sample_period);
+  }
   //! The feed-forward voltage of an update whose reference is `s.reference` (after its ramp
   //! step): feed_forward()·Δr of the step to the next update [V]. Held (drive_update(s, true)),
   //! the reference stays, so this voltage stays too: a constant input beside the integral.
