@@ -62,6 +62,35 @@ TEST(BridgeCutoff, DatesTheCutWithinItsSigmaAtAnyPhaseAndSign) {
   EXPECT_LT(worst_z, 4.0);
 }
 
+TEST(BridgeCutoff, ASampleWithinTheNoiseAfterADecayedCutIsNotDatedByTheDecay) {
+  // 250 Hz: the cut falls 1.5–3.9 ms before the next sample, so that sample reads the noise of
+  // a decayed current (e^{-6} of 0.1 A at most). A reading a few σ above zero must widen the
+  // cut's window, not date it a fraction of τ_e before the sample with a σ of 0.1 ms.
+  constexpr double ts = 4e-3;
+  BridgeCutoffParams<double> p;
+  p.sample_period = ts;
+  int detected = 0, beyond_4_sigma = 0;
+  for (unsigned seed = 1; seed <= 3000; ++seed) {
+    BridgeCutoff<double> d;
+    ASSERT_EQ(d.configure(p), Status::Ok);
+    d.arm(0.5);
+    std::mt19937 rng(seed);
+    const double t_cut = 0.5201 + 2.4e-3 * (seed % 17) / 17.0;  // 1.5–3.9 ms before 0.524 s
+    const auto driven = [](double) { return 0.1; };
+    for (int k = 100; k < 175; ++k) {
+      const double t = k * ts;
+      d.update(t, measured(driven, t, t_cut, rng));
+    }
+    if (!d.detected()) continue;
+    ++detected;
+    const double z = std::abs(predstop::seconds_of(d.cutoff_time()) - t_cut) / d.cutoff_std();
+    if (z > 4.0) ++beyond_4_sigma;
+  }
+  EXPECT_GE(detected, 2940);  // a confirm sample above offset + 3σ passes a stop over (≈ 1 %)
+  // Gaussian noise above 4σ on one side: 3·10⁻⁵ of the samples (with the old 2σ gate, ≈ 2 %).
+  EXPECT_LE(beyond_4_sigma, 2);
+}
+
 TEST(BridgeCutoff, NoCutOnASpikeASlowZeroCrossingOrANearZeroCurrent) {
   // One noise spike above the threshold, then nothing (the drive cruises on 2 mA).
   const auto spike = [](double t) { return std::abs(t - 0.55) < 0.5e-3 ? 0.08 : 0.002; };
@@ -90,6 +119,9 @@ TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
   EXPECT_EQ(d.configure(p), Status::InvalidSamplePeriod);
   p = BridgeCutoffParams<double>{};
   p.confirm_samples = 0;
+  EXPECT_EQ(d.configure(p), Status::InvalidOutlierGate);
+  p = BridgeCutoffParams<double>{};
+  p.decay_sigmas = p.on_sigmas;  // the decay must be seen below the "on" level
   EXPECT_EQ(d.configure(p), Status::InvalidOutlierGate);
   // Unconfigured: never detects.
   d.arm(0.0);

@@ -5,7 +5,11 @@
 //! t_a = t_fire + τ_d, to a fraction of a sample. The motor current then decays with the
 //! electrical time constant τ_e = L/R, i(t) = i_on·e^{−(t − t_a)/τ_e}: a sample caught in the
 //! decay gives t_a = t − τ_e·ln(i_on/i); one below the noise bounds t_a to
-//! (t_on, t − τ_e·ln(i_on/2σ)]. The current must have been on for `on_samples` (a noise spike is
+//! (t_on, t − τ_e·ln(i_on/(i + 2σ))]. Only a sample beyond the noise (offset + `decay_sigmas`·σ)
+//! counts as caught in the decay: one a few σ above zero is as likely a decayed current's noise,
+//! and dating it by ln(i_on/i) would put the cut a fraction of τ_e before that sample when it was
+//! up to a whole sample earlier (at 250 Hz: 2 % of stops dated ≈ 2.5 ms late with σ ≈ 0.1 ms).
+//! The current must have been on for `on_samples` (a noise spike is
 //! not a driven current), and a dip of the driven current is told from the cut by the current
 //! staying near zero for `confirm_samples`.
 //! Used between stops by the braking learner (BrakingLearner::observe_dead_time); allocation-free.
@@ -28,6 +32,9 @@ struct BridgeCutoffParams {
   //! The current before the cut must exceed offset + this many σ (and near zero is within
   //! offset + 3σ): a drive that cruises on almost no current tells nothing [1].
   Scalar on_sigmas{Scalar(6)};
+  //! A sample after the cut dates it by its decay, t − τ_e·ln(i_on/i), only above offset + this
+  //! many σ (Gaussian noise exceeds 4σ on one side in 3·10⁻⁵ samples); below, it bounds the cut [1].
+  Scalar decay_sigmas{Scalar(4)};
   int on_samples{3};       //!< samples on in a row before the cut
   int confirm_samples{5};  //!< samples near zero after the cut that confirm it
 };
@@ -41,7 +48,8 @@ inline Status validate(const BridgeCutoffParams<Scalar>& p) noexcept {
       !detail::finite_non_negative(p.current_offset))
     return Status::InvalidMeasurementNoise;
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
-  if (!(p.on_sigmas > Scalar(3)) || !is_finite(p.on_sigmas) || p.confirm_samples < 1 ||
+  if (!(p.on_sigmas > Scalar(3)) || !is_finite(p.on_sigmas) || !(p.decay_sigmas >= Scalar(2)) ||
+      !(p.decay_sigmas < p.on_sigmas) || p.confirm_samples < 1 ||
       p.confirm_samples > 1000 || p.on_samples < 1 || p.on_samples > 1000)
     return Status::InvalidOutlierGate;
   return Status::Ok;
@@ -106,7 +114,8 @@ class BridgeCutoff {
     }
     const Scalar tau = params_.electrical_time_constant;
     const Scalar on = std::abs(on_current_);
-    if (same_sign && mag > Scalar(2) * noise) {  // caught in the decay: t_a = t − τ_e·ln(i_on/i)
+    const Scalar decay_seen = params_.current_offset + params_.decay_sigmas * noise;
+    if (same_sign && mag > decay_seen) {  // caught in the decay: t_a = t − τ_e·ln(i_on/i)
       const Scalar back = tau * std::log(on / mag);
       const Scalar gap = elapsed<Scalar>(time, on_time_);  // since the last sample on [s]
       candidate_ = after<Scalar>(time, -(back < gap ? back : gap));
@@ -114,8 +123,10 @@ class BridgeCutoff {
       const Scalar s = tau * noise * std::sqrt(Scalar(1) / (mag * mag) + Scalar(1) / (on * on));
       const Scalar uniform = gap / std::sqrt(Scalar(12));
       candidate_std_ = s < uniform ? s : uniform;
-    } else {  // decayed below the noise: t_a in (t_on, t − τ_e·ln(i_on/2σ)]
-      Time<Scalar> latest = after<Scalar>(time, -tau * std::log(on / (Scalar(2) * noise)));
+    } else {  // within the noise: t_a in (t_on, t − τ_e·ln(i_on/(i + 2σ))], i >= 0 along i_on
+      const Scalar along = same_sign ? mag : Scalar(0);
+      const Scalar bound = along + Scalar(2) * noise;
+      Time<Scalar> latest = bound < on ? after<Scalar>(time, -tau * std::log(on / bound)) : time;
       if (latest < on_time_) latest = on_time_;
       candidate_ = midpoint<Scalar>(on_time_, latest);
       candidate_std_ = elapsed<Scalar>(latest, on_time_) / std::sqrt(Scalar(12));
