@@ -162,6 +162,24 @@ TYPED_TEST(CalibrationTest, EllipseFitRecoversTheModelExactly) {
   EXPECT_NEAR(double(fit.calibration.phase), sensor.phase, tol);
 }
 
+TYPED_TEST(CalibrationTest, AFullTurnCountsByItsReferenceAnglesNotTheirNoise) {
+  // A perfect magnet turned once in 720 even steps, whose first and last readings are 0.2° off
+  // towards each other (the sensor's noise): the reference angles cover the turn, the electrical
+  // angle falls 0.4° short of it, more than the half step the coverage allows.
+  using S = TypeParam;
+  Sensor perfect;
+  perfect.offset_x = perfect.offset_y = perfect.phase = perfect.third = perfect.noise = 0.0;
+  perfect.gain_ratio = 1.0;
+  Turn<S> turn(perfect, 1.0, 720, 0.0, 5);
+  const auto read = [&](std::size_t k, double theta) {
+    perfect.field(theta, 0.0, 0.0, turn.bx[k], turn.by[k]);
+  };
+  read(0, double(turn.angle[0]) + 0.2 * kDeg);
+  read(719, double(turn.angle[719]) - 0.2 * kDeg);
+  const CalibrationFit<S> fit = predstop::calibrate(turn.samples(true, false));
+  EXPECT_EQ(fit.status, Status::Ok);
+}
+
 TYPED_TEST(CalibrationTest, BadSamplesReturnAStatus) {
   using S = TypeParam;
   const Sensor sensor;

@@ -283,7 +283,10 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
     return samples.time != nullptr ? double(samples.time[i]) : double(i);
   };
 
-  // Coverage: the electrical angle must sweep at least one full turn.
+  // Coverage: the samples must sweep at least one full turn, judged on the reference angles where
+  // they are given (exact), else on the electrical angle. The sensor's noise on the first and last
+  // samples of an evenly sampled turn is of the order of the half step allowed below (0.25° at 720
+  // samples): judged on the electrical angle, a turn of a perfect magnet failed 1 fit in ~2000.
   detail::Unwrapper unwrap;
   double lo = 0.0;
   double hi = 0.0;
@@ -291,7 +294,7 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
   double mean_cos = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const detail::ElectricalAngle a = theta(i);
-    const double u = unwrap(a.angle);
+    const double u = unwrap(with_reference ? double(samples.angle[i]) : a.angle);
     lo = i == 0 ? u : std::fmin(lo, u);
     hi = i == 0 ? u : std::fmax(hi, u);
     if (with_reference) {
