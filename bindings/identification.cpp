@@ -304,6 +304,8 @@ void bind_bridge_cutoff(py::module_& m) {
       .def_readwrite("current_offset", &CP::current_offset, "bound of the current's offset [A]")
       .def_readwrite("sample_period", &CP::sample_period, "Ts [s]")
       .def_readwrite("on_sigmas", &CP::on_sigmas, "the driven current exceeds offset + this many σ")
+      .def_readwrite("decay_sigmas", &CP::decay_sigmas,
+                     "a sample after the cut dates it by its decay only above offset + this many σ")
       .def_readwrite("on_samples", &CP::on_samples, "samples on in a row before the cut")
       .def_readwrite("confirm_samples", &CP::confirm_samples, "samples near zero that confirm it");
   py::class_<C>(m, "BridgeCutoff",

@@ -2583,6 +2583,14 @@ class BridgeCutoffParams:
     def current_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def decay_sigmas(self) -> float:
+        """
+        a sample after the cut dates it by its decay only above offset + this many σ
+        """
+    @decay_sigmas.setter
+    def decay_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def electrical_time_constant(self) -> float:
         """
         τ_e = L/R [s]
