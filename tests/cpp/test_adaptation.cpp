@@ -587,6 +587,37 @@ TEST(BrakingLearner, CorrelatedResidualsCountAsFewerSamples) {
   EXPECT_GT(b.last_fit().alone_std.deceleration, 2.0 * a.last_fit().alone_std.deceleration);
 }
 
+TEST(BrakingLearner, AnObservedDeadTimeKeepsItsOwnSigmaBesideCorrelatedResiduals) {
+  // The coloured stop above (ρ > 0.6: its angles count as few samples), with the bridge's cut-off
+  // dating τ_d to ±0.05 ms: that measurement is not an angle residual, so the stop alone must
+  // tell τ_d at least as well as the measurement does (widened with the angles by (1+ρ)/(1−ρ)
+  // and χ²/dof, it claimed 0.19 ms).
+  Plant plant = commissioned_plant(0.9);
+  plant.lsb = 1e-9;
+  Plant exact = plant;
+  exact.noise = 0.0;
+  Stop coloured = simulate(exact, 3.0, 21);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double ar = 0.0;
+  const double phi = 0.95;
+  for (double& theta : coloured.theta) {
+    ar = phi * ar + std::sqrt(1 - phi * phi) * plant.noise * g(rng);
+    theta += ar;
+  }
+  BrakingLearner<double, 512> l;
+  ASSERT_EQ(l.configure(nominal_params<double>(plant.share)), Status::Ok);
+  const double observed_std = 5e-5;
+  ASSERT_EQ(l.begin_stop(coloured.command_time, coloured.command_angle, coloured.speed), Status::Ok);
+  ASSERT_EQ(l.observe_dead_time(plant.dead_time + 2e-5, observed_std), Status::Ok);
+  for (std::size_t k = 0; k < coloured.t.size(); ++k)
+    l.add_sample(coloured.t[k], coloured.theta[k], coloured.flags[k]);
+  ASSERT_EQ(l.finish_stop(coloured.rest), Status::Ok);
+  EXPECT_GT(l.last_fit().residual_correlation, 0.6);
+  EXPECT_LE(l.last_fit().alone_std.dead_time, observed_std * (1.0 + 1e-6));
+  EXPECT_NEAR(l.last_fit().fitted.dead_time, plant.dead_time + 2e-5, 2.0 * observed_std);
+}
+
 TEST(BrakingLearner, FreezeResetAndValidation) {
   Plant plant;
   BrakingLearner<double, 512> learner;

@@ -1044,9 +1044,12 @@ class BrakingLearner {
     Scalar angle_ss = 0;  // Σ (r/angle_peak)²
     Scalar lag1 = 0;      // Σ r_k r_{k+1}/angle_peak² over the angle samples
     Scalar previous = 0;
+    Scalar observed_info = 0;  // the observed dead time's row in hx(1, 1): w/σ²
     for (int k = 0; k < n; ++k) {
       const Scalar r = residual(at, k, use_rest, cache);
       if (peak > Scalar(0)) chi2 += huber(r) * r * (r / peak);
+      if (k == n - 1 && observed_dead_time_std_ > Scalar(0))
+        observed_info = huber(r) / sq(observed_dead_time_std_);
       if (k < count_ && angle_peak > Scalar(0)) {
         angle_ss += sq(r / angle_peak);
         if (k > 0) lag1 += (previous / angle_peak) * (r / angle_peak);
@@ -1059,9 +1062,14 @@ class BrakingLearner {
     // hx is the information at x (its pass): serially correlated residuals (coloured sensor noise, quantization along a smooth path)
     // carry fewer independent samples than they count: the AR(1) variance factor (1+ρ)/(1−ρ)
     // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
+    // The observed dead time (observe_dead_time(), its own σ) is not an angle residual: neither
+    // widening is its. Widened with them (ρ up to 0.9: ×19 in variance), a cut-off dated to
+    // 0.03 ms counted as 0.1–0.3 ms, and `predstop identify` reported τ_d ± 0.3 ms for 0.06 ms.
     const Scalar rho = residual_correlation(angle_peak, angle_ss, lag1);
     fit_.residual_correlation = rho;
+    hx(1, 1) -= observed_info;
     hx /= ratio * ratio * ((Scalar(1) + rho) / (Scalar(1) - rho));
+    hx(1, 1) += observed_info;
     Matrix& post = work_.post;
     {
       whitened_information(hx, l, scratch, hz);
