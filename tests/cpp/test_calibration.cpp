@@ -180,6 +180,27 @@ TYPED_TEST(CalibrationTest, AFullTurnCountsByItsReferenceAnglesNotTheirNoise) {
   EXPECT_EQ(fit.status, Status::Ok);
 }
 
+TYPED_TEST(CalibrationTest, ATimeLinearTurnIsNotRefusedForItsEndsNoise) {
+  // Without reference angles: a perfect magnet turned once in 2000 samples (a half step of
+  // 0.09°) with 0.057° of angle noise. The span of the noisy angle falls short of the turn by more
+  // than the half step in about 1 fit in 10; the fitted advance does not. 0.99 of a turn is still
+  // refused, by either check.
+  using S = TypeParam;
+  Sensor perfect;
+  perfect.offset_x = perfect.offset_y = perfect.phase = perfect.third = 0.0;
+  perfect.gain_ratio = 1.0;
+  perfect.noise = 1e-3;
+  int refused_full = 0, accepted_short = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const Turn<S> full(perfect, 1.0, 2000, 0.3, seed);
+    refused_full += predstop::calibrate(full.samples(false, true)).status != Status::Ok;
+    const Turn<S> short_turn(perfect, 0.99, 2000, 0.3, seed);
+    accepted_short += predstop::calibrate(short_turn.samples(false, true)).status == Status::Ok;
+  }
+  EXPECT_EQ(refused_full, 0);
+  EXPECT_EQ(accepted_short, 0);
+}
+
 TYPED_TEST(CalibrationTest, BadSamplesReturnAStatus) {
   using S = TypeParam;
   const Sensor sensor;

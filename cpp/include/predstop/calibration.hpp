@@ -283,15 +283,20 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
     return samples.time != nullptr ? double(samples.time[i]) : double(i);
   };
 
-  // Coverage: the samples must sweep at least one full turn, judged on the reference angles where
-  // they are given (exact), else on the electrical angle. The sensor's noise on the first and last
-  // samples of an evenly sampled turn is of the order of the half step allowed below (0.25° at 720
-  // samples): judged on the electrical angle, a turn of a perfect magnet failed 1 fit in ~2000.
+  // Coverage: the samples must sweep at least one full turn. n evenly spread samples of one turn
+  // span (n − 1) steps: the turn must close within 1.5. Judged on the reference angles where they
+  // are given (exact). Without them the electrical angle's span carries the sensor's noise at
+  // both ends, of the order of that half step (0.25° at 720 samples, 0.09° at 2000), and a perfect
+  // magnet's turn failed 1 fit in 1000 at 720 samples and 1 in 10 at 2000: there the span may
+  // fall short by 5·√2 σ̂ of the noise (σ̂² = mean (Δ²θ)²/6, white noise), and the fitted line's
+  // advance, which the noise hardly moves, must close the turn (below).
   detail::Unwrapper unwrap;
   double lo = 0.0;
   double hi = 0.0;
   double mean_sin = 0.0;  // circular mean of θ_e − θ_ref (reference mode)
   double mean_cos = 0.0;
+  double u1 = 0.0, u2 = 0.0;   // the two unwrapped angles before (time-linear mode)
+  double second_diff2 = 0.0;   // Σ (Δ²θ)²
   for (std::size_t i = 0; i < n; ++i) {
     const detail::ElectricalAngle a = theta(i);
     const double u = unwrap(with_reference ? double(samples.angle[i]) : a.angle);
@@ -300,10 +305,17 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
     if (with_reference) {
       mean_sin += std::sin(a.angle - double(samples.angle[i]));
       mean_cos += std::cos(a.angle - double(samples.angle[i]));
+    } else if (i >= 2) {
+      const double d2 = u - 2.0 * u1 + u2;
+      second_diff2 += d2 * d2;
     }
+    u2 = u1;
+    u1 = u;
   }
-  // n evenly spread samples of one turn span (n − 1) steps: allow the turn to close within 1.5.
-  if ((hi - lo) * (double(n) + 0.5) / double(n - 1) < detail::two_pi<double>()) {
+  const double closes = (double(n) + 0.5) / double(n - 1);  // span × this >= 2π
+  const double noise_margin =
+      with_reference || n < 3 ? 0.0 : 5.0 * std::sqrt(2.0 * second_diff2 / (6.0 * double(n - 2)));
+  if (!((hi - lo + noise_margin) * closes >= detail::two_pi<double>())) {
     out.status = Status::IncompleteTurn;
     return out;
   }
@@ -360,6 +372,10 @@ CalibrationFit<Scalar> fit_harmonics(const CalibrationSamples<Scalar>& samples,
     }
     line0 = start + p(0);
     line1 = p(1);
+    if (!(std::abs(line1) * closes >= detail::two_pi<double>())) {  // the fitted advance
+      out.status = Status::IncompleteTurn;
+      return out;
+    }
     cal.angle_offset = 0.0;
     detail::take_harmonics<P>(p, 2, cal);
   }
