@@ -1064,7 +1064,7 @@ class BrakingLearner {
     // of the lag-1 autocorrelation ρ of the angle residuals widens the stop too.
     // The observed dead time (observe_dead_time(), its own σ) is not an angle residual: neither
     // widening is its. Widened with them (ρ up to 0.9: ×19 in variance), a cut-off dated to
-    // 0.03 ms counted as 0.1–0.3 ms, and `predstop identify` reported τ_d ± 0.3 ms for 0.06 ms.
+    // ±0.05 ms counted as ±0.19 ms on a coloured stop (test_adaptation.cpp).
     const Scalar rho = residual_correlation(angle_peak, angle_ss, lag1);
     fit_.residual_correlation = rho;
     hx(1, 1) -= observed_info;
