@@ -176,6 +176,10 @@ class Status:
       INVALID_CREEP_SETTLE_TIME
     
       INVALID_LANDING_NOISE
+    
+      INVALID_CURRENT_OFFSET_MEMORY
+    
+      INVALID_CUTOFF_GATE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -201,6 +205,8 @@ class Status:
     INVALID_CRUISE_BANDWIDTH: typing.ClassVar[Status]
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_CURRENT_CORRECTION: typing.ClassVar[Status]
+    INVALID_CURRENT_OFFSET_MEMORY: typing.ClassVar[Status]
+    INVALID_CUTOFF_GATE: typing.ClassVar[Status]
     INVALID_DEADBAND: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]
     INVALID_DECELERATION: typing.ClassVar[Status]

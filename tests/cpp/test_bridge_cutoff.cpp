@@ -119,10 +119,11 @@ TEST(BridgeCutoff, BadSettingsNameTheFieldAndNonFiniteSamplesAreSkipped) {
   EXPECT_EQ(d.configure(p), Status::InvalidSamplePeriod);
   p = BridgeCutoffParams<double>{};
   p.confirm_samples = 0;
-  EXPECT_EQ(d.configure(p), Status::InvalidOutlierGate);
+  EXPECT_EQ(d.configure(p), Status::InvalidCutoffGate);
   p = BridgeCutoffParams<double>{};
   p.decay_sigmas = p.on_sigmas;  // the decay must be seen below the "on" level
-  EXPECT_EQ(d.configure(p), Status::InvalidOutlierGate);
+  EXPECT_EQ(d.configure(p), Status::InvalidCutoffGate);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidCutoffGate), "on_sigmas");
   // Unconfigured: never detects.
   d.arm(0.0);
   for (int k = 0; k < 50; ++k) d.update(k * kTs, k < 20 ? 0.1 : 0.0);

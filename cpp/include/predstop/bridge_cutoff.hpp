@@ -51,7 +51,7 @@ inline Status validate(const BridgeCutoffParams<Scalar>& p) noexcept {
   if (!(p.on_sigmas > Scalar(3)) || !is_finite(p.on_sigmas) || !(p.decay_sigmas >= Scalar(2)) ||
       !(p.decay_sigmas < p.on_sigmas) || p.confirm_samples < 1 ||
       p.confirm_samples > 1000 || p.on_samples < 1 || p.on_samples > 1000)
-    return Status::InvalidOutlierGate;
+    return Status::InvalidCutoffGate;
   return Status::Ok;
 }
 

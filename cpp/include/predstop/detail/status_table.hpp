@@ -184,5 +184,7 @@
     "angle_std/speed_std/disturbance_std/engage_z: must be finite and >= 0")                      \
   X(InvalidCurrentOffsetMemory, invalid_current_offset_memory, "memory_samples",                 \
     "memory_samples/settle_samples/max_offset: must be in [1, 1e6] / [0, 1000] / finite and > 0") \
+  X(InvalidCutoffGate, invalid_cutoff_gate, "on_sigmas",                                          \
+    "on_sigmas/decay_sigmas/on_samples/confirm_samples: must be > 3 / in [2, on_sigmas) / in [1, 1000] / in [1, 1000]") \
   /* new rows go above this line */
 // clang-format on
