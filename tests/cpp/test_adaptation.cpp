@@ -557,26 +557,33 @@ TEST(BrakingLearner, OnThePlantItWasCommissionedForTheStopKeepsThePrior) {
   EXPECT_EQ(learner.predicted_model().brake_lag, learner.model().brake_lag);
 }
 
-TEST(BrakingLearner, CorrelatedResidualsCountAsFewerSamples) {
-  // The same stop, once with white angle noise and once with the same σ as an AR(1) process
-  // (φ = 0.95 per sample, a sensor's slow drift): the coloured stop's residuals are correlated,
-  // so they count as (1 − ρ)/(1 + ρ) as many samples and the stop claims less (without that
-  // factor it claimed σ(a) 0.50 against the white stop's 0.72 rad/s²).
-  Plant white = commissioned_plant(0.9);
-  white.lsb = 1e-9;  // no quantization: the noise alone
-  const Stop stop = simulate(white, 3.0, 21);
-  Stop coloured = simulate(white, 3.0, 21);
-  Plant exact = white;
+// simulate(plant, speed, seed) whose angle samples carry the plant's σ as an AR(1) process
+// instead (φ = 0.95 per sample, a sensor's slow drift): its residuals are correlated.
+Stop coloured_stop(const Plant& plant, double speed, unsigned seed) {
+  Stop coloured = simulate(plant, speed, seed);
+  Plant exact = plant;
   exact.noise = 0.0;
-  const Stop clean = simulate(exact, 3.0, 21);
+  const Stop clean = simulate(exact, speed, seed);
   std::mt19937 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);
   double ar = 0.0;
   const double phi = 0.95;
   for (std::size_t k = 0; k < coloured.theta.size(); ++k) {
-    ar = phi * ar + std::sqrt(1 - phi * phi) * white.noise * g(rng);
+    ar = phi * ar + std::sqrt(1 - phi * phi) * plant.noise * g(rng);
     coloured.theta[k] = clean.theta[k] + ar;
   }
+  return coloured;
+}
+
+TEST(BrakingLearner, CorrelatedResidualsCountAsFewerSamples) {
+  // The same stop, once with white angle noise and once with the same σ as an AR(1) process
+  // (coloured_stop): the coloured stop's residuals are correlated, so they count as
+  // (1 − ρ)/(1 + ρ) as many samples and the stop claims less (without that factor it claimed
+  // σ(a) 0.50 against the white stop's 0.72 rad/s²).
+  Plant white = commissioned_plant(0.9);
+  white.lsb = 1e-9;  // no quantization: the noise alone
+  const Stop stop = simulate(white, 3.0, 21);
+  const Stop coloured = coloured_stop(white, 3.0, 21);
   BrakingLearner<double, 512> a, b;
   ASSERT_EQ(a.configure(nominal_params<double>(white.share)), Status::Ok);
   ASSERT_EQ(b.configure(nominal_params<double>(white.share)), Status::Ok);
@@ -594,17 +601,7 @@ TEST(BrakingLearner, AnObservedDeadTimeKeepsItsOwnSigmaBesideCorrelatedResiduals
   // and χ²/dof, it claimed 0.19 ms).
   Plant plant = commissioned_plant(0.9);
   plant.lsb = 1e-9;
-  Plant exact = plant;
-  exact.noise = 0.0;
-  Stop coloured = simulate(exact, 3.0, 21);
-  std::mt19937 rng(5);
-  std::normal_distribution<double> g(0.0, 1.0);
-  double ar = 0.0;
-  const double phi = 0.95;
-  for (double& theta : coloured.theta) {
-    ar = phi * ar + std::sqrt(1 - phi * phi) * plant.noise * g(rng);
-    theta += ar;
-  }
+  const Stop coloured = coloured_stop(plant, 3.0, 21);
   BrakingLearner<double, 512> l;
   ASSERT_EQ(l.configure(nominal_params<double>(plant.share)), Status::Ok);
   const double observed_std = 5e-5;

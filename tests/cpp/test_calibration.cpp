@@ -162,14 +162,21 @@ TYPED_TEST(CalibrationTest, EllipseFitRecoversTheModelExactly) {
   EXPECT_NEAR(double(fit.calibration.phase), sensor.phase, tol);
 }
 
+//! A sensor without offsets, gain mismatch, skew or harmonic, with `noise` rms per channel.
+Sensor perfect_sensor(double noise) {
+  Sensor s;
+  s.offset_x = s.offset_y = s.phase = s.third = 0.0;
+  s.gain_ratio = 1.0;
+  s.noise = noise;
+  return s;
+}
+
 TYPED_TEST(CalibrationTest, AFullTurnCountsByItsReferenceAnglesNotTheirNoise) {
   // A perfect magnet turned once in 720 even steps, whose first and last readings are 0.2° off
   // towards each other (the sensor's noise): the reference angles cover the turn, the electrical
   // angle falls 0.4° short of it, more than the half step the coverage allows.
   using S = TypeParam;
-  Sensor perfect;
-  perfect.offset_x = perfect.offset_y = perfect.phase = perfect.third = perfect.noise = 0.0;
-  perfect.gain_ratio = 1.0;
+  const Sensor perfect = perfect_sensor(0.0);
   Turn<S> turn(perfect, 1.0, 720, 0.0, 5);
   const auto read = [&](std::size_t k, double theta) {
     perfect.field(theta, 0.0, 0.0, turn.bx[k], turn.by[k]);
@@ -186,10 +193,7 @@ TYPED_TEST(CalibrationTest, ATimeLinearTurnIsNotRefusedForItsEndsNoise) {
   // than the half step in about 1 fit in 10; the fitted advance does not. 0.99 of a turn is still
   // refused, by either check.
   using S = TypeParam;
-  Sensor perfect;
-  perfect.offset_x = perfect.offset_y = perfect.phase = perfect.third = 0.0;
-  perfect.gain_ratio = 1.0;
-  perfect.noise = 1e-3;
+  const Sensor perfect = perfect_sensor(1e-3);
   int refused_full = 0, accepted_short = 0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
     const Turn<S> full(perfect, 1.0, 2000, 0.3, seed);

@@ -443,6 +443,13 @@ class DriveAwareStop {
                     look_.configure(model_, look, h, h);
   }
 
+  //! The look-ahead's search outwards from the last crossing steps 1, 1, 2, 4 … samples: the
+  //! step after `taken` steps. A crossing that moved by two samples (the estimate's noise on a
+  //! slow creep) takes three evaluations, not four.
+  static constexpr int next_search_step(int step, int taken) noexcept {
+    return taken < 2 ? 1 : 2 * step;
+  }
+
   //! K_t·L/(R·J): kick() per ampere [rad/s/A].
   Scalar kick_per_ampere() const noexcept {
     const DriveModelParams<Scalar>& d = model_.params();
@@ -483,9 +490,7 @@ class DriveAwareStop {
       if (g >= Scalar(0)) {
         hi = guess;
         g_hi = g;
-        // steps 1, 1, 2, 4 …: a crossing that moved by two samples (the estimate's noise on a
-        // slow creep) takes three evaluations, not four
-        for (int step = 1, taken = 0; hi - step >= 1; step = ++taken < 2 ? 1 : 2 * step) {
+        for (int step = 1, taken = 0; hi - step >= 1; step = next_search_step(step, ++taken)) {
           const Scalar before = miss_at(hi - step);
           if (before < Scalar(0)) {
             lo = hi - step;
@@ -498,7 +503,7 @@ class DriveAwareStop {
       } else {
         lo = guess;
         g_lo = g;
-        for (int step = 1, taken = 0; lo + step < n; step = ++taken < 2 ? 1 : 2 * step) {
+        for (int step = 1, taken = 0; lo + step < n; step = next_search_step(step, ++taken)) {
           const Scalar later = miss_at(lo + step);
           if (later >= Scalar(0)) {
             hi = lo + step;
