@@ -410,6 +410,7 @@ def learner_counts(text: str) -> dict:
     """finish_stop() per stop from the learner image's L lines (instructions exact, as above)."""
     calib = {}
     rows = []
+    cutoff = []
     size = None
     for line in text.splitlines():
         f = line.split()
@@ -421,13 +422,22 @@ def learner_counts(text: str) -> dict:
             rows.append([int(v) for v in f[1:]])
         elif f[0] == "B":
             size = int(f[1])
+        elif f[0] == "C":
+            cutoff.append([int(v) for v in f[1:]])
     ratio = Fraction(2 ** ICOUNT_SHIFT * 25_000_000, 10 ** 9)
     overhead = round(Fraction(calib[0]) / ratio)
     n = [round(Fraction(r[4]) / ratio) - overhead for r in rows]
+    c = [round(Fraction(r[2]) / ratio) - overhead for r in cutoff]
     return {"instructions_worst": max(n), "instructions_typical": int(statistics.median(n)),
             "instructions_best": min(n), "calls": len(n), "stack_bytes_worst": max(r[5] for r in rows),
             "samples_max": max(r[1] for r in rows), "iterations_max": max(r[2] for r in rows),
-            "statuses": sorted({r[3] for r in rows}), "learner_object_bytes": size}
+            "statuses": sorted({r[3] for r in rows}), "learner_object_bytes": size,
+            "bridge_cutoff_update": {
+                "instructions_worst": max(c), "instructions_typical": int(statistics.median(c)),
+                "instructions_best": min(c), "calls": len(c),
+                "stack_bytes_worst": max(r[3] for r in cutoff),
+                "stops": len({r[0] for r in cutoff}),
+                "stops_detected": len({r[0] for r in cutoff if r[1] == 1})}}
 
 
 def tool_version(cmd: list[str]) -> str:
@@ -474,6 +484,12 @@ def markdown(results: dict) -> str:
                   f"{bl['stack_bytes_worst']} B; learner object {bl['learner_object_bytes']} B "
                   "(8 B per sample of Capacity + the beliefs). Heap symbols (nm) in every image: "
                   + ("none" if not any(results["heap_check"]["images"].values()) else "FOUND") + "."]
+        bc = bl["bridge_cutoff_update"]
+        lines += ["", f"`BridgeCutoff<float>::update` (`learner.cpp`, from 10 samples before the command of "
+                  f"the {bc['stops']} stops with an observed dead time, their synthetic current; cut "
+                  f"confirmed in {bc['stops_detected']}): worst {bc['instructions_worst']}, typical "
+                  f"{bc['instructions_typical']} instructions over {bc['calls']} calls, stack "
+                  f"{bc['stack_bytes_worst']} B."]
     agree = results["host_agreement"]
     lines += ["", f"Host (x86-64 float) vs target: {agree['lines_compared']} output lines, "
               f"{agree['lines_bit_identical']} bit-identical, {agree['discrete_mismatches']} discrete mismatches; "

@@ -2,10 +2,16 @@
 // learner's own lagged-brake model with a per-stop scatter of a, τ_d and τ_b, 0.05° angle noise
 // and 12-bit quantization, 1 kHz), 30–400 °/s in both directions, one glitch stop and stops with
 // an observed dead time; each finish_stop() measured like the benchmark's calls (instructions,
-// painted stack). The image links the learner alone, so that its text and bss are the learner's.
+// painted stack). The image links the learner and the cut-off detector alone, so that its text
+// and bss are theirs.
+// Beside each stop with an observed dead time, the bridge's cut-off detector (BridgeCutoff<float>,
+// which a drive runs on every sample after a command) on that stop's synthetic motor current:
+// 0.1 A driven until the cut at t_c + τ_d, then its L/R decay, 5 mA noise of its own stream,
+// 12-bit quantization; each update() measured.
 //
 // Output lines:
 //   L stop samples iterations status ticks stack_bytes   one finish_stop()
+//   C stop detected ticks stack_bytes                    one BridgeCutoff::update()
 //   K instructions ticks                                 counter calibration block
 //   B bss_bytes_of_the_learner                           sizeof the learner object
 #include <cmath>
@@ -13,6 +19,7 @@
 
 #include "firmware.hpp"
 #include "predstop/adaptation.hpp"
+#include "predstop/bridge_cutoff.hpp"
 
 namespace {
 
@@ -41,11 +48,37 @@ struct Lcg {  // deterministic noise without libc's rand
   }
 };
 Lcg g_rng;
+Lcg g_current_noise{777u};  // the cut-off's current: its own stream, the stops' draws unchanged
+predstop::BridgeCutoff<float> g_cutoff;
 
 // The measured region is exactly bl + finish_stop + return.
 __attribute__((noinline)) predstop::Status call_finish_stop(Learner& l, float rest) {
   return l.finish_stop(rest);
 }
+__attribute__((noinline)) void call_cutoff_update(predstop::BridgeCutoff<float>& c, float t,
+                                                   float current) {
+  c.update(predstop::Time<float>(t), current);
+}
+
+// The cut-off detector over the stop's current, from 10 samples before the command until it is
+// confirmed or 40 samples after the cut (the engine's call order: every sample after the command).
+void measure_cutoff(float t0, float td, std::uint32_t id) {
+  g_cutoff.arm(predstop::Time<float>(t0));
+  const float cut = t0 + td;
+  const float q = 5.0f / 4096.0f;  // ±2.5 A, 12 bit
+  const int last = static_cast<int>(cut * 1000.0f) + 40;
+  for (int k = -10; k <= last && !g_cutoff.detected(); ++k) {
+    const float t = 1e-3f * static_cast<float>(k);
+    const float i = t < cut ? 0.1f : 0.1f * std::exp(-(t - cut) / 2.5e-4f);
+    const float measured = std::round((i + 5e-4f + 5e-3f * g_current_noise.normal()) / q) * q;
+    begin_measure();
+    call_cutoff_update(g_cutoff, t, measured);
+    const std::uint32_t ticks = measured_ticks();
+    const std::uint32_t stack = measured_stack();
+    Line().tag('C').u(id).u(g_cutoff.detected() ? 1u : 0u).u(ticks).u(stack).send();
+  }
+}
+
 __attribute__((noinline)) bool configure_learner() {
   predstop::BrakingLearnerParams<float> p;
   p.prior = predstop::BrakingModel<float>{44.0f, 0.02f, 0.005f};
@@ -78,7 +111,10 @@ void feed(const StopCase& c, std::uint32_t id) {
   const float t0 = 0.37e-3f;  // the command between two samples
   const float angle0 = 1.0f;
   (void)g_learner.begin_stop(predstop::Time<float>(t0), angle0, c.speed);
-  if (c.observe) (void)g_learner.observe_dead_time(td, 1e-4f);
+  if (c.observe) {
+    (void)g_learner.observe_dead_time(td, 1e-4f);
+    measure_cutoff(t0, td, id);
+  }
   const float lsb = 6.2831853f / 4096.0f;
   const int n = static_cast<int>((td + us) * 1000.0f) + 40;
   float rest = angle0;
@@ -105,7 +141,8 @@ void feed(const StopCase& c, std::uint32_t id) {
 int main() {
   predstop_fw::start_counter();
   calibrate_counter();
-  if (!configure_learner()) {
+  if (!configure_learner() || g_cutoff.configure(predstop::BridgeCutoffParams<float>{}) !=
+                                   predstop::Status::Ok) {
     predstop_fw::write("configure failed\n");
     return 1;
   }
