@@ -545,9 +545,12 @@ CHAIN_BOUNDS = [
     # ≈ 0.4 KB / 0.5 KB, the creep plan's speed-loop windup (speed_loop_windup.hpp, its Taylor
     # series at configure and Φᴺ by squaring, in a noinline helper) ≈ 1.3 KB / 0.9 KB, the creep's
     # drop from the window's table (held(), no look-ahead through the horizon) and the table
-    # look-ahead's first guess from g₀ on a cold start, the windup's cached Φᴺ ≈ +0.6 KB / +0.6 KB
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 51700),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 31500),
+    # look-ahead's first guess from g₀ on a cold start, the windup's cached Φᴺ ≈ +0.6 KB / +0.6 KB;
+    # then one out-of-line copy each of the code that every call site had inlined (SplitTime's
+    # carry across a second, the stop's fault, schedule and braking reach, the drive model's
+    # update, the stepped dead time): 51,608 → 43,824 B / 31,436 → 23,644 B
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 44200),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 23900),
 ]
 
 
@@ -718,11 +721,11 @@ def main() -> int:
                     "met": newton_stack <= STACK_TARGET, "ci_bound": 420})
     targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
                     "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
-                    "ci_bound": 15872})  # 14336 before the creep approach (≈ +1.7 KB)
+                    "ci_bound": 12600})  # 15,244 B before SplitTime's carry and the faults went out of line
     core_text = image["classes_text_union"]
     targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
                     "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET,
-                    "ci_bound": 14848})  # 13312 before the creep approach
+                    "ci_bound": 11700})  # 14,376 B before the same
     targets.append({"name": "braking_learner.finish_stop worst (once per stop) <= 1,000,000 instructions",
                     "measured": learner["instructions_worst"], "bound": LEARNER_INSTRUCTIONS_BOUND,
                     "met": learner["instructions_worst"] <= LEARNER_INSTRUCTIONS_BOUND})

@@ -96,6 +96,7 @@ class CreepApproach {
     direction_ = dir;
     start_ = after<Scalar>(t, due > Scalar(0) ? due : Scalar(0));
     start_speed_ = std::abs(reference);
+    hold_start_ = after<Scalar>(start_, std::abs(start_speed_ - speed_) / rate_);
     return true;
   }
 
@@ -142,9 +143,7 @@ class CreepApproach {
     return started_ && elapsed<Scalar>(fire, hold_start()) >= Scalar(0.5) * settle_time_;
   }
   //! t_hold = t* + ||r₀| − ω_c|/a_c, the instant the reference reaches ω_c [s]; after started().
-  Time<Scalar> hold_start() const noexcept {
-    return after<Scalar>(start_, std::abs(start_speed_ - speed_) / rate_);
-  }
+  Time<Scalar> hold_start() const noexcept { return hold_start_; }
   //! t*, the drop's start [s]; after started().
   Time<Scalar> start_time() const noexcept { return start_; }
 
@@ -158,6 +157,7 @@ class CreepApproach {
   Scalar direction_{0};      // ±1 of the move
   Time<Scalar> start_{};     // t* [s]
   Scalar start_speed_{0};    // |r₀| [rad/s]
+  Time<Scalar> hold_start_{};  // t* + | |r₀| − ω_c |/a_c: the drop's end, kept by plan() [s]
 };
 
 }  // namespace predstop

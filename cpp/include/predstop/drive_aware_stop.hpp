@@ -105,6 +105,8 @@ class DriveAwareStop {
     const Status s = detail::adopt_params(params, params_, configured_);
     if (configured_) {
       model_.configure(drive_model_of(params_));
+      const DriveModelParams<Scalar>& d = model_.params();
+      kick_per_ampere_ = d.torque_constant * d.inductance / (d.resistance * d.inertia);
       PredictiveStopParams<Scalar> brake = params_.stop;  // the part after the actuation
       brake.dead_time = Scalar(0);
       brake.fire_time_filter = Scalar(0);
@@ -163,15 +165,12 @@ class DriveAwareStop {
   //! motor current decays with L/R (an impulse K_t·i·L/R), then brake lag and braking distance,
   //! less the spring-back at rest (PredictiveStop::reach).
   Scalar rest_angle(const DriveState<Scalar>& a) const noexcept {
-    return a.angle + brake_.reach(a.speed + kick(a), Scalar(0));
+    return a.angle + braking_reach(a.speed + kick(a));
   }
 
   //! Speed the motor current's decay adds after the bridge is switched off at state `a`,
   //! K_t·i·L/(R·J) (signed) [rad/s].
-  Scalar kick(const DriveState<Scalar>& a) const noexcept {
-    const DriveModelParams<Scalar>& d = model_.params();
-    return d.torque_constant * a.current * d.inductance / (d.resistance * d.inertia);
-  }
+  Scalar kick(const DriveState<Scalar>& a) const noexcept { return kick_per_ampere_ * a.current; }
 
   //! One sample: the shaft estimate and the drive's signals. noexcept, allocation-free. With a
   //! creep approach (creep_speed > 0) a driving sample commands the creep's SpeedReference once
@@ -360,8 +359,10 @@ class DriveAwareStop {
     return windup > Scalar(0) ? windup : Scalar(0);
   }
 
-  //! `s` carried over `samples` whole samples of the drive's loop (`held`: DriveModel's).
-  void drive_through(DriveState<Scalar>& s, int samples, bool held) const noexcept {
+  //! `s` carried over `samples` whole samples of the drive's loop (`held`: DriveModel's). Out of
+  //! line: outside the tables' regime only, once per sample.
+  __attribute__((noinline)) void drive_through(DriveState<Scalar>& s, int samples,
+                                               bool held) const noexcept {
     for (int j = 0; j < samples; ++j) model_.propagate_sample(s, model_.drive_update(s, held));
   }
 
@@ -436,7 +437,7 @@ class DriveAwareStop {
     Eigen::Matrix<Scalar, 4, 4> all = Eigen::Matrix<Scalar, 4, 4>::Identity();
     Eigen::Matrix<Scalar, 3, 4> look = Eigen::Matrix<Scalar, 3, 4>::Zero();
     look(0, 0) = look(1, 1) = look(2, 1) = Scalar(1);
-    look(2, 2) = kick_per_ampere();
+    look(2, 2) = kick_per_ampere_;
     const int h = horizon_samples_;
     tables_ready_ = whole_samples_ <= kMaxDeadTimeSamples && h <= kMaxLookAheadSamples &&
                     window_.configure(model_, all, whole_samples_, whole_samples_ + h + 1) &&
@@ -450,10 +451,10 @@ class DriveAwareStop {
     return taken < 2 ? 1 : 2 * step;
   }
 
-  //! K_t·L/(R·J): kick() per ampere [rad/s/A].
-  Scalar kick_per_ampere() const noexcept {
-    const DriveModelParams<Scalar>& d = model_.params();
-    return d.torque_constant * d.inductance / (d.resistance * d.inertia);
+  //! The travel from the actuation at speed w (the current's kick included) to rest [rad]:
+  //! brake_.reach(w, 0), one copy for every rest angle of a sample.
+  __attribute__((noinline)) Scalar braking_reach(Scalar w) const noexcept {
+    return brake_.reach(w, Scalar(0));
   }
 
   //! look_ahead() from the table: with g_k = dir·(θ_k + reach(ω_k + kick_k) − θ_ref) of the
@@ -467,8 +468,7 @@ class DriveAwareStop {
     const int n = horizon_samples_;
     const detail::DriveResponseInput<Scalar> in = look_.input(from, dir);
     auto miss_at = [&](int k) noexcept {
-      return dir * (look_.value(k, 0, in) + brake_.reach(look_.value(k, 2, in), Scalar(0)) -
-                    target);
+      return dir * (look_.value(k, 0, in) + braking_reach(look_.value(k, 2, in)) - target);
     };
     auto moving_at = [&](int k) noexcept { return dir * look_.value(k, 1, in) > Scalar(0); };
     const Scalar td = params_.stop.dead_time;
@@ -540,12 +540,8 @@ class DriveAwareStop {
     }
     if (lo >= 1 && !moving_at(lo)) return kFallBack;
     hint_ = hi;
-    // linear between the actuation instants of the two samples, as look_ahead()
     const Scalar previous = lo == 0 ? ts + td : from_time + static_cast<Scalar>(lo) * ts;
-    const Scalar actuation = from_time + static_cast<Scalar>(hi) * ts;
-    const Scalar span = g_hi - g_lo;
-    const Scalar frac = span > Scalar(0) ? -g_lo / span : Scalar(1);
-    fire = after<Scalar>(t, previous + frac * (actuation - previous) - td);
+    fire = crossing_instant(t, previous, from_time + static_cast<Scalar>(hi) * ts, g_lo, g_hi);
     return kWithin;
   }
 
@@ -590,29 +586,36 @@ class DriveAwareStop {
   bool look_ahead(DriveState<Scalar> s, Scalar v, Scalar miss_next, Time<Scalar> t, Scalar ts,
                   Scalar dir, Scalar target, int samples, Time<Scalar>& fire) const noexcept {
     const Scalar td = params_.stop.dead_time;
-    // actuation instant of firing at the next sample
-    Time<Scalar> t_prev = after<Scalar>(after<Scalar>(t, ts), td);
+    const Scalar from_time = static_cast<Scalar>(whole_samples_ + 1) * ts;  // `s` after t
+    Scalar previous = ts + td;  // actuation of firing at the next sample, after t [s]
     Scalar g_prev = miss_next;
-    Time<Scalar> t_a = after<Scalar>(t, static_cast<Scalar>(whole_samples_ + 1) * ts);
-    for (int k = 0; k < samples; ++k) {
+    for (int k = 1; k <= samples; ++k) {
       model_.propagate_sample(s, v);
-      t_a = after<Scalar>(t_a, ts);
+      const Scalar actuation = from_time + static_cast<Scalar>(k) * ts;
       const Scalar g = dir * (rest_angle(s) - target);
       if (g >= Scalar(0)) {
-        const Scalar span = g - g_prev;
-        const Scalar frac = span > Scalar(0) ? -g_prev / span : Scalar(1);
-        fire = after<Scalar>(after<Scalar>(t_prev, frac * elapsed<Scalar>(t_a, t_prev)), -td);
+        fire = crossing_instant(t, previous, actuation, g_prev, g);
         return true;
       }
       if (dir * s.speed <= Scalar(0)) break;  // the model stops before the target
-      t_prev = t_a;
+      previous = actuation;
       g_prev = g;
       v = model_.drive_update(s);
     }
     const Scalar w = std::abs(s.speed);
     const Scalar ahead = w > Scalar(0) ? -g_prev / w : Scalar(0);
-    fire = after<Scalar>(after<Scalar>(t_prev, ahead), -td);
+    fire = after<Scalar>(t, previous + ahead - td);
     return false;
+  }
+
+  //! The command instant (eq. 16: t_a − τ_d) of the crossing g = 0 between the actuation
+  //! instants `previous` and `actuation` after t [s], where g is g_prev < 0 and g >= 0: linear
+  //! in between. Both look-aheads, the table's and the stepped one.
+  Time<Scalar> crossing_instant(Time<Scalar> t, Scalar previous, Scalar actuation, Scalar g_prev,
+                                Scalar g) const noexcept {
+    const Scalar span = g - g_prev;
+    const Scalar frac = span > Scalar(0) ? -g_prev / span : Scalar(1);
+    return after<Scalar>(t, previous + frac * (actuation - previous) - params_.stop.dead_time);
   }
 
   DriveAwareStopParams<Scalar> params_{};
@@ -626,6 +629,7 @@ class DriveAwareStop {
   Scalar dead_time_phase_{0};      // τ_d − ⌊τ_d/Ts⌋·Ts [s]
   int horizon_samples_{0};
   Scalar fire_weight_{1};          // Ts/(T_f + Ts), weight of the command-instant average
+  Scalar kick_per_ampere_{0};      // K_t·L/(R·J): kick() per ampere [rad/s/A]
   Scalar onset_speed_{std::numeric_limits<Scalar>::quiet_NaN()};  // see onset_speed()
   Scalar onset_kick_{std::numeric_limits<Scalar>::quiet_NaN()};   // see onset_kick()
   int root_iterations_{0};   // see root_iterations()

@@ -122,7 +122,9 @@ class DriveModel {
   //! returns the voltage held until the next sample. `held`: the drive repeats the reference it
   //! was given last, with that step's feed-forward (a stop command's dead time: the power stage
   //! keeps executing the last speed reference, sim::SpeedDrive), so the reference does not move.
-  Scalar drive_update(DriveState<Scalar>& s, bool held = false) const noexcept {
+  //! Out of line: one copy for the stop's two updates a sample, its stepped paths and a speed PI.
+  __attribute__((noinline)) Scalar drive_update(DriveState<Scalar>& s,
+                                                bool held = false) const noexcept {
     const DriveModelParams<Scalar>& p = params_;
     const Scalar step = p.start_acceleration * p.sample_period;
     const Scalar gap = p.cruise_speed - s.reference;

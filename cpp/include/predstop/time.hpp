@@ -91,13 +91,20 @@ class SplitTime {
   //! saturates there (a prediction "later than any clock" stays finite, as in double); a NaN or
   //! ±Inf delay gives a non-finite instant.
   constexpr SplitTime plus(Scalar delay) const noexcept {
-    SplitTime t;
     const Scalar sum = part_ + delay;
     if (sum >= Scalar(0) && sum < Scalar(1)) {  // within the second (a NaN or Inf fails both)
+      SplitTime t;
       t.whole_ = whole_;
       t.part_ = sum;
       return t;
     }
+    return carried(sum);
+  }
+
+ private:
+  //! plus() across a whole second (or not finite): one copy, out of the callers' code.
+  __attribute__((noinline)) constexpr SplitTime carried(Scalar sum) const noexcept {
+    SplitTime t;
     if (!std::isfinite(part_) || !std::isfinite(sum)) {
       t.non_finite(std::isfinite(part_) ? sum : part_);
       return t;
@@ -123,6 +130,7 @@ class SplitTime {
     return t;
   }
 
+ public:
   friend constexpr bool operator<(const SplitTime& a, const SplitTime& b) noexcept {
     if (std::isnan(a.part_) || std::isnan(b.part_)) return false;
     return a.whole_ != b.whole_ ? a.whole_ < b.whole_ : a.part_ < b.part_;

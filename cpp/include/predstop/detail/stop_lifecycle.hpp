@@ -50,8 +50,9 @@ struct StopLifecycle {
     return true;
   }
 
-  //! Latch the fault state and command an immediate brake.
-  Command<Scalar> enter_fault(Status reason) noexcept {
+  //! Latch the fault state and command an immediate brake. Out of line, as numeric_fault():
+  //! a fault path is taken once, and inlined at each of its call sites it was code on every one.
+  __attribute__((noinline)) Command<Scalar> enter_fault(Status reason) noexcept {
     if (phase != StopPhase::Fault) {
       phase = StopPhase::Fault;
       fault_reason = reason;
@@ -61,8 +62,9 @@ struct StopLifecycle {
   }
 
   //! Schedule the brake command at `when` (>= now). The controller reports the prediction.
-  Command<Scalar> schedule(Time<Scalar> now, Time<Scalar> when, Scalar stop_angle,
-                           Scalar overshoot) noexcept {
+  //! Out of line: once per move, from several call sites.
+  __attribute__((noinline)) Command<Scalar> schedule(Time<Scalar> now, Time<Scalar> when,
+                                                     Scalar stop_angle, Scalar overshoot) noexcept {
     fire_time = when > now ? when : now;
     predicted_stop_angle = stop_angle;
     predicted_overshoot = overshoot;
@@ -81,7 +83,7 @@ struct StopLifecycle {
 
   //! Latch the fault for a prediction that is not finite; the brake command reports the last
   //! finite sample's angle as the rest angle (no prediction is possible) and no overshoot.
-  Command<Scalar> numeric_fault() noexcept {
+  __attribute__((noinline)) Command<Scalar> numeric_fault() noexcept {
     if (!is_finite(predicted_stop_angle) || !is_finite(predicted_overshoot)) {
       predicted_stop_angle = last_angle;
       predicted_overshoot = Scalar(0);
