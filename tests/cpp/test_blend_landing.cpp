@@ -276,6 +276,33 @@ TYPED_TEST(BlendLandingTest, PastTheTargetTheMotorBrakesAtItsLimit) {
               0.1, 1e-6);
 }
 
+// At 250 Hz a shaft read 0.06° past the target at 13 °/s comes to rest within the sample under
+// the motor's limit (a_max·Ts = 0.98 rad/s > 0.23 rad/s). The torque is held for the whole
+// sample, so the limit's 0.1 N·m, five times the brake's hold, turned the shaft back once at rest:
+// on `paper` at 250 Hz with the trim engaged such a sample (the estimate's noise near rest) took
+// a landing 0.03° short to 0.32° short. The motor may add the larger of the brake's own torque
+// (0.02 N·m) and what stops the shaft by the next sample with the brake (J·v/Ts − T_b − T_c =
+// 0.006 N·m here; at 2 rad/s 0.23 N·m, so the limit stays).
+TYPED_TEST(BlendLandingTest, NearRestPastTheTargetTheMotorDoesNotTurnTheShaftBack) {
+  using S = TypeParam;
+  for (const double d : {1.0, -1.0}) {
+    BlendLandingParams<S> p = nominal_params<S>(d * 1.0);
+    p.sample_period = S(4e-3);
+    BlendLanding<S> landing;
+    ASSERT_EQ(landing.configure(p), Status::Ok);
+    landing.start(S(0), S(d));
+    const double past = d * (1.0 + 0.06 * kDegree);
+    const auto cmd = landing.step(Estimate<S>{S(0.1), S(past), S(d * 0.2265), S(0)});
+    ASSERT_EQ(cmd.kind, CommandKind::TorqueReference);
+    // against the motion, at most the brake's torque (fully on 0.1 s after the actuation)
+    EXPECT_NEAR(d * double(cmd.torque_reference), -0.02, 1e-6) << "direction " << d;
+    // Far from rest the limit stays: 2 rad/s is not shed within the sample.
+    landing.start(S(0), S(d));
+    const auto fast = landing.step(Estimate<S>{S(0.1), S(past), S(d * 2.0), S(0)});
+    EXPECT_NEAR(d * double(fast.torque_reference), -0.1, 1e-6) << "direction " << d;
+  }
+}
+
 TYPED_TEST(BlendLandingTest, TheModelsBrakeRisesWithItsLagFromTheActuation) {
   using S = TypeParam;
   BlendLanding<S> landing;

@@ -18,7 +18,11 @@
 //! the guidance corrects the rest: a shaft faster than planned for its distance raises a_req,
 //! a slower one lowers it. Within ±final_band of the target the last a_req is held (a constant
 //! deceleration lands where it was planned; v²/e is noise there); further past it the motor
-//! brakes at its limit. Without d̂ the guidance alone cannot push harder than the model's brake, so a brake
+//! brakes at its limit. The torque is held over a sample, so against the motion the motor adds
+//! at most what stops the shaft by the next sample with the brake, J·v/Ts − T_b(t) − T_c, or the
+//! brake's own torque T_b(t), under which the brake holds a shaft at rest (the limit, held on,
+//! turned the shaft back: at 250 Hz a landing read 0.05° past, 0.03° short in truth, came to
+//! rest 0.32° short). Without d̂ the guidance alone cannot push harder than the model's brake, so a brake
 //! far stronger than the model still stops short.
 //! Below v_taper the trim fades out, so that at rest the motor never outweighs the brake's hold.
 //! At rest (v <= rest_speed) the bridge turns off and the brake holds the shaft (Hold).
@@ -223,6 +227,14 @@ class BlendLanding {
       required_deceleration_ = a < a_max ? a : a_max;
     }  // within ±final_band of the target the last a_req holds (v²/e is noise there)
     Scalar t = d * (resist - J * (required_deceleration_ - trim_)) * taper;
+    // The torque is held over the sample. Against the motion the motor adds at most what, with
+    // the brake, brings the shaft to rest by the next sample (J·v/Ts − T_b(t) − T_c), or the
+    // brake's own torque T_b(t), which cannot turn a shaft at rest back: beyond both, a shaft
+    // at rest within the sample is turned back for the rest of it.
+    const Scalar brake_now = brake_torque_at(est.time);
+    const Scalar stopping = J * v / params_.sample_period - brake_now - params_.coulomb_torque;
+    const Scalar most = stopping > brake_now ? stopping : brake_now;
+    if (d * t < -most) t = -d * most;
     const Scalar lim = params_.torque_limit;
     t = t > lim ? lim : (t < -lim ? -lim : t);
     if (!is_finite(t)) {
