@@ -180,6 +180,8 @@ class Status:
       INVALID_CURRENT_OFFSET_MEMORY
     
       INVALID_CUTOFF_GATE
+    
+      INVALID_CURRENT_SPIKE_GATE
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -206,6 +208,7 @@ class Status:
     INVALID_CRUISE_SPEED: typing.ClassVar[Status]
     INVALID_CURRENT_CORRECTION: typing.ClassVar[Status]
     INVALID_CURRENT_OFFSET_MEMORY: typing.ClassVar[Status]
+    INVALID_CURRENT_SPIKE_GATE: typing.ClassVar[Status]
     INVALID_CUTOFF_GATE: typing.ClassVar[Status]
     INVALID_DEADBAND: typing.ClassVar[Status]
     INVALID_DEAD_TIME: typing.ClassVar[Status]

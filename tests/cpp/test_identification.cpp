@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -516,6 +517,15 @@ TEST(DriveIdentifier, ValidationNamesTheField) {
   p = {};
   p.forgetting = 2;
   EXPECT_EQ(id.configure(p), Status::InvalidForgetting);
+  // The two gates each by their own name (the spike gate was refused as the outlier gate, whose
+  // message names max_consecutive_outliers, a setting the identifier does not have).
+  p = {};
+  p.outlier_gate = -1;
+  EXPECT_EQ(id.configure(p), Status::InvalidOutlierGate);
+  p = {};
+  p.current_spike_gate = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(id.configure(p), Status::InvalidCurrentSpikeGate);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidCurrentSpikeGate), "current_spike_gate");
   DriveSample<double> s;
   s.estimate.speed = 1;
   EXPECT_EQ(id.update(s), Status::NotConfigured);

@@ -245,9 +245,8 @@ inline Status validate(const DriveIdentifierParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.current_filter_time)) return Status::InvalidFilterTime;
   if (!detail::finite_positive(p.sample_period)) return Status::InvalidSamplePeriod;
   if (!detail::finite_non_negative(p.min_speed)) return Status::InvalidRestSpeed;
-  if (!detail::finite_non_negative(p.outlier_gate) ||
-      !detail::finite_non_negative(p.current_spike_gate))
-    return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.outlier_gate)) return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.current_spike_gate)) return Status::InvalidCurrentSpikeGate;
   return Status::Ok;
 }
 

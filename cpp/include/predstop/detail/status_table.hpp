@@ -186,5 +186,7 @@
     "memory_samples/settle_samples/max_offset: must be in [1, 1e6] / [0, 1000] / finite and > 0") \
   X(InvalidCutoffGate, invalid_cutoff_gate, "on_sigmas",                                          \
     "on_sigmas/decay_sigmas/on_samples/confirm_samples: must be > 3 / in [2, on_sigmas) / in [1, 1000] / in [1, 1000]") \
+  X(InvalidCurrentSpikeGate, invalid_current_spike_gate, "current_spike_gate",                    \
+    "current_spike_gate: must be finite and >= 0 (0 = off) [A]")                                   \
   /* new rows go above this line */
 // clang-format on
