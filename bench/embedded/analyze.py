@@ -548,9 +548,10 @@ CHAIN_BOUNDS = [
     # look-ahead's first guess from g₀ on a cold start, the windup's cached Φᴺ ≈ +0.6 KB / +0.6 KB;
     # then one out-of-line copy each of the code that every call site had inlined (SplitTime's
     # carry across a second, the stop's fault, schedule and braking reach, the drive model's
-    # update, the stepped dead time): 51,608 → 43,824 B / 31,436 → 23,644 B
-    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 44200),
-    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 23900),
+    # update, the stepped dead time) and one crossing instant for both look-aheads:
+    # 51,608 → 43,606 B / 31,436 → 23,314 B
+    ("default-chain code (its calls and configure, libm included) <= 16 KiB", "chain_text", 16384, 43800),
+    ("default-chain code of the per-sample calls alone (libm included) <= 16 KiB", "chain_sample_text", 16384, 23500),
 ]
 
 
@@ -721,11 +722,11 @@ def main() -> int:
                     "met": newton_stack <= STACK_TARGET, "ci_bound": 420})
     targets.append({"name": "image text (decoder + observer + predictive stop) <= 8 KiB",
                     "measured": image["text"], "bound": TEXT_TARGET, "met": image["text"] <= TEXT_TARGET,
-                    "ci_bound": 12600})  # 15,244 B before SplitTime's carry and the faults went out of line
+                    "ci_bound": 12400})  # 15,244 B before SplitTime's carry and the faults went out of line
     core_text = image["classes_text_union"]
     targets.append({"name": "code of the three classes (reachable from their calls) <= 8 KiB",
                     "measured": core_text, "bound": TEXT_TARGET, "met": core_text <= TEXT_TARGET,
-                    "ci_bound": 11700})  # 14,376 B before the same
+                    "ci_bound": 11550})  # 14,376 B before the same
     targets.append({"name": "braking_learner.finish_stop worst (once per stop) <= 1,000,000 instructions",
                     "measured": learner["instructions_worst"], "bound": LEARNER_INSTRUCTIONS_BOUND,
                     "met": learner["instructions_worst"] <= LEARNER_INSTRUCTIONS_BOUND})
