@@ -197,7 +197,8 @@ class BlendLanding {
     // (the rest travel of travel_during_brake_lag in kinematics.hpp, solved for a).
     const Scalar brake = params_.brake_torque;
     const Scalar resist = brake + params_.coulomb_torque;
-    const Scalar missing = Scalar(1) - brake_torque_at(est.time) / brake;  // r
+    const Scalar brake_now = brake_torque_at(est.time);                   // T_b(t), eq. 12
+    const Scalar missing = Scalar(1) - brake_now / brake;                  // r
     const Scalar carried = missing * params_.brake_lag * brake / J;         // a_l [rad/s]
     const Scalar ahead = e + carried * params_.brake_lag;  // the distance it has [rad]
     const Scalar reach = v + carried;                       // the speed it sheds [rad/s]
@@ -231,7 +232,6 @@ class BlendLanding {
     // the brake, brings the shaft to rest by the next sample (J·v/Ts − T_b(t) − T_c), or the
     // brake's own torque T_b(t), which cannot turn a shaft at rest back: beyond both, a shaft
     // at rest within the sample is turned back for the rest of it.
-    const Scalar brake_now = brake_torque_at(est.time);
     const Scalar stopping = J * v / params_.sample_period - brake_now - params_.coulomb_torque;
     const Scalar most = stopping > brake_now ? stopping : brake_now;
     if (d * t < -most) t = -d * most;
