@@ -9,11 +9,13 @@
             clock starts), and the engine time is the largest worker's sum — the wall time of the
             engine part with the work split as evenly as the pipeline splits it.
 
-The ratio pipeline ÷ engine is what is not the simulation. Writes bench/sweep_throughput.json
-and the "Sweep throughput" section of bench/RESULTS.md (between its markers; bench/run.py keeps
-it when it regenerates the file).
+The ratio pipeline ÷ engine is what is not the simulation. The two are timed in alternation,
+`--repeats` pairs (pipeline, engine, pipeline, engine, …), and the ratio is each pair's, so a
+shared machine's load moves both sides of a ratio alike; the record gives the median pair and
+the range over the pairs. Writes bench/sweep_throughput.json and the "Sweep throughput" section
+of bench/RESULTS.md (between its markers; bench/run.py keeps it when it regenerates the file).
 
-    .venv/bin/python bench/sweep_throughput.py [--runs 10000] [--jobs 2] [--scenario paper]
+    .venv/bin/python bench/sweep_throughput.py [--runs 10000] [--jobs 2] [--scenario paper] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -87,11 +89,15 @@ def pipeline_time(name: str, runs: int, jobs: int) -> tuple[float, float, str]:
     if rows != runs:
         raise SystemExit(f"sweep wrote {rows} rows, expected {runs}")
     summary = json.loads(done.stdout)["summary"][0]
-    return elapsed, cpu, f"p99 |final error| {summary['abs_final_error_deg_p99']:.3f} deg over {summary['stopped']} stopped"
+    statuses = ", ".join(f"{n} {status}" for status, n in sorted(summary["statuses"].items()))
+    return elapsed, cpu, (f"p99 |final error| {summary['abs_final_error_deg_p99']:.3f} deg over "
+                          f"{summary['stopped']} stopped; statuses of the {runs} runs: {statuses}")
 
 
 def render(r: dict) -> str:
     p = r["pipeline_s"]
+    pairs = r["pairs"]
+    lo, hi = min(x["ratio"] for x in pairs), max(x["ratio"] for x in pairs)
     return "\n".join([
         BEGIN,
         "## Sweep throughput (whole pipeline vs the engine alone)",
@@ -104,9 +110,15 @@ def render(r: dict) -> str:
         f"| {r['runs']} | {r['jobs']} | wall | {p:.1f} | {r['engine_s']:.1f} | {r['ratio']:.3f} |",
         f"| | | CPU | {r['pipeline_cpu_s']:.1f} | {r['engine_cpu_s']:.1f} | {r['cpu_ratio']:.3f} |",
         "",
+        f"The median of {len(pairs)} pairs timed in alternation (pipeline, then engine); the wall ratio "
+        f"ranged {lo:.3f}–{hi:.3f} over the pairs, the pipeline {min(x['pipeline_s'] for x in pairs):.1f}–"
+        f"{max(x['pipeline_s'] for x in pairs):.1f} s, the engine {min(x['engine_s'] for x in pairs):.1f}–"
+        f"{max(x['engine_s'] for x in pairs):.1f} s.",
+        "",
         f"Wall: {r['runs'] / p:.0f} runs/s; the target (10⁴ runs ≤ 30 s on 2 cores, i.e. "
         f"{r['target_s']:.0f} s for {r['runs']} runs) is {'met' if r['target_met'] else 'NOT met'} on this "
-        f"shared machine. CPU time spread over {r['jobs']} cores of their own: "
+        f"shared machine (the slowest pipeline: {'met' if r['target_met_every_pair'] else 'NOT met'}). "
+        f"CPU time spread over {r['jobs']} cores of their own: "
         f"{r['projected_1e4_idle_s']:.0f} s for 10⁴ runs "
         f"({'met' if r['projected_target_met'] else 'NOT met'}).",
         "",
@@ -124,24 +136,35 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=10_000)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scenario", default="paper")
+    ap.add_argument("--repeats", type=int, default=3,
+                    help="pairs (pipeline, engine) timed in alternation; the median pair is reported")
     args = ap.parse_args()
+    if args.repeats < 1:
+        raise SystemExit("--repeats: must be >= 1")
     import plant_vs_scipy
 
     load = " ".join(f"{x:.1f}" for x in os.getloadavg())
-    pipeline, pipeline_cpu, check = pipeline_time(args.scenario, args.runs, args.jobs)
-    engine, engine_cpu = engine_time(args.scenario, args.runs, args.jobs)
+    pairs = []
+    for _ in range(args.repeats):
+        pipeline, pipeline_cpu, check = pipeline_time(args.scenario, args.runs, args.jobs)
+        engine, engine_cpu = engine_time(args.scenario, args.runs, args.jobs)
+        pairs.append({"pipeline_s": pipeline, "engine_s": engine, "ratio": pipeline / engine,
+                      "pipeline_cpu_s": pipeline_cpu, "engine_cpu_s": engine_cpu,
+                      "cpu_ratio": pipeline_cpu / engine_cpu})
+    median = sorted(pairs, key=lambda x: x["ratio"])[(len(pairs) - 1) // 2]
     result = {
-        "command": f"python bench/sweep_throughput.py --runs {args.runs} --jobs {args.jobs} --scenario {args.scenario}",
+        "command": (f"python bench/sweep_throughput.py --runs {args.runs} --jobs {args.jobs} "
+                    f"--scenario {args.scenario} --repeats {args.repeats}"),
         "machine": f"{plant_vs_scipy.cpu_model()}, {os.cpu_count()} cores, predstop {__version__}",
         "load_average": load,
         "scenario": args.scenario, "runs": args.runs, "jobs": args.jobs,
-        "pipeline_s": pipeline, "engine_s": engine, "ratio": pipeline / engine,
-        "pipeline_cpu_s": pipeline_cpu, "engine_cpu_s": engine_cpu, "cpu_ratio": pipeline_cpu / engine_cpu,
+        **median, "pairs": pairs,
         # 10^4 runs on `jobs` cores of their own: the CPU time spread over them.
-        "projected_1e4_idle_s": pipeline_cpu / args.jobs * 10_000 / args.runs,
+        "projected_1e4_idle_s": median["pipeline_cpu_s"] / args.jobs * 10_000 / args.runs,
         "target_s": TARGET_S * args.runs / 10_000, "check": check,
     }
-    result["target_met"] = pipeline <= result["target_s"]
+    result["target_met"] = median["pipeline_s"] <= result["target_s"]
+    result["target_met_every_pair"] = max(x["pipeline_s"] for x in pairs) <= result["target_s"]
     result["projected_target_met"] = result["projected_1e4_idle_s"] <= TARGET_S
     (HERE / "sweep_throughput.json").write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
     write_section(BEGIN, END, render(result))
