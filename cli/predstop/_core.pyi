@@ -182,6 +182,8 @@ class Status:
       INVALID_CUTOFF_GATE
     
       INVALID_CURRENT_SPIKE_GATE
+    
+      INVALID_MAX_CONSECUTIVE_OUTLIERS
     """
     ALREADY_PASSED: typing.ClassVar[Status]
     BRAKE_FAULT: typing.ClassVar[Status]
@@ -232,6 +234,7 @@ class Status:
     INVALID_LANDING_NOISE: typing.ClassVar[Status]
     INVALID_LATENCY: typing.ClassVar[Status]
     INVALID_LOAD_TORQUE: typing.ClassVar[Status]
+    INVALID_MAX_CONSECUTIVE_OUTLIERS: typing.ClassVar[Status]
     INVALID_MEASUREMENT_NOISE: typing.ClassVar[Status]
     INVALID_MIN_SAMPLES: typing.ClassVar[Status]
     INVALID_MONITOR_HISTORY: typing.ClassVar[Status]

@@ -612,6 +612,19 @@ TEST(CurrentObserver, GainsPlaceTheErrorPolesAtTheBandwidth) {
             Status::InvalidBandwidth);
 }
 
+TEST(CurrentObserver, ValidationNamesTheOutlierSettings) {
+  CurrentObserver<double> o;
+  CurrentObserverParams<double> p;
+  p.outlier_gate = -1.0;
+  EXPECT_EQ(o.configure(p), Status::InvalidOutlierGate);
+  p = CurrentObserverParams<double>{};
+  p.max_consecutive_outliers = 0;
+  EXPECT_EQ(o.configure(p), Status::InvalidMaxConsecutiveOutliers);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidMaxConsecutiveOutliers),
+               "max_consecutive_outliers");
+  EXPECT_EQ(o.update(0.0, 0.0, 0.0), Status::Fault);  // a refused configuration leaves it unconfigured
+}
+
 // A frictionless current observer at bw = 30 rad/s (α_u = 0 with no current: the error dynamics
 // are linear) with the disturbance pole bw_d (0: the triple pole) and the gate g.
 CurrentObserverParams<double> frictionless_observer(double bw_d = 0.0, double gate = 0.0) {

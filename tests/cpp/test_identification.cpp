@@ -258,6 +258,11 @@ TEST(Rls, FreezeAndResetAndValidation) {
   EXPECT_EQ(rls.configure(bad), Status::InvalidMeasurementNoise);
   bad = p;
   bad.max_consecutive_outliers = 0;
+  EXPECT_EQ(rls.configure(bad), Status::InvalidMaxConsecutiveOutliers);
+  EXPECT_STREQ(predstop::status_field(Status::InvalidMaxConsecutiveOutliers),
+               "max_consecutive_outliers");
+  bad = p;
+  bad.outlier_gate = -1.0;
   EXPECT_EQ(rls.configure(bad), Status::InvalidOutlierGate);
   EXPECT_STREQ(predstop::status_field(Status::InvalidForgetting), "forgetting");
 }

@@ -385,7 +385,7 @@ TYPED_TEST(ObserverParamsTest, KalmanRejectsInvalidParameters) {
   check([](auto& p) { p.measurement_noise = -S(1); }, Status::InvalidMeasurementNoise);
   check([](auto& p) { p.latency = std::numeric_limits<S>::infinity(); }, Status::InvalidLatency);
   check([](auto& p) { p.outlier_gate = -S(1); }, Status::InvalidOutlierGate);
-  check([](auto& p) { p.max_consecutive_outliers = 0; }, Status::InvalidOutlierGate);
+  check([](auto& p) { p.max_consecutive_outliers = 0; }, Status::InvalidMaxConsecutiveOutliers);
   check([](auto& p) { p.initial_speed_std = S(0); }, Status::InvalidInitialUncertainty);
   EXPECT_STREQ(predstop::status_field(Status::InvalidProcessNoise), "process_noise");
 }
@@ -406,6 +406,7 @@ TYPED_TEST(ObserverParamsTest, TrackingRejectsInvalidParameters) {
         Status::InvalidAccelerationFilterTime);
   check([](auto& p) { p.outlier_gate = std::numeric_limits<S>::quiet_NaN(); },
         Status::InvalidOutlierGate);
+  check([](auto& p) { p.max_consecutive_outliers = 0; }, Status::InvalidMaxConsecutiveOutliers);
   EXPECT_STREQ(predstop::status_field(Status::InvalidBandwidth), "bandwidth");
 }
 

@@ -65,6 +65,14 @@ def test_configure_errors_name_the_field():
     t.bandwidth = 1e4
     with pytest.raises(ParameterError, match=r"^TrackingObserverParams\.bandwidth"):
         _core.TrackingObserver(t)
+    t = _core.TrackingObserverParams()
+    t.max_consecutive_outliers = 0  # its own field, not the outlier gate's
+    with pytest.raises(ParameterError, match=r"^TrackingObserverParams\.max_consecutive_outliers: must be >= 1"):
+        _core.TrackingObserver(t)
+    t = _core.TrackingObserverParams()
+    t.outlier_gate = -1.0
+    with pytest.raises(ParameterError, match=r"^TrackingObserverParams\.outlier_gate: must be finite and >= 0"):
+        _core.TrackingObserver(t)
     d = _core.MagnetDecoderParams()
     d.field_high = 0.5
     with pytest.raises(ParameterError, match=r"^MagnetDecoderParams\.field_low"):

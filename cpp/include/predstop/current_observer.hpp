@@ -150,8 +150,8 @@ inline Status validate(const CurrentObserverParams<Scalar>& p) noexcept {
     if (!detail::finite_positive(p.back_emf) || !is_finite(p.back_emf / p.resistance))
       return Status::InvalidBackEmf;
   }
-  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
-    return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.outlier_gate)) return Status::InvalidOutlierGate;
+  if (p.max_consecutive_outliers < 1) return Status::InvalidMaxConsecutiveOutliers;
   return Status::Ok;
 }
 

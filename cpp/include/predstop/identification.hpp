@@ -54,8 +54,8 @@ inline Status validate(const RlsParams<Scalar, N>& p) noexcept {
   if (!is_finite(Scalar(4) * p.max_covariance_trace / p.forgetting) ||
       p.forgetting * (p.noise_std * p.noise_std) < std::numeric_limits<Scalar>::min())
     return Status::InvalidForgetting;
-  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
-    return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.outlier_gate)) return Status::InvalidOutlierGate;
+  if (p.max_consecutive_outliers < 1) return Status::InvalidMaxConsecutiveOutliers;
   Scalar trace = 0;
   for (int i = 0; i < N; ++i) {
     if (!detail::finite_positive(p.prior_std(i))) return Status::InvalidCovarianceBound;

@@ -37,8 +37,8 @@ inline Status validate(const KalmanObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_positive(p.process_noise)) return Status::InvalidProcessNoise;
   if (!detail::finite_positive(p.measurement_noise)) return Status::InvalidMeasurementNoise;
   if (!detail::finite_non_negative(p.latency)) return Status::InvalidLatency;
-  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
-    return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.outlier_gate)) return Status::InvalidOutlierGate;
+  if (p.max_consecutive_outliers < 1) return Status::InvalidMaxConsecutiveOutliers;
   if (!detail::finite_positive(p.initial_speed_std) ||
       !detail::finite_positive(p.initial_acceleration_std) ||
       !is_finite(p.initial_speed_std * p.initial_speed_std) ||

@@ -42,8 +42,8 @@ inline Status validate(const TrackingObserverParams<Scalar>& p) noexcept {
   if (!detail::finite_non_negative(p.acceleration_filter_time) ||
       (p.acceleration_filter_time + p.sample_period) * p.bandwidth < Scalar(2))
     return Status::InvalidAccelerationFilterTime;
-  if (!detail::finite_non_negative(p.outlier_gate) || p.max_consecutive_outliers < 1)
-    return Status::InvalidOutlierGate;
+  if (!detail::finite_non_negative(p.outlier_gate)) return Status::InvalidOutlierGate;
+  if (p.max_consecutive_outliers < 1) return Status::InvalidMaxConsecutiveOutliers;
   return Status::Ok;
 }
 

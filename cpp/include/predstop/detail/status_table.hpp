@@ -71,7 +71,7 @@
     "acceleration_filter_time: must be finite with "                                               \
     "(acceleration_filter_time + sample_period)*bandwidth >= 2 [s]")                               \
   X(InvalidOutlierGate, invalid_outlier_gate, "outlier_gate",                                      \
-    "outlier_gate: must be finite and >= 0, max_consecutive_outliers >= 1")                        \
+    "outlier_gate: must be finite and >= 0 (0 = off)")                                            \
   X(InvalidProcessNoise, invalid_process_noise, "process_noise",                                   \
     "process_noise: jerk spectral density must be finite and > 0 [rad^2/s^5]")                     \
   X(InvalidMeasurementNoise, invalid_measurement_noise, "measurement_noise",                       \
@@ -188,5 +188,7 @@
     "on_sigmas/decay_sigmas/on_samples/confirm_samples: must be > 3 / in [2, on_sigmas) / in [1, 1000] / in [1, 1000]") \
   X(InvalidCurrentSpikeGate, invalid_current_spike_gate, "current_spike_gate",                    \
     "current_spike_gate: must be finite and >= 0 (0 = off) [A]")                                   \
+  X(InvalidMaxConsecutiveOutliers, invalid_max_consecutive_outliers, "max_consecutive_outliers",   \
+    "max_consecutive_outliers: must be >= 1 [samples]")                                           \
   /* new rows go above this line */
 // clang-format on
