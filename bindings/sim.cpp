@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -672,6 +673,21 @@ void bind_experiment(py::module_& m) {
   m.def("bridge_cutoff_params", &ps::bridge_cutoff_params, py::arg("config"),
         "the bridge cut-off detector's settings the engine's learner uses for `config` "
         "(L/R of the belief, the current sensor's noise and offset, Ts)");
+  m.def(
+      "blend_landing_settings",
+      [](const ps::ExperimentConfig& config) {
+        const ps::ExperimentConfig c = ps::prepared(config);
+        const CurrentObserverParams<double> observer = ps::landing_observer_params(c, c.predictive);
+        const BlendLandingParams<double> landing = ps::landing_with_estimate_noise(
+            ps::blend_landing_params(c, c.predictive, c.target_rad), observer,
+            c.current_observer.torque_constant, std::pow(ps::sample_angle_noise_rad(c.sensor), 2),
+            ps::current_sample_noise_a(c.current_sensor));
+        return py::make_tuple(landing, observer);
+      },
+      py::arg("config"),
+      "(BlendLandingParams, CurrentObserverParams): the blend landing and its own observer as the "
+      "engine configures them for the first move of `config` (the prior belief, aimed at the "
+      "target; the landing's σ of θ̂, ω̂ and d̂ from its observer under the sensors' noise)");
 }
 
 }  // namespace

@@ -115,3 +115,26 @@ def test_a_healthy_brake_passes_the_monitor_in_blend_mode():
         assert r.status == "stopped", (seed, r.status)
     weak = predstop.experiments.run(load_scenario("paper", ["brake.delivered_pct=30"], seed=2), mode="blend")
     assert weak.status == "brake_fault"
+
+
+def test_the_engines_blend_landing_settings_follow_the_belief_and_the_sensors():
+    # What bench/embedded/make_blend_inputs.py configures the target with: the landing on the
+    # first move's belief, its observer at most 0.5/Ts, and its σ of θ̂, ω̂, d̂ from the sensors.
+    keys = ["controller.blend_observer_bandwidth_rad_s=2000", "simulation.sample_rate_hz=250",
+            "plant.inertia_kgm2=6.5e-4", "controller.model_inertia_kgm2=6e-4"]
+    cfg = build_config(load_scenario("paper", keys), "predictive", "blend")
+    landing, observer = _core.blend_landing_settings(cfg)
+    belief = _core.prepared(cfg).predictive
+    assert landing.target == pytest.approx(math.pi / 2)
+    assert (landing.inertia, landing.brake_torque, landing.brake_lag) == \
+        (belief.inertia, belief.brake_torque, belief.brake_lag)
+    assert landing.inertia == pytest.approx(6e-4) and observer.inertia == landing.inertia
+    assert landing.sample_period == observer.sample_period == pytest.approx(0.004)
+    assert observer.bandwidth == pytest.approx(125.0)  # 0.5/Ts
+    assert observer.disturbance_bandwidth == 0.0  # the trim's d̂ at the landing's own pace
+    quiet = _core.blend_landing_settings(
+        build_config(load_scenario("paper", keys + ["sensor.noise_deg_rms=0.01"]), "predictive", "blend"))[0]
+    noisy = _core.blend_landing_settings(
+        build_config(load_scenario("paper", keys + ["sensor.noise_deg_rms=0.2"]), "predictive", "blend"))[0]
+    for std in ("angle_std", "speed_std", "disturbance_std"):
+        assert 0.0 < getattr(quiet, std) < getattr(landing, std) < getattr(noisy, std), std

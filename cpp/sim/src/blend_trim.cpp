@@ -10,28 +10,35 @@
 
 namespace predstop::sim {
 
+BlendLandingParams<double> landing_with_estimate_noise(const BlendLandingParams<double>& landing,
+                                                       const CurrentObserverParams<double>& observer,
+                                                       double torque_constant, double angle_noise_var,
+                                                       double current_noise_std) noexcept {
+  // For d̂ the observer's own σ, not that of the low-passed d̂ the trim reads: the stationary
+  // figure leaves out what the filter keeps of the brake's onset and the friction model's error
+  // at low speed, and on `paper` the miss δ the trim is judged on scatters 1.0–1.5× this σ_δ
+  // over a landing (1.4× at its first sample), against 1.4–2.1× with the filtered d̂'s σ.
+  CurrentObserver<double> o;
+  o.configure(observer);
+  BlendLandingParams<double> p = landing;
+  const double accel = torque_constant * current_noise_std / observer.inertia;
+  const Eigen::Matrix3d error = current_observer_error_covariance(o, angle_noise_var, accel * accel);
+  const EstimateCovariance<double> c =
+      extrapolated_covariance<double, 3>(error, observer.latency);  // (θ̂, ω̂) as handed on
+  p.angle_std = std::sqrt(c.angle);
+  p.speed_std = std::sqrt(c.speed);
+  p.disturbance_std = std::sqrt(error(2, 2));
+  return p;
+}
+
 void BlendTrim::configure(const BlendLandingParams<double>& landing,
                           const CurrentObserverParams<double>& observer, double torque_constant,
                           double angle_noise_var, double current_noise_std) noexcept {
   observer_.configure(observer);
   torque_constant_ = torque_constant;
   travel_ = {};
-  // The landing's σ of θ̂, ω̂ and d̂: its observer's under the angle's noise and the current's
-  // (an acceleration input K_t·i/J). For d̂ the observer's own, not that of the low-passed d̂
-  // the trim reads: the stationary figure leaves out what the filter keeps of the brake's
-  // onset and the friction model's error at low speed, and on `paper` the miss δ the trim is
-  // judged on scatters 1.0–1.5× this σ_δ over a landing (1.4× at its first sample), against
-  // 1.4–2.1× with the filtered d̂'s σ.
-  BlendLandingParams<double> p = landing;
-  const double accel = torque_constant * current_noise_std / observer.inertia;
-  const double q = accel * accel;
-  const Eigen::Matrix3d error = current_observer_error_covariance(observer_, angle_noise_var, q);
-  const EstimateCovariance<double> c =
-      extrapolated_covariance<double, 3>(error, observer.latency);  // (θ̂, ω̂) as handed on
-  p.angle_std = std::sqrt(c.angle);
-  p.speed_std = std::sqrt(c.speed);
-  p.disturbance_std = std::sqrt(error(2, 2));
-  landing_.configure(p);
+  landing_.configure(landing_with_estimate_noise(landing, observer, torque_constant,
+                                                 angle_noise_var, current_noise_std));
 }
 
 void BlendTrim::advance(double ts) noexcept {

@@ -13,6 +13,14 @@
 
 namespace predstop::sim {
 
+//! `landing` with the σ of θ̂, ω̂ and d̂ that its trim must beat to engage (blend_landing.hpp):
+//! those of its own observer `observer` under the variance of one angle sample's noise [rad²]
+//! and σ of one current sample [A] (an acceleration input K_t·i/J, K_t [N·m/A]).
+BlendLandingParams<double> landing_with_estimate_noise(const BlendLandingParams<double>& landing,
+                                                       const CurrentObserverParams<double>& observer,
+                                                       double torque_constant, double angle_noise_var,
+                                                       double current_noise_std) noexcept;
+
 class BlendTrim {
  public:
   //! A move's start: the landing and its observer (validated by the caller), K_t [N·m/A], the
