@@ -157,7 +157,7 @@ def main() -> None:
     # regenerations.
     old = (HERE / "RESULTS.md").read_text() if (HERE / "RESULTS.md").exists() else ""
     kept = ""
-    for marker in ("embedded", "default-chain", "sweep", "adaptation", "envelope", "field-envelope", "band",
+    for marker in ("embedded", "default-chain", "blend-landing", "sweep", "adaptation", "envelope", "field-envelope", "band",
                    "brake-monitor", "tolerance", "suspicion-cost", "uptime"):
         begin, end = old.find(f"<!-- {marker}:begin"), old.find(f"<!-- {marker}:end -->")
         section = old[begin:end + len(f"<!-- {marker}:end -->\n")] if 0 <= begin < end else ""

@@ -54,3 +54,6 @@ target_include_directories(predstop_drive_loop PRIVATE ${PREDSTOP_ROOT}/examples
 predstop_m4f_image(predstop_fw_chain chain.cpp)
 # The braking learner alone (its finish_stop() measured per stop; its text and bss are its own).
 predstop_m4f_image(predstop_fw_learner learner.cpp)
+# The blend landing (predictive mode "blend"): its own current observer on every sample and
+# BlendLanding::step from the actuation to rest, on six replayed blend runs.
+predstop_m4f_image(predstop_fw_blend blend.cpp)

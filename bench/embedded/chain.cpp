@@ -11,7 +11,6 @@
 //   N call category ticks stack_bytes case k
 // Also a minimal image for the sizes: this file is the default-chain image (its text/data/bss).
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include "firmware.hpp"
@@ -28,8 +27,8 @@ namespace {
 using predstop_fw::begin_measure;
 using predstop_fw::calibrate_counter;
 using predstop_fw::Line;
-using predstop_fw::measured_stack;
 using predstop_fw::measured_ticks;
+using predstop_fw::report_call;
 using predstop::Command;
 using predstop::Estimate;
 using predstop::Status;
@@ -62,12 +61,6 @@ struct Chain {
 
 Chain g_chain;  // .bss, as in a drive
 int g_failures = 0;
-
-void report(std::uint32_t call, std::uint32_t category, std::uint32_t ticks, std::uint32_t c,
-            int k) {
-  const std::uint32_t used = measured_stack();  // before the line's buffer covers the paint
-  Line().tag('N').u(call).u(category).u(ticks).u(used).u(c).u(static_cast<std::uint32_t>(k)).send();
-}
 
 // One noinline function per measured call (the region is bl + call + return).
 __attribute__((noinline)) Status call_observe(Chain& c, float t, float angle, float current,
@@ -148,22 +141,17 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
   float actuation = 0;
   const float horizon = d.horizon + td + 2.0f * d.stop.sample_period;
   for (int k = 0; k < samples; ++k) {
-    float t, angle, current, flags;
-    std::memcpy(&t, &data[4 * k], 4);
-    std::memcpy(&angle, &data[4 * k + 1], 4);
-    std::memcpy(&current, &data[4 * k + 2], 4);
-    std::memcpy(&flags, &data[4 * k + 3], 4);
-    if (flags != 0.0f) angle = nan;
+    const auto [t, angle, current, flags] = predstop_fw::replayed(data, k);
 
     begin_measure();
     (void)call_observe(c, t, angle, current, volts);
-    report(kObserve, kCall, measured_ticks(), id, k);
+    report_call(kObserve, kCall, measured_ticks(), id, k);
     const Estimate<float> est = c.observer.estimate();
 
     if (!latched) {
       begin_measure();
       call_identify(c, t, angle, flags != 0.0f, current, direction);
-      report(kIdentify, kCall, measured_ticks(), id, k);
+      report_call(kIdentify, kCall, measured_ticks(), id, k);
     }
 
     const predstop::DriveSignals<float> sig{c.drive_state.reference, c.drive_state.integral,
@@ -181,7 +169,7 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
         category = ahead <= horizon ? kWithin : kBeyond;
       }
     }
-    report(kStop, category, stop_ticks, id, k);
+    report_call(kStop, category, stop_ticks, id, k);
     if (!latched && !creeping && cmd.kind == predstop::CommandKind::SpeedReference) {
       // The creep's drop (creep_approach.hpp): the drive heads for ω_c at a_c with the inertia
       // feed-forward, as DriveAwareStop predicts it.
@@ -201,7 +189,7 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
 
     begin_measure();
     (void)call_monitor(c, t, angle);
-    report(kMonitor, first_armed ? kFirstArmed : (armed ? kChecking : kIdle), measured_ticks(),
+    report_call(kMonitor, first_armed ? kFirstArmed : (armed ? kChecking : kIdle), measured_ticks(),
            id, k);
     first_armed = false;
 
@@ -210,7 +198,7 @@ void run_case(std::uint32_t id, Configure configure, const std::uint32_t* data, 
       asm volatile("" : "+t"(speed));
       begin_measure();
       volts = call_speed_pi(c, speed);
-      report(kSpeedPi, kCall, measured_ticks(), id, k);
+      report_call(kSpeedPi, kCall, measured_ticks(), id, k);
     } else {
       volts = nan;
     }

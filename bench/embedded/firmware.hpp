@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #if !defined(__arm__)
 #include "host_platform.hpp"
@@ -170,6 +171,31 @@ struct Line {
     write(buf);
   }
 };
+
+//! One sample of a replayed input table (chain_inputs.inc, blend_inputs.inc: four floats per
+//! sample as their bits, t [s], the measured angle [rad], the measured current [A], the
+//! decoder's flags), the angle NaN where the decoder flagged the sample.
+struct Replayed {
+  float t, angle, current, flags;
+};
+inline Replayed replayed(const std::uint32_t* data, int k) noexcept {
+  Replayed r;
+  std::memcpy(&r.t, &data[4 * k], 4);
+  std::memcpy(&r.angle, &data[4 * k + 1], 4);
+  std::memcpy(&r.current, &data[4 * k + 2], 4);
+  std::memcpy(&r.flags, &data[4 * k + 3], 4);
+  if (r.flags != 0.0f) r.angle = std::numeric_limits<float>::quiet_NaN();
+  return r;
+}
+
+//! One measured call (an N line: call category ticks stack_bytes case k), right after
+//! measured_ticks(): the stack is read before the line's buffer covers the paint.
+//! Internal linkage: each image's copy is specialized to its own calls, as a file's own would be.
+[[maybe_unused]] static void report_call(std::uint32_t call, std::uint32_t category, std::uint32_t ticks,
+                        std::uint32_t which_case, int k) {
+  const std::uint32_t used = measured_stack();
+  Line().tag('N').u(call).u(category).u(ticks).u(used).u(which_case).u(static_cast<std::uint32_t>(k)).send();
+}
 
 //! Counter calibration (K lines): the empty region and a block of 200 NOPs.
 inline void calibrate_counter() {
