@@ -4423,7 +4423,7 @@ def brake_transient_viscous_loss(speed: typing.Annotated[numpy.typing.ArrayLike,
     """
     travel a viscous b·ω takes off the lagged brake transient by u [s] (first order) [rad]
     """
-def blend_landing_settings(config: ExperimentConfig) -> tuple:
+def blend_landing_settings(config: ExperimentConfig) -> tuple[BlendLandingParams, CurrentObserverParams]:
     """
     (BlendLandingParams, CurrentObserverParams): the blend landing and its own observer as the engine configures them for the first move of `config` (the prior belief, aimed at the target; the landing's σ of θ̂, ω̂ and d̂ from its observer under the sensors' noise)
     """
