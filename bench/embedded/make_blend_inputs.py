@@ -65,7 +65,7 @@ def main() -> None:
         landing, observer = _core.blend_landing_settings(cfg)
         t = np.asarray(raw["t_s"])
         actuation = float(raw["actuation_time_s"])
-        k_act = int(np.searchsorted(t, actuation - 1e-9))  # the first sample the engine actuates at
+        k_act = int(np.searchsorted(t, actuation))  # the first sample at or after it: the engine actuates there
         end = min(len(t), k_act + AFTER_ACTUATION)
         direction = 1.0 if cfg.target_rad >= 0 else -1.0
         sigma_p = float(brake_raw["predicted_error_std_rad"])
